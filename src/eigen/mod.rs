@@ -1,0 +1,1 @@
+//! Eigensolvers: they take matrices only.

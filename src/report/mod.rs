@@ -1,0 +1,1 @@
+//! Report rendering: plots and templates; knows no physics.
