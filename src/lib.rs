@@ -1,3 +1,14 @@
 //! Linearized multibody eigenanalysis of the free rotation mode of multi-bladed rotors.
+//!
+//! Data flows one way, one module per stage:
+//! study → [`model`] → [`operating_point`] → [`linearize`] → [`transform`] (floating
+//! frame, MBC) → [`eigen`] (pencil, solvers, modes) → [`study`] results → [`report`].
 pub mod eigen;
+pub mod linalg;
+pub mod linearize;
+pub mod math;
+pub mod model;
+pub mod operating_point;
 pub mod report;
+pub mod study;
+pub mod transform;

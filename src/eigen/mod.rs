@@ -1,1 +1,5 @@
-//! Eigensolvers: they take matrices only.
+//! Eigenanalysis of the descriptor pencil: assembly (Eq. 12), solvers that take only
+//! matrices, and the modal layer that knows which eigenvalues are which.
+pub mod dense;
+pub mod modes;
+pub mod pencil;

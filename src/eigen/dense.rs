@@ -1,0 +1,211 @@
+//! Dense eigensolvers of the descriptor pencil.
+//!
+//! * [`deflated`] (main path): the constraints are removed first — with `N` an
+//!   orthonormal basis of null(C_q) and `z = N y`, the multiplier term vanishes and
+//!   `M_r ÿ + R_r ẏ + K_r y = 0` (`X_r = NᵀXN`) becomes the standard problem of the
+//!   state matrix `S = [0 I; −M_r⁻¹K_r −M_r⁻¹R_r]`, solved by faer's Schur-based
+//!   `eigen`. No infinite eigenvalue appears: the full pencil's `2n+m` eigenvalues
+//!   are the `2(n−r)` finite ones returned here plus `m + 2r` infinite ones
+//!   (r = rank C_q). Each pair is lifted back to the full pencil (z = N y, ż = λz,
+//!   γ by least squares) and its residual `‖(A−λE)x‖ / ((‖A‖+|λ|‖E‖)‖x‖)` kept.
+//! * [`qz`] (cross-check): faer's QZ on the full pencil. Infinite eigenvalues are not
+//!   classified by `β == 0` (faer misreports part of them as huge finite values);
+//!   the caller keeps the finite ones below a magnitude threshold.
+
+use super::pencil::SecondOrder;
+use faer::{c64, Mat};
+
+/// Errors of the dense eigensolvers.
+#[derive(Debug, thiserror::Error)]
+pub enum EigenError {
+    #[error("eigen decomposition failed: {0}")]
+    Decomposition(String),
+    #[error("the reduced mass matrix is singular (smallest/largest eigenvalue {ratio:.2e}): massless unconstrained DOFs")]
+    SingularMass { ratio: f64 },
+}
+
+/// Eigenpairs of the pencil.
+#[derive(Clone, Debug)]
+pub struct Spectrum {
+    /// Finite eigenvalues λ [1/s], sorted by |λ|.
+    pub eigenvalues: Vec<c64>,
+    /// Structural part z of each eigenvector (unit 2-norm), full coordinates.
+    pub vectors: Vec<Vec<c64>>,
+    /// Residual on the full pencil of each pair.
+    pub residuals: Vec<f64>,
+    /// Number of finite eigenvalues `2(n − r)` and infinite ones `m + 2r` of the full pencil.
+    pub finite_count: usize,
+    pub infinite_count: usize,
+    /// Rank r of C_q.
+    pub constraint_rank: usize,
+    /// ∞-norms of A and E of the descriptor pencil.
+    pub norm_a: f64,
+    pub norm_e: f64,
+}
+
+impl Spectrum {
+    /// Attainable accuracy of a defective (2×2 Jordan) eigenvalue: `√(ε ‖A‖/‖E‖)`.
+    pub fn jordan_accuracy(&self) -> f64 {
+        (f64::EPSILON * self.norm_a / self.norm_e.max(f64::MIN_POSITIVE)).sqrt()
+    }
+}
+
+fn norm_inf(m: &Mat<f64>) -> f64 {
+    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
+}
+
+/// Null-space basis of `cq` (m × n) and its rank, plus the SVD factors for the
+/// least-squares multiplier solve.
+struct NullSpace {
+    basis: Mat<f64>,
+    rank: usize,
+    u: Mat<f64>,
+    s: Vec<f64>,
+    v: Mat<f64>,
+}
+
+fn null_space(cq: &Mat<f64>) -> Result<NullSpace, EigenError> {
+    let (m, n) = (cq.nrows(), cq.ncols());
+    if m == 0 {
+        return Ok(NullSpace { basis: Mat::identity(n, n), rank: 0, u: Mat::zeros(0, 0), s: vec![], v: Mat::identity(n, n) });
+    }
+    let svd = cq.svd().map_err(|e| EigenError::Decomposition(format!("SVD of C_q: {e:?}")))?;
+    let s: Vec<f64> = (0..m.min(n)).map(|i| svd.S()[i]).collect();
+    let smax = s.first().copied().unwrap_or(0.0);
+    let tol = 1e-10 * smax.max(1e-300) * (m.max(n) as f64);
+    let rank = s.iter().filter(|&&x| x > tol).count();
+    let v = svd.V().to_owned();
+    let basis = v.subcols(rank, n - rank).to_owned();
+    Ok(NullSpace { basis, rank, u: svd.U().to_owned(), s, v })
+}
+
+/// The main dense path (see the module docs).
+pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
+    let n = p.n();
+    let m = p.m();
+    let (mm, rr, kk, cq) = (p.mass.to_dense(), p.damping.to_dense(), p.stiffness.to_dense(), p.cq.to_dense());
+    let ns = null_space(&cq)?;
+    let nb = &ns.basis;
+    let nr = nb.ncols();
+    let mr = nb.transpose() * &mm * nb;
+    let kr = nb.transpose() * &kk * nb;
+    let rrd = nb.transpose() * &rr * nb;
+    // check M_r
+    let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+    let ev = msym.self_adjoint_eigenvalues(faer::Side::Lower).map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    if nr > 0 {
+        let (lo, hi) = (ev[0], ev[nr - 1]);
+        if !(lo > 1e-13 * hi) {
+            return Err(EigenError::SingularMass { ratio: lo / hi });
+        }
+    }
+    let lu = mr.partial_piv_lu();
+    use faer::linalg::solvers::Solve;
+    let mk = lu.solve(&kr);
+    let mrd = lu.solve(&rrd);
+    let mut s = Mat::<f64>::zeros(2 * nr, 2 * nr);
+    for i in 0..nr {
+        s[(i, nr + i)] = 1.0;
+        for j in 0..nr {
+            s[(nr + i, j)] = -mk[(i, j)];
+            s[(nr + i, nr + j)] = -mrd[(i, j)];
+        }
+    }
+    let eig = s.eigen().map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    let (a_desc, e_desc) = p.descriptor();
+    let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
+    let mut pairs = vec![];
+    for k in 0..2 * nr {
+        let lam = eig.S()[k];
+        let w = eig.U().col(k);
+        // z = N y (position part of the state vector)
+        let mut z = vec![c64::new(0.0, 0.0); n];
+        for i in 0..n {
+            let mut acc = c64::new(0.0, 0.0);
+            for j in 0..nr {
+                acc += w[j] * nb[(i, j)];
+            }
+            z[i] = acc;
+        }
+        let zn = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        if zn > 0.0 {
+            for v in z.iter_mut() {
+                *v /= zn;
+            }
+        }
+        // dynamic row b = −(λ²M + λR + K) z; γ = least squares of C_qᵀ γ = b
+        let mz = matvec(&mm, &z);
+        let rz = matvec(&rr, &z);
+        let kz = matvec(&kk, &z);
+        let b: Vec<c64> = (0..n).map(|i| -(lam * lam * mz[i] + lam * rz[i] + kz[i])).collect();
+        let gamma = lstsq_transpose(&ns, m, &b);
+        let ctg = if m > 0 { matvec_t(&cq, &gamma) } else { vec![c64::new(0.0, 0.0); n] };
+        let cz = if m > 0 { matvec(&cq, &z) } else { vec![] };
+        let mut r2 = 0.0;
+        for i in 0..n {
+            r2 += (b[i] - ctg[i]).norm_sqr();
+        }
+        for v in &cz {
+            r2 += v.norm_sqr();
+        }
+        let xn = (1.0 + lam.norm_sqr() + gamma.iter().map(|g| g.norm_sqr()).sum::<f64>()).sqrt();
+        let res = r2.sqrt() / ((na + lam.norm() * ne) * xn);
+        pairs.push((lam, z, res));
+    }
+    pairs.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()).then(a.0.im.total_cmp(&b.0.im)).then(a.0.re.total_cmp(&b.0.re)));
+    Ok(Spectrum {
+        eigenvalues: pairs.iter().map(|p| p.0).collect(),
+        residuals: pairs.iter().map(|p| p.2).collect(),
+        vectors: pairs.into_iter().map(|p| p.1).collect(),
+        finite_count: 2 * nr,
+        infinite_count: m + 2 * ns.rank,
+        constraint_rank: ns.rank,
+        norm_a: na,
+        norm_e: ne,
+    })
+}
+
+fn matvec(a: &Mat<f64>, x: &[c64]) -> Vec<c64> {
+    (0..a.nrows()).map(|i| (0..a.ncols()).fold(c64::new(0.0, 0.0), |acc, j| acc + x[j] * a[(i, j)])).collect()
+}
+fn matvec_t(a: &Mat<f64>, x: &[c64]) -> Vec<c64> {
+    (0..a.ncols()).map(|j| (0..a.nrows()).fold(c64::new(0.0, 0.0), |acc, i| acc + x[i] * a[(i, j)])).collect()
+}
+
+/// Least-squares solution of `C_qᵀ γ = b` with `C_q = U Σ Vᵀ`: `γ = U Σ⁻¹ (Vᵀb)` on the rank.
+fn lstsq_transpose(ns: &NullSpace, m: usize, b: &[c64]) -> Vec<c64> {
+    let mut g = vec![c64::new(0.0, 0.0); m];
+    for k in 0..ns.rank {
+        let mut proj = c64::new(0.0, 0.0);
+        for (i, bi) in b.iter().enumerate() {
+            proj += bi * ns.v[(i, k)];
+        }
+        proj /= ns.s[k];
+        for (r, gr) in g.iter_mut().enumerate() {
+            *gr += proj * ns.u[(r, k)];
+        }
+    }
+    g
+}
+
+/// QZ on the full descriptor pencil; returns the eigenvalues with |λ| < `max_abs`
+/// and |β| > 0, sorted by |λ|.
+pub fn qz(p: &SecondOrder, max_abs: f64) -> Result<Vec<c64>, EigenError> {
+    let (a, e) = p.descriptor();
+    let (a, e) = (a.to_dense(), e.to_dense());
+    let g = a.generalized_eigen(&e).map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
+    let mut out = vec![];
+    for k in 0..a.nrows() {
+        let al = g.S_a()[k];
+        let be = g.S_b()[k];
+        if be.norm() == 0.0 {
+            continue;
+        }
+        let lam = al / be;
+        if lam.norm() < max_abs && lam.re.is_finite() && lam.im.is_finite() {
+            out.push(lam);
+        }
+    }
+    out.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    Ok(out)
+}

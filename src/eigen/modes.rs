@@ -1,0 +1,65 @@
+//! The modal layer: solving a (possibly MBC-decoupled) pencil block by block, and
+//! extracting the free rotation mode.
+//!
+//! The free rotation mode is the set of the `2·d` smallest-magnitude finite
+//! eigenvalues, with `d` the number of rigid-body DOFs the root joint leaves free
+//! (the paper's "smallest magnitude" rule, Sec. 2.5).
+
+use super::dense::{deflated, EigenError, Spectrum};
+use super::pencil::SecondOrder;
+use faer::c64;
+
+/// Solves each independent subsystem of `p` with the deflated dense path and merges
+/// the spectra (vectors scattered back to full coordinates).
+pub fn solve_blocks(p: &SecondOrder, coupling_tol: f64) -> Result<(Spectrum, usize), EigenError> {
+    let comps = p.components(coupling_tol);
+    let n = p.n();
+    let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
+    let (mut finite, mut infinite, mut rank) = (0, 0, 0);
+    let (mut na, mut ne) = (0.0_f64, 0.0_f64);
+    for (dofs, rows) in &comps {
+        let sub = p.subsystem(dofs, rows);
+        let s = deflated(&sub)?;
+        finite += s.finite_count;
+        infinite += s.infinite_count;
+        rank += s.constraint_rank;
+        na = na.max(s.norm_a);
+        ne = ne.max(s.norm_e);
+        for ((l, v), r) in s.eigenvalues.into_iter().zip(s.vectors).zip(s.residuals) {
+            let mut full = vec![c64::new(0.0, 0.0); n];
+            for (i, &d) in dofs.iter().enumerate() {
+                full[d] = v[i];
+            }
+            all.push((l, full, r));
+        }
+    }
+    all.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()).then(a.0.im.total_cmp(&b.0.im)).then(a.0.re.total_cmp(&b.0.re)));
+    Ok((
+        Spectrum {
+            eigenvalues: all.iter().map(|a| a.0).collect(),
+            residuals: all.iter().map(|a| a.2).collect(),
+            vectors: all.into_iter().map(|a| a.1).collect(),
+            finite_count: finite,
+            infinite_count: infinite,
+            constraint_rank: rank,
+            norm_a: na,
+            norm_e: ne,
+        },
+        comps.len(),
+    ))
+}
+
+/// The `2·rigid_dofs` smallest-magnitude eigenvalues (already sorted by |λ|).
+pub fn free_rotation(s: &Spectrum, rigid_dofs: usize) -> Vec<c64> {
+    s.eigenvalues.iter().take(2 * rigid_dofs).copied().collect()
+}
+
+/// The `count` values of largest magnitude among `values` (the paper lists only the
+/// non-zero pair where the other free-rotation eigenvalues are zero), ordered by
+/// (|λ| descending, Im, Re).
+pub fn listed(values: &[c64], count: usize) -> Vec<c64> {
+    let mut v = values.to_vec();
+    v.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)).then(a.re.total_cmp(&b.re)));
+    v.truncate(count);
+    v
+}

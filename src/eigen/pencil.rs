@@ -1,0 +1,140 @@
+//! The linearized DAE (Eq. 10) and its descriptor pencil (Eq. 12).
+//!
+//! ```text
+//! M z̈ + R ż + K z + C_qᵀ γ = 0,   C_q z = 0
+//!
+//! y = [z; ż; γ],   E y' = A y,
+//!     ┌ I  0  0 ┐        ┌  0   I   0  ┐
+//! E = │ 0  M  0 │,   A = │ −K  −R  −C_qᵀ│
+//!     └ 0  0  0 ┘        └ −C_q  0   0  ┘
+//! ```
+
+use crate::linalg::Triplets;
+
+/// Second-order form of the linearized DAE (n structural DOFs, m multipliers).
+#[derive(Clone, Debug)]
+pub struct SecondOrder {
+    pub mass: Triplets,
+    pub damping: Triplets,
+    pub stiffness: Triplets,
+    /// Constraint Jacobian (m × n).
+    pub cq: Triplets,
+}
+
+impl SecondOrder {
+    pub fn n(&self) -> usize {
+        self.mass.nrows
+    }
+    pub fn m(&self) -> usize {
+        self.cq.nrows
+    }
+
+    /// The descriptor pencil `(A, E)` of Eq. (12), size `2n + m`.
+    pub fn descriptor(&self) -> (Triplets, Triplets) {
+        let n = self.n();
+        let m = self.m();
+        let size = 2 * n + m;
+        let mut a = Triplets::new(size, size);
+        let mut e = Triplets::new(size, size);
+        for i in 0..n {
+            a.push(i, n + i, 1.0);
+            e.push(i, i, 1.0);
+        }
+        for &(r, c, v) in &self.mass.entries {
+            e.push(n + r, n + c, v);
+        }
+        for &(r, c, v) in &self.stiffness.entries {
+            a.push(n + r, c, -v);
+        }
+        for &(r, c, v) in &self.damping.entries {
+            a.push(n + r, n + c, -v);
+        }
+        for &(r, c, v) in &self.cq.entries {
+            a.push(n + c, 2 * n + r, -v);
+            a.push(2 * n + r, c, -v);
+        }
+        (a, e)
+    }
+
+    /// The subsystem on structural DOFs `dofs` and multiplier rows `rows`.
+    pub fn subsystem(&self, dofs: &[usize], rows: &[usize]) -> SecondOrder {
+        let mut dmap = vec![usize::MAX; self.n()];
+        for (i, &d) in dofs.iter().enumerate() {
+            dmap[d] = i;
+        }
+        let mut rmap = vec![usize::MAX; self.m()];
+        for (i, &r) in rows.iter().enumerate() {
+            rmap[r] = i;
+        }
+        let pick = |t: &Triplets, rm: &[usize], nr: usize| {
+            let mut o = Triplets::new(nr, dofs.len());
+            for &(r, c, v) in &t.entries {
+                if rm[r] != usize::MAX && dmap[c] != usize::MAX {
+                    o.push(rm[r], dmap[c], v);
+                }
+            }
+            o
+        };
+        SecondOrder {
+            mass: pick(&self.mass, &dmap, dofs.len()),
+            damping: pick(&self.damping, &dmap, dofs.len()),
+            stiffness: pick(&self.stiffness, &dmap, dofs.len()),
+            cq: pick(&self.cq, &rmap, rows.len()),
+        }
+    }
+
+    /// Independent subsystems: connected components of the coupling graph of
+    /// M, R, K and C_q (entries below `rel_tol` × the matrix's largest entry are
+    /// treated as zero). Returns `(dofs, rows)` per component, sorted.
+    pub fn components(&self, rel_tol: f64) -> Vec<(Vec<usize>, Vec<usize>)> {
+        let n = self.n();
+        let m = self.m();
+        let mut parent: Vec<usize> = (0..n + m).collect();
+        fn find(p: &mut [usize], i: usize) -> usize {
+            let mut r = i;
+            while p[r] != r {
+                p[r] = p[p[r]];
+                r = p[r];
+            }
+            r
+        }
+        let union = |p: &mut Vec<usize>, a: usize, b: usize| {
+            let (ra, rb) = (find(p, a), find(p, b));
+            if ra != rb {
+                p[ra.max(rb)] = ra.min(rb);
+            }
+        };
+        for (t, is_cq) in [(&self.mass, false), (&self.damping, false), (&self.stiffness, false), (&self.cq, true)] {
+            let d = t.to_dense();
+            let mut mx = 0.0_f64;
+            for j in 0..d.ncols() {
+                for i in 0..d.nrows() {
+                    mx = mx.max(d[(i, j)].abs());
+                }
+            }
+            let tol = rel_tol * mx;
+            for j in 0..d.ncols() {
+                for i in 0..d.nrows() {
+                    if d[(i, j)].abs() > tol {
+                        if is_cq {
+                            union(&mut parent, n + i, j);
+                        } else {
+                            union(&mut parent, i, j);
+                        }
+                    }
+                }
+            }
+        }
+        let mut groups: std::collections::BTreeMap<usize, (Vec<usize>, Vec<usize>)> = Default::default();
+        for i in 0..n + m {
+            let r = find(&mut parent, i);
+            let g = groups.entry(r).or_default();
+            if i < n {
+                g.0.push(i);
+            } else {
+                g.1.push(i - n);
+            }
+        }
+        groups.into_values().collect()
+    }
+}

@@ -1,0 +1,94 @@
+//! Central finite differences of the nonlinear residual, to check every analytic
+//! tangent (used by unit and integration tests, and available to users).
+
+use super::inertia::Motion;
+use super::{residual, LinearizeOptions, ResidualParts};
+use crate::model::Model;
+use crate::operating_point::OperatingPoint;
+use crate::transform::floating_frame::FloatingFrame;
+use faer::Mat;
+
+/// Which part of the residual to differentiate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    Inertial,
+    Beam,
+    Load,
+    Constraint,
+}
+
+fn pick(r: &ResidualParts, p: Part) -> Vec<f64> {
+    match p {
+        Part::Inertial => r.inertial.clone(),
+        Part::Beam => r.beam.clone(),
+        Part::Load => r.load.clone(),
+        Part::Constraint => r.constraint.clone(),
+    }
+}
+
+/// With respect to what the derivative is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrt {
+    /// Configuration increments (stiffness).
+    Position,
+    /// Velocities (damping).
+    Velocity,
+    /// Accelerations (mass).
+    Acceleration,
+}
+
+/// `∂(part)/∂(wrt)` by central differences with step `h` (frozen floating frame).
+pub fn derivative(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions, part: Part, wrt: Wrt, h: f64) -> Mat<f64> {
+    let ff = FloatingFrame::new(model, &op.state, opts.blade_frames);
+    let n = model.dof_count();
+    let mo = Motion::steady(model, &op.state);
+    let mut out = Mat::<f64>::zeros(n, n);
+    for col in 0..n {
+        let eval = |s: f64| {
+            let mut d = vec![0.0; n];
+            d[col] = s * h;
+            match wrt {
+                Wrt::Position => pick(&residual(model, &ff, &ff.apply_increment(&op.state, &d), &mo, &op.constraints, &op.gamma), part),
+                Wrt::Velocity => pick(&residual(model, &ff, &op.state, &mo.perturbed(0, &d), &op.constraints, &op.gamma), part),
+                Wrt::Acceleration => pick(&residual(model, &ff, &op.state, &mo.perturbed(1, &d), &op.constraints, &op.gamma), part),
+            }
+        };
+        let (p, m) = (eval(1.0), eval(-1.0));
+        for r in 0..n {
+            out[(r, col)] = (p[r] - m[r]) / (2.0 * h);
+        }
+    }
+    out
+}
+
+/// `∂C/∂q` by central differences (m × n).
+pub fn constraint_jacobian(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions, h: f64) -> Mat<f64> {
+    let ff = FloatingFrame::new(model, &op.state, opts.blade_frames);
+    let n = model.dof_count();
+    let m = op.constraints.count;
+    let mut out = Mat::<f64>::zeros(m, n);
+    for col in 0..n {
+        let mut d = vec![0.0; n];
+        d[col] = h;
+        let p = op.constraints.values(&ff.apply_increment(&op.state, &d));
+        d[col] = -h;
+        let q = op.constraints.values(&ff.apply_increment(&op.state, &d));
+        for r in 0..m {
+            out[(r, col)] = (p[r] - q[r]) / (2.0 * h);
+        }
+    }
+    out
+}
+
+/// `max |A − B| / max(|A|, |B|, floor)` — the relative deviation used by the checks.
+pub fn relative_deviation(a: &Mat<f64>, b: &Mat<f64>, floor: f64) -> f64 {
+    let mut dmax = 0.0_f64;
+    let mut scale = floor;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            dmax = dmax.max((a[(i, j)] - b[(i, j)]).abs());
+            scale = scale.max(a[(i, j)].abs()).max(b[(i, j)].abs());
+        }
+    }
+    dmax / scale
+}

@@ -1,0 +1,77 @@
+//! Linearization at the operating point into separately named matrices
+//! (M, Ri, Km, Kg, Ki, Kc, Kf, C_q), all in floating-frame coordinates.
+//!
+//! Each term is the exact derivative of one part of the nonlinear residual
+//! [`residual`] (with the floating frame frozen at the operating point), except `K_g`,
+//! which is the paper's textbook geometric stiffness (Eq. 3) rather than the full
+//! corotational tangent; [`fd`] holds the central-difference checks.
+
+pub mod beam;
+pub mod constraint;
+pub mod fd;
+pub mod inertia;
+pub mod load;
+pub mod terms;
+
+use crate::model::beam_euler::KgLength;
+use crate::model::Model;
+use crate::operating_point::OperatingPoint;
+use crate::transform::floating_frame::{FloatingFrame, State};
+use constraint::Constraints;
+use inertia::Motion;
+pub use terms::{Include, Terms};
+
+/// Options of the linearization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LinearizeOptions {
+    /// Length on which K_g is built.
+    pub kg_length: KgLength,
+    /// Express blade-body translations in their blade frames H_i (needed by MBC).
+    pub blade_frames: bool,
+}
+
+impl Default for LinearizeOptions {
+    fn default() -> Self {
+        Self { kg_length: KgLength::Reference, blade_frames: true }
+    }
+}
+
+/// The nonlinear residual `Bᵀ(F_I + f_int − F_ext) + B_ᵀC_qᵀγ`, by part.
+#[derive(Clone, Debug)]
+pub struct ResidualParts {
+    pub inertial: Vec<f64>,
+    pub beam: Vec<f64>,
+    pub load: Vec<f64>,
+    pub constraint: Vec<f64>,
+}
+
+impl ResidualParts {
+    pub fn total(&self) -> Vec<f64> {
+        (0..self.inertial.len()).map(|i| self.inertial[i] + self.beam[i] + self.load[i] + self.constraint[i]).collect()
+    }
+}
+
+/// Evaluates the residual parts at `state`, `motion`, multipliers `gamma`, with the
+/// floating frame `ff` (frozen).
+pub fn residual(model: &Model, ff: &FloatingFrame, state: &State, motion: &Motion, cons: &Constraints, gamma: &[f64]) -> ResidualParts {
+    let n = model.dof_count();
+    let mut r = ResidualParts { inertial: vec![0.0; n], beam: vec![0.0; n], load: vec![0.0; n], constraint: vec![0.0; n] };
+    inertia::force(model, ff, state, motion, &mut r.inertial);
+    beam::force(model, ff, state, &mut r.beam);
+    load::force(model, ff, state, &mut r.load);
+    cons.force(ff, state, gamma, &mut r.constraint);
+    r
+}
+
+/// Linearizes the model at the operating point.
+pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) -> Terms {
+    let ff = FloatingFrame::new(model, &op.state, opts.blade_frames);
+    let n = model.dof_count();
+    let mo = Motion::steady(model, &op.state);
+    let (mass, ri, ki) = inertia::matrices(model, &ff, &op.state, &mo);
+    let (km, kg, axial_forces) = beam::matrices(model, &ff, &op.state, opts.kg_length);
+    let kc = op.constraints.kc(&ff, &op.state, &op.gamma, n);
+    let kf = load::kf(model, &ff, &op.state, n);
+    let cq = op.constraints.jacobian(&ff, &op.state, n);
+    Terms { n, m: op.constraints.count, mass, ri, km, kg, ki, kc, kf, cq, axial_forces }
+}

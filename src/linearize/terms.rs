@@ -1,0 +1,87 @@
+//! The named terms of the linearized DAE (Eq. 10) and the switches that select them.
+
+use crate::linalg::Triplets;
+
+/// Which of the switchable terms enter Eq. (10). `K_m` always enters; `K_f` (the
+/// follower-load stiffness) is not part of the paper's formulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Include {
+    #[serde(default)]
+    pub kg: bool,
+    #[serde(default)]
+    pub ki: bool,
+    #[serde(default)]
+    pub ri: bool,
+    #[serde(default)]
+    pub kc: bool,
+    #[serde(default)]
+    pub kf: bool,
+}
+
+impl Include {
+    pub const NONE: Include = Include { kg: false, ki: false, ri: false, kc: false, kf: false };
+    pub const RI: Include = Include { ri: true, ..Include::NONE };
+    pub const ALL_PAPER: Include = Include { kg: true, ki: true, ri: true, kc: true, kf: false };
+
+    /// The paper's labels of the included switchable terms, in its column order.
+    pub fn labels(&self) -> Vec<&'static str> {
+        let mut v = vec![];
+        if self.kg {
+            v.push("Kg");
+        }
+        if self.ki {
+            v.push("Ki");
+        }
+        if self.ri {
+            v.push("Ri");
+        }
+        if self.kc {
+            v.push("Kc");
+        }
+        if self.kf {
+            v.push("Kf");
+        }
+        v
+    }
+}
+
+/// The linearized system in floating-frame coordinates, term by term.
+#[derive(Clone, Debug)]
+pub struct Terms {
+    /// Number of structural DOFs n and of multipliers m.
+    pub n: usize,
+    pub m: usize,
+    pub mass: Triplets,
+    pub ri: Triplets,
+    pub km: Triplets,
+    pub kg: Triplets,
+    pub ki: Triplets,
+    pub kc: Triplets,
+    pub kf: Triplets,
+    /// Constraint Jacobian C_q (m × n).
+    pub cq: Triplets,
+    /// Axial force of every beam element at the operating point [N].
+    pub axial_forces: Vec<f64>,
+}
+
+impl Terms {
+    /// `K_z = K_m + [K_g] + [K_i] + [K_c] + [K_f]`.
+    pub fn stiffness(&self, inc: &Include) -> Triplets {
+        let mut k = self.km.clone();
+        for (on, t) in [(inc.kg, &self.kg), (inc.ki, &self.ki), (inc.kc, &self.kc), (inc.kf, &self.kf)] {
+            if on {
+                k.add_scaled(t, 1.0);
+            }
+        }
+        k
+    }
+    /// `R_z = [R_i]`.
+    pub fn damping(&self, inc: &Include) -> Triplets {
+        if inc.ri {
+            self.ri.clone()
+        } else {
+            Triplets::new(self.n, self.n)
+        }
+    }
+}

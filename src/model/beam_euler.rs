@@ -1,0 +1,489 @@
+//! Three-dimensional Euler–Bernoulli beam element with the simplified corotational
+//! formulation of the paper (Eqs. 2–3) and lumped mass.
+//!
+//! Local element DOFs (frame F, x along the chord A→B):
+//! `[u₁ v₁ w₁ θx₁ θy₁ θz₁ u₂ v₂ w₂ θx₂ θy₂ θz₂]`; bending in the x–y plane uses
+//! `EI_z` with `θz = dv/dx`, bending in the x–z plane uses `EI_y` with `θy = −dw/dx`.
+//!
+//! * `K_m`: the classical 12×12 material stiffness (Przemieniecki, *Theory of Matrix
+//!   Structural Analysis*, 1968, §5.6).
+//! * `K_g`: the geometric stiffness of an axially loaded element from the cubic
+//!   Hermite shape functions (Przemieniecki §15), proportional to the axial force N,
+//!   built on a length that is a typed choice ([`KgLength`]).
+//! * Corotation: `R◇ = diag[R_F, R_AᵀR_F, R_F, R_BᵀR_F]` (Eq. 2) maps local element
+//!   quantities to the mixed basis (translations inertial, rotations node-local), and
+//!   the paper's tangent is `K_t⁰ = R◇ (K_m + K_g) R◇ᵀ` (Eq. 3). It omits the rotation
+//!   of shear forces and bending moments (the consistent corotational tangent has
+//!   them); see [`BeamElement::internal_force`] for the forces it belongs to.
+//! * Lumped mass: each element end receives half the element's mass `ρA·L₀/2` and the
+//!   rotary inertia `diag(ρ(I_y+I_z), ρI_y, ρI_z)·L₀/2` in the element frame.
+
+use crate::math::{exp_so3, log_so3, rotation_between};
+use crate::model::rigid_body::MassProperties;
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+pub type M12 = SMatrix<f64, 12, 12>;
+pub type V12 = SVector<f64, 12>;
+
+/// Isotropic linear-elastic material.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Young's modulus E [Pa].
+    pub young: f64,
+    /// Poisson's ratio ν [−].
+    pub poisson: f64,
+    /// Density ρ [kg/m³].
+    pub density: f64,
+}
+
+impl Material {
+    /// Steel as in the paper: E = 2.1e11 Pa, ν = 0.3, ρ = 7800 kg/m³.
+    pub fn steel() -> Self {
+        Self { young: 2.1e11, poisson: 0.3, density: 7800.0 }
+    }
+    /// Shear modulus G = E / (2(1+ν)) [Pa].
+    pub fn shear_modulus(&self) -> f64 {
+        self.young / (2.0 * (1.0 + self.poisson))
+    }
+}
+
+/// Cross-section stiffness and inertia per unit length. Axes: local y (chord),
+/// local z (thickness).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct BeamSection {
+    /// Axial stiffness EA [N].
+    pub ea: f64,
+    /// Torsional stiffness GJ [N·m²].
+    pub gj: f64,
+    /// Bending stiffness about local y, EI_y [N·m²] (deflection along local z).
+    pub ei_y: f64,
+    /// Bending stiffness about local z, EI_z [N·m²] (deflection along local y).
+    pub ei_z: f64,
+    /// Mass per length ρA [kg/m].
+    pub rho_a: f64,
+    /// Rotary inertia per length about local y, ρI_y [kg·m].
+    pub rho_iy: f64,
+    /// Rotary inertia per length about local z, ρI_z [kg·m].
+    pub rho_iz: f64,
+    /// Polar radius of gyration squared (I_y + I_z)/A [m²], for the torsional term of K_g.
+    pub polar_gyration2: f64,
+}
+
+/// Saint-Venant torsion constant of a solid rectangle `a × b` [m⁴] (series solution,
+/// Timoshenko & Goodier §109): `J = a b³/3 · [1 − (192/π⁵)(b/a) Σ_{n odd} tanh(nπa/2b)/n⁵]`, a ≥ b.
+pub fn rectangle_torsion_constant(a: f64, b: f64) -> f64 {
+    let (a, b) = if a >= b { (a, b) } else { (b, a) };
+    let mut sum = 0.0;
+    let mut n = 1.0_f64;
+    while n < 201.0 {
+        sum += (n * std::f64::consts::PI * a / (2.0 * b)).tanh() / n.powi(5);
+        n += 2.0;
+    }
+    a * b.powi(3) / 3.0 * (1.0 - 192.0 / std::f64::consts::PI.powi(5) * (b / a) * sum)
+}
+
+impl BeamSection {
+    /// Solid rectangle: `chord` along local y [m], `thickness` along local z [m].
+    pub fn rectangle(chord: f64, thickness: f64, mat: &Material) -> Self {
+        let area = chord * thickness;
+        let iy = chord * thickness.powi(3) / 12.0;
+        let iz = thickness * chord.powi(3) / 12.0;
+        let jt = rectangle_torsion_constant(chord, thickness);
+        Self {
+            ea: mat.young * area,
+            gj: mat.shear_modulus() * jt,
+            ei_y: mat.young * iy,
+            ei_z: mat.young * iz,
+            rho_a: mat.density * area,
+            rho_iy: mat.density * iy,
+            rho_iz: mat.density * iz,
+            polar_gyration2: (iy + iz) / area,
+        }
+    }
+}
+
+/// The length the geometric stiffness `K_g` is built on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KgLength {
+    /// Unstretched reference length L₀ (the paper's choice).
+    #[default]
+    Reference,
+    /// Current chord length l of the deformed element.
+    Current,
+}
+
+/// Classical local material stiffness `K_m` (12×12) of a 3-D Euler–Bernoulli element.
+pub fn local_material_stiffness(s: &BeamSection, l: f64) -> M12 {
+    let mut k = M12::zeros();
+    let ea = s.ea / l;
+    let gj = s.gj / l;
+    k[(0, 0)] = ea;
+    k[(0, 6)] = -ea;
+    k[(6, 6)] = ea;
+    k[(3, 3)] = gj;
+    k[(3, 9)] = -gj;
+    k[(9, 9)] = gj;
+    // x–y plane: v (1, 7), θz (5, 11), EI_z
+    let (a, b, c, d) = (12.0 * s.ei_z / l.powi(3), 6.0 * s.ei_z / l.powi(2), 4.0 * s.ei_z / l, 2.0 * s.ei_z / l);
+    k[(1, 1)] = a;
+    k[(1, 5)] = b;
+    k[(1, 7)] = -a;
+    k[(1, 11)] = b;
+    k[(5, 5)] = c;
+    k[(5, 7)] = -b;
+    k[(5, 11)] = d;
+    k[(7, 7)] = a;
+    k[(7, 11)] = -b;
+    k[(11, 11)] = c;
+    // x–z plane: w (2, 8), θy (4, 10), EI_y
+    let (a, b, c, d) = (12.0 * s.ei_y / l.powi(3), 6.0 * s.ei_y / l.powi(2), 4.0 * s.ei_y / l, 2.0 * s.ei_y / l);
+    k[(2, 2)] = a;
+    k[(2, 4)] = -b;
+    k[(2, 8)] = -a;
+    k[(2, 10)] = -b;
+    k[(4, 4)] = c;
+    k[(4, 8)] = b;
+    k[(4, 10)] = d;
+    k[(8, 8)] = a;
+    k[(8, 10)] = b;
+    k[(10, 10)] = c;
+    symmetrize_upper(&mut k);
+    k
+}
+
+/// Local geometric stiffness `K_g` (12×12) for axial force `n` [N] (tension > 0) on
+/// length `l` [m] (Przemieniecki): `N/L · [6/5, L/10, 2L²/15, −L²/30]` pattern for both
+/// bending planes and `N·(I_p/A)/L` for torsion.
+pub fn local_geometric_stiffness(n: f64, l: f64, polar_gyration2: f64) -> M12 {
+    let mut k = M12::zeros();
+    let p = n / l;
+    let (a, b, c, d) = (6.0 / 5.0 * p, l / 10.0 * p, 2.0 * l * l / 15.0 * p, -l * l / 30.0 * p);
+    // x–y plane (v, θz)
+    k[(1, 1)] = a;
+    k[(1, 5)] = b;
+    k[(1, 7)] = -a;
+    k[(1, 11)] = b;
+    k[(5, 5)] = c;
+    k[(5, 7)] = -b;
+    k[(5, 11)] = d;
+    k[(7, 7)] = a;
+    k[(7, 11)] = -b;
+    k[(11, 11)] = c;
+    // x–z plane (w, θy)
+    k[(2, 2)] = a;
+    k[(2, 4)] = -b;
+    k[(2, 8)] = -a;
+    k[(2, 10)] = -b;
+    k[(4, 4)] = c;
+    k[(4, 8)] = b;
+    k[(4, 10)] = d;
+    k[(8, 8)] = a;
+    k[(8, 10)] = b;
+    k[(10, 10)] = c;
+    // torsion
+    let t = p * polar_gyration2;
+    k[(3, 3)] = t;
+    k[(3, 9)] = -t;
+    k[(9, 9)] = t;
+    symmetrize_upper(&mut k);
+    k
+}
+
+fn symmetrize_upper(k: &mut M12) {
+    for i in 0..12 {
+        for j in 0..i {
+            k[(i, j)] = k[(j, i)];
+        }
+    }
+}
+
+/// A two-node beam element between bodies `a` and `b` (both beam nodes).
+#[derive(Clone, Debug)]
+pub struct BeamElement {
+    pub a: usize,
+    pub b: usize,
+    pub section: BeamSection,
+    /// Unstretched length L₀ [m].
+    pub length: f64,
+    /// Element frame in node a's local frame (`S_A`, so that `R_A S_A = E` at rest).
+    pub offset_a: Matrix3<f64>,
+    /// Element frame in node b's local frame (`S_B`).
+    pub offset_b: Matrix3<f64>,
+}
+
+/// The corotated frame and the local deformation of an element.
+#[derive(Clone, Debug)]
+pub struct Corotation {
+    /// Rotation tensor R_F of the corotated frame F (local → inertial).
+    pub frame: Matrix3<f64>,
+    /// Current chord length l [m].
+    pub chord: f64,
+    /// Local deformation `[0,0,0, θ_A, l−L₀, 0,0, θ_B]`.
+    pub d_local: V12,
+}
+
+/// The paper's beam tangent split into its two named parts (mixed basis, 12×12).
+#[derive(Clone, Debug)]
+pub struct BeamTangent {
+    /// `R◇ K_m R◇ᵀ`.
+    pub km: M12,
+    /// `R◇ K_g R◇ᵀ`.
+    pub kg: M12,
+    /// Axial force N [N] (tension > 0).
+    pub axial_force: f64,
+}
+
+impl BeamElement {
+    /// The corotated frame F at mid-span and the local deformation, for node poses
+    /// `(x_a, R_a)`, `(x_b, R_b)` (inertial).
+    pub fn corotation(&self, xa: &Vector3<f64>, ra: &Matrix3<f64>, xb: &Vector3<f64>, rb: &Matrix3<f64>) -> Corotation {
+        let chord_vec = xb - xa;
+        let l = chord_vec.norm();
+        let e1 = chord_vec / l;
+        let ga = ra * self.offset_a;
+        let gb = rb * self.offset_b;
+        let gm = ga * exp_so3(&(log_so3(&(ga.transpose() * gb)) * 0.5));
+        let f = rotation_between(&gm.column(0).into_owned(), &e1) * gm;
+        let ta = log_so3(&(f.transpose() * ga));
+        let tb = log_so3(&(f.transpose() * gb));
+        let mut d = V12::zeros();
+        d.fixed_rows_mut::<3>(3).copy_from(&ta);
+        d[6] = l - self.length;
+        d.fixed_rows_mut::<3>(9).copy_from(&tb);
+        Corotation { frame: f, chord: l, d_local: d }
+    }
+
+    /// `R◇ = diag[R_F, R_AᵀR_F, R_F, R_BᵀR_F]` (Eq. 2).
+    pub fn r_diamond(frame: &Matrix3<f64>, ra: &Matrix3<f64>, rb: &Matrix3<f64>) -> M12 {
+        let mut r = M12::zeros();
+        r.fixed_view_mut::<3, 3>(0, 0).copy_from(frame);
+        r.fixed_view_mut::<3, 3>(3, 3).copy_from(&(ra.transpose() * frame));
+        r.fixed_view_mut::<3, 3>(6, 6).copy_from(frame);
+        r.fixed_view_mut::<3, 3>(9, 9).copy_from(&(rb.transpose() * frame));
+        r
+    }
+
+    /// Elastic internal force in the mixed basis `[f_A, m_A, f_B, m_B]` (forces
+    /// inertial [N], moments node-local [N·m]) of the simplified corotational
+    /// formulation: `f = R◇ K_m d_local`. It is the force the nodes exert on the
+    /// element (it enters the residual with a + sign).
+    pub fn internal_force(&self, xa: &Vector3<f64>, ra: &Matrix3<f64>, xb: &Vector3<f64>, rb: &Matrix3<f64>) -> V12 {
+        let c = self.corotation(xa, ra, xb, rb);
+        let fl = local_material_stiffness(&self.section, self.length) * c.d_local;
+        Self::r_diamond(&c.frame, ra, rb) * fl
+    }
+
+    /// Axial force N = EA (l − L₀)/L₀ [N] of the current configuration.
+    pub fn axial_force(&self, c: &Corotation) -> f64 {
+        self.section.ea * (c.chord - self.length) / self.length
+    }
+
+    /// The paper's tangent `K_t⁰ = R◇ (K_m + K_g) R◇ᵀ` (Eq. 3), in its two parts.
+    pub fn tangent(&self, xa: &Vector3<f64>, ra: &Matrix3<f64>, xb: &Vector3<f64>, rb: &Matrix3<f64>, kg_length: KgLength) -> BeamTangent {
+        let c = self.corotation(xa, ra, xb, rb);
+        let rd = Self::r_diamond(&c.frame, ra, rb);
+        let n = self.axial_force(&c);
+        let lg = match kg_length {
+            KgLength::Reference => self.length,
+            KgLength::Current => c.chord,
+        };
+        let km = rd * local_material_stiffness(&self.section, self.length) * rd.transpose();
+        let kg = rd * local_geometric_stiffness(n, lg, self.section.polar_gyration2) * rd.transpose();
+        BeamTangent { km, kg, axial_force: n }
+    }
+
+    /// Lumped mass of one element end, expressed in that node's local frame `offset`.
+    pub fn lumped_end_mass(&self, offset: &Matrix3<f64>) -> MassProperties {
+        let h = 0.5 * self.length;
+        let s = &self.section;
+        let j_elem = Matrix3::from_diagonal(&Vector3::new(s.rho_iy + s.rho_iz, s.rho_iy, s.rho_iz)) * h;
+        MassProperties { mass: s.rho_a * h, offset: Vector3::zeros(), inertia: offset * j_elem * offset.transpose() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn blade_section() -> BeamSection {
+        BeamSection::rectangle(0.6, 0.2, &Material::steel())
+    }
+
+    #[test]
+    fn section_properties_of_the_paper_blade() {
+        let s = blade_section();
+        assert!((s.rho_a - 936.0).abs() < 1e-9);
+        assert!((s.ei_y - 8.4e7).abs() < 1e-3);
+        assert!((s.ei_z - 7.56e8).abs() < 1e-2);
+        // GJ = G · J_SV, J_SV(0.6 × 0.2) by the series, ≈ 1.2644e-3 m⁴.
+        let g = Material::steel().shear_modulus();
+        assert!((g - 8.0769e10).abs() / 8.0769e10 < 1e-4);
+        let j = rectangle_torsion_constant(0.6, 0.2);
+        assert!((j - 1.2644e-3).abs() < 1e-6, "{j}");
+        // Thin-strip limit: J → a b³ / 3.
+        assert!((rectangle_torsion_constant(100.0, 1.0) / (100.0 / 3.0) - 1.0).abs() < 7e-3);
+    }
+
+    #[test]
+    fn km_is_symmetric_with_rigid_body_modes_in_its_null_space() {
+        let s = blade_section();
+        let l = 0.6;
+        let k = local_material_stiffness(&s, l);
+        assert!((k - k.transpose()).norm() < 1e-6);
+        // closed-form spot checks
+        assert_eq!(k[(0, 0)], s.ea / l);
+        assert_eq!(k[(1, 5)], 6.0 * s.ei_z / (l * l));
+        assert_eq!(k[(2, 4)], -6.0 * s.ei_y / (l * l));
+        assert_eq!(k[(4, 10)], 2.0 * s.ei_y / l);
+        assert_eq!(k[(3, 9)], -s.gj / l);
+        // rigid modes: 3 translations, rotations about x, y, z through node A.
+        let mut modes = vec![];
+        for t in 0..3 {
+            let mut m = V12::zeros();
+            m[t] = 1.0;
+            m[6 + t] = 1.0;
+            modes.push(m);
+        }
+        let mut rz = V12::zeros(); // rotation about z: v = x θ, θz = θ
+        rz[5] = 1.0;
+        rz[11] = 1.0;
+        rz[7] = l;
+        let mut ry = V12::zeros(); // rotation about y: w = −x θ, θy = θ
+        ry[4] = 1.0;
+        ry[10] = 1.0;
+        ry[8] = -l;
+        let mut rx = V12::zeros();
+        rx[3] = 1.0;
+        rx[9] = 1.0;
+        modes.extend([rx, ry, rz]);
+        for m in modes {
+            assert!((k * m).norm() < 1e-6 * k.norm(), "{:?}", (k * m).norm());
+        }
+    }
+
+    /// Local internal force of a von Kármán (second-order) element with cubic
+    /// Hermite bending and linear axial interpolation; its tangent at a straight,
+    /// axially prestressed state is `K_m + K_g(N, L)`.
+    fn von_karman_force(s: &BeamSection, l: f64, d: &V12) -> V12 {
+        // Gauss–Legendre, 4 points on [0, L].
+        let gp = [-0.861_136_311_594_052_6, -0.339_981_043_584_856_3, 0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
+        let gw = [0.347_854_845_137_453_9, 0.652_145_154_862_546_1, 0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
+        let mut f = local_material_stiffness(s, l) * d;
+        // add the nonlinear axial-strain part: N = EA(u'+½(v'²+w'²)), f += ∂/∂d ∫ ... (energy)
+        // Energy U = ∫ EA/2 (u' + ½(v'² + w'²))² dx + bending + torsion; the linear part is
+        // in K_m d; the remainder is computed here.
+        let mut extra = V12::zeros();
+        for (xi, w) in gp.iter().zip(gw.iter()) {
+            let x = 0.5 * l * (1.0 + xi);
+            let jw = 0.5 * l * w;
+            let t = x / l;
+            // derivatives of Hermite functions w.r.t. x
+            let dn1 = (-6.0 * t + 6.0 * t * t) / l;
+            let dn2 = 1.0 - 4.0 * t + 3.0 * t * t;
+            let dn3 = (6.0 * t - 6.0 * t * t) / l;
+            let dn4 = -2.0 * t + 3.0 * t * t;
+            // v' uses (v1, θz1, v2, θz2); w' uses (w1, −θy1, w2, −θy2)
+            let mut gv = V12::zeros();
+            gv[1] = dn1;
+            gv[5] = dn2;
+            gv[7] = dn3;
+            gv[11] = dn4;
+            let mut gw_ = V12::zeros();
+            gw_[2] = dn1;
+            gw_[4] = -dn2;
+            gw_[8] = dn3;
+            gw_[10] = -dn4;
+            let mut gu = V12::zeros();
+            gu[0] = -1.0 / l;
+            gu[6] = 1.0 / l;
+            let up = gu.dot(d);
+            let vp = gv.dot(d);
+            let wp = gw_.dot(d);
+            let q = 0.5 * (vp * vp + wp * wp);
+            let strain = up + q;
+            // ∂U/∂d of EA/2 strain² minus its linear part EA up gu
+            let de = gu + gv * vp + gw_ * wp;
+            extra += (de * (s.ea * strain) - gu * (s.ea * up)) * jw;
+        }
+        f += extra;
+        f
+    }
+
+    #[test]
+    fn kg_is_the_tangent_of_the_second_order_element_at_axial_prestress() {
+        let s = blade_section();
+        let l = 0.6;
+        let stretch = 2e-5;
+        let mut d0 = V12::zeros();
+        d0[6] = stretch;
+        let n = s.ea * stretch / l;
+        let k_expected = local_material_stiffness(&s, l) + local_geometric_stiffness(n, l, 0.0);
+        let h = 1e-7;
+        for col in 0..12 {
+            if col == 3 || col == 9 {
+                continue; // the second-order model has no torsional prestress term
+            }
+            let mut dp = d0;
+            dp[col] += h;
+            let mut dm = d0;
+            dm[col] -= h;
+            let fd = (von_karman_force(&s, l, &dp) - von_karman_force(&s, l, &dm)) / (2.0 * h);
+            for r in [1, 2, 4, 5, 7, 8, 10, 11] {
+                let kg_part = k_expected[(r, col)] - local_material_stiffness(&s, l)[(r, col)];
+                let err = fd[r] - k_expected[(r, col)];
+                assert!(err.abs() < 1e-6 * (n.abs() + 1.0) + 1e-9 * k_expected.norm(), "({r},{col}) err {err} kg {kg_part}");
+            }
+        }
+    }
+
+    #[test]
+    fn corotational_force_vanishes_for_rigid_motion_and_axial_force_is_ea_strain() {
+        let s = blade_section();
+        let e = BeamElement { a: 0, b: 1, section: s, length: 0.6, offset_a: Matrix3::identity(), offset_b: Matrix3::identity() };
+        let r = exp_so3(&Vector3::new(0.4, -0.7, 1.1));
+        let xa = Vector3::new(1.0, 2.0, 3.0);
+        let xb = xa + r * Vector3::new(0.6, 0.0, 0.0);
+        let f = e.internal_force(&xa, &r, &xb, &r);
+        assert!(f.norm() < 1e-12 * s.ea, "{}", f.norm());
+        let xb2 = xa + r * Vector3::new(0.6 * (1.0 + 1e-4), 0.0, 0.0);
+        let c = e.corotation(&xa, &r, &xb2, &r);
+        assert!((e.axial_force(&c) - s.ea * 1e-4).abs() < 1e-3 * s.ea * 1e-4);
+        let f = e.internal_force(&xa, &r, &xb2, &r);
+        // equal and opposite axial forces along the rotated x axis
+        let fa = Vector3::new(f[0], f[1], f[2]);
+        let fb = Vector3::new(f[6], f[7], f[8]);
+        assert!((fa + fb).norm() < 1e-6 * fa.norm());
+        assert!((fb - r * Vector3::new(s.ea * 1e-4, 0.0, 0.0)).norm() < 1e-3 * fb.norm());
+    }
+
+    #[test]
+    fn paper_tangent_matches_fd_of_internal_force_for_unloaded_element() {
+        // At the unstressed state the shear/moment-rotation terms vanish, so the
+        // corotational tangent is exactly R◇ K_m R◇ᵀ.
+        let s = blade_section();
+        let e = BeamElement { a: 0, b: 1, section: s, length: 0.6, offset_a: Matrix3::identity(), offset_b: Matrix3::identity() };
+        let r = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
+        let xa = Vector3::zeros();
+        let xb = r * Vector3::new(0.6, 0.0, 0.0);
+        let t = e.tangent(&xa, &r, &xb, &r, KgLength::Reference);
+        let h = 1e-7;
+        let fpert = |col: usize, sgn: f64| {
+            let mut d = [0.0; 12];
+            d[col] = sgn * h;
+            let xa2 = xa + Vector3::new(d[0], d[1], d[2]);
+            let ra2 = r * exp_so3(&Vector3::new(d[3], d[4], d[5]));
+            let xb2 = xb + Vector3::new(d[6], d[7], d[8]);
+            let rb2 = r * exp_so3(&Vector3::new(d[9], d[10], d[11]));
+            e.internal_force(&xa2, &ra2, &xb2, &rb2)
+        };
+        let scale = t.km.norm();
+        for col in 0..12 {
+            let fd = (fpert(col, 1.0) - fpert(col, -1.0)) / (2.0 * h);
+            let err = (fd - t.km.column(col)).norm();
+            assert!(err < 1e-6 * scale, "col {col}: {err}");
+        }
+        assert!(t.kg.norm() < 1e-9 * scale);
+    }
+}

@@ -1,0 +1,96 @@
+//! The multibody model: bodies (rigid bodies and lumped beam nodes), beam elements,
+//! joints, loads, and the steady spin of the rotating centre.
+//!
+//! DOF numbering: body `k` owns system DOFs `6k..6k+6`. For the hub (the body whose
+//! frame is the floating frame H) these are `[δr_H (inertial), δθ_H (local)]`; for
+//! every other body they are `[δr_b (relative position, blade frame H_i), δθ (local)]`
+//! — see [`crate::transform::floating_frame`].
+
+pub mod beam_euler;
+pub mod joint;
+pub mod load;
+pub mod rigid_body;
+pub mod rotor;
+pub mod samples;
+
+use beam_euler::BeamElement;
+use joint::Joint;
+use load::Load;
+use nalgebra::Vector3;
+use rigid_body::Body;
+
+/// Errors found while validating a model.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ModelError {
+    #[error("{field}: {rule}, got {value}")]
+    Invalid { field: String, rule: String, value: String },
+}
+
+/// A complete multibody model at its reference configuration (azimuth 0).
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub bodies: Vec<Body>,
+    pub beams: Vec<BeamElement>,
+    pub joints: Vec<Joint>,
+    pub loads: Vec<Load>,
+    /// Index of the hub body (floating frame H, the rotating centre).
+    pub hub: usize,
+    /// Steady angular velocity of the hub Ω_H [rad/s], hub-local components.
+    pub spin: Vector3<f64>,
+    /// Index of the hub–ground joint C_R, replaced by a full lock while the
+    /// quasi-static operating point is solved; `None` for a free body.
+    pub root_joint: Option<usize>,
+    /// Number of blades N of a rotor (bodies carry their blade index), 0 otherwise.
+    pub blade_count: usize,
+    /// Gravitational acceleration g [m/s²], inertial components (applied as a
+    /// constant-direction force ν g at each mass centre).
+    pub gravity: Vector3<f64>,
+}
+
+impl Model {
+    pub fn dof_count(&self) -> usize {
+        6 * self.bodies.len()
+    }
+
+    /// Checks the physical data; every message names the field and the rule.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let bad = |field: String, rule: &str, value: String| Err(ModelError::Invalid { field, rule: rule.into(), value });
+        for (k, b) in self.bodies.iter().enumerate() {
+            let m = b.mass.mass;
+            if !m.is_finite() || m < 0.0 {
+                return bad(format!("bodies[{k}] ({}).mass", b.name), "mass must be finite and ≥ 0 kg", format!("{m}"));
+            }
+            if b.mass.inertia.iter().any(|v| !v.is_finite()) || b.position.iter().any(|v| !v.is_finite()) {
+                return bad(format!("bodies[{k}] ({})", b.name), "inertia and position must be finite", "non-finite".into());
+            }
+            let j = &b.mass.inertia;
+            if (j - j.transpose()).norm() > 1e-12 * (1.0 + j.norm()) {
+                return bad(format!("bodies[{k}] ({}).inertia", b.name), "inertia tensor must be symmetric", format!("{j:?}"));
+            }
+        }
+        for (k, e) in self.beams.iter().enumerate() {
+            if !(e.length > 0.0) || !e.length.is_finite() {
+                return bad(format!("beams[{k}].length"), "element length must be > 0 m", format!("{}", e.length));
+            }
+            if e.a >= self.bodies.len() || e.b >= self.bodies.len() || e.a == e.b {
+                return bad(format!("beams[{k}]"), "element nodes must be two distinct existing bodies", format!("({}, {})", e.a, e.b));
+            }
+        }
+        for (k, j) in self.joints.iter().enumerate() {
+            for end in [j.a, j.b] {
+                if let joint::Endpoint::Body(i) = end {
+                    if i >= self.bodies.len() {
+                        return bad(format!("joints[{k}] ({})", j.name), "joint must connect existing bodies", format!("body {i}"));
+                    }
+                }
+            }
+        }
+        if self.hub >= self.bodies.len() {
+            return bad("hub".into(), "hub must be an existing body", format!("{}", self.hub));
+        }
+        if self.spin.iter().any(|v| !v.is_finite()) {
+            return bad("spin".into(), "spin must be finite", format!("{:?}", self.spin));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,189 @@
+//! The operating point: the steady spin of the rotor about its axis with the hub
+//! locked, solved for the quasi-static deformation in the rotating floating frame by
+//! Newton's method, and the joint reactions (Lagrange multipliers) of that state.
+//! The root joint C_R is then released: its constrained components keep their
+//! multipliers, the released components' reactions (e.g. the driving torque of
+//! in-plane loads) are reported, not used.
+
+use crate::linalg::Triplets;
+use crate::linearize::constraint::Constraints;
+use crate::linearize::inertia::Motion;
+use crate::linearize::{beam, inertia, load, residual};
+use crate::model::joint::DofMask;
+use crate::model::Model;
+use crate::transform::floating_frame::{FloatingFrame, State};
+use faer::prelude::*;
+use faer::Mat;
+
+/// Newton parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewtonParams {
+    /// Relative tolerance on the residual, scaled by the largest applied or
+    /// inertial force component.
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for NewtonParams {
+    fn default() -> Self {
+        Self { tolerance: 1e-10, max_iterations: 60 }
+    }
+}
+
+/// Errors of the operating-point solve.
+#[derive(Debug, thiserror::Error)]
+pub enum OperatingPointError {
+    #[error("Newton did not converge in {iterations} iterations: residual {residual:.3e} (relative {relative:.3e}, tolerance {tolerance:.1e})")]
+    NotConverged { iterations: usize, residual: f64, relative: f64, tolerance: f64 },
+    #[error("singular operating-point Jacobian: {0}")]
+    Singular(String),
+    #[error("{field}: a steady rotating operating point needs constant-direction loads and gravity parallel to the spin axis (perpendicular part {value:.3e})")]
+    UnsteadyLoad { field: String, value: f64 },
+    #[error("non-finite value in the operating point ({0})")]
+    NonFinite(String),
+}
+
+/// Convergence record of the Newton solve.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct NewtonReport {
+    pub iterations: usize,
+    /// Final residual ∞-norm [N or N·m].
+    pub residual: f64,
+    /// Final residual relative to the force scale.
+    pub relative_residual: f64,
+    /// Final constraint violation ∞-norm.
+    pub constraint_violation: f64,
+}
+
+/// A reaction of a released root-joint component at the operating point.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ReleasedReaction {
+    pub joint: String,
+    /// Component label: "tx", "ty", "tz" (force, N) or "rx", "ry", "rz" (torque, N·m).
+    pub component: String,
+    pub value: f64,
+}
+
+/// The linearization point.
+#[derive(Clone, Debug)]
+pub struct OperatingPoint {
+    pub state: State,
+    /// Multipliers of `constraints` (the model's joints, root joint released).
+    pub gamma: Vec<f64>,
+    pub constraints: Constraints,
+    pub newton: NewtonReport,
+    pub released: Vec<ReleasedReaction>,
+}
+
+fn solve_dense(k: &Triplets, cq: &Triplets, r: &[f64], c: &[f64]) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
+    let n = k.nrows;
+    let m = cq.nrows;
+    let mut a = Mat::<f64>::zeros(n + m, n + m);
+    for &(i, j, v) in &k.entries {
+        a[(i, j)] += v;
+    }
+    for &(i, j, v) in &cq.entries {
+        a[(n + i, j)] += v;
+        a[(j, n + i)] += v;
+    }
+    let mut b = Mat::<f64>::zeros(n + m, 1);
+    for i in 0..n {
+        b[(i, 0)] = -r[i];
+    }
+    for i in 0..m {
+        b[(n + i, 0)] = -c[i];
+    }
+    let lu = a.partial_piv_lu();
+    let x = lu.solve(&b);
+    // detect singularity through the solution quality
+    let res = &a * &x - &b;
+    let rn = (0..n + m).map(|i| res[(i, 0)].abs()).fold(0.0, f64::max);
+    let bn = (0..n + m).map(|i| b[(i, 0)].abs()).fold(0.0, f64::max);
+    if !rn.is_finite() || rn > 1e-6 * (bn + 1e-300) && bn > 0.0 {
+        return Err(OperatingPointError::Singular(format!(
+            "the locked system [K Cqᵀ; Cq 0] cannot be solved (residual {rn:.2e}); a body is neither constrained nor elastically connected, or joints are redundant"
+        )));
+    }
+    Ok(((0..n).map(|i| x[(i, 0)]).collect(), (0..m).map(|i| x[(n + i, 0)]).collect()))
+}
+
+fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, b| a.max(b.abs()))
+}
+
+/// Solves the quasi-static operating point (hub locked) and releases the root joint.
+pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, OperatingPointError> {
+    if let Some((field, value)) = load::unsteady_load(model) {
+        return Err(OperatingPointError::UnsteadyLoad { field, value });
+    }
+    let n = model.dof_count();
+    let locked = Constraints::locked(model);
+    let mut state = State::reference(model);
+    let mut gamma = vec![0.0; locked.count];
+    // force scale: inertial and applied loads at the reference state
+    let scale = {
+        let ff = FloatingFrame::new(model, &state, true);
+        let r = residual(model, &ff, &state, &Motion::steady(model, &state), &locked, &gamma);
+        1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
+    };
+    // Round-off floor of the residual evaluation: ε · (largest stiffness) · (size of
+    // the model), re-estimated from the tangent at each iteration.
+    let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
+    let mut floor = 0.0;
+    let mut report = None;
+    for it in 0..=params.max_iterations {
+        let ff = FloatingFrame::new(model, &state, true);
+        let mo = Motion::steady(model, &state);
+        let parts = residual(model, &ff, &state, &mo, &locked, &gamma);
+        let r = parts.total();
+        let c = locked.values(&state);
+        let rn = norm_inf(&r);
+        let cn = norm_inf(&c);
+        if !rn.is_finite() || !cn.is_finite() {
+            return Err(OperatingPointError::NonFinite(format!("residual at iteration {it}")));
+        }
+        if rn <= params.tolerance * scale + floor && cn <= 1e-12 * xscale {
+            report = Some(NewtonReport { iterations: it, residual: rn, relative_residual: rn / scale, constraint_violation: cn });
+            break;
+        }
+        if it == params.max_iterations {
+            return Err(OperatingPointError::NotConverged { iterations: it, residual: rn, relative: rn / scale, tolerance: params.tolerance });
+        }
+        let (_, _, ki) = inertia::matrices(model, &ff, &state, &mo);
+        let mut k = beam::consistent_tangent(model, &ff, &state);
+        k.add_scaled(&ki, 1.0);
+        k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
+        k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
+        floor = 64.0 * f64::EPSILON * xscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
+        let cq = locked.jacobian(&ff, &state, n);
+        let (dq, dg) = solve_dense(&k, &cq, &r, &c)?;
+        state = ff.apply_increment(&state, &dq);
+        for (g, d) in gamma.iter_mut().zip(dg) {
+            *g += d;
+        }
+    }
+    let newton = report.expect("loop either breaks with a report or returns");
+    // Release the root joint: map the lock's multipliers onto the model's joints.
+    let released_set = Constraints::of_model(model);
+    let mut g = vec![0.0; released_set.count];
+    let mut released = vec![];
+    let labels = ["tx", "ty", "tz", "rx", "ry", "rz"];
+    for (aj_l, aj) in locked.list.iter().zip(released_set.list.iter()) {
+        let comps_l = aj_l.mask.components();
+        for (i, comp) in comps_l.iter().enumerate() {
+            let val = gamma[aj_l.offset + i];
+            match aj.mask.components().iter().position(|c| c == comp) {
+                Some(p) => g[aj.offset + p] = val,
+                None => released.push(ReleasedReaction { joint: aj.joint.name.clone(), component: labels[*comp].into(), value: val }),
+            }
+        }
+    }
+    for aj_l in locked.list.iter().skip(released_set.list.len()) {
+        debug_assert!(aj_l.temporary);
+        for (i, comp) in aj_l.mask.components().iter().enumerate() {
+            released.push(ReleasedReaction { joint: aj_l.joint.name.clone(), component: labels[*comp].into(), value: gamma[aj_l.offset + i] });
+        }
+    }
+    let _ = DofMask::FIXED;
+    Ok(OperatingPoint { state, gamma: g, constraints: released_set, newton, released })
+}

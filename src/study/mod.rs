@@ -1,0 +1,1 @@
+//! Study descriptions, runner and results.
