@@ -1,1 +1,3 @@
 //! Report rendering: plots and templates; knows no physics.
+
+pub mod plots;
