@@ -85,7 +85,10 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
     let m = p.m();
     let (mm, rr, kk, cq) = (p.mass.to_dense(), p.damping.to_dense(), p.stiffness.to_dense(), p.cq.to_dense());
     let ns = null_space(&cq)?;
-    let nb = &ns.basis;
+    // A seeded random rotation of the reduced basis: the spectrum is unchanged, but
+    // the exact block structure of MBC-decoupled pencils (which made faer's Schur
+    // iteration stall on some of them) is removed. Deterministic: same seed each call.
+    let nb = &(&ns.basis * random_orthogonal(ns.basis.ncols(), 0x5EED_0F_F1A7));
     let nr = nb.ncols();
     let mr = nb.transpose() * &mm * nb;
     let kr = nb.transpose() * &kk * nb;
@@ -163,6 +166,21 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
         norm_a: na,
         norm_e: ne,
     })
+}
+
+/// A deterministic pseudo-random orthogonal matrix (QR of a splitmix64 Gaussian-like matrix).
+fn random_orthogonal(n: usize, seed: u64) -> Mat<f64> {
+    let mut state = seed;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let g = Mat::<f64>::from_fn(n, n, |_, _| next() + next() + next());
+    g.qr().compute_Q()
 }
 
 fn matvec(a: &Mat<f64>, x: &[c64]) -> Vec<c64> {

@@ -44,7 +44,7 @@ pub enum OperatingPointError {
 }
 
 /// Convergence record of the Newton solve.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct NewtonReport {
     pub iterations: usize,
     /// Final residual ∞-norm [N or N·m].
@@ -56,7 +56,7 @@ pub struct NewtonReport {
 }
 
 /// A reaction of a released root-joint component at the operating point.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ReleasedReaction {
     pub joint: String,
     /// Component label: "tx", "ty", "tz" (force, N) or "rx", "ry", "rz" (torque, N·m).

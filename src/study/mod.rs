@@ -1,1 +1,6 @@
-//! Study descriptions, runner and results.
+//! Study descriptions (TOML files under `studies/`), the pipeline runner and the
+//! typed results.
+pub mod description;
+pub mod paper_value;
+pub mod results;
+pub mod runner;

@@ -1,0 +1,161 @@
+//! Typed results of a study (serialized as `report/results.json`) and the comparison
+//! with the paper's printed values.
+
+use super::description::Tolerance;
+use super::paper_value::Printed;
+use crate::operating_point::ReleasedReaction;
+use faer::c64;
+use serde::Serialize;
+
+/// A complex number as `[re, im]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Complex2(pub [f64; 2]);
+
+impl From<&c64> for Complex2 {
+    fn from(z: &c64) -> Self {
+        Complex2([z.re, z.im])
+    }
+}
+
+/// How one computed value compares with the paper's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Equal to the paper's printed digits.
+    Exact,
+    /// Both below the zero/noise threshold.
+    Noise,
+    /// Within the relative tolerance.
+    Within,
+    /// Outside tolerance.
+    Deviation,
+}
+
+impl Status {
+    pub fn mark(&self) -> &'static str {
+        match self {
+            Status::Exact => "✓",
+            Status::Noise => "✓ (noise)",
+            Status::Within => "≈",
+            Status::Deviation => "✗",
+        }
+    }
+}
+
+/// Comparison of a row.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    /// Our value matched to each paper value (same order as `paper`).
+    pub matched: Vec<Complex2>,
+    /// |ours − paper| per value.
+    pub deviation: Vec<f64>,
+    pub status: Vec<Status>,
+    /// Worst status of the row.
+    pub row_status: Status,
+}
+
+/// Compares computed values with printed ones (best one-to-one matching).
+pub fn compare(ours: &[c64], paper: &[Printed], tol: &Tolerance) -> Comparison {
+    let n = paper.len().min(ours.len());
+    let mut idx: Vec<usize> = (0..ours.len()).collect();
+    let mut best: Option<(f64, Vec<usize>)> = None;
+    permute(&mut idx, 0, &mut |perm| {
+        let cost: f64 = (0..n).map(|i| (ours[perm[i]] - paper[i].value).norm()).sum();
+        if best.as_ref().is_none_or(|b| cost < b.0 - 1e-15) {
+            best = Some((cost, perm[..n].to_vec()));
+        }
+    });
+    let perm = best.map(|b| b.1).unwrap_or_default();
+    let mut matched = vec![];
+    let mut deviation = vec![];
+    let mut status = vec![];
+    for (i, p) in paper.iter().enumerate().take(n) {
+        let o = ours[perm[i]];
+        let d = (o - p.value).norm();
+        let s = if p.value.norm() < tol.zero {
+            if o.norm() < tol.zero {
+                if p.value.norm() == 0.0 && d <= p.half_ulp.max(1e-300) {
+                    Status::Exact
+                } else {
+                    Status::Noise
+                }
+            } else {
+                Status::Deviation
+            }
+        } else if d <= p.half_ulp + 1e-9 * p.value.norm() {
+            Status::Exact
+        } else if d <= tol.relative * p.value.norm() {
+            Status::Within
+        } else {
+            Status::Deviation
+        };
+        matched.push(Complex2::from(&o));
+        deviation.push(d);
+        status.push(s);
+    }
+    if paper.len() > ours.len() {
+        status.push(Status::Deviation);
+    }
+    let row_status = status.iter().copied().max().unwrap_or(Status::Deviation);
+    Comparison { matched, deviation, status, row_status }
+}
+
+fn permute(v: &mut Vec<usize>, k: usize, f: &mut dyn FnMut(&[usize])) {
+    if k == v.len() {
+        f(v);
+        return;
+    }
+    for i in k..v.len() {
+        v.swap(k, i);
+        permute(v, k + 1, f);
+        v.swap(k, i);
+    }
+}
+
+/// Tip deflection of blade 1 [m], blade-frame components.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TipDeflection {
+    pub out_of_plane: f64,
+    pub in_plane: f64,
+    pub radial: f64,
+}
+
+/// One row of the results contract (see the README).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CaseResult {
+    pub table: Option<u32>,
+    pub subcase: String,
+    pub model: String,
+    pub free: String,
+    pub include: Vec<String>,
+    pub loads: String,
+    /// Angular velocity [rad/s] (rigid body: body-local; rotor: about X).
+    pub omega: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<[f64; 3]>,
+    /// The computed counterparts of the values the paper's row lists.
+    pub eigenvalues: Vec<Complex2>,
+    /// The paper's printed values of the row.
+    pub paper: Vec<Complex2>,
+    /// All free-rotation eigenvalues (the 2·d smallest).
+    pub free_rotation: Vec<Complex2>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closed_form: Option<Vec<Complex2>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Comparison>,
+    /// Largest residual ‖(A−λE)x‖/((‖A‖+|λ|‖E‖)‖x‖) over all eigenpairs.
+    pub max_residual: f64,
+    /// √(ε‖A‖/‖E‖): the accuracy to which a defective (Jordan) eigenvalue is determined.
+    pub attainable_accuracy: f64,
+    pub finite_eigenvalues: usize,
+    pub infinite_eigenvalues: usize,
+    pub blocks: usize,
+    pub newton_iterations: usize,
+    pub newton_relative_residual: f64,
+    pub released: Vec<ReleasedReaction>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_deflection: Option<TipDeflection>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub qz_deviation: Option<f64>,
+    pub formulation: String,
+}
