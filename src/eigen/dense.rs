@@ -79,20 +79,60 @@ fn null_space(cq: &Mat<f64>) -> Result<NullSpace, EigenError> {
     Ok(NullSpace { basis, rank, u: svd.U().to_owned(), s, v })
 }
 
-/// The main dense path (see the module docs).
-pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
-    let n = p.n();
-    let m = p.m();
+/// The constraint-free reduced system `X_r = NᵀXN`.
+struct Reduced {
+    ns: NullSpace,
+    nb: Mat<f64>,
+    mr: Mat<f64>,
+    kr: Mat<f64>,
+    rr: Mat<f64>,
+}
+
+fn reduce(p: &SecondOrder) -> Result<Reduced, EigenError> {
     let (mm, rr, kk, cq) = (p.mass.to_dense(), p.damping.to_dense(), p.stiffness.to_dense(), p.cq.to_dense());
     let ns = null_space(&cq)?;
     // A seeded random rotation of the reduced basis: the spectrum is unchanged, but
     // the exact block structure of MBC-decoupled pencils (which made faer's Schur
     // iteration stall on some of them) is removed. Deterministic: same seed each call.
-    let nb = &(&ns.basis * random_orthogonal(ns.basis.ncols(), 0x5EED_0F_F1A7));
+    let nb = &ns.basis * random_orthogonal(ns.basis.ncols(), 0x5EED_0F_F1A7);
+    let mr = nb.transpose() * &mm * &nb;
+    let kr = nb.transpose() * &kk * &nb;
+    let rr = nb.transpose() * &rr * &nb;
+    Ok(Reduced { ns, nb, mr, kr, rr })
+}
+
+/// QZ on the reduced first-order pencil `([0 I; −K_r −R_r], diag(I, M_r))` — a
+/// cross-check of [`deflated`] by a different algorithm (no inverse of M_r, no
+/// Hessenberg QR), free of infinite eigenvalues. Sorted by |λ|.
+pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
+    let r = reduce(p)?;
+    let nr = r.nb.ncols();
+    let mut a = Mat::<f64>::zeros(2 * nr, 2 * nr);
+    let mut e = Mat::<f64>::zeros(2 * nr, 2 * nr);
+    for i in 0..nr {
+        a[(i, nr + i)] = 1.0;
+        e[(i, i)] = 1.0;
+        for j in 0..nr {
+            a[(nr + i, j)] = -r.kr[(i, j)];
+            a[(nr + i, nr + j)] = -r.rr[(i, j)];
+            e[(nr + i, nr + j)] = r.mr[(i, j)];
+        }
+    }
+    let (ac, ec) = (to_complex(&a), to_complex(&e));
+    let g = ac.generalized_eigen(&ec).map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
+    let mut out: Vec<c64> = (0..2 * nr).filter(|&k| g.S_b()[k].norm() > 0.0).map(|k| g.S_a()[k] / g.S_b()[k]).collect();
+    out.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    Ok(out)
+}
+
+/// The main dense path (see the module docs).
+pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
+    let n = p.n();
+    let m = p.m();
+    let (mm, rr, kk, cq) = (p.mass.to_dense(), p.damping.to_dense(), p.stiffness.to_dense(), p.cq.to_dense());
+    let Reduced { ns, nb, mr, kr, rr: rrd } = reduce(p)?;
+    let nb = &nb;
     let nr = nb.ncols();
-    let mr = nb.transpose() * &mm * nb;
-    let kr = nb.transpose() * &kk * nb;
-    let rrd = nb.transpose() * &rr * nb;
     // check M_r
     let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
     let ev = msym.self_adjoint_eigenvalues(faer::Side::Lower).map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
@@ -168,6 +208,12 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
     })
 }
 
+/// faer's real QZ has index-arithmetic faults on some pencils (a panic in its
+/// workspace allocation, a usize underflow); its complex QZ is used instead.
+fn to_complex(a: &Mat<f64>) -> Mat<c64> {
+    Mat::from_fn(a.nrows(), a.ncols(), |i, j| c64::new(a[(i, j)], 0.0))
+}
+
 /// A deterministic pseudo-random orthogonal matrix (QR of a splitmix64 Gaussian-like matrix).
 fn random_orthogonal(n: usize, seed: u64) -> Mat<f64> {
     let mut state = seed;
@@ -206,24 +252,35 @@ fn lstsq_transpose(ns: &NullSpace, m: usize, b: &[c64]) -> Vec<c64> {
     g
 }
 
-/// QZ on the full descriptor pencil; returns the eigenvalues with |λ| < `max_abs`
-/// and |β| > 0, sorted by |λ|.
-pub fn qz(p: &SecondOrder, max_abs: f64) -> Result<Vec<c64>, EigenError> {
+/// QZ on the full descriptor pencil; returns the `finite` smallest-magnitude
+/// eigenvalues (the known count 2(n−r): faer reports part of the infinite ones as
+/// huge finite values, so `β == 0` is not a classifier), sorted by |λ|.
+///
+/// The pencil is first replaced by the strictly equivalent `(QᵀAZ, QᵀEZ)` with seeded
+/// random orthogonal Q, Z: same eigenvalues, but without the exact block structure on
+/// which faer's QZ iteration was measured to stall for seconds.
+pub fn qz(p: &SecondOrder, finite: usize) -> Result<Vec<c64>, EigenError> {
     let (a, e) = p.descriptor();
     let (a, e) = (a.to_dense(), e.to_dense());
-    let g = a.generalized_eigen(&e).map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
+    let n = a.nrows();
+    let q = random_orthogonal(n, 0x0051_2345);
+    let z = random_orthogonal(n, 0x00AB_CDEF);
+    let a = q.transpose() * &a * &z;
+    let e = q.transpose() * &e * &z;
+    let g = to_complex(&a).generalized_eigen(to_complex(&e)).map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
     let mut out = vec![];
-    for k in 0..a.nrows() {
+    for k in 0..n {
         let al = g.S_a()[k];
         let be = g.S_b()[k];
         if be.norm() == 0.0 {
             continue;
         }
         let lam = al / be;
-        if lam.norm() < max_abs && lam.re.is_finite() && lam.im.is_finite() {
+        if lam.re.is_finite() && lam.im.is_finite() {
             out.push(lam);
         }
     }
     out.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    out.truncate(finite);
     Ok(out)
 }

@@ -1,3 +1,7 @@
-//! Report rendering: plots and templates; knows no physics.
-
+//! Report rendering: a typed context (numbers already formatted) → minijinja
+//! templates in `templates/` → `report/{index.html, report.md, results.json,
+//! figures/*.svg}`. This layer knows no physics.
+pub mod context;
+pub mod format;
 pub mod plots;
+pub mod render;

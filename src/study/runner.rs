@@ -3,7 +3,7 @@
 
 use super::description::{include_of, CaseSpec, ModelSpec, StudyError, StudySpec};
 use super::results::{compare, CaseResult, Complex2, TipDeflection};
-use crate::eigen::dense::{qz, EigenError, Spectrum};
+use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
 use crate::eigen::modes::{free_rotation, listed, solve_blocks};
 use crate::eigen::pencil::SecondOrder;
 use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
@@ -36,7 +36,8 @@ pub struct AnalysisOptions {
     pub newton: NewtonParams,
     /// Apply the MBC transformation (rotors with N ≥ 3) and solve harmonics separately.
     pub mbc: bool,
-    /// Cross-check with QZ on every independent block whose pencil size is at most this.
+    /// Cross-check with QZ (on the reduced pencil) on every independent block with at
+    /// most this many structural DOFs (0: no cross-check).
     pub qz_max_size: usize,
     /// Couplings below this fraction of a matrix's largest entry separate blocks.
     pub coupling_tol: f64,
@@ -88,8 +89,8 @@ pub fn analyze(model: &Model, include: &Include, opts: &AnalysisOptions) -> Resu
     let qz_deviation = if opts.qz_max_size > 0 {
         let mut all = vec![];
         for (dofs, rows) in so.components(opts.coupling_tol) {
-            if 2 * dofs.len() + rows.len() <= opts.qz_max_size {
-                all.extend(qz(&so.subsystem(&dofs, &rows), 1e7)?);
+            if dofs.len() <= opts.qz_max_size {
+                all.extend(qz_reduced(&so.subsystem(&dofs, &rows))?);
             }
         }
         if all.is_empty() {

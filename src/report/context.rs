@@ -1,0 +1,187 @@
+//! The report context: typed study outcomes turned into formatted, serializable data
+//! for the templates. No timestamps, no run-dependent values.
+
+use super::format;
+use crate::study::description::StudySpec;
+use crate::study::results::{CaseResult, Status};
+use faer::c64;
+use serde::Serialize;
+
+/// A study and its results.
+pub struct StudyOutcome {
+    pub file: String,
+    pub spec: StudySpec,
+    pub results: Vec<CaseResult>,
+}
+
+#[derive(Serialize)]
+pub struct RowContext {
+    pub subcase: String,
+    pub kg: &'static str,
+    pub ki: &'static str,
+    pub ri: &'static str,
+    pub kc: &'static str,
+    pub omega: String,
+    pub inputs: String,
+    pub ours: String,
+    pub paper: String,
+    pub closed_form: String,
+    pub deviation: String,
+    pub status: &'static str,
+    pub status_class: &'static str,
+    pub residual: String,
+    pub accuracy: String,
+    pub counts: String,
+}
+
+#[derive(Serialize)]
+pub struct TableContext {
+    pub number: u32,
+    pub title: String,
+    pub description: String,
+    pub file: String,
+    pub figure: String,
+    pub rows: Vec<RowContext>,
+    pub has_closed_form: bool,
+    pub notes: Vec<String>,
+}
+
+#[derive(Serialize)]
+pub struct Summary {
+    pub rows: usize,
+    pub exact: usize,
+    pub noise: usize,
+    pub within: usize,
+    pub deviation: usize,
+    pub values: usize,
+}
+
+#[derive(Serialize)]
+pub struct ReportContext {
+    pub version: &'static str,
+    pub source_digest: String,
+    pub summary: Summary,
+    pub tables: Vec<TableContext>,
+    pub tip: String,
+}
+
+fn c(v: &[f64; 2]) -> c64 {
+    c64::new(v[0], v[1])
+}
+
+fn omega_label(r: &CaseResult) -> String {
+    let w = r.omega;
+    let fmt = |x: f64| {
+        if (x - std::f64::consts::PI).abs() < 1e-12 {
+            "π".to_string()
+        } else if (x + std::f64::consts::PI).abs() < 1e-12 {
+            "−π".to_string()
+        } else {
+            format::real(x, 5)
+        }
+    };
+    if r.model == "rigid-body" {
+        format!("({}, {}, {})", fmt(w[0]), fmt(w[1]), fmt(w[2]))
+    } else {
+        fmt(w[0])
+    }
+}
+
+/// Builds the context. `source_digest` identifies the code and study files.
+pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext {
+    let mut tables = vec![];
+    let mut summary = Summary { rows: 0, exact: 0, noise: 0, within: 0, deviation: 0, values: 0 };
+    let mut tip = String::new();
+    for o in outcomes {
+        let number = o.spec.table.unwrap_or(0);
+        let zero = 1e-12;
+        let mut rows = vec![];
+        let mut notes = vec![];
+        for r in &o.results {
+            let ours: Vec<c64> = r.comparison.as_ref().map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect()).unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
+            let paper: Vec<c64> = r.paper.iter().map(|v| c(&v.0)).collect();
+            let (status, class, dev) = match &r.comparison {
+                Some(cm) => {
+                    summary.rows += 1;
+                    summary.values += cm.status.len();
+                    for s in &cm.status {
+                        match s {
+                            Status::Exact => summary.exact += 1,
+                            Status::Noise => summary.noise += 1,
+                            Status::Within => summary.within += 1,
+                            Status::Deviation => summary.deviation += 1,
+                        }
+                    }
+                    let class = match cm.row_status {
+                        Status::Exact | Status::Noise => "ok",
+                        Status::Within => "near",
+                        Status::Deviation => "bad",
+                    };
+                    (cm.row_status.mark(), class, format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2))
+                }
+                None => ("", "", String::new()),
+            };
+            let has = |t: &str| if r.include.iter().any(|x| x == t) { "×" } else { "" };
+            let inputs = match r.inertia {
+                Some(j) => format!("m = 1.3 kg, J = ({}, {}, {}) kg·m²", j[0], j[1], j[2]),
+                None => r.loads.clone(),
+            };
+            rows.push(RowContext {
+                subcase: r.subcase.clone(),
+                kg: has("Kg"),
+                ki: has("Ki"),
+                ri: has("Ri"),
+                kc: has("Kc"),
+                omega: omega_label(r),
+                inputs,
+                ours: format::values(&ours, 5, zero),
+                paper: r.paper.iter().map(|_| ()).next().map(|_| format::values(&paper, 5, 0.0)).unwrap_or_default(),
+                closed_form: r.closed_form.as_ref().map(|v| format::values(&v.iter().map(|x| c(&x.0)).collect::<Vec<_>>(), 5, zero)).unwrap_or_default(),
+                deviation: dev,
+                status,
+                status_class: class,
+                residual: format::real(r.max_residual, 2),
+                accuracy: format::real(r.attainable_accuracy, 2),
+                counts: format!("{} / {}", r.finite_eigenvalues, r.infinite_eigenvalues),
+            });
+            if let (Some(t), true) = (&r.tip_deflection, r.omega[0] == 0.0 && r.loads != "none") {
+                let line = format!(
+                    "Tip deflection of blade 1 at ω = 0 ({} loads): {} m out of plane, {} m in plane (paper: 0.24 m and 0.016 m).",
+                    r.loads,
+                    format::real(t.out_of_plane, 4),
+                    format::real(t.in_plane, 4)
+                );
+                if !notes.contains(&line) {
+                    if r.loads == "follower" {
+                        tip = line.clone();
+                    }
+                    notes.push(line);
+                }
+            }
+            for rel in &r.released {
+                if rel.value.abs() > 1e-6 && rel.component == "rx" && r.include.len() == 1 {
+                    let line = format!(
+                        "Released reaction of {} about X at ω = {}: {} N·m — the driving torque of the in-plane loads that the freed rotor no longer balances (the paper's operating point is then not an equilibrium).",
+                        rel.joint,
+                        omega_label(r),
+                        format::real(rel.value, 5)
+                    );
+                    if !notes.contains(&line) {
+                        notes.push(line);
+                    }
+                }
+            }
+        }
+        tables.push(TableContext {
+            number,
+            title: o.spec.title.clone(),
+            description: o.spec.description.clone(),
+            file: o.file.clone(),
+            figure: format!("figures/table{number}.svg"),
+            has_closed_form: o.results.iter().any(|r| r.closed_form.is_some()),
+            rows,
+            notes,
+        });
+    }
+    ReportContext { version: env!("CARGO_PKG_VERSION"), source_digest, summary, tables, tip }
+}
