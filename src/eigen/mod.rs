@@ -1,1 +1,2 @@
 //! Eigensolvers: they take matrices only.
+pub mod krylov_schur;
