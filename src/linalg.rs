@@ -12,7 +12,11 @@ pub struct Triplets {
 
 impl Triplets {
     pub fn new(nrows: usize, ncols: usize) -> Self {
-        Self { nrows, ncols, entries: Vec::new() }
+        Self {
+            nrows,
+            ncols,
+            entries: Vec::new(),
+        }
     }
     pub fn push(&mut self, r: usize, c: usize, v: f64) {
         debug_assert!(r < self.nrows && c < self.ncols);
@@ -23,7 +27,8 @@ impl Triplets {
     /// Adds `other` scaled by `s`.
     pub fn add_scaled(&mut self, other: &Triplets, s: f64) {
         assert_eq!((self.nrows, self.ncols), (other.nrows, other.ncols));
-        self.entries.extend(other.entries.iter().map(|&(r, c, v)| (r, c, v * s)));
+        self.entries
+            .extend(other.entries.iter().map(|&(r, c, v)| (r, c, v * s)));
     }
     pub fn to_dense(&self) -> Mat<f64> {
         let mut m = Mat::<f64>::zeros(self.nrows, self.ncols);
@@ -34,9 +39,13 @@ impl Triplets {
     }
     /// Compressed sparse column form (duplicates summed).
     pub fn to_sparse(&self) -> faer::sparse::SparseColMat<usize, f64> {
-        let t: Vec<faer::sparse::Triplet<usize, usize, f64>> =
-            self.entries.iter().map(|&(r, c, v)| faer::sparse::Triplet::new(r, c, v)).collect();
-        faer::sparse::SparseColMat::try_new_from_triplets(self.nrows, self.ncols, &t).expect("triplet indices are in range by construction")
+        let t: Vec<faer::sparse::Triplet<usize, usize, f64>> = self
+            .entries
+            .iter()
+            .map(|&(r, c, v)| faer::sparse::Triplet::new(r, c, v))
+            .collect();
+        faer::sparse::SparseColMat::try_new_from_triplets(self.nrows, self.ncols, &t)
+            .expect("triplet indices are in range by construction")
     }
     /// Maximum absolute row sum of the assembled matrix (∞-norm).
     pub fn norm_inf(&self) -> f64 {
@@ -59,7 +68,11 @@ impl Triplets {
     }
     /// Transposed copy.
     pub fn transpose(&self) -> Triplets {
-        Triplets { nrows: self.ncols, ncols: self.nrows, entries: self.entries.iter().map(|&(r, c, v)| (c, r, v)).collect() }
+        Triplets {
+            nrows: self.ncols,
+            ncols: self.nrows,
+            entries: self.entries.iter().map(|&(r, c, v)| (c, r, v)).collect(),
+        }
     }
 }
 

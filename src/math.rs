@@ -26,7 +26,10 @@ pub fn exp_so3(theta: &Vector3<f64>) -> Matrix3<f64> {
     let t = t2.sqrt();
     let k = skew(theta);
     let (a, b) = if t < 1e-6 {
-        (1.0 - t2 / 6.0 + t2 * t2 / 120.0, 0.5 - t2 / 24.0 + t2 * t2 / 720.0)
+        (
+            1.0 - t2 / 6.0 + t2 * t2 / 120.0,
+            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+        )
     } else {
         (t.sin() / t, (1.0 - t.cos()) / t2)
     };
@@ -74,7 +77,11 @@ pub fn rotation_between(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
             return Matrix3::identity();
         }
         // Opposite vectors: rotate by π about any axis normal to a.
-        let trial = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let trial = if a.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
         let axis = a.cross(&trial).normalize();
         return exp_so3(&(axis * std::f64::consts::PI));
     }

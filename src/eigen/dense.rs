@@ -51,7 +51,9 @@ impl Spectrum {
 }
 
 fn norm_inf(m: &Mat<f64>) -> f64 {
-    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }
 
 /// Null-space basis of `cq` (m × n) and its rank, plus the SVD factors for the
@@ -67,16 +69,30 @@ struct NullSpace {
 fn null_space(cq: &Mat<f64>) -> Result<NullSpace, EigenError> {
     let (m, n) = (cq.nrows(), cq.ncols());
     if m == 0 {
-        return Ok(NullSpace { basis: Mat::identity(n, n), rank: 0, u: Mat::zeros(0, 0), s: vec![], v: Mat::identity(n, n) });
+        return Ok(NullSpace {
+            basis: Mat::identity(n, n),
+            rank: 0,
+            u: Mat::zeros(0, 0),
+            s: vec![],
+            v: Mat::identity(n, n),
+        });
     }
-    let svd = cq.svd().map_err(|e| EigenError::Decomposition(format!("SVD of C_q: {e:?}")))?;
+    let svd = cq
+        .svd()
+        .map_err(|e| EigenError::Decomposition(format!("SVD of C_q: {e:?}")))?;
     let s: Vec<f64> = (0..m.min(n)).map(|i| svd.S()[i]).collect();
     let smax = s.first().copied().unwrap_or(0.0);
     let tol = 1e-10 * smax.max(1e-300) * (m.max(n) as f64);
     let rank = s.iter().filter(|&&x| x > tol).count();
     let v = svd.V().to_owned();
     let basis = v.subcols(rank, n - rank).to_owned();
-    Ok(NullSpace { basis, rank, u: svd.U().to_owned(), s, v })
+    Ok(NullSpace {
+        basis,
+        rank,
+        u: svd.U().to_owned(),
+        s,
+        v,
+    })
 }
 
 /// The constraint-free reduced system `X_r = NᵀXN`.
@@ -89,7 +105,12 @@ struct Reduced {
 }
 
 fn reduce(p: &SecondOrder) -> Result<Reduced, EigenError> {
-    let (mm, rr, kk, cq) = (p.mass.to_dense(), p.damping.to_dense(), p.stiffness.to_dense(), p.cq.to_dense());
+    let (mm, rr, kk, cq) = (
+        p.mass.to_dense(),
+        p.damping.to_dense(),
+        p.stiffness.to_dense(),
+        p.cq.to_dense(),
+    );
     let ns = null_space(&cq)?;
     // A seeded random rotation of the reduced basis: the spectrum is unchanged, but
     // the exact block structure of MBC-decoupled pencils (which made faer's Schur
@@ -119,8 +140,13 @@ pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
         }
     }
     let (ac, ec) = (to_complex(&a), to_complex(&e));
-    let g = ac.generalized_eigen(&ec).map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
-    let mut out: Vec<c64> = (0..2 * nr).filter(|&k| g.S_b()[k].norm() > 0.0).map(|k| g.S_a()[k] / g.S_b()[k]).collect();
+    let g = ac
+        .generalized_eigen(&ec)
+        .map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
+    let mut out: Vec<c64> = (0..2 * nr)
+        .filter(|&k| g.S_b()[k].norm() > 0.0)
+        .map(|k| g.S_a()[k] / g.S_b()[k])
+        .collect();
     out.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
     Ok(out)
 }
@@ -129,13 +155,26 @@ pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
 pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
     let n = p.n();
     let m = p.m();
-    let (mm, rr, kk, cq) = (p.mass.to_dense(), p.damping.to_dense(), p.stiffness.to_dense(), p.cq.to_dense());
-    let Reduced { ns, nb, mr, kr, rr: rrd } = reduce(p)?;
+    let (mm, rr, kk, cq) = (
+        p.mass.to_dense(),
+        p.damping.to_dense(),
+        p.stiffness.to_dense(),
+        p.cq.to_dense(),
+    );
+    let Reduced {
+        ns,
+        nb,
+        mr,
+        kr,
+        rr: rrd,
+    } = reduce(p)?;
     let nb = &nb;
     let nr = nb.ncols();
     // check M_r
     let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
-    let ev = msym.self_adjoint_eigenvalues(faer::Side::Lower).map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    let ev = msym
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
     if nr > 0 {
         let (lo, hi) = (ev[0], ev[nr - 1]);
         if !(lo > 1e-13 * hi) {
@@ -154,7 +193,9 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
             s[(nr + i, nr + j)] = -mrd[(i, j)];
         }
     }
-    let eig = s.eigen().map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    let eig = s
+        .eigen()
+        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
@@ -180,9 +221,15 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
         let mz = matvec(&mm, &z);
         let rz = matvec(&rr, &z);
         let kz = matvec(&kk, &z);
-        let b: Vec<c64> = (0..n).map(|i| -(lam * lam * mz[i] + lam * rz[i] + kz[i])).collect();
+        let b: Vec<c64> = (0..n)
+            .map(|i| -(lam * lam * mz[i] + lam * rz[i] + kz[i]))
+            .collect();
         let gamma = lstsq_transpose(&ns, m, &b);
-        let ctg = if m > 0 { matvec_t(&cq, &gamma) } else { vec![c64::new(0.0, 0.0); n] };
+        let ctg = if m > 0 {
+            matvec_t(&cq, &gamma)
+        } else {
+            vec![c64::new(0.0, 0.0); n]
+        };
         let cz = if m > 0 { matvec(&cq, &z) } else { vec![] };
         let mut r2 = 0.0;
         for i in 0..n {
@@ -195,7 +242,12 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
         let res = r2.sqrt() / ((na + lam.norm() * ne) * xn);
         pairs.push((lam, z, res));
     }
-    pairs.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()).then(a.0.im.total_cmp(&b.0.im)).then(a.0.re.total_cmp(&b.0.re)));
+    pairs.sort_by(|a, b| {
+        a.0.norm()
+            .total_cmp(&b.0.norm())
+            .then(a.0.im.total_cmp(&b.0.im))
+            .then(a.0.re.total_cmp(&b.0.re))
+    });
     Ok(Spectrum {
         eigenvalues: pairs.iter().map(|p| p.0).collect(),
         residuals: pairs.iter().map(|p| p.2).collect(),
@@ -230,10 +282,14 @@ fn random_orthogonal(n: usize, seed: u64) -> Mat<f64> {
 }
 
 fn matvec(a: &Mat<f64>, x: &[c64]) -> Vec<c64> {
-    (0..a.nrows()).map(|i| (0..a.ncols()).fold(c64::new(0.0, 0.0), |acc, j| acc + x[j] * a[(i, j)])).collect()
+    (0..a.nrows())
+        .map(|i| (0..a.ncols()).fold(c64::new(0.0, 0.0), |acc, j| acc + x[j] * a[(i, j)]))
+        .collect()
 }
 fn matvec_t(a: &Mat<f64>, x: &[c64]) -> Vec<c64> {
-    (0..a.ncols()).map(|j| (0..a.nrows()).fold(c64::new(0.0, 0.0), |acc, i| acc + x[i] * a[(i, j)])).collect()
+    (0..a.ncols())
+        .map(|j| (0..a.nrows()).fold(c64::new(0.0, 0.0), |acc, i| acc + x[i] * a[(i, j)]))
+        .collect()
 }
 
 /// Least-squares solution of `C_qᵀ γ = b` with `C_q = U Σ Vᵀ`: `γ = U Σ⁻¹ (Vᵀb)` on the rank.
@@ -267,7 +323,9 @@ pub fn qz(p: &SecondOrder, finite: usize) -> Result<Vec<c64>, EigenError> {
     let z = random_orthogonal(n, 0x00AB_CDEF);
     let a = q.transpose() * &a * &z;
     let e = q.transpose() * &e * &z;
-    let g = to_complex(&a).generalized_eigen(to_complex(&e)).map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
+    let g = to_complex(&a)
+        .generalized_eigen(to_complex(&e))
+        .map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
     let mut out = vec![];
     for k in 0..n {
         let al = g.S_a()[k];

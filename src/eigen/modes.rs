@@ -33,7 +33,12 @@ pub fn solve_blocks(p: &SecondOrder, coupling_tol: f64) -> Result<(Spectrum, usi
             all.push((l, full, r));
         }
     }
-    all.sort_by(|a, b| a.0.norm().total_cmp(&b.0.norm()).then(a.0.im.total_cmp(&b.0.im)).then(a.0.re.total_cmp(&b.0.re)));
+    all.sort_by(|a, b| {
+        a.0.norm()
+            .total_cmp(&b.0.norm())
+            .then(a.0.im.total_cmp(&b.0.im))
+            .then(a.0.re.total_cmp(&b.0.re))
+    });
     Ok((
         Spectrum {
             eigenvalues: all.iter().map(|a| a.0).collect(),
@@ -59,7 +64,12 @@ pub fn free_rotation(s: &Spectrum, rigid_dofs: usize) -> Vec<c64> {
 /// (|λ| descending, Im, Re).
 pub fn listed(values: &[c64], count: usize) -> Vec<c64> {
     let mut v = values.to_vec();
-    v.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)).then(a.re.total_cmp(&b.re)));
+    v.sort_by(|a, b| {
+        b.norm()
+            .total_cmp(&a.norm())
+            .then(a.im.total_cmp(&b.im))
+            .then(a.re.total_cmp(&b.re))
+    });
     v.truncate(count);
     v
 }

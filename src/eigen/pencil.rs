@@ -104,7 +104,12 @@ impl SecondOrder {
                 p[ra.max(rb)] = ra.min(rb);
             }
         };
-        for (t, is_cq) in [(&self.mass, false), (&self.damping, false), (&self.stiffness, false), (&self.cq, true)] {
+        for (t, is_cq) in [
+            (&self.mass, false),
+            (&self.damping, false),
+            (&self.stiffness, false),
+            (&self.cq, true),
+        ] {
             let d = t.to_dense();
             let mut mx = 0.0_f64;
             for j in 0..d.ncols() {
@@ -125,7 +130,8 @@ impl SecondOrder {
                 }
             }
         }
-        let mut groups: std::collections::BTreeMap<usize, (Vec<usize>, Vec<usize>)> = Default::default();
+        let mut groups: std::collections::BTreeMap<usize, (Vec<usize>, Vec<usize>)> =
+            Default::default();
         for i in 0..n + m {
             let r = find(&mut parent, i);
             let g = groups.entry(r).or_default();

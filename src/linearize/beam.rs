@@ -2,9 +2,9 @@
 //! (Eq. 3) mapped through the floating frame (`K_t¹ = B_fcᵀ K_t⁰ B_fc`, Eqs. 6–7).
 
 use crate::linalg::Triplets;
+use crate::math::exp_so3;
 use crate::model::beam_euler::{KgLength, M12, V12};
 use crate::model::Model;
-use crate::math::exp_so3;
 use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::Mat;
 use nalgebra::Vector3;
@@ -23,12 +23,23 @@ pub fn force(model: &Model, ff: &FloatingFrame, state: &State, out: &mut [f64]) 
 
 /// The paper's material and geometric stiffness, `(K_m, K_g)`, and the element
 /// axial forces N [N].
-pub fn matrices(model: &Model, ff: &FloatingFrame, state: &State, kg_length: KgLength) -> (Triplets, Triplets, Vec<f64>) {
+pub fn matrices(
+    model: &Model,
+    ff: &FloatingFrame,
+    state: &State,
+    kg_length: KgLength,
+) -> (Triplets, Triplets, Vec<f64>) {
     let n = model.dof_count();
     let (mut km, mut kg) = (Triplets::new(n, n), Triplets::new(n, n));
     let mut axial = vec![];
     for e in &model.beams {
-        let t = e.tangent(&state.x[e.a], &state.r[e.a], &state.x[e.b], &state.r[e.b], kg_length);
+        let t = e.tangent(
+            &state.x[e.a],
+            &state.r[e.a],
+            &state.x[e.b],
+            &state.r[e.b],
+            kg_length,
+        );
         ff.project_matrix(&[e.a, e.b], &to_mat(&t.km), &mut km);
         ff.project_matrix(&[e.a, e.b], &to_mat(&t.kg), &mut kg);
         axial.push(t.axial_force);

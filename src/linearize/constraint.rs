@@ -32,7 +32,12 @@ impl Constraints {
         let list = list
             .into_iter()
             .map(|(joint, mask, temporary)| {
-                let a = ActiveJoint { joint, mask, offset: off, temporary };
+                let a = ActiveJoint {
+                    joint,
+                    mask,
+                    offset: off,
+                    temporary,
+                };
                 off += mask.count();
                 a
             })
@@ -42,7 +47,13 @@ impl Constraints {
 
     /// The model's joints as they are (root joint C_R with its released DOFs).
     pub fn of_model(model: &Model) -> Self {
-        Self::from(model.joints.iter().map(|j| (j.clone(), j.mask, false)).collect())
+        Self::from(
+            model
+                .joints
+                .iter()
+                .map(|j| (j.clone(), j.mask, false))
+                .collect(),
+        )
     }
 
     /// The joints with the hub locked: C_R becomes a fixed joint; a model without a
@@ -52,7 +63,13 @@ impl Constraints {
             .joints
             .iter()
             .enumerate()
-            .map(|(k, j)| if Some(k) == model.root_joint { (j.clone(), DofMask::FIXED, false) } else { (j.clone(), j.mask, false) })
+            .map(|(k, j)| {
+                if Some(k) == model.root_joint {
+                    (j.clone(), DofMask::FIXED, false)
+                } else {
+                    (j.clone(), j.mask, false)
+                }
+            })
             .collect();
         if model.root_joint.is_none() {
             let h = model.hub;
@@ -62,7 +79,10 @@ impl Constraints {
                 Endpoint::Body(h),
                 Endpoint::Ground,
                 JointFrame::identity(),
-                JointFrame { offset: hub.position, orientation: hub.orientation },
+                JointFrame {
+                    offset: hub.position,
+                    orientation: hub.orientation,
+                },
             );
             list.push((lock, DofMask::FIXED, true));
         }
@@ -71,12 +91,24 @@ impl Constraints {
 
     /// Bodies of a joint (ground excluded).
     pub fn bodies(j: &Joint) -> Vec<usize> {
-        [j.a, j.b].iter().filter_map(|e| if let Endpoint::Body(k) = e { Some(*k) } else { None }).collect()
+        [j.a, j.b]
+            .iter()
+            .filter_map(|e| {
+                if let Endpoint::Body(k) = e {
+                    Some(*k)
+                } else {
+                    None
+                }
+            })
+            .collect()
     }
 
     fn pose(state: &State, e: Endpoint) -> Pose {
         match e {
-            Endpoint::Body(k) => Pose { x: state.x[k], r: state.r[k] },
+            Endpoint::Body(k) => Pose {
+                x: state.x[k],
+                r: state.r[k],
+            },
             Endpoint::Ground => Pose::ground(),
         }
     }
@@ -86,20 +118,19 @@ impl Constraints {
         let j = &aj.joint;
         let e = j.evaluate(&Self::pose(state, j.a), &Self::pose(state, j.b), &aj.mask);
         let bodies = Self::bodies(j);
-        let rows = e
-            .cq
-            .iter()
-            .map(|row| {
-                let mut r = vec![];
-                if matches!(j.a, Endpoint::Body(_)) {
-                    r.extend((0..6).map(|i| row[i]));
-                }
-                if matches!(j.b, Endpoint::Body(_)) {
-                    r.extend((6..12).map(|i| row[i]));
-                }
-                r
-            })
-            .collect();
+        let rows =
+            e.cq.iter()
+                .map(|row| {
+                    let mut r = vec![];
+                    if matches!(j.a, Endpoint::Body(_)) {
+                        r.extend((0..6).map(|i| row[i]));
+                    }
+                    if matches!(j.b, Endpoint::Body(_)) {
+                        r.extend((6..12).map(|i| row[i]));
+                    }
+                    r
+                })
+                .collect();
         (bodies, e.c, rows)
     }
 
@@ -145,7 +176,12 @@ impl Constraints {
         for aj in &self.list {
             let j = &aj.joint;
             let g = &gamma[aj.offset..aj.offset + aj.mask.count()];
-            let k12 = j.kc(&Self::pose(state, j.a), &Self::pose(state, j.b), &aj.mask, g);
+            let k12 = j.kc(
+                &Self::pose(state, j.a),
+                &Self::pose(state, j.b),
+                &aj.mask,
+                g,
+            );
             let mut idx = vec![];
             if matches!(j.a, Endpoint::Body(_)) {
                 idx.extend(0..6);

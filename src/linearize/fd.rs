@@ -38,7 +38,14 @@ pub enum Wrt {
 }
 
 /// `∂(part)/∂(wrt)` by central differences with step `h` (frozen floating frame).
-pub fn derivative(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions, part: Part, wrt: Wrt, h: f64) -> Mat<f64> {
+pub fn derivative(
+    model: &Model,
+    op: &OperatingPoint,
+    opts: &LinearizeOptions,
+    part: Part,
+    wrt: Wrt,
+    h: f64,
+) -> Mat<f64> {
     let ff = FloatingFrame::new(model, &op.state, opts.blade_frames);
     let n = model.dof_count();
     let mo = Motion::steady(model, &op.state);
@@ -48,9 +55,39 @@ pub fn derivative(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions, p
             let mut d = vec![0.0; n];
             d[col] = s * h;
             match wrt {
-                Wrt::Position => pick(&residual(model, &ff, &ff.apply_increment(&op.state, &d), &mo, &op.constraints, &op.gamma), part),
-                Wrt::Velocity => pick(&residual(model, &ff, &op.state, &mo.perturbed(0, &d), &op.constraints, &op.gamma), part),
-                Wrt::Acceleration => pick(&residual(model, &ff, &op.state, &mo.perturbed(1, &d), &op.constraints, &op.gamma), part),
+                Wrt::Position => pick(
+                    &residual(
+                        model,
+                        &ff,
+                        &ff.apply_increment(&op.state, &d),
+                        &mo,
+                        &op.constraints,
+                        &op.gamma,
+                    ),
+                    part,
+                ),
+                Wrt::Velocity => pick(
+                    &residual(
+                        model,
+                        &ff,
+                        &op.state,
+                        &mo.perturbed(0, &d),
+                        &op.constraints,
+                        &op.gamma,
+                    ),
+                    part,
+                ),
+                Wrt::Acceleration => pick(
+                    &residual(
+                        model,
+                        &ff,
+                        &op.state,
+                        &mo.perturbed(1, &d),
+                        &op.constraints,
+                        &op.gamma,
+                    ),
+                    part,
+                ),
             }
         };
         let (p, m) = (eval(1.0), eval(-1.0));
@@ -62,7 +99,12 @@ pub fn derivative(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions, p
 }
 
 /// `∂C/∂q` by central differences (m × n).
-pub fn constraint_jacobian(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions, h: f64) -> Mat<f64> {
+pub fn constraint_jacobian(
+    model: &Model,
+    op: &OperatingPoint,
+    opts: &LinearizeOptions,
+    h: f64,
+) -> Mat<f64> {
     let ff = FloatingFrame::new(model, &op.state, opts.blade_frames);
     let n = model.dof_count();
     let m = op.constraints.count;

@@ -42,9 +42,18 @@ impl Motion {
         let h = model.hub;
         let w = state.r[h] * model.spin; // inertial components of the spin
         let vel = (0..model.bodies.len())
-            .map(|k| if k == h { [Vector3::zeros(), model.spin] } else { [Vector3::zeros(), state.r[k].transpose() * w] })
+            .map(|k| {
+                if k == h {
+                    [Vector3::zeros(), model.spin]
+                } else {
+                    [Vector3::zeros(), state.r[k].transpose() * w]
+                }
+            })
             .collect();
-        Self { vel, acc: vec![[Vector3::zeros(); 2]; model.bodies.len()] }
+        Self {
+            vel,
+            acc: vec![[Vector3::zeros(); 2]; model.bodies.len()],
+        }
     }
     /// Adds a system-coordinate increment to the velocities (`which = 0`) or
     /// accelerations (`which = 1`).
@@ -61,7 +70,13 @@ impl Motion {
 
 /// Absolute acceleration ẍ [m/s²] (inertial) of body `k`'s reference point, and its
 /// angular velocity and acceleration (local).
-fn kinematics(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion, k: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+fn kinematics(
+    model: &Model,
+    ff: &FloatingFrame,
+    state: &State,
+    mo: &Motion,
+    k: usize,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let h = model.hub;
     let a_h = mo.acc[h][0];
     if k == h {
@@ -91,9 +106,18 @@ pub fn force(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion, out:
 }
 
 /// M, Ri, Ki of all bodies at a steady spin (`mo` = [`Motion::steady`]).
-pub fn matrices(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion) -> (Triplets, Triplets, Triplets) {
+pub fn matrices(
+    model: &Model,
+    ff: &FloatingFrame,
+    state: &State,
+    mo: &Motion,
+) -> (Triplets, Triplets, Triplets) {
     let n = model.dof_count();
-    let (mut mm, mut ri, mut ki) = (Triplets::new(n, n), Triplets::new(n, n), Triplets::new(n, n));
+    let (mut mm, mut ri, mut ki) = (
+        Triplets::new(n, n),
+        Triplets::new(n, n),
+        Triplets::new(n, n),
+    );
     let h = model.hub;
     let rh = state.r[h];
     let om = mo.vel[h][1];
@@ -109,16 +133,36 @@ pub fn matrices(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion) -
         let map = &ff.maps[k];
         let own_rot = map.rot_col;
         // Jacobians of ẍ (inertial components): lists of (column, block).
-        let (jacc, jvel, jpos, acc0): (Vec<(usize, Matrix3<f64>)>, Vec<(usize, Matrix3<f64>)>, Vec<(usize, Matrix3<f64>)>, Vector3<f64>) = if k == h {
-            (vec![(6 * h, Matrix3::identity())], vec![], vec![], Vector3::zeros())
+        let (jacc, jvel, jpos, acc0): (
+            Vec<(usize, Matrix3<f64>)>,
+            Vec<(usize, Matrix3<f64>)>,
+            Vec<(usize, Matrix3<f64>)>,
+            Vector3<f64>,
+        ) = if k == h {
+            (
+                vec![(6 * h, Matrix3::identity())],
+                vec![],
+                vec![],
+                Vector3::zeros(),
+            )
         } else {
             let p = rh.transpose() * (state.x[k] - state.x[h]);
             let psi = map.blade_rot;
             let sp = skew(&p);
             (
-                vec![(6 * h, Matrix3::identity()), (6 * h + 3, -(rh * sp)), (6 * k, rh * psi)],
-                vec![(6 * h + 3, rh * (-skew(&(so * p)) - so * sp)), (6 * k, rh * so * psi * 2.0)],
-                vec![(6 * h + 3, -(rh * skew(&(so * so * p)))), (6 * k, rh * so * so * psi)],
+                vec![
+                    (6 * h, Matrix3::identity()),
+                    (6 * h + 3, -(rh * sp)),
+                    (6 * k, rh * psi),
+                ],
+                vec![
+                    (6 * h + 3, rh * (-skew(&(so * p)) - so * sp)),
+                    (6 * k, rh * so * psi * 2.0),
+                ],
+                vec![
+                    (6 * h + 3, -(rh * skew(&(so * so * p)))),
+                    (6 * k, rh * so * so * psi),
+                ],
                 rh * so * so * p,
             )
         };
@@ -127,7 +171,8 @@ pub fn matrices(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion) -
         let sc = skew(&c);
         // Rows of F (inertial) and T (local) as functions of system columns.
         let mut rows: [Vec<(usize, Matrix3<f64>, Matrix3<f64>)>; 3] = [vec![], vec![], vec![]];
-        let push = |list: &mut Vec<(usize, Matrix3<f64>, Matrix3<f64>)>, jac: &[(usize, Matrix3<f64>)]| {
+        let push = |list: &mut Vec<(usize, Matrix3<f64>, Matrix3<f64>)>,
+                    jac: &[(usize, Matrix3<f64>)]| {
             for (col, blk) in jac {
                 list.push((*col, blk * m, sc * rn.transpose() * blk * m));
             }
@@ -136,8 +181,16 @@ pub fn matrices(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion) -
         push(&mut rows[1], &jvel);
         push(&mut rows[2], &jpos);
         rows[0].push((own_rot, rn * sc.transpose() * m, j));
-        rows[1].push((own_rot, rn * (-skew(&(sw * c)) - sw * sc) * m, sw * j - skew(&(j * w))));
-        rows[2].push((own_rot, -(rn * skew(&(sw * sw * c))) * m, sc * skew(&(rn.transpose() * acc0)) * m));
+        rows[1].push((
+            own_rot,
+            rn * (-skew(&(sw * c)) - sw * sc) * m,
+            sw * j - skew(&(j * w)),
+        ));
+        rows[2].push((
+            own_rot,
+            -(rn * skew(&(sw * sw * c))) * m,
+            sc * skew(&(rn.transpose() * acc0)) * m,
+        ));
         for (list, out) in rows.iter().zip([&mut mm, &mut ri, &mut ki]) {
             for (col, fblk, tblk) in list {
                 // project rows: F through x_blocks (transposed), T onto own rotation rows
@@ -159,4 +212,3 @@ pub fn matrices(model: &Model, ff: &FloatingFrame, state: &State, mo: &Motion) -
     }
     (mm, ri, ki)
 }
-

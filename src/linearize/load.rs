@@ -49,7 +49,8 @@ pub fn force(model: &Model, ff: &FloatingFrame, state: &State, out: &mut [f64]) 
 /// Load stiffness `Bᵀ K_f B`.
 pub fn kf(model: &Model, ff: &FloatingFrame, state: &State, n: usize) -> Triplets {
     let mut t = Triplets::new(n, n);
-    let mut blocks: Vec<(Matrix3<f64>, Matrix3<f64>)> = vec![(Matrix3::zeros(), Matrix3::zeros()); model.bodies.len()];
+    let mut blocks: Vec<(Matrix3<f64>, Matrix3<f64>)> =
+        vec![(Matrix3::zeros(), Matrix3::zeros()); model.bodies.len()];
     for l in &model.loads {
         let r = state.r[l.body];
         match l.kind {

@@ -32,7 +32,10 @@ pub struct LinearizeOptions {
 
 impl Default for LinearizeOptions {
     fn default() -> Self {
-        Self { kg_length: KgLength::Reference, blade_frames: true }
+        Self {
+            kg_length: KgLength::Reference,
+            blade_frames: true,
+        }
     }
 }
 
@@ -47,15 +50,29 @@ pub struct ResidualParts {
 
 impl ResidualParts {
     pub fn total(&self) -> Vec<f64> {
-        (0..self.inertial.len()).map(|i| self.inertial[i] + self.beam[i] + self.load[i] + self.constraint[i]).collect()
+        (0..self.inertial.len())
+            .map(|i| self.inertial[i] + self.beam[i] + self.load[i] + self.constraint[i])
+            .collect()
     }
 }
 
 /// Evaluates the residual parts at `state`, `motion`, multipliers `gamma`, with the
 /// floating frame `ff` (frozen).
-pub fn residual(model: &Model, ff: &FloatingFrame, state: &State, motion: &Motion, cons: &Constraints, gamma: &[f64]) -> ResidualParts {
+pub fn residual(
+    model: &Model,
+    ff: &FloatingFrame,
+    state: &State,
+    motion: &Motion,
+    cons: &Constraints,
+    gamma: &[f64],
+) -> ResidualParts {
     let n = model.dof_count();
-    let mut r = ResidualParts { inertial: vec![0.0; n], beam: vec![0.0; n], load: vec![0.0; n], constraint: vec![0.0; n] };
+    let mut r = ResidualParts {
+        inertial: vec![0.0; n],
+        beam: vec![0.0; n],
+        load: vec![0.0; n],
+        constraint: vec![0.0; n],
+    };
     inertia::force(model, ff, state, motion, &mut r.inertial);
     beam::force(model, ff, state, &mut r.beam);
     load::force(model, ff, state, &mut r.load);
@@ -73,5 +90,17 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
     let kc = op.constraints.kc(&ff, &op.state, &op.gamma, n);
     let kf = load::kf(model, &ff, &op.state, n);
     let cq = op.constraints.jacobian(&ff, &op.state, n);
-    Terms { n, m: op.constraints.count, mass, ri, km, kg, ki, kc, kf, cq, axial_forces }
+    Terms {
+        n,
+        m: op.constraints.count,
+        mass,
+        ri,
+        km,
+        kg,
+        ki,
+        kc,
+        kf,
+        cq,
+        axial_forces,
+    }
 }

@@ -20,9 +20,24 @@ pub struct Include {
 }
 
 impl Include {
-    pub const NONE: Include = Include { kg: false, ki: false, ri: false, kc: false, kf: false };
-    pub const RI: Include = Include { ri: true, ..Include::NONE };
-    pub const ALL_PAPER: Include = Include { kg: true, ki: true, ri: true, kc: true, kf: false };
+    pub const NONE: Include = Include {
+        kg: false,
+        ki: false,
+        ri: false,
+        kc: false,
+        kf: false,
+    };
+    pub const RI: Include = Include {
+        ri: true,
+        ..Include::NONE
+    };
+    pub const ALL_PAPER: Include = Include {
+        kg: true,
+        ki: true,
+        ri: true,
+        kc: true,
+        kf: false,
+    };
 
     /// The paper's labels of the included switchable terms, in its column order.
     pub fn labels(&self) -> Vec<&'static str> {
@@ -69,7 +84,12 @@ impl Terms {
     /// `K_z = K_m + [K_g] + [K_i] + [K_c] + [K_f]`.
     pub fn stiffness(&self, inc: &Include) -> Triplets {
         let mut k = self.km.clone();
-        for (on, t) in [(inc.kg, &self.kg), (inc.ki, &self.ki), (inc.kc, &self.kc), (inc.kf, &self.kf)] {
+        for (on, t) in [
+            (inc.kg, &self.kg),
+            (inc.ki, &self.ki),
+            (inc.kc, &self.kc),
+            (inc.kf, &self.kf),
+        ] {
             if on {
                 k.add_scaled(t, 1.0);
             }

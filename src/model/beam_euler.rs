@@ -40,7 +40,11 @@ pub struct Material {
 impl Material {
     /// Steel as in the paper: E = 2.1e11 Pa, ν = 0.3, ρ = 7800 kg/m³.
     pub fn steel() -> Self {
-        Self { young: 2.1e11, poisson: 0.3, density: 7800.0 }
+        Self {
+            young: 2.1e11,
+            poisson: 0.3,
+            density: 7800.0,
+        }
     }
     /// Shear modulus G = E / (2(1+ν)) [Pa].
     pub fn shear_modulus(&self) -> f64 {
@@ -126,7 +130,12 @@ pub fn local_material_stiffness(s: &BeamSection, l: f64) -> M12 {
     k[(3, 9)] = -gj;
     k[(9, 9)] = gj;
     // x–y plane: v (1, 7), θz (5, 11), EI_z
-    let (a, b, c, d) = (12.0 * s.ei_z / l.powi(3), 6.0 * s.ei_z / l.powi(2), 4.0 * s.ei_z / l, 2.0 * s.ei_z / l);
+    let (a, b, c, d) = (
+        12.0 * s.ei_z / l.powi(3),
+        6.0 * s.ei_z / l.powi(2),
+        4.0 * s.ei_z / l,
+        2.0 * s.ei_z / l,
+    );
     k[(1, 1)] = a;
     k[(1, 5)] = b;
     k[(1, 7)] = -a;
@@ -138,7 +147,12 @@ pub fn local_material_stiffness(s: &BeamSection, l: f64) -> M12 {
     k[(7, 11)] = -b;
     k[(11, 11)] = c;
     // x–z plane: w (2, 8), θy (4, 10), EI_y
-    let (a, b, c, d) = (12.0 * s.ei_y / l.powi(3), 6.0 * s.ei_y / l.powi(2), 4.0 * s.ei_y / l, 2.0 * s.ei_y / l);
+    let (a, b, c, d) = (
+        12.0 * s.ei_y / l.powi(3),
+        6.0 * s.ei_y / l.powi(2),
+        4.0 * s.ei_y / l,
+        2.0 * s.ei_y / l,
+    );
     k[(2, 2)] = a;
     k[(2, 4)] = -b;
     k[(2, 8)] = -a;
@@ -159,7 +173,12 @@ pub fn local_material_stiffness(s: &BeamSection, l: f64) -> M12 {
 pub fn local_geometric_stiffness(n: f64, l: f64, polar_gyration2: f64) -> M12 {
     let mut k = M12::zeros();
     let p = n / l;
-    let (a, b, c, d) = (6.0 / 5.0 * p, l / 10.0 * p, 2.0 * l * l / 15.0 * p, -l * l / 30.0 * p);
+    let (a, b, c, d) = (
+        6.0 / 5.0 * p,
+        l / 10.0 * p,
+        2.0 * l * l / 15.0 * p,
+        -l * l / 30.0 * p,
+    );
     // x–y plane (v, θz)
     k[(1, 1)] = a;
     k[(1, 5)] = b;
@@ -238,7 +257,13 @@ pub struct BeamTangent {
 impl BeamElement {
     /// The corotated frame F at mid-span and the local deformation, for node poses
     /// `(x_a, R_a)`, `(x_b, R_b)` (inertial).
-    pub fn corotation(&self, xa: &Vector3<f64>, ra: &Matrix3<f64>, xb: &Vector3<f64>, rb: &Matrix3<f64>) -> Corotation {
+    pub fn corotation(
+        &self,
+        xa: &Vector3<f64>,
+        ra: &Matrix3<f64>,
+        xb: &Vector3<f64>,
+        rb: &Matrix3<f64>,
+    ) -> Corotation {
         let chord_vec = xb - xa;
         let l = chord_vec.norm();
         let e1 = chord_vec / l;
@@ -252,16 +277,22 @@ impl BeamElement {
         d.fixed_rows_mut::<3>(3).copy_from(&ta);
         d[6] = l - self.length;
         d.fixed_rows_mut::<3>(9).copy_from(&tb);
-        Corotation { frame: f, chord: l, d_local: d }
+        Corotation {
+            frame: f,
+            chord: l,
+            d_local: d,
+        }
     }
 
     /// `R◇ = diag[R_F, R_AᵀR_F, R_F, R_BᵀR_F]` (Eq. 2).
     pub fn r_diamond(frame: &Matrix3<f64>, ra: &Matrix3<f64>, rb: &Matrix3<f64>) -> M12 {
         let mut r = M12::zeros();
         r.fixed_view_mut::<3, 3>(0, 0).copy_from(frame);
-        r.fixed_view_mut::<3, 3>(3, 3).copy_from(&(ra.transpose() * frame));
+        r.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(ra.transpose() * frame));
         r.fixed_view_mut::<3, 3>(6, 6).copy_from(frame);
-        r.fixed_view_mut::<3, 3>(9, 9).copy_from(&(rb.transpose() * frame));
+        r.fixed_view_mut::<3, 3>(9, 9)
+            .copy_from(&(rb.transpose() * frame));
         r
     }
 
@@ -269,7 +300,13 @@ impl BeamElement {
     /// inertial [N], moments node-local [N·m]) of the simplified corotational
     /// formulation: `f = R◇ K_m d_local`. It is the force the nodes exert on the
     /// element (it enters the residual with a + sign).
-    pub fn internal_force(&self, xa: &Vector3<f64>, ra: &Matrix3<f64>, xb: &Vector3<f64>, rb: &Matrix3<f64>) -> V12 {
+    pub fn internal_force(
+        &self,
+        xa: &Vector3<f64>,
+        ra: &Matrix3<f64>,
+        xb: &Vector3<f64>,
+        rb: &Matrix3<f64>,
+    ) -> V12 {
         let c = self.corotation(xa, ra, xb, rb);
         let fl = local_material_stiffness(&self.section, self.length) * c.d_local;
         Self::r_diamond(&c.frame, ra, rb) * fl
@@ -281,7 +318,14 @@ impl BeamElement {
     }
 
     /// The paper's tangent `K_t⁰ = R◇ (K_m + K_g) R◇ᵀ` (Eq. 3), in its two parts.
-    pub fn tangent(&self, xa: &Vector3<f64>, ra: &Matrix3<f64>, xb: &Vector3<f64>, rb: &Matrix3<f64>, kg_length: KgLength) -> BeamTangent {
+    pub fn tangent(
+        &self,
+        xa: &Vector3<f64>,
+        ra: &Matrix3<f64>,
+        xb: &Vector3<f64>,
+        rb: &Matrix3<f64>,
+        kg_length: KgLength,
+    ) -> BeamTangent {
         let c = self.corotation(xa, ra, xb, rb);
         let rd = Self::r_diamond(&c.frame, ra, rb);
         let n = self.axial_force(&c);
@@ -290,16 +334,26 @@ impl BeamElement {
             KgLength::Current => c.chord,
         };
         let km = rd * local_material_stiffness(&self.section, self.length) * rd.transpose();
-        let kg = rd * local_geometric_stiffness(n, lg, self.section.polar_gyration2) * rd.transpose();
-        BeamTangent { km, kg, axial_force: n }
+        let kg =
+            rd * local_geometric_stiffness(n, lg, self.section.polar_gyration2) * rd.transpose();
+        BeamTangent {
+            km,
+            kg,
+            axial_force: n,
+        }
     }
 
     /// Lumped mass of one element end, expressed in that node's local frame `offset`.
     pub fn lumped_end_mass(&self, offset: &Matrix3<f64>) -> MassProperties {
         let h = 0.5 * self.length;
         let s = &self.section;
-        let j_elem = Matrix3::from_diagonal(&Vector3::new(s.rho_iy + s.rho_iz, s.rho_iy, s.rho_iz)) * h;
-        MassProperties { mass: s.rho_a * h, offset: Vector3::zeros(), inertia: offset * j_elem * offset.transpose() }
+        let j_elem =
+            Matrix3::from_diagonal(&Vector3::new(s.rho_iy + s.rho_iz, s.rho_iy, s.rho_iz)) * h;
+        MassProperties {
+            mass: s.rho_a * h,
+            offset: Vector3::zeros(),
+            inertia: offset * j_elem * offset.transpose(),
+        }
     }
 }
 
@@ -368,8 +422,18 @@ mod tests {
     /// axially prestressed state is `K_m + K_g(N, L)`.
     fn von_karman_force(s: &BeamSection, l: f64, d: &V12) -> V12 {
         // Gauss–Legendre, 4 points on [0, L].
-        let gp = [-0.861_136_311_594_052_6, -0.339_981_043_584_856_3, 0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
-        let gw = [0.347_854_845_137_453_9, 0.652_145_154_862_546_1, 0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
+        let gp = [
+            -0.861_136_311_594_052_6,
+            -0.339_981_043_584_856_3,
+            0.339_981_043_584_856_3,
+            0.861_136_311_594_052_6,
+        ];
+        let gw = [
+            0.347_854_845_137_453_9,
+            0.652_145_154_862_546_1,
+            0.652_145_154_862_546_1,
+            0.347_854_845_137_453_9,
+        ];
         let mut f = local_material_stiffness(s, l) * d;
         // add the nonlinear axial-strain part: N = EA(u'+½(v'²+w'²)), f += ∂/∂d ∫ ... (energy)
         // Energy U = ∫ EA/2 (u' + ½(v'² + w'²))² dx + bending + torsion; the linear part is
@@ -433,7 +497,10 @@ mod tests {
             for r in [1, 2, 4, 5, 7, 8, 10, 11] {
                 let kg_part = k_expected[(r, col)] - local_material_stiffness(&s, l)[(r, col)];
                 let err = fd[r] - k_expected[(r, col)];
-                assert!(err.abs() < 1e-6 * (n.abs() + 1.0) + 1e-9 * k_expected.norm(), "({r},{col}) err {err} kg {kg_part}");
+                assert!(
+                    err.abs() < 1e-6 * (n.abs() + 1.0) + 1e-9 * k_expected.norm(),
+                    "({r},{col}) err {err} kg {kg_part}"
+                );
             }
         }
     }
@@ -441,7 +508,14 @@ mod tests {
     #[test]
     fn corotational_force_vanishes_for_rigid_motion_and_axial_force_is_ea_strain() {
         let s = blade_section();
-        let e = BeamElement { a: 0, b: 1, section: s, length: 0.6, offset_a: Matrix3::identity(), offset_b: Matrix3::identity() };
+        let e = BeamElement {
+            a: 0,
+            b: 1,
+            section: s,
+            length: 0.6,
+            offset_a: Matrix3::identity(),
+            offset_b: Matrix3::identity(),
+        };
         let r = exp_so3(&Vector3::new(0.4, -0.7, 1.1));
         let xa = Vector3::new(1.0, 2.0, 3.0);
         let xb = xa + r * Vector3::new(0.6, 0.0, 0.0);
@@ -463,7 +537,14 @@ mod tests {
         // At the unstressed state the shear/moment-rotation terms vanish, so the
         // corotational tangent is exactly R◇ K_m R◇ᵀ.
         let s = blade_section();
-        let e = BeamElement { a: 0, b: 1, section: s, length: 0.6, offset_a: Matrix3::identity(), offset_b: Matrix3::identity() };
+        let e = BeamElement {
+            a: 0,
+            b: 1,
+            section: s,
+            length: 0.6,
+            offset_a: Matrix3::identity(),
+            offset_b: Matrix3::identity(),
+        };
         let r = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
         let xa = Vector3::zeros();
         let xb = r * Vector3::new(0.6, 0.0, 0.0);

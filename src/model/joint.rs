@@ -37,19 +37,38 @@ pub struct DofMask {
 }
 
 impl DofMask {
-    pub const FIXED: DofMask = DofMask { translation: [true; 3], rotation: [true; 3] };
-    pub const SPHERICAL: DofMask = DofMask { translation: [true; 3], rotation: [false; 3] };
+    pub const FIXED: DofMask = DofMask {
+        translation: [true; 3],
+        rotation: [true; 3],
+    };
+    pub const SPHERICAL: DofMask = DofMask {
+        translation: [true; 3],
+        rotation: [false; 3],
+    };
     /// Revolute about the joint-frame x axis.
-    pub const REVOLUTE_X: DofMask = DofMask { translation: [true; 3], rotation: [false, true, true] };
+    pub const REVOLUTE_X: DofMask = DofMask {
+        translation: [true; 3],
+        rotation: [false, true, true],
+    };
 
     /// Number of constraint equations.
     pub fn count(&self) -> usize {
-        self.translation.iter().chain(self.rotation.iter()).filter(|&&b| b).count()
+        self.translation
+            .iter()
+            .chain(self.rotation.iter())
+            .filter(|&&b| b)
+            .count()
     }
     /// The constrained components, as indices 0..6 (0–2 translation, 3–5 rotation).
     pub fn components(&self) -> Vec<usize> {
         (0..6)
-            .filter(|&k| if k < 3 { self.translation[k] } else { self.rotation[k - 3] })
+            .filter(|&k| {
+                if k < 3 {
+                    self.translation[k]
+                } else {
+                    self.rotation[k - 3]
+                }
+            })
             .collect()
     }
 }
@@ -65,7 +84,10 @@ pub struct JointFrame {
 
 impl JointFrame {
     pub fn identity() -> Self {
-        Self { offset: Vector3::zeros(), orientation: Matrix3::identity() }
+        Self {
+            offset: Vector3::zeros(),
+            orientation: Matrix3::identity(),
+        }
     }
 }
 
@@ -89,7 +111,10 @@ pub struct Pose {
 
 impl Pose {
     pub fn ground() -> Self {
-        Self { x: Vector3::zeros(), r: Matrix3::identity() }
+        Self {
+            x: Vector3::zeros(),
+            r: Matrix3::identity(),
+        }
     }
 }
 
@@ -126,16 +151,55 @@ impl<S: nalgebra::StorageMut<f64, nalgebra::U3, nalgebra::U3>> AddAssign3
 
 impl Joint {
     /// A fixed joint (all six relative DOFs removed).
-    pub fn fixed(name: &str, a: Endpoint, b: Endpoint, frame_a: JointFrame, frame_b: JointFrame) -> Self {
-        Self { name: name.into(), a, b, frame_a, frame_b, mask: DofMask::FIXED }
+    pub fn fixed(
+        name: &str,
+        a: Endpoint,
+        b: Endpoint,
+        frame_a: JointFrame,
+        frame_b: JointFrame,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            a,
+            b,
+            frame_a,
+            frame_b,
+            mask: DofMask::FIXED,
+        }
     }
     /// A revolute joint about the joint-frame x axis.
-    pub fn revolute(name: &str, a: Endpoint, b: Endpoint, frame_a: JointFrame, frame_b: JointFrame) -> Self {
-        Self { name: name.into(), a, b, frame_a, frame_b, mask: DofMask::REVOLUTE_X }
+    pub fn revolute(
+        name: &str,
+        a: Endpoint,
+        b: Endpoint,
+        frame_a: JointFrame,
+        frame_b: JointFrame,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            a,
+            b,
+            frame_a,
+            frame_b,
+            mask: DofMask::REVOLUTE_X,
+        }
     }
     /// A spherical joint (translations removed, rotations free).
-    pub fn spherical(name: &str, a: Endpoint, b: Endpoint, frame_a: JointFrame, frame_b: JointFrame) -> Self {
-        Self { name: name.into(), a, b, frame_a, frame_b, mask: DofMask::SPHERICAL }
+    pub fn spherical(
+        name: &str,
+        a: Endpoint,
+        b: Endpoint,
+        frame_a: JointFrame,
+        frame_b: JointFrame,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            a,
+            b,
+            frame_a,
+            frame_b,
+            mask: DofMask::SPHERICAL,
+        }
     }
 
     /// The attached-vector pair `(u on b, w on a)` (local components) of rotational
@@ -247,11 +311,23 @@ mod tests {
             "j",
             Endpoint::Body(0),
             Endpoint::Body(1),
-            JointFrame { offset: Vector3::new(0.3, -0.1, 0.2), orientation: exp_so3(&Vector3::new(0.1, 0.2, -0.3)) },
-            JointFrame { offset: Vector3::new(-0.2, 0.4, 0.1), orientation: exp_so3(&Vector3::new(-0.2, 0.1, 0.4)) },
+            JointFrame {
+                offset: Vector3::new(0.3, -0.1, 0.2),
+                orientation: exp_so3(&Vector3::new(0.1, 0.2, -0.3)),
+            },
+            JointFrame {
+                offset: Vector3::new(-0.2, 0.4, 0.1),
+                orientation: exp_so3(&Vector3::new(-0.2, 0.1, 0.4)),
+            },
         );
-        let pa = Pose { x: Vector3::new(1.0, 0.5, -0.2), r: exp_so3(&Vector3::new(0.3, -0.4, 0.2)) };
-        let pb = Pose { x: Vector3::new(0.7, 0.2, 0.1), r: exp_so3(&Vector3::new(-0.1, 0.5, 0.3)) };
+        let pa = Pose {
+            x: Vector3::new(1.0, 0.5, -0.2),
+            r: exp_so3(&Vector3::new(0.3, -0.4, 0.2)),
+        };
+        let pb = Pose {
+            x: Vector3::new(0.7, 0.2, 0.1),
+            r: exp_so3(&Vector3::new(-0.1, 0.5, 0.3)),
+        };
         (j, pa, pb)
     }
 
@@ -270,7 +346,11 @@ mod tests {
             let cm = j.evaluate(&am, &bm, &DofMask::FIXED).c;
             for r in 0..6 {
                 let fd = (cp[r] - cm[r]) / (2.0 * h);
-                assert!((fd - e.cq[r][col]).abs() < 1e-8, "row {r} col {col}: {fd} vs {}", e.cq[r][col]);
+                assert!(
+                    (fd - e.cq[r][col]).abs() < 1e-8,
+                    "row {r} col {col}: {fd} vs {}",
+                    e.cq[r][col]
+                );
             }
         }
     }
@@ -298,15 +378,29 @@ mod tests {
             let vm = f(&perturb(&pa, &d[..6]), &perturb(&pb, &d[6..]));
             let fd = (vp - vm) / (2.0 * h);
             for r in 0..12 {
-                assert!((fd[r] - k[(r, col)]).abs() < 1e-7 * scale, "({r},{col}): fd {} vs {}", fd[r], k[(r, col)]);
+                assert!(
+                    (fd[r] - k[(r, col)]).abs() < 1e-7 * scale,
+                    "({r},{col}): fd {} vs {}",
+                    fd[r],
+                    k[(r, col)]
+                );
             }
         }
     }
 
     #[test]
     fn revolute_rotation_constraints_hold_for_finite_rotation_about_x() {
-        let j = Joint::revolute("r", Endpoint::Body(0), Endpoint::Ground, JointFrame::identity(), JointFrame::identity());
-        let pa = Pose { x: Vector3::zeros(), r: exp_so3(&Vector3::new(1.2, 0.0, 0.0)) };
+        let j = Joint::revolute(
+            "r",
+            Endpoint::Body(0),
+            Endpoint::Ground,
+            JointFrame::identity(),
+            JointFrame::identity(),
+        );
+        let pa = Pose {
+            x: Vector3::zeros(),
+            r: exp_so3(&Vector3::new(1.2, 0.0, 0.0)),
+        };
         let e = j.evaluate(&pa, &Pose::ground(), &j.mask);
         assert_eq!(e.c.len(), 5);
         assert!(e.c.iter().all(|v| v.abs() < 1e-15));

@@ -23,7 +23,11 @@ use rigid_body::Body;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ModelError {
     #[error("{field}: {rule}, got {value}")]
-    Invalid { field: String, rule: String, value: String },
+    Invalid {
+        field: String,
+        rule: String,
+        value: String,
+    },
 }
 
 /// A complete multibody model at its reference configuration (azimuth 0).
@@ -54,42 +58,82 @@ impl Model {
 
     /// Checks the physical data; every message names the field and the rule.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let bad = |field: String, rule: &str, value: String| Err(ModelError::Invalid { field, rule: rule.into(), value });
+        let bad = |field: String, rule: &str, value: String| {
+            Err(ModelError::Invalid {
+                field,
+                rule: rule.into(),
+                value,
+            })
+        };
         for (k, b) in self.bodies.iter().enumerate() {
             let m = b.mass.mass;
             if !m.is_finite() || m < 0.0 {
-                return bad(format!("bodies[{k}] ({}).mass", b.name), "mass must be finite and ≥ 0 kg", format!("{m}"));
+                return bad(
+                    format!("bodies[{k}] ({}).mass", b.name),
+                    "mass must be finite and ≥ 0 kg",
+                    format!("{m}"),
+                );
             }
-            if b.mass.inertia.iter().any(|v| !v.is_finite()) || b.position.iter().any(|v| !v.is_finite()) {
-                return bad(format!("bodies[{k}] ({})", b.name), "inertia and position must be finite", "non-finite".into());
+            if b.mass.inertia.iter().any(|v| !v.is_finite())
+                || b.position.iter().any(|v| !v.is_finite())
+            {
+                return bad(
+                    format!("bodies[{k}] ({})", b.name),
+                    "inertia and position must be finite",
+                    "non-finite".into(),
+                );
             }
             let j = &b.mass.inertia;
             if (j - j.transpose()).norm() > 1e-12 * (1.0 + j.norm()) {
-                return bad(format!("bodies[{k}] ({}).inertia", b.name), "inertia tensor must be symmetric", format!("{j:?}"));
+                return bad(
+                    format!("bodies[{k}] ({}).inertia", b.name),
+                    "inertia tensor must be symmetric",
+                    format!("{j:?}"),
+                );
             }
         }
         for (k, e) in self.beams.iter().enumerate() {
             if !(e.length > 0.0) || !e.length.is_finite() {
-                return bad(format!("beams[{k}].length"), "element length must be > 0 m", format!("{}", e.length));
+                return bad(
+                    format!("beams[{k}].length"),
+                    "element length must be > 0 m",
+                    format!("{}", e.length),
+                );
             }
             if e.a >= self.bodies.len() || e.b >= self.bodies.len() || e.a == e.b {
-                return bad(format!("beams[{k}]"), "element nodes must be two distinct existing bodies", format!("({}, {})", e.a, e.b));
+                return bad(
+                    format!("beams[{k}]"),
+                    "element nodes must be two distinct existing bodies",
+                    format!("({}, {})", e.a, e.b),
+                );
             }
         }
         for (k, j) in self.joints.iter().enumerate() {
             for end in [j.a, j.b] {
                 if let joint::Endpoint::Body(i) = end {
                     if i >= self.bodies.len() {
-                        return bad(format!("joints[{k}] ({})", j.name), "joint must connect existing bodies", format!("body {i}"));
+                        return bad(
+                            format!("joints[{k}] ({})", j.name),
+                            "joint must connect existing bodies",
+                            format!("body {i}"),
+                        );
                     }
                 }
             }
         }
         if self.hub >= self.bodies.len() {
-            return bad("hub".into(), "hub must be an existing body", format!("{}", self.hub));
+            return bad(
+                "hub".into(),
+                "hub must be an existing body",
+                format!("{}", self.hub),
+            );
         }
         if self.spin.iter().any(|v| !v.is_finite()) {
-            return bad("spin".into(), "spin must be finite", format!("{:?}", self.spin));
+            return bad(
+                "spin".into(),
+                "spin must be finite",
+                format!("{:?}", self.spin),
+            );
         }
         Ok(())
     }

@@ -24,18 +24,29 @@ pub struct MassProperties {
 
 impl Default for MassProperties {
     fn default() -> Self {
-        Self { mass: 0.0, offset: Vector3::zeros(), inertia: Matrix3::zeros() }
+        Self {
+            mass: 0.0,
+            offset: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        }
     }
 }
 
 impl MassProperties {
     /// A point mass [kg] with no rotary inertia.
     pub fn point(mass: f64) -> Self {
-        Self { mass, ..Self::default() }
+        Self {
+            mass,
+            ..Self::default()
+        }
     }
     /// Principal inertias `(Jxx, Jyy, Jzz)` [kg·m²] about the mass centre.
     pub fn principal(mass: f64, j: [f64; 3]) -> Self {
-        Self { mass, offset: Vector3::zeros(), inertia: Matrix3::from_diagonal(&Vector3::from(j)) }
+        Self {
+            mass,
+            offset: Vector3::zeros(),
+            inertia: Matrix3::from_diagonal(&Vector3::from(j)),
+        }
     }
 }
 
@@ -84,7 +95,8 @@ impl Body {
         let m = self.mass.mass;
         let c = self.mass.offset;
         let j = self.mass.inertia;
-        let f = acc * m + rot * (omega_dot.cross(&c) * m) + rot * (omega.cross(&omega.cross(&c)) * m);
+        let f =
+            acc * m + rot * (omega_dot.cross(&c) * m) + rot * (omega.cross(&omega.cross(&c)) * m);
         let t = c.cross(&(rot.transpose() * acc)) * m + j * omega_dot + omega.cross(&(j * omega));
         (f, t)
     }
@@ -118,7 +130,11 @@ mod tests {
         let b = Body {
             name: "b".into(),
             role: BodyRole::Rigid,
-            mass: MassProperties { mass: 2.0, offset: Vector3::new(0.0, 0.5, 0.0), inertia: Matrix3::zeros() },
+            mass: MassProperties {
+                mass: 2.0,
+                offset: Vector3::new(0.0, 0.5, 0.0),
+                inertia: Matrix3::zeros(),
+            },
             position: Vector3::zeros(),
             orientation: Matrix3::identity(),
             blade: None,

@@ -96,29 +96,98 @@ fn check(field: &str, ok: bool, rule: &str, value: f64) -> Result<(), ModelError
     if ok {
         Ok(())
     } else {
-        Err(ModelError::Invalid { field: field.into(), rule: rule.into(), value: format!("{value}") })
+        Err(ModelError::Invalid {
+            field: field.into(),
+            rule: rule.into(),
+            value: format!("{value}"),
+        })
     }
 }
 
 /// Builds the rotor model.
 pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
-    check("rotor.blades", p.blades >= 3, "number of blades must be ≥ 3 for the MBC transformation", p.blades as f64)?;
-    check("rotor.hub.mass", p.hub_mass.is_finite() && p.hub_mass >= 0.0, "mass must be finite and ≥ 0 kg", p.hub_mass)?;
-    check("rotor.bearing.mass", p.bearing_mass.is_finite() && p.bearing_mass >= 0.0, "mass must be finite and ≥ 0 kg", p.bearing_mass)?;
-    check("rotor.bearing.radius", p.bearing_radius.is_finite() && p.bearing_radius > 0.0, "bearing radius must be > 0 m", p.bearing_radius)?;
-    check("rotor.speed", p.speed.is_finite(), "speed must be finite", p.speed)?;
-    for (k, j) in p.hub_inertia.iter().chain(p.bearing_inertia.iter()).enumerate() {
-        check(if k < 3 { "rotor.hub.inertia" } else { "rotor.bearing.inertia" }, j.is_finite() && *j >= 0.0, "principal inertias must be finite and ≥ 0 kg·m²", *j)?;
+    check(
+        "rotor.blades",
+        p.blades >= 3,
+        "number of blades must be ≥ 3 for the MBC transformation",
+        p.blades as f64,
+    )?;
+    check(
+        "rotor.hub.mass",
+        p.hub_mass.is_finite() && p.hub_mass >= 0.0,
+        "mass must be finite and ≥ 0 kg",
+        p.hub_mass,
+    )?;
+    check(
+        "rotor.bearing.mass",
+        p.bearing_mass.is_finite() && p.bearing_mass >= 0.0,
+        "mass must be finite and ≥ 0 kg",
+        p.bearing_mass,
+    )?;
+    check(
+        "rotor.bearing.radius",
+        p.bearing_radius.is_finite() && p.bearing_radius > 0.0,
+        "bearing radius must be > 0 m",
+        p.bearing_radius,
+    )?;
+    check(
+        "rotor.speed",
+        p.speed.is_finite(),
+        "speed must be finite",
+        p.speed,
+    )?;
+    for (k, j) in p
+        .hub_inertia
+        .iter()
+        .chain(p.bearing_inertia.iter())
+        .enumerate()
+    {
+        check(
+            if k < 3 {
+                "rotor.hub.inertia"
+            } else {
+                "rotor.bearing.inertia"
+            },
+            j.is_finite() && *j >= 0.0,
+            "principal inertias must be finite and ≥ 0 kg·m²",
+            *j,
+        )?;
     }
     if let Some(b) = &p.blade {
-        check("rotor.blade.length", b.length.is_finite() && b.length > 0.0, "blade length must be > 0 m", b.length)?;
-        check("rotor.blade.elements", b.elements >= 1, "elements per blade must be ≥ 1", b.elements as f64)?;
+        check(
+            "rotor.blade.length",
+            b.length.is_finite() && b.length > 0.0,
+            "blade length must be > 0 m",
+            b.length,
+        )?;
+        check(
+            "rotor.blade.elements",
+            b.elements >= 1,
+            "elements per blade must be ≥ 1",
+            b.elements as f64,
+        )?;
         let s = &b.section;
-        for (name, v) in [("ea", s.ea), ("gj", s.gj), ("ei_flap", s.ei_y), ("ei_edge", s.ei_z), ("rho_a", s.rho_a)] {
-            check(&format!("rotor.blade.section.{name}"), v.is_finite() && v > 0.0, "section property must be finite and > 0", v)?;
+        for (name, v) in [
+            ("ea", s.ea),
+            ("gj", s.gj),
+            ("ei_flap", s.ei_y),
+            ("ei_edge", s.ei_z),
+            ("rho_a", s.rho_a),
+        ] {
+            check(
+                &format!("rotor.blade.section.{name}"),
+                v.is_finite() && v > 0.0,
+                "section property must be finite and > 0",
+                v,
+            )?;
         }
         for (name, v) in [("rho_iy", s.rho_iy), ("rho_iz", s.rho_iz)] {
-            check(&format!("rotor.blade.section.{name}"), v.is_finite() && v >= 0.0, "rotary inertia must be finite and ≥ 0", v)?;
+            check(
+                &format!("rotor.blade.section.{name}"),
+                v.is_finite() && v >= 0.0,
+                "rotary inertia must be finite and ≥ 0",
+                v,
+            )?;
         }
     }
     let n = p.blades;
@@ -132,8 +201,20 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
     }];
     let mut joints = vec![];
     let root = match p.root {
-        RootFreedom::ThreeAxes => Joint::spherical("C_R", Endpoint::Body(0), Endpoint::Ground, JointFrame::identity(), JointFrame::identity()),
-        RootFreedom::XAxis => Joint::revolute("C_R", Endpoint::Body(0), Endpoint::Ground, JointFrame::identity(), JointFrame::identity()),
+        RootFreedom::ThreeAxes => Joint::spherical(
+            "C_R",
+            Endpoint::Body(0),
+            Endpoint::Ground,
+            JointFrame::identity(),
+            JointFrame::identity(),
+        ),
+        RootFreedom::XAxis => Joint::revolute(
+            "C_R",
+            Endpoint::Body(0),
+            Endpoint::Ground,
+            JointFrame::identity(),
+            JointFrame::identity(),
+        ),
     };
     joints.push(root);
     let mut beams = vec![];
@@ -156,7 +237,10 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             Endpoint::Body(bearing),
             Endpoint::Body(0),
             JointFrame::identity(),
-            JointFrame { offset: root_pos, orientation: frame },
+            JointFrame {
+                offset: root_pos,
+                orientation: frame,
+            },
         ));
         if let Some(b) = &p.blade {
             let h = b.length / b.elements as f64;
@@ -200,7 +284,10 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             for k in 0..nodes {
                 match p.loads {
                     BladeLoads::None => {}
-                    BladeLoads::Follower { out_of_plane, in_plane } => loads.push(Load {
+                    BladeLoads::Follower {
+                        out_of_plane,
+                        in_plane,
+                    } => loads.push(Load {
                         body: first + k,
                         kind: LoadKind::Follower,
                         force: Vector3::new(0.0, in_plane * share, out_of_plane * share),
@@ -264,7 +351,11 @@ mod tests {
 
     #[test]
     fn bad_blade_count_names_the_field() {
-        let e = build_rotor(&RotorParams { blades: 2, ..RotorParams::default() }).unwrap_err();
+        let e = build_rotor(&RotorParams {
+            blades: 2,
+            ..RotorParams::default()
+        })
+        .unwrap_err();
         assert!(e.to_string().contains("rotor.blades"), "{e}");
     }
 }

@@ -19,19 +19,38 @@ pub enum BodyFreedom {
 
 /// A single rigid body at the rotating centre with principal inertias `j` [kg·m²],
 /// spinning with body-local angular velocity `spin` [rad/s].
-pub fn rigid_body(mass: f64, j: [f64; 3], spin: Vector3<f64>, freedom: BodyFreedom) -> Result<Model, ModelError> {
+pub fn rigid_body(
+    mass: f64,
+    j: [f64; 3],
+    spin: Vector3<f64>,
+    freedom: BodyFreedom,
+) -> Result<Model, ModelError> {
     let joints = match freedom {
         BodyFreedom::Free => vec![],
-        BodyFreedom::XAxis => vec![Joint::revolute("C_R", Endpoint::Body(0), Endpoint::Ground, JointFrame::identity(), JointFrame::identity())],
+        BodyFreedom::XAxis => vec![Joint::revolute(
+            "C_R",
+            Endpoint::Body(0),
+            Endpoint::Ground,
+            JointFrame::identity(),
+            JointFrame::identity(),
+        )],
     };
     let root_joint = if joints.is_empty() { None } else { Some(0) };
     for (k, v) in j.iter().enumerate() {
         if !(v.is_finite() && *v > 0.0) {
-            return Err(ModelError::Invalid { field: format!("inertia[{k}]"), rule: "principal inertias must be > 0 kg·m²".into(), value: format!("{v}") });
+            return Err(ModelError::Invalid {
+                field: format!("inertia[{k}]"),
+                rule: "principal inertias must be > 0 kg·m²".into(),
+                value: format!("{v}"),
+            });
         }
     }
     if !(mass.is_finite() && mass > 0.0) {
-        return Err(ModelError::Invalid { field: "mass".into(), rule: "mass must be > 0 kg".into(), value: format!("{mass}") });
+        return Err(ModelError::Invalid {
+            field: "mass".into(),
+            rule: "mass must be > 0 kg".into(),
+            value: format!("{mass}"),
+        });
     }
     let m = Model {
         bodies: vec![Body {
@@ -74,7 +93,10 @@ pub fn pendulum(mass: f64, length: f64, g: f64, inverted: bool) -> Model {
             "pivot",
             Endpoint::Body(0),
             Endpoint::Ground,
-            JointFrame { offset: Vector3::new(0.0, 0.0, -z), orientation: Matrix3::identity() },
+            JointFrame {
+                offset: Vector3::new(0.0, 0.0, -z),
+                orientation: Matrix3::identity(),
+            },
             JointFrame::identity(),
         )],
         loads: vec![],
@@ -88,7 +110,11 @@ pub fn pendulum(mass: f64, length: f64, g: f64, inverted: bool) -> Model {
 
 /// The paper's blade: 6 m steel, 0.6 m chord × 0.2 m thickness, `elements` elements.
 pub fn paper_blade(elements: usize) -> BladeParams {
-    BladeParams { length: 6.0, section: BeamSection::rectangle(0.6, 0.2, &Material::steel()), elements }
+    BladeParams {
+        length: 6.0,
+        section: BeamSection::rectangle(0.6, 0.2, &Material::steel()),
+        elements,
+    }
 }
 
 /// The paper's external loads on the flexible rotor.
@@ -111,18 +137,37 @@ impl PaperLoads {
     pub fn blade_loads(self, fraction: f64) -> BladeLoads {
         match self {
             PaperLoads::None => BladeLoads::None,
-            PaperLoads::Follower => BladeLoads::Follower { out_of_plane: PAPER_FX * fraction, in_plane: PAPER_FY * fraction },
-            PaperLoads::ConstantDirection => BladeLoads::ConstantAxial { axial: PAPER_FX * fraction },
+            PaperLoads::Follower => BladeLoads::Follower {
+                out_of_plane: PAPER_FX * fraction,
+                in_plane: PAPER_FY * fraction,
+            },
+            PaperLoads::ConstantDirection => BladeLoads::ConstantAxial {
+                axial: PAPER_FX * fraction,
+            },
         }
     }
 }
 
 /// The paper's rigid rotor (Sec. 3.2).
 pub fn paper_rigid_rotor(root: RootFreedom, speed: f64) -> Result<Model, ModelError> {
-    build_rotor(&RotorParams { root, speed, ..RotorParams::default() })
+    build_rotor(&RotorParams {
+        root,
+        speed,
+        ..RotorParams::default()
+    })
 }
 
 /// The paper's flexible rotor (Sec. 3.3) with 10 elements per blade.
-pub fn paper_flexible_rotor(root: RootFreedom, speed: f64, loads: BladeLoads) -> Result<Model, ModelError> {
-    build_rotor(&RotorParams { root, speed, loads, blade: Some(paper_blade(10)), ..RotorParams::default() })
+pub fn paper_flexible_rotor(
+    root: RootFreedom,
+    speed: f64,
+    loads: BladeLoads,
+) -> Result<Model, ModelError> {
+    build_rotor(&RotorParams {
+        root,
+        speed,
+        loads,
+        blade: Some(paper_blade(10)),
+        ..RotorParams::default()
+    })
 }

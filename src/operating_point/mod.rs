@@ -26,7 +26,10 @@ pub struct NewtonParams {
 
 impl Default for NewtonParams {
     fn default() -> Self {
-        Self { tolerance: 1e-10, max_iterations: 60 }
+        Self {
+            tolerance: 1e-10,
+            max_iterations: 60,
+        }
     }
 }
 
@@ -34,7 +37,12 @@ impl Default for NewtonParams {
 #[derive(Debug, thiserror::Error)]
 pub enum OperatingPointError {
     #[error("Newton did not converge in {iterations} iterations: residual {residual:.3e} (relative {relative:.3e}, tolerance {tolerance:.1e})")]
-    NotConverged { iterations: usize, residual: f64, relative: f64, tolerance: f64 },
+    NotConverged {
+        iterations: usize,
+        residual: f64,
+        relative: f64,
+        tolerance: f64,
+    },
     #[error("singular operating-point Jacobian: {0}")]
     Singular(String),
     #[error("{field}: a steady rotating operating point needs constant-direction loads and gravity parallel to the spin axis (perpendicular part {value:.3e})")]
@@ -75,7 +83,12 @@ pub struct OperatingPoint {
     pub released: Vec<ReleasedReaction>,
 }
 
-fn solve_dense(k: &Triplets, cq: &Triplets, r: &[f64], c: &[f64]) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
+fn solve_dense(
+    k: &Triplets,
+    cq: &Triplets,
+    r: &[f64],
+    c: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
     let mut a = Mat::<f64>::zeros(n + m, n + m);
@@ -104,7 +117,10 @@ fn solve_dense(k: &Triplets, cq: &Triplets, r: &[f64], c: &[f64]) -> Result<(Vec
             "the locked system [K Cqᵀ; Cq 0] cannot be solved (residual {rn:.2e}); a body is neither constrained nor elastically connected, or joints are redundant"
         )));
     }
-    Ok(((0..n).map(|i| x[(i, 0)]).collect(), (0..m).map(|i| x[(n + i, 0)]).collect()))
+    Ok((
+        (0..n).map(|i| x[(i, 0)]).collect(),
+        (0..m).map(|i| x[(n + i, 0)]).collect(),
+    ))
 }
 
 fn norm_inf(v: &[f64]) -> f64 {
@@ -123,7 +139,14 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
     // force scale: inertial and applied loads at the reference state
     let scale = {
         let ff = FloatingFrame::new(model, &state, true);
-        let r = residual(model, &ff, &state, &Motion::steady(model, &state), &locked, &gamma);
+        let r = residual(
+            model,
+            &ff,
+            &state,
+            &Motion::steady(model, &state),
+            &locked,
+            &gamma,
+        );
         1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
     };
     // Round-off floor of the residual evaluation: ε · (largest stiffness) · (size of
@@ -140,21 +163,34 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
         let rn = norm_inf(&r);
         let cn = norm_inf(&c);
         if !rn.is_finite() || !cn.is_finite() {
-            return Err(OperatingPointError::NonFinite(format!("residual at iteration {it}")));
+            return Err(OperatingPointError::NonFinite(format!(
+                "residual at iteration {it}"
+            )));
         }
         if rn <= params.tolerance * scale + floor && cn <= 1e-12 * xscale {
-            report = Some(NewtonReport { iterations: it, residual: rn, relative_residual: rn / scale, constraint_violation: cn });
+            report = Some(NewtonReport {
+                iterations: it,
+                residual: rn,
+                relative_residual: rn / scale,
+                constraint_violation: cn,
+            });
             break;
         }
         if it == params.max_iterations {
-            return Err(OperatingPointError::NotConverged { iterations: it, residual: rn, relative: rn / scale, tolerance: params.tolerance });
+            return Err(OperatingPointError::NotConverged {
+                iterations: it,
+                residual: rn,
+                relative: rn / scale,
+                tolerance: params.tolerance,
+            });
         }
         let (_, _, ki) = inertia::matrices(model, &ff, &state, &mo);
         let mut k = beam::consistent_tangent(model, &ff, &state);
         k.add_scaled(&ki, 1.0);
         k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
         k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
-        floor = 64.0 * f64::EPSILON * xscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
+        floor =
+            64.0 * f64::EPSILON * xscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
         let (dq, dg) = solve_dense(&k, &cq, &r, &c)?;
         state = ff.apply_increment(&state, &dq);
@@ -174,16 +210,30 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
             let val = gamma[aj_l.offset + i];
             match aj.mask.components().iter().position(|c| c == comp) {
                 Some(p) => g[aj.offset + p] = val,
-                None => released.push(ReleasedReaction { joint: aj.joint.name.clone(), component: labels[*comp].into(), value: val }),
+                None => released.push(ReleasedReaction {
+                    joint: aj.joint.name.clone(),
+                    component: labels[*comp].into(),
+                    value: val,
+                }),
             }
         }
     }
     for aj_l in locked.list.iter().skip(released_set.list.len()) {
         debug_assert!(aj_l.temporary);
         for (i, comp) in aj_l.mask.components().iter().enumerate() {
-            released.push(ReleasedReaction { joint: aj_l.joint.name.clone(), component: labels[*comp].into(), value: gamma[aj_l.offset + i] });
+            released.push(ReleasedReaction {
+                joint: aj_l.joint.name.clone(),
+                component: labels[*comp].into(),
+                value: gamma[aj_l.offset + i],
+            });
         }
     }
     let _ = DofMask::FIXED;
-    Ok(OperatingPoint { state, gamma: g, constraints: released_set, newton, released })
+    Ok(OperatingPoint {
+        state,
+        gamma: g,
+        constraints: released_set,
+        newton,
+        released,
+    })
 }

@@ -46,7 +46,7 @@ pub struct TableContext {
     pub notes: Vec<String>,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone, Debug, PartialEq)]
 pub struct Summary {
     pub rows: usize,
     pub exact: usize,
@@ -90,7 +90,14 @@ fn omega_label(r: &CaseResult) -> String {
 /// Builds the context. `source_digest` identifies the code and study files.
 pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext {
     let mut tables = vec![];
-    let mut summary = Summary { rows: 0, exact: 0, noise: 0, within: 0, deviation: 0, values: 0 };
+    let mut summary = Summary {
+        rows: 0,
+        exact: 0,
+        noise: 0,
+        within: 0,
+        deviation: 0,
+        values: 0,
+    };
     let mut tip = String::new();
     for o in outcomes {
         let number = o.spec.table.unwrap_or(0);
@@ -98,7 +105,11 @@ pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext 
         let mut rows = vec![];
         let mut notes = vec![];
         for r in &o.results {
-            let ours: Vec<c64> = r.comparison.as_ref().map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect()).unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
+            let ours: Vec<c64> = r
+                .comparison
+                .as_ref()
+                .map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect())
+                .unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
             let paper: Vec<c64> = r.paper.iter().map(|v| c(&v.0)).collect();
             let (status, class, dev) = match &r.comparison {
                 Some(cm) => {
@@ -117,11 +128,21 @@ pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext 
                         Status::Within => "near",
                         Status::Deviation => "bad",
                     };
-                    (cm.row_status.mark(), class, format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2))
+                    (
+                        cm.row_status.mark(),
+                        class,
+                        format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2),
+                    )
                 }
                 None => ("", "", String::new()),
             };
-            let has = |t: &str| if r.include.iter().any(|x| x == t) { "×" } else { "" };
+            let has = |t: &str| {
+                if r.include.iter().any(|x| x == t) {
+                    "×"
+                } else {
+                    ""
+                }
+            };
             let inputs = match r.inertia {
                 Some(j) => format!("m = 1.3 kg, J = ({}, {}, {}) kg·m²", j[0], j[1], j[2]),
                 None => r.loads.clone(),
@@ -135,8 +156,20 @@ pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext 
                 omega: omega_label(r),
                 inputs,
                 ours: format::values(&ours, 5, zero),
-                paper: r.paper.iter().map(|_| ()).next().map(|_| format::values(&paper, 5, 0.0)).unwrap_or_default(),
-                closed_form: r.closed_form.as_ref().map(|v| format::values(&v.iter().map(|x| c(&x.0)).collect::<Vec<_>>(), 5, zero)).unwrap_or_default(),
+                paper: r
+                    .paper
+                    .iter()
+                    .map(|_| ())
+                    .next()
+                    .map(|_| format::values(&paper, 5, 0.0))
+                    .unwrap_or_default(),
+                closed_form: r
+                    .closed_form
+                    .as_ref()
+                    .map(|v| {
+                        format::values(&v.iter().map(|x| c(&x.0)).collect::<Vec<_>>(), 5, zero)
+                    })
+                    .unwrap_or_default(),
                 deviation: dev,
                 status,
                 status_class: class,
@@ -183,5 +216,11 @@ pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext 
             notes,
         });
     }
-    ReportContext { version: env!("CARGO_PKG_VERSION"), source_digest, summary, tables, tip }
+    ReportContext {
+        version: env!("CARGO_PKG_VERSION"),
+        source_digest,
+        summary,
+        tables,
+        tip,
+    }
 }

@@ -18,12 +18,20 @@ pub fn real(x: f64, sig: usize) -> String {
 
 /// One complex value, with the imaginary unit; parts below `zero` print as 0.
 pub fn complex(z: c64, sig: usize, zero: f64) -> String {
-    let (re, im) = (if z.re.abs() < zero { 0.0 } else { z.re }, if z.im.abs() < zero { 0.0 } else { z.im });
+    let (re, im) = (
+        if z.re.abs() < zero { 0.0 } else { z.re },
+        if z.im.abs() < zero { 0.0 } else { z.im },
+    );
     match (re == 0.0, im == 0.0) {
         (true, true) => "0".into(),
         (false, true) => real(re, sig),
         (true, false) => format!("{}i", real(im, sig)),
-        (false, false) => format!("{} {} {}i", real(re, sig), if im < 0.0 { "−" } else { "+" }, real(im.abs(), sig)),
+        (false, false) => format!(
+            "{} {} {}i",
+            real(re, sig),
+            if im < 0.0 { "−" } else { "+" },
+            real(im.abs(), sig)
+        ),
     }
 }
 
@@ -38,12 +46,21 @@ pub fn values(vals: &[c64], sig: usize, zero: f64) -> String {
         used[i] = true;
         let z = vals[i];
         let scale = z.norm().max(zero);
-        let partner = (i + 1..vals.len()).find(|&j| !used[j] && (vals[j] + z).norm() <= 1e-9 * scale && z.norm() > zero);
+        let partner = (i + 1..vals.len())
+            .find(|&j| !used[j] && (vals[j] + z).norm() <= 1e-9 * scale && z.norm() > zero);
         match partner {
             Some(j) => {
                 used[j] = true;
-                let p = if z.re.abs() >= z.im.abs() { c64::new(z.re.abs(), 0.0) } else { c64::new(0.0, z.im.abs()) };
-                let p = if z.re.abs() > zero && z.im.abs() > zero { c64::new(z.re.abs(), z.im.abs()) } else { p };
+                let p = if z.re.abs() >= z.im.abs() {
+                    c64::new(z.re.abs(), 0.0)
+                } else {
+                    c64::new(0.0, z.im.abs())
+                };
+                let p = if z.re.abs() > zero && z.im.abs() > zero {
+                    c64::new(z.re.abs(), z.im.abs())
+                } else {
+                    p
+                };
                 parts.push(format!("±{}", complex(p, sig, zero)));
             }
             None => parts.push(complex(z, sig, zero)),
@@ -60,8 +77,14 @@ mod tests {
     fn formats_pairs_and_noise() {
         let v = [c64::new(0.0, -3.788_897), c64::new(0.0, 3.788_897)];
         assert_eq!(values(&v, 5, 1e-12), "±3.7889i");
-        assert_eq!(values(&[c64::new(-1.7499, 0.0), c64::new(1.7499, 0.0)], 5, 1e-12), "±1.7499");
-        assert_eq!(values(&[c64::new(0.0, 0.0), c64::new(-2.2e-4, 0.0)], 3, 1e-12), "0, −2.20e−4");
+        assert_eq!(
+            values(&[c64::new(-1.7499, 0.0), c64::new(1.7499, 0.0)], 5, 1e-12),
+            "±1.7499"
+        );
+        assert_eq!(
+            values(&[c64::new(0.0, 0.0), c64::new(-2.2e-4, 0.0)], 3, 1e-12),
+            "0, −2.20e−4"
+        );
         assert_eq!(real(3.14159265, 6), "3.14159");
     }
 }

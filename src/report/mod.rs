@@ -3,5 +3,6 @@
 //! figures/*.svg}`. This layer knows no physics.
 pub mod context;
 pub mod format;
+pub mod generate;
 pub mod plots;
 pub mod render;

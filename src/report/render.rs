@@ -25,8 +25,12 @@ pub fn render(ctx: &ReportContext) -> Result<(String, String), RenderError> {
     env.add_template("report.md", MD)?;
     env.add_template("index.html", HTML)?;
     let value = minijinja::Value::from(minijinja::value::Serde(ctx));
-    let md = env.get_template("report.md")?.render(minijinja::context! { r => value.clone() })?;
-    let html = env.get_template("index.html")?.render(minijinja::context! { r => value, css => CSS })?;
+    let md = env
+        .get_template("report.md")?
+        .render(minijinja::context! { r => value.clone() })?;
+    let html = env
+        .get_template("index.html")?
+        .render(minijinja::context! { r => value, css => CSS })?;
     Ok((md, html))
 }
 
@@ -40,9 +44,16 @@ pub fn table_figure(o: &StudyOutcome) -> Result<String, RenderError> {
         paper.extend(r.paper.iter().map(|v| (v.0[0], v.0[1])));
     }
     let series = vec![
-        Series::new("computed", ours).with_marker(Some(Marker::Circle)).with_color(0),
-        Series::new("paper", paper).with_marker(Some(Marker::Cross)).with_color(1),
+        Series::new("computed", ours)
+            .with_marker(Some(Marker::Circle))
+            .with_color(0),
+        Series::new("paper", paper)
+            .with_marker(Some(Marker::Cross))
+            .with_color(1),
     ];
-    let title = format!("Table {} — free rotation eigenvalues", o.spec.table.unwrap_or(0));
+    let title = format!(
+        "Table {} — free rotation eigenvalues",
+        o.spec.table.unwrap_or(0)
+    );
     Ok(complex_plane(&PlotStyle::default(), &title, &series)?)
 }

@@ -53,7 +53,15 @@ pub enum SectionSpec {
     Rectangle { chord: f64, thickness: f64 },
     /// Explicit properties: EA [N], GJ [N·m²], EI_flap (out of plane) and EI_edge (in
     /// plane) [N·m²], ρA [kg/m], rotary inertias per length ρI_flap, ρI_edge [kg·m].
-    Explicit { ea: f64, gj: f64, ei_flap: f64, ei_edge: f64, rho_a: f64, rho_i_flap: f64, rho_i_edge: f64 },
+    Explicit {
+        ea: f64,
+        gj: f64,
+        ei_flap: f64,
+        ei_edge: f64,
+        rho_a: f64,
+        rho_i_flap: f64,
+        rho_i_edge: f64,
+    },
 }
 
 /// A blade: straight, uniform.
@@ -89,9 +97,18 @@ pub enum LoadSpec {
     None,
     /// Follower forces [N per blade]: `out_of_plane` (rotor-axis direction at rest) and
     /// `in_plane` (torque direction). `fraction` scales both (default 1).
-    Follower { out_of_plane: f64, in_plane: f64, #[serde(default = "one")] fraction: f64 },
+    Follower {
+        out_of_plane: f64,
+        in_plane: f64,
+        #[serde(default = "one")]
+        fraction: f64,
+    },
     /// Constant-direction force along the rotor axis [N per blade].
-    ConstantDirection { axial: f64, #[serde(default = "one")] fraction: f64 },
+    ConstantDirection {
+        axial: f64,
+        #[serde(default = "one")]
+        fraction: f64,
+    },
 }
 
 fn one() -> f64 {
@@ -212,17 +229,29 @@ fn merge(base: &toml::Table, over: &toml::Table) -> toml::Table {
 impl StudySpec {
     /// Parses a study file's text; `path` names it in errors.
     pub fn parse(text: &str, path: &str) -> Result<Self, StudyError> {
-        let s: StudySpec = toml::from_str(text).map_err(|e| StudyError::Parse { path: path.into(), message: e.to_string() })?;
+        let s: StudySpec = toml::from_str(text).map_err(|e| StudyError::Parse {
+            path: path.into(),
+            message: e.to_string(),
+        })?;
         if s.cases.is_empty() {
-            return Err(StudyError::Invalid { field: "case".into(), rule: "a study needs at least one [[case]]".into() });
+            return Err(StudyError::Invalid {
+                field: "case".into(),
+                rule: "a study needs at least one [[case]]".into(),
+            });
         }
         for (i, c) in s.cases.iter().enumerate() {
             s.case_model(i).map_err(|e| match e {
-                StudyError::Parse { message, .. } => StudyError::Parse { path: format!("{path}: case[{i}].model"), message },
+                StudyError::Parse { message, .. } => StudyError::Parse {
+                    path: format!("{path}: case[{i}].model"),
+                    message,
+                },
                 other => other,
             })?;
             if let Some(p) = &c.paper {
-                super::paper_value::parse(p).map_err(|e| StudyError::Invalid { field: format!("case[{i}].paper"), rule: e.to_string() })?;
+                super::paper_value::parse(p).map_err(|e| StudyError::Invalid {
+                    field: format!("case[{i}].paper"),
+                    rule: e.to_string(),
+                })?;
             }
         }
         Ok(s)
@@ -234,7 +263,12 @@ impl StudySpec {
             Some(o) => merge(&self.model, o),
             None => self.model.clone(),
         };
-        toml::Value::Table(t).try_into().map_err(|e: toml::de::Error| StudyError::Parse { path: "model".into(), message: e.to_string() })
+        toml::Value::Table(t)
+            .try_into()
+            .map_err(|e: toml::de::Error| StudyError::Parse {
+                path: "model".into(),
+                message: e.to_string(),
+            })
     }
 }
 
@@ -242,43 +276,92 @@ impl ModelSpec {
     /// Rotor speed [rad/s] (rigid body: magnitude of the spin).
     pub fn speed(&self) -> Result<f64, StudyError> {
         match self {
-            ModelSpec::RigidBody { spin, .. } => Ok((spin[0] * spin[0] + spin[1] * spin[1] + spin[2] * spin[2]).sqrt()),
-            ModelSpec::Rotor { speed, speed_rpm, .. } => match (speed, speed_rpm) {
+            ModelSpec::RigidBody { spin, .. } => {
+                Ok((spin[0] * spin[0] + spin[1] * spin[1] + spin[2] * spin[2]).sqrt())
+            }
+            ModelSpec::Rotor {
+                speed, speed_rpm, ..
+            } => match (speed, speed_rpm) {
                 (Some(s), None) => Ok(*s),
                 (None, Some(r)) => Ok(r * std::f64::consts::PI / 30.0),
-                (None, None) => Err(StudyError::Invalid { field: "model.speed".into(), rule: "give the rotor speed as `speed` [rad/s] or `speed_rpm` [rpm]".into() }),
-                (Some(_), Some(_)) => Err(StudyError::Invalid { field: "model.speed".into(), rule: "give only one of `speed` [rad/s] and `speed_rpm` [rpm]".into() }),
+                (None, None) => Err(StudyError::Invalid {
+                    field: "model.speed".into(),
+                    rule: "give the rotor speed as `speed` [rad/s] or `speed_rpm` [rpm]".into(),
+                }),
+                (Some(_), Some(_)) => Err(StudyError::Invalid {
+                    field: "model.speed".into(),
+                    rule: "give only one of `speed` [rad/s] and `speed_rpm` [rpm]".into(),
+                }),
             },
         }
     }
 
     /// Rotor parameters of a rotor spec.
     pub fn rotor_params(&self) -> Result<Option<RotorParams>, StudyError> {
-        let ModelSpec::Rotor { blades, hub, bearing, bearing_radius, blade, root, loads, .. } = self else {
+        let ModelSpec::Rotor {
+            blades,
+            hub,
+            bearing,
+            bearing_radius,
+            blade,
+            root,
+            loads,
+            ..
+        } = self
+        else {
             return Ok(None);
         };
         let blade = match blade {
             None => None,
             Some(b) => {
                 let m = &b.material;
-                let bad = |f: &str, r: &str| StudyError::Invalid { field: format!("model.blade.{f}"), rule: r.into() };
+                let bad = |f: &str, r: &str| StudyError::Invalid {
+                    field: format!("model.blade.{f}"),
+                    rule: r.into(),
+                };
                 if !(m.young.is_finite() && m.young > 0.0) {
-                    return Err(bad("material.young", &format!("Young's modulus must be > 0 Pa, got {}", m.young)));
+                    return Err(bad(
+                        "material.young",
+                        &format!("Young's modulus must be > 0 Pa, got {}", m.young),
+                    ));
                 }
                 if !(m.poisson > -1.0 && m.poisson < 0.5) {
-                    return Err(bad("material.poisson", &format!("Poisson's ratio must be in (−1, 0.5), got {}", m.poisson)));
+                    return Err(bad(
+                        "material.poisson",
+                        &format!("Poisson's ratio must be in (−1, 0.5), got {}", m.poisson),
+                    ));
                 }
                 if !(m.density.is_finite() && m.density > 0.0) {
-                    return Err(bad("material.density", &format!("density must be > 0 kg/m³, got {}", m.density)));
+                    return Err(bad(
+                        "material.density",
+                        &format!("density must be > 0 kg/m³, got {}", m.density),
+                    ));
                 }
                 let section = match &b.section {
                     SectionSpec::Rectangle { chord, thickness } => {
-                        if !(chord.is_finite() && *chord > 0.0 && thickness.is_finite() && *thickness > 0.0) {
-                            return Err(bad("section", &format!("chord and thickness must be > 0 m, got {chord} × {thickness}")));
+                        if !(chord.is_finite()
+                            && *chord > 0.0
+                            && thickness.is_finite()
+                            && *thickness > 0.0)
+                        {
+                            return Err(bad(
+                                "section",
+                                &format!(
+                                    "chord and thickness must be > 0 m, got {chord} × {thickness}"
+                                ),
+                            ));
                         }
                         BeamSection::rectangle(*chord, *thickness, m)
                     }
-                    SectionSpec::Explicit { ea, gj, ei_flap, ei_edge, rho_a, rho_i_flap, rho_i_edge } => BeamSection {
+                    SectionSpec::Explicit {
+                        ea,
+                        gj,
+                        ei_flap,
+                        ei_edge,
+                        rho_a,
+                        rho_i_flap,
+                        rho_i_edge,
+                    } => BeamSection {
                         ea: *ea,
                         gj: *gj,
                         ei_y: *ei_flap,
@@ -286,16 +369,33 @@ impl ModelSpec {
                         rho_a: *rho_a,
                         rho_iy: *rho_i_flap,
                         rho_iz: *rho_i_edge,
-                        polar_gyration2: if *rho_a > 0.0 { (rho_i_flap + rho_i_edge) / rho_a } else { 0.0 },
+                        polar_gyration2: if *rho_a > 0.0 {
+                            (rho_i_flap + rho_i_edge) / rho_a
+                        } else {
+                            0.0
+                        },
                     },
                 };
-                Some(BladeParams { length: b.length, section, elements: b.elements })
+                Some(BladeParams {
+                    length: b.length,
+                    section,
+                    elements: b.elements,
+                })
             }
         };
         let loads = match loads {
             LoadSpec::None => BladeLoads::None,
-            LoadSpec::Follower { out_of_plane, in_plane, fraction } => BladeLoads::Follower { out_of_plane: out_of_plane * fraction, in_plane: in_plane * fraction },
-            LoadSpec::ConstantDirection { axial, fraction } => BladeLoads::ConstantAxial { axial: axial * fraction },
+            LoadSpec::Follower {
+                out_of_plane,
+                in_plane,
+                fraction,
+            } => BladeLoads::Follower {
+                out_of_plane: out_of_plane * fraction,
+                in_plane: in_plane * fraction,
+            },
+            LoadSpec::ConstantDirection { axial, fraction } => BladeLoads::ConstantAxial {
+                axial: axial * fraction,
+            },
         };
         Ok(Some(RotorParams {
             blades: *blades,

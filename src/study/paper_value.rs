@@ -27,24 +27,53 @@ pub fn parse(text: &str) -> Result<Vec<Printed>, ParseError> {
         if t.is_empty() {
             return Err(ParseError { token: tok.into() });
         }
-        let (pm, rest) = if let Some(r) = t.strip_prefix('±') { (true, r.to_string()) } else { (false, t.clone()) };
-        let (imag, rest) = if let Some(r) = rest.strip_suffix('i') { (true, r.to_string()) } else { (false, rest) };
-        let (neg, body) = if let Some(r) = rest.strip_prefix('-') { (true, r.to_string()) } else { (false, rest) };
+        let (pm, rest) = if let Some(r) = t.strip_prefix('±') {
+            (true, r.to_string())
+        } else {
+            (false, t.clone())
+        };
+        let (imag, rest) = if let Some(r) = rest.strip_suffix('i') {
+            (true, r.to_string())
+        } else {
+            (false, rest)
+        };
+        let (neg, body) = if let Some(r) = rest.strip_prefix('-') {
+            (true, r.to_string())
+        } else {
+            (false, rest)
+        };
         let (mag, half) = if body == "π" || body == "pi" {
             (std::f64::consts::PI, 0.0)
         } else {
             let v: f64 = body.parse().map_err(|_| ParseError { token: tok.into() })?;
             let decimals = body.split('.').nth(1).map(|d| d.len()).unwrap_or(0);
-            let half = if v == 0.0 { 0.0 } else { 0.5 * 10f64.powi(-(decimals as i32)) };
+            let half = if v == 0.0 {
+                0.0
+            } else {
+                0.5 * 10f64.powi(-(decimals as i32))
+            };
             (v, half)
         };
         let v = if neg { -mag } else { mag };
-        let z = if imag { c64::new(0.0, v) } else { c64::new(v, 0.0) };
-        if pm {
-            out.push(Printed { value: -z, half_ulp: half });
-            out.push(Printed { value: z, half_ulp: half });
+        let z = if imag {
+            c64::new(0.0, v)
         } else {
-            out.push(Printed { value: z, half_ulp: half });
+            c64::new(v, 0.0)
+        };
+        if pm {
+            out.push(Printed {
+                value: -z,
+                half_ulp: half,
+            });
+            out.push(Printed {
+                value: z,
+                half_ulp: half,
+            });
+        } else {
+            out.push(Printed {
+                value: z,
+                half_ulp: half,
+            });
         }
     }
     Ok(out)

@@ -60,7 +60,9 @@ pub fn compare(ours: &[c64], paper: &[Printed], tol: &Tolerance) -> Comparison {
     let mut idx: Vec<usize> = (0..ours.len()).collect();
     let mut best: Option<(f64, Vec<usize>)> = None;
     permute(&mut idx, 0, &mut |perm| {
-        let cost: f64 = (0..n).map(|i| (ours[perm[i]] - paper[i].value).norm()).sum();
+        let cost: f64 = (0..n)
+            .map(|i| (ours[perm[i]] - paper[i].value).norm())
+            .sum();
         if best.as_ref().is_none_or(|b| cost < b.0 - 1e-15) {
             best = Some((cost, perm[..n].to_vec()));
         }
@@ -97,7 +99,12 @@ pub fn compare(ours: &[c64], paper: &[Printed], tol: &Tolerance) -> Comparison {
         status.push(Status::Deviation);
     }
     let row_status = status.iter().copied().max().unwrap_or(Status::Deviation);
-    Comparison { matched, deviation, status, row_status }
+    Comparison {
+        matched,
+        deviation,
+        status,
+        row_status,
+    }
 }
 
 fn permute(v: &mut Vec<usize>, k: usize, f: &mut dyn FnMut(&[usize])) {

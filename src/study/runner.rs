@@ -45,7 +45,13 @@ pub struct AnalysisOptions {
 
 impl Default for AnalysisOptions {
     fn default() -> Self {
-        Self { linearize: LinearizeOptions::default(), newton: NewtonParams::default(), mbc: true, qz_max_size: 0, coupling_tol: 1e-13 }
+        Self {
+            linearize: LinearizeOptions::default(),
+            newton: NewtonParams::default(),
+            mbc: true,
+            qz_max_size: 0,
+            coupling_tol: 1e-13,
+        }
     }
 }
 
@@ -74,11 +80,20 @@ pub fn rigid_dofs(model: &Model) -> usize {
 }
 
 /// Runs the pipeline on a model with the given included terms.
-pub fn analyze(model: &Model, include: &Include, opts: &AnalysisOptions) -> Result<Analysis, AnalysisError> {
+pub fn analyze(
+    model: &Model,
+    include: &Include,
+    opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
     model.validate()?;
     let op = solve(model, &opts.newton)?;
     let terms = linearize(model, &op, &opts.linearize);
-    let mut so = SecondOrder { mass: terms.mass.clone(), damping: terms.damping(include), stiffness: terms.stiffness(include), cq: terms.cq.clone() };
+    let mut so = SecondOrder {
+        mass: terms.mass.clone(),
+        damping: terms.damping(include),
+        stiffness: terms.stiffness(include),
+        cq: terms.cq.clone(),
+    };
     if opts.mbc && model.blade_count >= 3 && opts.linearize.blade_frames {
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
@@ -96,18 +111,39 @@ pub fn analyze(model: &Model, include: &Include, opts: &AnalysisOptions) -> Resu
         if all.is_empty() {
             None
         } else {
-            Some(fr.iter().map(|l| all.iter().map(|q| (q - l).norm()).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max))
+            Some(
+                fr.iter()
+                    .map(|l| {
+                        all.iter()
+                            .map(|q| (q - l).norm())
+                            .fold(f64::INFINITY, f64::min)
+                    })
+                    .fold(0.0, f64::max),
+            )
         }
     } else {
         None
     };
-    Ok(Analysis { op, terms, spectrum, blocks, free_rotation: fr, rigid_dofs: d, qz_deviation })
+    Ok(Analysis {
+        op,
+        terms,
+        spectrum,
+        blocks,
+        free_rotation: fr,
+        rigid_dofs: d,
+        qz_deviation,
+    })
 }
 
 /// Builds the model of a spec.
 pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
     match spec {
-        ModelSpec::RigidBody { mass, inertia, spin, freedom } => Ok(rigid_body(*mass, *inertia, Vector3::from(*spin), *freedom)?),
+        ModelSpec::RigidBody {
+            mass,
+            inertia,
+            spin,
+            freedom,
+        } => Ok(rigid_body(*mass, *inertia, Vector3::from(*spin), *freedom)?),
         ModelSpec::Rotor { .. } => {
             let p = spec.rotor_params()?.expect("rotor spec");
             Ok(crate::model::rotor::build_rotor(&p)?)
@@ -117,15 +153,31 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
 
 /// Tip deflection of blade 1 at the operating point, in its blade frame.
 pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflection> {
-    let tip = model.bodies.iter().enumerate().filter(|(_, b)| b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode).map(|(k, _)| k).last()?;
+    let tip = model
+        .bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| {
+            b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
+        })
+        .map(|(k, _)| k)
+        .last()?;
     let d = op.state.x[tip] - model.bodies[tip].position;
     let frame = model.bodies[tip].orientation;
     let local = frame.transpose() * d;
-    Some(TipDeflection { out_of_plane: local.z, in_plane: local.y, radial: local.x })
+    Some(TipDeflection {
+        out_of_plane: local.z,
+        in_plane: local.y,
+        radial: local.x,
+    })
 }
 
 /// Runs one case of a study.
-pub fn run_case(study: &StudySpec, index: usize, opts: &AnalysisOptions) -> Result<CaseResult, AnalysisError> {
+pub fn run_case(
+    study: &StudySpec,
+    index: usize,
+    opts: &AnalysisOptions,
+) -> Result<CaseResult, AnalysisError> {
     let case: &CaseSpec = &study.cases[index];
     let spec = study.case_model(index)?;
     let model = build_model(&spec)?;
@@ -135,12 +187,24 @@ pub fn run_case(study: &StudySpec, index: usize, opts: &AnalysisOptions) -> Resu
     let a = analyze(&model, &include, &o)?;
     let values = listed(&a.free_rotation, case.listed);
     let paper = match &case.paper {
-        Some(p) => Some(super::paper_value::parse(p).map_err(|e| StudyError::Invalid { field: format!("case[{index}].paper"), rule: e.to_string() })?),
+        Some(p) => Some(
+            super::paper_value::parse(p).map_err(|e| StudyError::Invalid {
+                field: format!("case[{index}].paper"),
+                rule: e.to_string(),
+            })?,
+        ),
         None => None,
     };
-    let cmp = paper.as_ref().map(|p| compare(&values, p, &study.tolerance));
+    let cmp = paper
+        .as_ref()
+        .map(|p| compare(&values, p, &study.tolerance));
     let (model_kind, free, inertia, omega) = match &spec {
-        ModelSpec::RigidBody { inertia, spin, freedom, .. } => (
+        ModelSpec::RigidBody {
+            inertia,
+            spin,
+            freedom,
+            ..
+        } => (
             "rigid-body",
             match freedom {
                 crate::model::samples::BodyFreedom::Free => "three-axes",
@@ -150,7 +214,11 @@ pub fn run_case(study: &StudySpec, index: usize, opts: &AnalysisOptions) -> Resu
             *spin,
         ),
         ModelSpec::Rotor { blade, root, .. } => (
-            if blade.is_some() { "flexible-rotor" } else { "rigid-rotor" },
+            if blade.is_some() {
+                "flexible-rotor"
+            } else {
+                "rigid-rotor"
+            },
             match root {
                 crate::model::rotor::RootFreedom::ThreeAxes => "three-axes",
                 crate::model::rotor::RootFreedom::XAxis => "x-axis",
@@ -164,7 +232,12 @@ pub fn run_case(study: &StudySpec, index: usize, opts: &AnalysisOptions) -> Resu
         _ => "none",
     };
     let closed_form = match &spec {
-        ModelSpec::RigidBody { inertia, spin, freedom: crate::model::samples::BodyFreedom::Free, .. } => Some(euler_closed_form(inertia, spin)),
+        ModelSpec::RigidBody {
+            inertia,
+            spin,
+            freedom: crate::model::samples::BodyFreedom::Free,
+            ..
+        } => Some(euler_closed_form(inertia, spin)),
         _ => None,
     };
     let max_residual = a.spectrum.residuals.iter().copied().fold(0.0, f64::max);
@@ -178,7 +251,10 @@ pub fn run_case(study: &StudySpec, index: usize, opts: &AnalysisOptions) -> Resu
         omega,
         inertia,
         eigenvalues: values.iter().map(Complex2::from).collect(),
-        paper: paper.as_ref().map(|p| p.iter().map(|v| Complex2::from(&v.value)).collect()).unwrap_or_default(),
+        paper: paper
+            .as_ref()
+            .map(|p| p.iter().map(|v| Complex2::from(&v.value)).collect())
+            .unwrap_or_default(),
         free_rotation: a.free_rotation.iter().map(Complex2::from).collect(),
         closed_form: closed_form.map(|v| v.iter().map(Complex2::from).collect()),
         comparison: cmp,
@@ -200,14 +276,25 @@ pub fn run_case(study: &StudySpec, index: usize, opts: &AnalysisOptions) -> Resu
 /// `λ² = −ω² (J_k − J_a)(J_k − J_b)/(J_a J_b)` (Euler's equations, body frame),
 /// returned as the non-trivial pair; the other ten of the 12 eigenvalues are zero.
 pub fn euler_closed_form(j: &[f64; 3], w: &[f64; 3]) -> Vec<c64> {
-    let k = (0..3).max_by(|&a, &b| w[a].abs().total_cmp(&w[b].abs())).unwrap_or(0);
+    let k = (0..3)
+        .max_by(|&a, &b| w[a].abs().total_cmp(&w[b].abs()))
+        .unwrap_or(0);
     let (a, b) = ((k + 1) % 3, (k + 2) % 3);
     let l2 = -w[k] * w[k] * (j[k] - j[a]) * (j[k] - j[b]) / (j[a] * j[b]);
-    let l = if l2 >= 0.0 { c64::new(l2.sqrt(), 0.0) } else { c64::new(0.0, (-l2).sqrt()) };
+    let l = if l2 >= 0.0 {
+        c64::new(l2.sqrt(), 0.0)
+    } else {
+        c64::new(0.0, (-l2).sqrt())
+    };
     vec![-l, l]
 }
 
 /// Runs every case of a study, in order.
-pub fn run_study(study: &StudySpec, opts: &AnalysisOptions) -> Result<Vec<CaseResult>, AnalysisError> {
-    (0..study.cases.len()).map(|i| run_case(study, i, opts)).collect()
+pub fn run_study(
+    study: &StudySpec,
+    opts: &AnalysisOptions,
+) -> Result<Vec<CaseResult>, AnalysisError> {
+    (0..study.cases.len())
+        .map(|i| run_case(study, i, opts))
+        .collect()
 }

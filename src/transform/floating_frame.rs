@@ -36,7 +36,10 @@ pub struct State {
 impl State {
     /// The model's reference configuration.
     pub fn reference(model: &Model) -> Self {
-        Self { x: model.bodies.iter().map(|b| b.position).collect(), r: model.bodies.iter().map(|b| b.orientation).collect() }
+        Self {
+            x: model.bodies.iter().map(|b| b.position).collect(),
+            r: model.bodies.iter().map(|b| b.orientation).collect(),
+        }
     }
 }
 
@@ -91,7 +94,11 @@ impl FloatingFrame {
                     };
                     let p = rh.transpose() * (state.x[k] - xh);
                     BodyMap {
-                        x_blocks: vec![(6 * hub, Matrix3::identity()), (6 * hub + 3, -(rh * skew(&p))), (6 * k, rh * psi)],
+                        x_blocks: vec![
+                            (6 * hub, Matrix3::identity()),
+                            (6 * hub + 3, -(rh * skew(&p))),
+                            (6 * k, rh * psi),
+                        ],
                         rot_col: 6 * k + 3,
                         blade_rot: psi,
                         rel_pos: p,
@@ -100,7 +107,11 @@ impl FloatingFrame {
                 }
             })
             .collect();
-        Self { hub, hub_rot: rh, maps }
+        Self {
+            hub,
+            hub_rot: rh,
+            maps,
+        }
     }
 
     /// Dense `B` (6·bodies.len() × cols.len()) of a group of bodies, over the sorted
@@ -134,7 +145,12 @@ impl FloatingFrame {
     }
 
     /// Scatters `Bᵀ K B` of an original-basis matrix over `bodies` into `out`.
-    pub fn project_matrix(&self, bodies: &[usize], k: &Mat<f64>, out: &mut crate::linalg::Triplets) {
+    pub fn project_matrix(
+        &self,
+        bodies: &[usize],
+        k: &Mat<f64>,
+        out: &mut crate::linalg::Triplets,
+    ) {
         let (cols, b) = self.b_dense(bodies);
         let p = b.transpose() * k * &b;
         for (i, &ci) in cols.iter().enumerate() {
@@ -162,7 +178,13 @@ impl FloatingFrame {
     }
 
     /// Row map `C_q B` of original-basis Jacobian rows over `bodies` into row `row` of `out`.
-    pub fn project_row(&self, bodies: &[usize], row_orig: &[f64], row: usize, out: &mut crate::linalg::Triplets) {
+    pub fn project_row(
+        &self,
+        bodies: &[usize],
+        row_orig: &[f64],
+        row: usize,
+        out: &mut crate::linalg::Triplets,
+    ) {
         let mut g = vec![0.0; out.ncols];
         self.project_force(bodies, row_orig, &mut g);
         for (c, v) in g.into_iter().enumerate() {

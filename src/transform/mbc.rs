@@ -54,7 +54,12 @@ pub enum MbcError {
     #[error("MBC needs N ≥ 3 blades, got {0}")]
     TooFewBlades(usize),
     #[error("blades are not alike: blade {blade} has {got} {what}, blade 1 has {expected}")]
-    Anisotropic { blade: usize, what: &'static str, got: usize, expected: usize },
+    Anisotropic {
+        blade: usize,
+        what: &'static str,
+        got: usize,
+        expected: usize,
+    },
 }
 
 /// The harmonics of an N-bladed rotor, in MBC coordinate order.
@@ -148,7 +153,12 @@ impl Mbc {
         }
         for (i, g) in groups.iter().enumerate() {
             if g.len() != groups[0].len() {
-                return Err(MbcError::Anisotropic { blade: i + 1, what: "DOFs", got: g.len(), expected: groups[0].len() });
+                return Err(MbcError::Anisotropic {
+                    blade: i + 1,
+                    what: "DOFs",
+                    got: g.len(),
+                    expected: groups[0].len(),
+                });
             }
         }
         let dofs = IndexTransform::build(model.dof_count(), n, &free, &groups);
@@ -168,11 +178,20 @@ impl Mbc {
         }
         for (i, g) in rgroups.iter().enumerate() {
             if g.len() != rgroups[0].len() {
-                return Err(MbcError::Anisotropic { blade: i + 1, what: "constraint rows", got: g.len(), expected: rgroups[0].len() });
+                return Err(MbcError::Anisotropic {
+                    blade: i + 1,
+                    what: "constraint rows",
+                    got: g.len(),
+                    expected: rgroups[0].len(),
+                });
             }
         }
         let multipliers = IndexTransform::build(cons.count, n, &rfree, &rgroups);
-        Ok(Self { blades: n, dofs, multipliers })
+        Ok(Self {
+            blades: n,
+            dofs,
+            multipliers,
+        })
     }
 
     /// `(TᵀMT, TᵀRT, TᵀKT, T_γᵀ C_q T)`.
@@ -210,7 +229,9 @@ mod tests {
             assert_eq!(hs.len(), n);
             for a in &hs {
                 for b in &hs {
-                    let dot: f64 = (0..n).map(|i| coefficient(*a, i, n) * coefficient(*b, i, n)).sum();
+                    let dot: f64 = (0..n)
+                        .map(|i| coefficient(*a, i, n) * coefficient(*b, i, n))
+                        .sum();
                     let expect = if a == b { 1.0 } else { 0.0 };
                     assert!((dot - expect).abs() < 1e-14, "n={n} {a:?} {b:?} {dot}");
                 }

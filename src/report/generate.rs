@@ -1,0 +1,187 @@
+//! Report generation: runs every paper study in `studies/` and writes
+//! `{index.html, report.md, results.json, figures/}` (pure functions of the code and
+//! the study files) plus `timing.json` (run-dependent).
+
+use super::context::{build, StudyOutcome};
+use super::render::{render, table_figure, RenderError};
+use crate::study::description::{StudyError, StudySpec};
+use crate::study::runner::{run_case, AnalysisError, AnalysisOptions};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Errors of report generation.
+#[derive(Debug, thiserror::Error)]
+pub enum GenerateError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    #[error("{file} case {case}: {source}")]
+    Analysis {
+        file: String,
+        case: usize,
+        source: AnalysisError,
+    },
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error("json: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, GenerateError> {
+    r.map_err(|source| GenerateError::Io {
+        path: p.display().to_string(),
+        source,
+    })
+}
+
+/// FNV-1a digest of the files under `dirs` (paths and contents, sorted).
+pub fn source_digest(root: &Path, dirs: &[&str]) -> Result<String, GenerateError> {
+    let mut files = vec![];
+    for d in dirs {
+        let mut stack = vec![root.join(d)];
+        while let Some(p) = stack.pop() {
+            if p.is_dir() {
+                for e in io(std::fs::read_dir(&p), &p)? {
+                    stack.push(io(e, &p)?.path());
+                }
+            } else if p.exists() {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for f in files {
+        let rel = f
+            .strip_prefix(root)
+            .unwrap_or(&f)
+            .to_string_lossy()
+            .replace('\\', "/");
+        for b in rel.bytes().chain(io(std::fs::read(&f), &f)?) {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    Ok(format!("{h:016x}"))
+}
+
+/// The paper studies (`studies/table*.toml`), parsed, in file order.
+pub fn paper_studies(root: &Path) -> Result<Vec<(String, StudySpec)>, GenerateError> {
+    let dir = root.join("studies");
+    let mut files: Vec<PathBuf> = io(std::fs::read_dir(&dir), &dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "toml")
+                && p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("table"))
+        })
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| {
+            let name = format!(
+                "studies/{}",
+                f.file_name().unwrap_or_default().to_string_lossy()
+            );
+            let text = io(std::fs::read_to_string(f), f)?;
+            Ok((name.clone(), StudySpec::parse(&text, &name)?))
+        })
+        .collect()
+}
+
+/// Runs all paper studies (cases in parallel, results in file/case order).
+pub fn run_paper_studies(
+    root: &Path,
+    opts: &AnalysisOptions,
+) -> Result<(Vec<StudyOutcome>, Vec<f64>), GenerateError> {
+    let specs = paper_studies(root)?;
+    let jobs: Vec<(usize, usize)> = specs
+        .iter()
+        .enumerate()
+        .flat_map(|(s, (_, sp))| (0..sp.cases.len()).map(move |c| (s, c)))
+        .collect();
+    let results: Vec<_> = jobs
+        .par_iter()
+        .map(|&(s, c)| {
+            let t = Instant::now();
+            let r = run_case(&specs[s].1, c, opts).map_err(|source| GenerateError::Analysis {
+                file: specs[s].0.clone(),
+                case: c,
+                source,
+            });
+            (r, t.elapsed().as_secs_f64())
+        })
+        .collect();
+    let mut outcomes: Vec<StudyOutcome> = specs
+        .iter()
+        .map(|(f, s)| StudyOutcome {
+            file: f.clone(),
+            spec: s.clone(),
+            results: vec![],
+        })
+        .collect();
+    let mut times = vec![];
+    for (&(s, _), (r, t)) in jobs.iter().zip(results) {
+        outcomes[s].results.push(r?);
+        times.push(t);
+    }
+    Ok((outcomes, times))
+}
+
+/// Counts of the comparison with the paper.
+pub type Summary = super::context::Summary;
+
+/// Regenerates the whole report into `out`; returns the summary.
+pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
+    let t0 = Instant::now();
+    let opts = AnalysisOptions {
+        qz_max_size: 400,
+        ..AnalysisOptions::default()
+    };
+    let (outcomes, case_times) = run_paper_studies(root, &opts)?;
+    let t_studies = t0.elapsed().as_secs_f64();
+    io(std::fs::create_dir_all(out.join("figures")), out)?;
+    let digest = source_digest(root, &["src", "studies", "templates"])?;
+    let ctx = build(&outcomes, digest);
+    let (md, html) = render(&ctx)?;
+    let write = |name: &str, text: String| {
+        let p = out.join(name);
+        io(std::fs::write(&p, text), &p)
+    };
+    write("report.md", md)?;
+    write("index.html", html)?;
+    for o in &outcomes {
+        write(
+            &format!("figures/table{}.svg", o.spec.table.unwrap_or(0)),
+            table_figure(o)?,
+        )?;
+    }
+    let cases: Vec<_> = outcomes.iter().flat_map(|o| o.results.iter()).collect();
+    write(
+        "results.json",
+        serde_json::to_string_pretty(&serde_json::json!({ "cases": cases }))? + "\n",
+    )?;
+    let commit = std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .current_dir(root)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let timing = serde_json::json!({
+        "total_s": t0.elapsed().as_secs_f64(),
+        "studies_s": t_studies,
+        "cases": case_times.len(),
+        "case_s_max": case_times.iter().copied().fold(0.0, f64::max),
+        "git_commit": commit,
+        "threads": rayon::current_num_threads(),
+    });
+    write("timing.json", serde_json::to_string_pretty(&timing)? + "\n")?;
+    Ok(ctx.summary)
+}
