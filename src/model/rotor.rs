@@ -26,9 +26,9 @@ pub enum RootFreedom {
     XAxis,
 }
 
-/// External blade loads, per-blade totals split equally over all blade nodes
-/// (root node included).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+/// External blade loads: per-blade totals split equally over all blade nodes (root
+/// node included), or explicit per-node forces.
+#[derive(Clone, Debug, PartialEq, Default)]
 pub enum BladeLoads {
     #[default]
     None,
@@ -37,6 +37,13 @@ pub enum BladeLoads {
     Follower { out_of_plane: f64, in_plane: f64 },
     /// Constant-direction force [N] per blade along the inertial rotor axis X.
     ConstantAxial { axial: f64 },
+    /// Explicit force [N] at each blade node, root (k = 0) to tip (k = elements), the
+    /// same on every blade. Follower loads: blade-local components (span, chord, axis);
+    /// constant-direction loads: inertial components (X = rotor axis).
+    Nodal {
+        kind: LoadKind,
+        forces: Vec<[f64; 3]>,
+    },
 }
 
 /// A flexible blade: straight, uniform section.
@@ -281,8 +288,24 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             ));
             let nodes = b.elements + 1;
             let share = 1.0 / nodes as f64;
+            if let BladeLoads::Nodal { forces, .. } = &p.loads {
+                if forces.len() != nodes {
+                    return Err(ModelError::Invalid {
+                        field: "rotor.loads.per_node".into(),
+                        rule: format!("needs one force per blade node (elements + 1 = {nodes})"),
+                        value: format!("{} values", forces.len()),
+                    });
+                }
+                if let Some(v) = forces.iter().flatten().find(|v| !v.is_finite()) {
+                    return Err(ModelError::Invalid {
+                        field: "rotor.loads.per_node".into(),
+                        rule: "node forces must be finite".into(),
+                        value: format!("{v}"),
+                    });
+                }
+            }
             for k in 0..nodes {
-                match p.loads {
+                match &p.loads {
                     BladeLoads::None => {}
                     BladeLoads::Follower {
                         out_of_plane,
@@ -291,6 +314,12 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
                         body: first + k,
                         kind: LoadKind::Follower,
                         force: Vector3::new(0.0, in_plane * share, out_of_plane * share),
+                        torque: Vector3::zeros(),
+                    }),
+                    BladeLoads::Nodal { kind, forces } => loads.push(Load {
+                        body: first + k,
+                        kind: *kind,
+                        force: Vector3::from(forces[k]),
                         torque: Vector3::zeros(),
                     }),
                     BladeLoads::ConstantAxial { axial } => loads.push(Load {

@@ -49,6 +49,15 @@ pub enum OperatingPointError {
     UnsteadyLoad { field: String, value: f64 },
     #[error("non-finite value in the operating point ({0})")]
     NonFinite(String),
+    #[error("joint `{joint}` (component {component}) is redundant with or conflicts with the joints before it{context}: the first {rows} rows of the constraint Jacobian C_q have rank {rank}, so the multipliers are not unique and the descriptor pencil is singular")]
+    RedundantJoints {
+        joint: String,
+        component: String,
+        /// Extra explanation (e.g. the temporary hub lock of the operating point).
+        context: String,
+        rank: usize,
+        rows: usize,
+    },
 }
 
 /// Convergence record of the Newton solve.
@@ -127,6 +136,62 @@ fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a, b| a.max(b.abs()))
 }
 
+/// Labels of the six joint components (translations [m], rotations [rad]).
+pub const COMPONENT_LABELS: [&str; 6] = ["tx", "ty", "tz", "rx", "ry", "rz"];
+
+/// Checks that the rows of the constraint Jacobian of `cons` at `state` are linearly
+/// independent (Gram–Schmidt in joint order, relative tolerance 1e-9); the first
+/// dependent row names the joint and component that make the set redundant.
+pub fn check_independent(
+    model: &Model,
+    cons: &Constraints,
+    state: &State,
+) -> Result<(), OperatingPointError> {
+    let n = model.dof_count();
+    let ff = FloatingFrame::new(model, state, true);
+    let cq = cons.jacobian(&ff, state, n).to_dense();
+    let mut basis: Vec<Vec<f64>> = vec![];
+    for aj in &cons.list {
+        for (i, comp) in aj.mask.components().iter().enumerate() {
+            let r = aj.offset + i;
+            let mut v: Vec<f64> = (0..n).map(|j| cq[(r, j)]).collect();
+            let norm0 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !norm0.is_finite() {
+                return Err(OperatingPointError::NonFinite(format!(
+                    "constraint Jacobian of joint `{}`",
+                    aj.joint.name
+                )));
+            }
+            for _ in 0..2 {
+                for b in &basis {
+                    let d: f64 = v.iter().zip(b).map(|(x, y)| x * y).sum();
+                    for (x, y) in v.iter_mut().zip(b) {
+                        *x -= d * y;
+                    }
+                }
+            }
+            let nr = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !(nr > 1e-9 * norm0) {
+                return Err(OperatingPointError::RedundantJoints {
+                    joint: aj.joint.name.clone(),
+                    component: COMPONENT_LABELS[*comp].into(),
+                    context: if aj.temporary {
+                        " (the operating point locks the hub of a model without root joint; a joint from the hub to ground duplicates that lock)".into()
+                    } else if model.root_joint.is_some() {
+                        " (the root joint is locked while the operating point is solved)".into()
+                    } else {
+                        String::new()
+                    },
+                    rank: basis.len(),
+                    rows: basis.len() + 1,
+                });
+            }
+            basis.push(v.into_iter().map(|x| x / nr).collect());
+        }
+    }
+    Ok(())
+}
+
 /// Solves the quasi-static operating point (hub locked) and releases the root joint.
 pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, OperatingPointError> {
     if let Some((field, value)) = load::unsteady_load(model) {
@@ -135,6 +200,7 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
     let n = model.dof_count();
     let locked = Constraints::locked(model);
     let mut state = State::reference(model);
+    check_independent(model, &locked, &state)?;
     let mut gamma = vec![0.0; locked.count];
     // force scale: inertial and applied loads at the reference state
     let scale = {

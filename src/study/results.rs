@@ -144,6 +144,9 @@ pub struct CaseResult {
     pub eigenvalues: Vec<Complex2>,
     /// The paper's printed values of the row.
     pub paper: Vec<Complex2>,
+    /// A user study's reference values (`case.reference`), if any.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub reference: Vec<Complex2>,
     /// All free-rotation eigenvalues (the 2·d smallest).
     pub free_rotation: Vec<Complex2>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -165,4 +168,82 @@ pub struct CaseResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub qz_deviation: Option<f64>,
     pub formulation: String,
+    /// The sweep value of this row, for studies with a `[sweep]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepPoint>,
+    /// Every finite eigenvalue with its modal data (`study` binary only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<ModeResult>>,
+}
+
+/// The swept parameter and its value at one row.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// The `sweep.parameter` name (e.g. "speed-rpm").
+    pub parameter: String,
+    /// Its value, in the parameter's unit.
+    pub value: f64,
+}
+
+/// What a mode mainly moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeClass {
+    /// One of the 2·d smallest-magnitude eigenvalues (the free rotation mode).
+    FreeRotation,
+    /// The hub (rigid-body coordinates of the rotor) carries most of the modal mass.
+    Hub,
+    /// Dominated by the collective blade coordinates (all blades in phase).
+    Collective,
+    /// Dominated by the first cyclic pair (1c/1s), which couples to hub tilt and
+    /// in-plane hub motion.
+    Cyclic,
+    /// Dominated by reactionless blade coordinates (cyclic k ≥ 2, differential): the
+    /// blades vibrate against each other and the hub does not move.
+    BladeLocal,
+}
+
+impl ModeClass {
+    pub fn label(&self) -> &'static str {
+        match self {
+            ModeClass::FreeRotation => "free rotation",
+            ModeClass::Hub => "hub",
+            ModeClass::Collective => "collective",
+            ModeClass::Cyclic => "cyclic",
+            ModeClass::BladeLocal => "blade-local",
+        }
+    }
+}
+
+/// Fractions of a mode's kinetic-energy weight `Σ M_ii |z_i|²` by coordinate group.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Default)]
+pub struct Participation {
+    /// Hub (non-blade) coordinates.
+    pub hub: f64,
+    /// Collective blade coordinates.
+    pub collective: f64,
+    /// First cyclic pair (1c, 1s).
+    pub cyclic: f64,
+    /// Cyclic k ≥ 2 and differential coordinates.
+    pub reactionless: f64,
+}
+
+/// One finite eigenvalue of a case.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModeResult {
+    /// Index in the spectrum (sorted by |λ|).
+    pub index: usize,
+    /// Eigenvalue λ [1/s], `[re, im]`.
+    pub lambda: Complex2,
+    /// Frequency |Im λ|/2π [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio −Re λ/|λ| [−]; `null` for λ = 0.
+    pub damping_ratio: Option<f64>,
+    pub class: ModeClass,
+    /// The single MBC harmonic with the largest weight ("hub", "collective",
+    /// "cyclic 1c", "differential", …).
+    pub harmonic: String,
+    pub participation: Participation,
+    /// Residual of the eigenpair on the full pencil.
+    pub residual: f64,
 }

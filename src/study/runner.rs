@@ -2,7 +2,8 @@
 //! floating frame + MBC → pencil → eigensolver → free rotation mode.
 
 use super::description::{include_of, CaseSpec, ModelSpec, StudyError, StudySpec};
-use super::results::{compare, CaseResult, Complex2, TipDeflection};
+use super::export::PencilExport;
+use super::results::{compare, CaseResult, Complex2, SweepPoint, TipDeflection};
 use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
 use crate::eigen::modes::{free_rotation, listed, solve_blocks};
 use crate::eigen::pencil::SecondOrder;
@@ -10,7 +11,7 @@ use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
 use crate::model::samples::rigid_body;
 use crate::model::{Model, ModelError};
 use crate::operating_point::{solve, NewtonParams, OperatingPoint, OperatingPointError};
-use crate::transform::mbc::{Mbc, MbcError};
+use crate::transform::mbc::{Harmonic, Mbc, MbcError};
 use faer::c64;
 use nalgebra::Vector3;
 
@@ -27,6 +28,32 @@ pub enum AnalysisError {
     Mbc(#[from] MbcError),
     #[error("eigen: {0}")]
     Eigen(#[from] EigenError),
+    #[error("non-finite entries in the linearized matrices ({0}): the model data overflow")]
+    NonFinite(String),
+}
+
+impl AnalysisError {
+    /// The study field that most likely controls this failure, for messages.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            AnalysisError::Study(_) => None,
+            AnalysisError::Model(_) => Some("model"),
+            AnalysisError::OperatingPoint(OperatingPointError::NotConverged { .. }) => {
+                Some("solver.newton_max_iterations")
+            }
+            AnalysisError::OperatingPoint(OperatingPointError::RedundantJoints { .. }) => {
+                Some("model.joints")
+            }
+            AnalysisError::OperatingPoint(OperatingPointError::UnsteadyLoad { .. }) => {
+                Some("model.loads")
+            }
+            AnalysisError::OperatingPoint(_) => Some("model"),
+            AnalysisError::Mbc(_) => Some("solver.mbc"),
+            AnalysisError::Eigen(EigenError::SingularMass { .. }) => Some("model"),
+            AnalysisError::Eigen(_) => Some("solver"),
+            AnalysisError::NonFinite(_) => Some("model"),
+        }
+    }
 }
 
 /// Options of one analysis.
@@ -69,6 +96,10 @@ pub struct Analysis {
     pub rigid_dofs: usize,
     /// Largest distance of a free-rotation eigenvalue to the nearest QZ eigenvalue.
     pub qz_deviation: Option<f64>,
+    /// The second-order system that was solved (MBC coordinates if `harmonics` is set).
+    pub solved: SecondOrder,
+    /// Harmonic of each coordinate of `solved` when MBC was applied.
+    pub harmonics: Option<Vec<Harmonic>>,
 }
 
 /// Rigid-body DOFs of the hub left free by its root joint.
@@ -94,9 +125,21 @@ pub fn analyze(
         stiffness: terms.stiffness(include),
         cq: terms.cq.clone(),
     };
+    for (name, t) in [
+        ("M", &so.mass),
+        ("R", &so.damping),
+        ("K", &so.stiffness),
+        ("C_q", &so.cq),
+    ] {
+        if t.entries.iter().any(|e| !e.2.is_finite()) {
+            return Err(AnalysisError::NonFinite(name.into()));
+        }
+    }
+    let mut harmonics = None;
     if opts.mbc && model.blade_count >= 3 && opts.linearize.blade_frames {
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
+        harmonics = Some(mbc.dofs.harmonic.clone());
     }
     let (spectrum, blocks) = solve_blocks(&so, opts.coupling_tol)?;
     let d = rigid_dofs(model);
@@ -132,23 +175,30 @@ pub fn analyze(
         free_rotation: fr,
         rigid_dofs: d,
         qz_deviation,
+        solved: so,
+        harmonics,
     })
 }
 
 /// Builds the model of a spec.
 pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
-    match spec {
-        ModelSpec::RigidBody {
-            mass,
-            inertia,
-            spin,
-            freedom,
-        } => Ok(rigid_body(*mass, *inertia, Vector3::from(*spin), *freedom)?),
-        ModelSpec::Rotor { .. } => {
-            let p = spec.rotor_params()?.expect("rotor spec");
-            Ok(crate::model::rotor::build_rotor(&p)?)
-        }
+    let mut model = match spec {
+        ModelSpec::RigidBody(r) => rigid_body(r.mass, r.inertia, Vector3::from(r.spin), r.freedom)?,
+        ModelSpec::Rotor(_) => match spec.rotor_params()? {
+            Some(p) => crate::model::rotor::build_rotor(&p)?,
+            None => {
+                return Err(AnalysisError::Study(StudyError::Invalid {
+                    field: "model.kind".into(),
+                    rule: "not a rotor".into(),
+                }))
+            }
+        },
+    };
+    let extra = spec.extra_joints();
+    if !extra.is_empty() {
+        crate::model::extra_joint::attach(&mut model, &extra, "model.joints")?;
     }
+    Ok(model)
 }
 
 /// Tip deflection of blade 1 at the operating point, in its blade frame.
@@ -172,20 +222,78 @@ pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflectio
     })
 }
 
+/// The analysis options of a study: `base` with the study's `[solver]` overrides and
+/// its `kg_length`.
+pub fn options_for(study: &StudySpec, base: &AnalysisOptions) -> AnalysisOptions {
+    let mut o = *base;
+    let s = &study.solver;
+    if let Some(x) = s.newton_tolerance {
+        o.newton.tolerance = x;
+    }
+    if let Some(x) = s.newton_max_iterations {
+        o.newton.max_iterations = x;
+    }
+    if let Some(x) = s.mbc {
+        o.mbc = x;
+    }
+    if let Some(x) = s.qz_check_max_size {
+        o.qz_max_size = x;
+    }
+    if let Some(x) = s.coupling_tolerance {
+        o.coupling_tol = x;
+    }
+    o.linearize.kg_length = study.kg_length;
+    o
+}
+
+/// What to produce besides the results row.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PointOutputs {
+    /// Per-mode table (λ, frequency, damping ratio, class) of every finite eigenvalue.
+    pub modes: bool,
+    /// The pencil (A, E) and its row map.
+    pub pencil: bool,
+}
+
+/// One analysed case (at one sweep value).
+#[derive(Clone, Debug)]
+pub struct CaseRun {
+    pub result: CaseResult,
+    pub pencil: Option<PencilExport>,
+}
+
 /// Runs one case of a study.
 pub fn run_case(
     study: &StudySpec,
     index: usize,
     opts: &AnalysisOptions,
 ) -> Result<CaseResult, AnalysisError> {
-    let case: &CaseSpec = &study.cases[index];
-    let spec = study.case_model(index)?;
+    run_point(study, index, None, opts, PointOutputs::default()).map(|r| r.result)
+}
+
+/// Runs case `index` of a study at sweep value `sweep` (`None`: no sweep applied).
+pub fn run_point(
+    study: &StudySpec,
+    index: usize,
+    sweep: Option<f64>,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+) -> Result<CaseRun, AnalysisError> {
+    let case: &CaseSpec = study.cases.get(index).ok_or_else(|| {
+        AnalysisError::Study(StudyError::Invalid {
+            field: format!("case[{index}]"),
+            rule: format!("the study has {} cases", study.cases.len()),
+        })
+    })?;
+    let spec = study.case_model_at(index, sweep)?;
     let model = build_model(&spec)?;
     let include = include_of(&case.include);
-    let mut o = *opts;
-    o.linearize.kg_length = study.kg_length;
+    let o = options_for(study, opts);
     let a = analyze(&model, &include, &o)?;
-    let values = listed(&a.free_rotation, case.listed);
+    let values = listed(
+        &a.free_rotation,
+        case.listed.unwrap_or(a.free_rotation.len()),
+    );
     let paper = match &case.paper {
         Some(p) => Some(
             super::paper_value::parse(p).map_err(|e| StudyError::Invalid {
@@ -195,53 +303,59 @@ pub fn run_case(
         ),
         None => None,
     };
+    let reference = match &case.reference {
+        Some(r) => Some(r.printed().map_err(|e| StudyError::Invalid {
+            field: format!("case[{index}].reference"),
+            rule: e.to_string(),
+        })?),
+        None => None,
+    };
     let cmp = paper
         .as_ref()
+        .or(reference.as_ref())
         .map(|p| compare(&values, p, &study.tolerance));
     let (model_kind, free, inertia, omega) = match &spec {
-        ModelSpec::RigidBody {
-            inertia,
-            spin,
-            freedom,
-            ..
-        } => (
+        ModelSpec::RigidBody(r) => (
             "rigid-body",
-            match freedom {
+            match r.freedom {
                 crate::model::samples::BodyFreedom::Free => "three-axes",
                 crate::model::samples::BodyFreedom::XAxis => "x-axis",
             },
-            Some(*inertia),
-            *spin,
+            Some(r.inertia),
+            r.spin,
         ),
-        ModelSpec::Rotor { blade, root, .. } => (
-            if blade.is_some() {
+        ModelSpec::Rotor(r) => (
+            if r.blade.is_some() {
                 "flexible-rotor"
             } else {
                 "rigid-rotor"
             },
-            match root {
+            match r.root {
                 crate::model::rotor::RootFreedom::ThreeAxes => "three-axes",
                 crate::model::rotor::RootFreedom::XAxis => "x-axis",
             },
             None,
-            [spec.speed()?, 0.0, 0.0],
+            [spec.speed_rad_s()?, 0.0, 0.0],
         ),
     };
     let loads = match &spec {
-        ModelSpec::Rotor { loads, .. } => loads.label(),
+        ModelSpec::Rotor(r) => r.loads.label(),
         _ => "none",
     };
     let closed_form = match &spec {
-        ModelSpec::RigidBody {
-            inertia,
-            spin,
-            freedom: crate::model::samples::BodyFreedom::Free,
-            ..
-        } => Some(euler_closed_form(inertia, spin)),
+        ModelSpec::RigidBody(r) if r.freedom == crate::model::samples::BodyFreedom::Free => {
+            Some(euler_closed_form(&r.inertia, &r.spin))
+        }
         _ => None,
     };
     let max_residual = a.spectrum.residuals.iter().copied().fold(0.0, f64::max);
-    Ok(CaseResult {
+    let modes = outputs
+        .modes
+        .then(|| super::modes::classify(&a, &model));
+    let pencil = outputs
+        .pencil
+        .then(|| super::export::pencil(&model, &a, &include));
+    let result = CaseResult {
         table: study.table,
         subcase: case.subcase.clone(),
         model: model_kind.into(),
@@ -252,6 +366,10 @@ pub fn run_case(
         inertia,
         eigenvalues: values.iter().map(Complex2::from).collect(),
         paper: paper
+            .as_ref()
+            .map(|p| p.iter().map(|v| Complex2::from(&v.value)).collect())
+            .unwrap_or_default(),
+        reference: reference
             .as_ref()
             .map(|p| p.iter().map(|v| Complex2::from(&v.value)).collect())
             .unwrap_or_default(),
@@ -269,7 +387,16 @@ pub fn run_case(
         tip_deflection: tip_deflection(&model, &a.op),
         qz_deviation: a.qz_deviation,
         formulation: "paper".into(),
-    })
+        sweep: match (sweep, &study.sweep) {
+            (Some(v), Some(s)) => Some(SweepPoint {
+                parameter: s.parameter.label().into(),
+                value: v,
+            }),
+            _ => None,
+        },
+        modes,
+    };
+    Ok(CaseRun { result, pencil })
 }
 
 /// Closed form of the torque-free rigid body spinning about a principal axis k:

@@ -1,0 +1,191 @@
+//! Additional joints of a study model, between named sites of a rotor (or of a
+//! single rigid body) and ground.
+//!
+//! A site that belongs to a blade (bearing, blade root node, blade tip node) stands for
+//! that site on *every* blade: the joint is repeated once per blade, so the rotor
+//! stays isotropic and the MBC transformation still applies. Both joint frames
+//! coincide at the reference configuration (azimuth 0), so the constraints hold there
+//! by construction; whether the set of joints is redundant is checked by the
+//! operating point (rank of the constraint Jacobian).
+
+use super::joint::{Endpoint, Joint, JointFrame};
+use super::rigid_body::BodyRole;
+use super::{Model, ModelError};
+use nalgebra::Vector3;
+
+/// A place a joint can attach to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointSite {
+    /// The inertial ground.
+    #[default]
+    Ground,
+    /// The hub (the single body of a rigid-body model).
+    Hub,
+    /// The bearing of each blade.
+    Bearing,
+    /// The root node of each flexible blade.
+    BladeRoot,
+    /// The tip node of each flexible blade.
+    BladeTip,
+}
+
+impl JointSite {
+    /// The study-file spelling.
+    pub fn label(&self) -> &'static str {
+        match self {
+            JointSite::Ground => "ground",
+            JointSite::Hub => "hub",
+            JointSite::Bearing => "bearing",
+            JointSite::BladeRoot => "blade-root",
+            JointSite::BladeTip => "blade-tip",
+        }
+    }
+    /// True for sites repeated on every blade.
+    pub fn per_blade(&self) -> bool {
+        matches!(
+            self,
+            JointSite::Bearing | JointSite::BladeRoot | JointSite::BladeTip
+        )
+    }
+}
+
+/// Which relative motions an additional joint removes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointKind {
+    /// All six relative DOFs.
+    Fixed,
+    /// The three relative translations.
+    Spherical,
+    /// Translations and the rotations about the joint-frame y and z axes (the joint
+    /// frame is the local frame of `body`; its x axis is the hinge).
+    RevoluteX,
+}
+
+/// An additional joint of a study model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExtraJoint {
+    pub name: String,
+    pub body: JointSite,
+    pub to: JointSite,
+    pub kind: JointKind,
+    /// Joint origin in the local frame of `body` [m].
+    pub offset: [f64; 3],
+}
+
+fn site_body(model: &Model, site: JointSite, blade: usize) -> Option<usize> {
+    let of_blade = |role: BodyRole| {
+        model
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(move |(_, b)| b.blade == Some(blade) && b.role == role)
+            .map(|(k, _)| k)
+    };
+    match site {
+        JointSite::Ground => None,
+        JointSite::Hub => Some(model.hub),
+        JointSite::Bearing => of_blade(BodyRole::Bearing).next(),
+        JointSite::BladeRoot => of_blade(BodyRole::BeamNode).next(),
+        JointSite::BladeTip => of_blade(BodyRole::BeamNode).last(),
+    }
+}
+
+/// Adds the joints to the model (after its own joints); `field` names the list in errors.
+pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(), ModelError> {
+    for (k, j) in joints.iter().enumerate() {
+        let bad = |rule: String, value: String| ModelError::Invalid {
+            field: format!("{field}[{k}]"),
+            rule,
+            value,
+        };
+        if j.body == JointSite::Ground {
+            return Err(bad(
+                "`body` must be a body (hub, bearing, blade-root, blade-tip), not ground".into(),
+                "ground".into(),
+            ));
+        }
+        if j.body == j.to {
+            return Err(bad(
+                "`body` and `to` must be different sites".into(),
+                j.body.label().into(),
+            ));
+        }
+        if j.offset.iter().any(|v| !v.is_finite()) {
+            return Err(bad(
+                "offset must be finite".into(),
+                format!("{:?}", j.offset),
+            ));
+        }
+        let per_blade = j.body.per_blade() || j.to.per_blade();
+        let copies = if per_blade { model.blade_count } else { 1 };
+        if per_blade && copies == 0 {
+            return Err(bad(
+                format!(
+                    "sites `{}`/`{}` need a rotor with blades",
+                    j.body.label(),
+                    j.to.label()
+                ),
+                "no blades".into(),
+            ));
+        }
+        for i in 0..copies {
+            let a = site_body(model, j.body, i).ok_or_else(|| {
+                bad(
+                    format!("the model has no `{}` site", j.body.label()),
+                    j.body.label().into(),
+                )
+            })?;
+            let b = match j.to {
+                JointSite::Ground => None,
+                s => Some(site_body(model, s, i).ok_or_else(|| {
+                    bad(
+                        format!("the model has no `{}` site", s.label()),
+                        s.label().into(),
+                    )
+                })?),
+            };
+            let ba = &model.bodies[a];
+            let origin = ba.position + ba.orientation * Vector3::from(j.offset);
+            let frame_a = JointFrame {
+                offset: Vector3::from(j.offset),
+                orientation: nalgebra::Matrix3::identity(),
+            };
+            let (end_b, frame_b) = match b {
+                None => (
+                    Endpoint::Ground,
+                    JointFrame {
+                        offset: origin,
+                        orientation: ba.orientation,
+                    },
+                ),
+                Some(b) => {
+                    let bb = &model.bodies[b];
+                    let rt = bb.orientation.transpose();
+                    (
+                        Endpoint::Body(b),
+                        JointFrame {
+                            offset: rt * (origin - bb.position),
+                            orientation: rt * ba.orientation,
+                        },
+                    )
+                }
+            };
+            let name = if per_blade {
+                format!("{} {}", j.name, i + 1)
+            } else {
+                j.name.clone()
+            };
+            let make = match j.kind {
+                JointKind::Fixed => Joint::fixed,
+                JointKind::Spherical => Joint::spherical,
+                JointKind::RevoluteX => Joint::revolute,
+            };
+            model
+                .joints
+                .push(make(&name, Endpoint::Body(a), end_b, frame_a, frame_b));
+        }
+    }
+    model.validate()
+}
