@@ -3,6 +3,8 @@
 //! Data flows one way, one module per stage:
 //! study → [`model`] → [`operating_point`] → [`linearize`] → [`transform`] (floating
 //! frame, MBC) → [`eigen`] (pencil, solvers, modes) → [`study`] results → [`report`].
+// `!(x > y)` is this crate's NaN-rejecting comparison (a NaN fails every check).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 pub mod eigen;
 pub mod linalg;
 pub mod linearize;

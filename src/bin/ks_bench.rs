@@ -128,7 +128,22 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
+const HELP: &str =
+    "ks_bench — Krylov–Schur shift-and-invert benchmark on synthetic descriptor pencils
+
+USAGE: cargo run --release --bin ks_bench -- [N ...]
+
+  N        number of 6-DOF nodes of a synthetic chain (default: 10000 100000)
+  --help   this text
+
+Environment: KS_TOL (default 1e-10), KS_NCV, KS_SEED, KS_IM (imaginary part of the
+shift, default 0 → σ = 1.0), KS_SEQ (run faer sequentially).";
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{HELP}");
+        return;
+    }
     let sizes: Vec<usize> = {
         let args: Vec<usize> = std::env::args()
             .skip(1)

@@ -7,7 +7,18 @@ use rotorfrm::report::plots::{
     complex_plane, root_locus, xy_plot, Axes, Marker, PlotError, PlotStyle, Series,
 };
 
+const HELP: &str = "plots_demo — write sample figures of every plot kind
+
+USAGE: cargo run --release --bin plots_demo -- [DIR]
+
+  DIR      output directory (default: target/plots_demo in the crate root)
+  --help   this text";
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{HELP}");
+        return Ok(());
+    }
     let dir = std::env::args_os()
         .nth(1)
         .map(PathBuf::from)

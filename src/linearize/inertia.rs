@@ -133,6 +133,7 @@ pub fn matrices(
         let map = &ff.maps[k];
         let own_rot = map.rot_col;
         // Jacobians of ẍ (inertial components): lists of (column, block).
+        #[allow(clippy::type_complexity)]
         let (jacc, jvel, jpos, acc0): (
             Vec<(usize, Matrix3<f64>)>,
             Vec<(usize, Matrix3<f64>)>,
@@ -170,6 +171,7 @@ pub fn matrices(
         let sw = skew(&w);
         let sc = skew(&c);
         // Rows of F (inertial) and T (local) as functions of system columns.
+        #[allow(clippy::type_complexity)]
         let mut rows: [Vec<(usize, Matrix3<f64>, Matrix3<f64>)>; 3] = [vec![], vec![], vec![]];
         let push = |list: &mut Vec<(usize, Matrix3<f64>, Matrix3<f64>)>,
                     jac: &[(usize, Matrix3<f64>)]| {

@@ -88,7 +88,7 @@ fn site_body(model: &Model, site: JointSite, blade: usize) -> Option<usize> {
         JointSite::Hub => Some(model.hub),
         JointSite::Bearing => of_blade(BodyRole::Bearing).next(),
         JointSite::BladeRoot => of_blade(BodyRole::BeamNode).next(),
-        JointSite::BladeTip => of_blade(BodyRole::BeamNode).last(),
+        JointSite::BladeTip => of_blade(BodyRole::BeamNode).next_back(),
     }
 }
 

@@ -6,3 +6,4 @@ pub mod format;
 pub mod generate;
 pub mod plots;
 pub mod render;
+pub mod study;

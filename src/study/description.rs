@@ -235,6 +235,7 @@ pub struct RotorSpec {
 /// The model of a study.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
+#[allow(clippy::large_enum_variant)]
 pub enum ModelSpec {
     /// A single rigid body at the rotating centre.
     RigidBody(RigidBodySpec),
@@ -360,9 +361,7 @@ impl SweepParameter {
             (!(v > 0.0)).then(|| format!("{what} must be > 0 {unit}, got {v}"))
         };
         match self {
-            SweepParameter::Speed | SweepParameter::SpeedRpm | SweepParameter::LoadFraction => {
-                None
-            }
+            SweepParameter::Speed | SweepParameter::SpeedRpm | SweepParameter::LoadFraction => None,
             SweepParameter::BladeLength => positive("blade length", "m"),
             SweepParameter::BearingRadius => positive("bearing radius", "m"),
             SweepParameter::HubMass | SweepParameter::BearingMass => positive("mass", "kg"),
@@ -370,9 +369,8 @@ impl SweepParameter {
             SweepParameter::Elements => {
                 (v < 1.0).then(|| format!("elements per blade must be ≥ 1, got {v}"))
             }
-            SweepParameter::Blades => (v < 3.0).then(|| {
-                format!("number of blades must be ≥ 3 (MBC needs N ≥ 3), got {v}")
-            }),
+            SweepParameter::Blades => (v < 3.0)
+                .then(|| format!("number of blades must be ≥ 3 (MBC needs N ≥ 3), got {v}")),
         }
     }
 }
@@ -431,10 +429,7 @@ impl SweepSpec {
                 return bad(f, format!("must be a finite number, got {v}"));
             }
             if p.integer() && v.fract() != 0.0 {
-                return bad(
-                    f,
-                    format!("`{}` takes whole numbers, got {v}", p.label()),
-                );
+                return bad(f, format!("`{}` takes whole numbers, got {v}", p.label()));
             }
             if let Some(rule) = p.check(v) {
                 return bad(f, rule);
@@ -680,7 +675,11 @@ fn serde_error(e: &toml::de::Error) -> FieldError {
     let keys = shown
         .lines()
         .rev()
-        .find_map(|l| l.trim().strip_prefix("in `").and_then(|r| r.strip_suffix('`')))
+        .find_map(|l| {
+            l.trim()
+                .strip_prefix("in `")
+                .and_then(|r| r.strip_suffix('`'))
+        })
         .unwrap_or("")
         .to_string();
     let msg = e.message().trim().to_string();
@@ -957,7 +956,10 @@ impl StudySpec {
         }
         let t = &self.tolerance;
         if !(t.zero >= 0.0) {
-            return bad("tolerance.zero", format!("must be ≥ 0 [1/s], got {}", t.zero));
+            return bad(
+                "tolerance.zero",
+                format!("must be ≥ 0 [1/s], got {}", t.zero),
+            );
         }
         if !(t.relative >= 0.0) {
             return bad(
@@ -983,7 +985,7 @@ impl StudySpec {
             }
         }
         if let Some(x) = sv.coupling_tolerance {
-            if !(x >= 0.0 && x < 1.0) {
+            if !(0.0..1.0).contains(&x) {
                 return bad(
                     "solver.coupling_tolerance",
                     format!("must be in [0, 1), got {x}"),
@@ -1152,7 +1154,8 @@ impl ModelSpec {
                     );
                 }
                 let speed = self.speed()?;
-                let dofs = 6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.elements + 1)));
+                let dofs =
+                    6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.elements + 1)));
                 if let Some(b) = &r.blade {
                     validate_blade(b)?;
                 }
@@ -1299,7 +1302,10 @@ fn nodal(
         (Some(t), None) => vec![t * fraction / nodes as f64; nodes],
         (None, None) => vec![0.0; nodes],
     };
-    values.iter().map(|v| [d[0] * v, d[1] * v, d[2] * v]).collect()
+    values
+        .iter()
+        .map(|v| [d[0] * v, d[1] * v, d[2] * v])
+        .collect()
 }
 
 /// The model-level loads of a (validated) load spec, for blades with `nodes` nodes.
@@ -1379,7 +1385,10 @@ fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
         })
     };
     if !(b.length.is_finite() && b.length > 0.0) {
-        return err("length", format!("blade length must be > 0 m, got {}", b.length));
+        return err(
+            "length",
+            format!("blade length must be > 0 m, got {}", b.length),
+        );
     }
     if b.elements < 1 {
         return err(
@@ -1407,10 +1416,7 @@ fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
             if !(m.poisson > -1.0 && m.poisson < 0.5) {
                 return err(
                     "material.poisson",
-                    format!(
-                        "Poisson's ratio ν must be in (−1, 0.5), got {}",
-                        m.poisson
-                    ),
+                    format!("Poisson's ratio ν must be in (−1, 0.5), got {}", m.poisson),
                 );
             }
             if !(m.density.is_finite() && m.density > 0.0) {
@@ -1487,7 +1493,14 @@ fn validate_loads(l: &LoadSpec, blade: Option<&BladeSpec>, speed: f64) -> Result
             total,
             per_node,
             fraction,
-        } => ([*axial, None, None], direction, total, per_node, *fraction, false),
+        } => (
+            [*axial, None, None],
+            direction,
+            total,
+            per_node,
+            *fraction,
+            false,
+        ),
     };
     let Some(b) = blade else {
         return err(

@@ -211,7 +211,7 @@ pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflectio
             b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
         })
         .map(|(k, _)| k)
-        .last()?;
+        .next_back()?;
     let d = op.state.x[tip] - model.bodies[tip].position;
     let frame = model.bodies[tip].orientation;
     let local = frame.transpose() * d;
@@ -349,9 +349,7 @@ pub fn run_point(
         _ => None,
     };
     let max_residual = a.spectrum.residuals.iter().copied().fold(0.0, f64::max);
-    let modes = outputs
-        .modes
-        .then(|| super::modes::classify(&a, &model));
+    let modes = outputs.modes.then(|| super::modes::classify(&a, &model));
     let pencil = outputs
         .pencil
         .then(|| super::export::pencil(&model, &a, &include));

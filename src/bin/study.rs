@@ -1,0 +1,120 @@
+//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR]`:
+//! runs one study file and writes its results and report.
+
+use rotorfrm::report::study::{run_file, write};
+use rotorfrm::study::runner::{AnalysisOptions, PointOutputs};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const HELP: &str =
+    "study — run one study file (the model, cases and optional sweep of studies/README.md)
+
+USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR]
+
+  FILE.toml               the study file
+  --out DIR               output directory (default: study-out/<file stem>); receives
+                          results.json (the report/ row contract plus a `modes` array
+                          per row), report.md, index.html and figures/free_rotation.svg
+  --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,
+                          <row>_E.mtx (MatrixMarket coordinate) and <row>_map.json
+                          (which index is which body DOF or joint multiplier)
+  --help                  this text
+
+Exit status: 0 on success, 1 on any error (bad arguments, bad study file, failed
+analysis), with the message on standard error.";
+
+struct Args {
+    file: PathBuf,
+    out: Option<PathBuf>,
+    matrices: Option<PathBuf>,
+}
+
+fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        return Ok(None);
+    }
+    let mut file = None;
+    let mut out = None;
+    let mut matrices = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a directory")?)),
+            "--export-matrices" => {
+                matrices = Some(PathBuf::from(
+                    it.next().ok_or("--export-matrices needs a directory")?,
+                ))
+            }
+            s if s.starts_with('-') => return Err(format!("unknown option {s}")),
+            s => {
+                if file.is_some() {
+                    return Err(format!("only one study file, got a second one: {s}"));
+                }
+                file = Some(PathBuf::from(s));
+            }
+        }
+    }
+    let file = file.ok_or("missing the study file (FILE.toml)")?;
+    Ok(Some(Args {
+        file,
+        out,
+        matrices,
+    }))
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let a = match parse_args(&args) {
+        Ok(Some(a)) => a,
+        Ok(None) => {
+            println!("{HELP}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("study: error: {e}\n\n{HELP}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from("study-out").join(
+            a.file
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "study".into()),
+        )
+    });
+    let t0 = std::time::Instant::now();
+    let outputs = PointOutputs {
+        modes: true,
+        pencil: a.matrices.is_some(),
+    };
+    let result = run_file(&a.file, &AnalysisOptions::default(), outputs)
+        .and_then(|run| write(&run, &out, a.matrices.as_deref()).map(|w| (run, w)));
+    match result {
+        Ok((run, written)) => {
+            let deviations = run
+                .runs
+                .iter()
+                .filter(|(_, r)| {
+                    r.result.comparison.as_ref().is_some_and(|c| {
+                        c.row_status == rotorfrm::study::results::Status::Deviation
+                    })
+                })
+                .count();
+            eprintln!(
+                "study: {} rows of {} in {:.2} s ({} outside the reference tolerance); {} files → {}",
+                run.runs.len(),
+                a.file.display(),
+                t0.elapsed().as_secs_f64(),
+                deviations,
+                written.len(),
+                out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("study: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,435 @@
+//! The report of one user study (the `study` binary): runs every case (at every
+//! sweep value), writes `results.json` (the `report/` row contract plus a `modes`
+//! array per row), `report.md`, `index.html` and a figure, and optionally the
+//! pencils of every case.
+
+use super::format;
+use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
+use super::render::RenderError;
+use crate::study::description::{StudyError, StudySpec};
+use crate::study::results::{CaseResult, Status};
+use crate::study::runner::{run_point, AnalysisError, AnalysisOptions, CaseRun, PointOutputs};
+use faer::c64;
+use minijinja::{Environment, UndefinedBehavior};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+const MD: &str = include_str!("../../templates/study.md.j2");
+const HTML: &str = include_str!("../../templates/study.html.j2");
+const CSS: &str = include_str!("../../templates/style.css");
+
+/// Errors of a study run.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyRunError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{file}: {source}")]
+    Study {
+        file: String,
+        source: Box<StudyError>,
+    },
+    #[error("{file}: case[{case}] (\"{subcase}\"){at}: {}{source}", field.map(|f| format!("{f}: ")).unwrap_or_default())]
+    Case {
+        file: String,
+        case: usize,
+        subcase: String,
+        /// " at sweep speed = 3" or empty.
+        at: String,
+        /// The study field that controls the failure, if known.
+        field: Option<&'static str>,
+        source: Box<AnalysisError>,
+    },
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error("json: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, StudyRunError> {
+    r.map_err(|source| StudyRunError::Io {
+        path: p.display().to_string(),
+        source,
+    })
+}
+
+/// A study and the runs of its cases (case-major, then sweep order).
+#[derive(Clone, Debug)]
+pub struct StudyRun {
+    pub file: String,
+    pub spec: StudySpec,
+    /// `(case index, run)`.
+    pub runs: Vec<(usize, CaseRun)>,
+}
+
+/// Parses a study file's text (`file` names it in messages).
+pub fn parse(text: &str, file: &str) -> Result<StudySpec, StudyRunError> {
+    StudySpec::parse(text, file).map_err(|source| StudyRunError::Study {
+        file: file.into(),
+        source: Box::new(source),
+    })
+}
+
+/// Runs every case of a parsed study at every sweep value (in parallel).
+pub fn run(
+    spec: StudySpec,
+    file: &str,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+) -> Result<StudyRun, StudyRunError> {
+    let points = spec.points();
+    let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
+        .flat_map(|c| points.iter().map(move |p| (c, *p)))
+        .collect();
+    let results: Vec<Result<(usize, CaseRun), StudyRunError>> = jobs
+        .par_iter()
+        .map(|&(c, p)| {
+            run_point(&spec, c, p, opts, outputs)
+                .map(|r| (c, r))
+                .map_err(|source| StudyRunError::Case {
+                    file: file.into(),
+                    case: c,
+                    subcase: spec.cases[c].subcase.clone(),
+                    at: match (p, &spec.sweep) {
+                        (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
+                        _ => String::new(),
+                    },
+                    field: source.field(),
+                    source: Box::new(source),
+                })
+        })
+        .collect();
+    let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    Ok(StudyRun {
+        file: file.into(),
+        spec,
+        runs,
+    })
+}
+
+/// Reads, parses and runs a study file.
+pub fn run_file(
+    path: &Path,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+) -> Result<StudyRun, StudyRunError> {
+    let text = io(std::fs::read_to_string(path), path)?;
+    let file = path.display().to_string();
+    let spec = parse(&text, &file)?;
+    run(spec, &file, opts, outputs)
+}
+
+#[derive(Serialize)]
+struct ModeRow {
+    index: usize,
+    lambda: String,
+    frequency: String,
+    damping: String,
+    class: &'static str,
+    harmonic: String,
+    hub: String,
+    blades: String,
+}
+
+#[derive(Serialize)]
+struct CaseContext {
+    number: usize,
+    subcase: String,
+    sweep: String,
+    include: String,
+    omega: String,
+    loads: String,
+    listed: String,
+    reference: String,
+    deviation: String,
+    status: &'static str,
+    status_class: &'static str,
+    newton: String,
+    counts: String,
+    residual: String,
+    accuracy: String,
+    modes: Vec<ModeRow>,
+}
+
+#[derive(Serialize)]
+struct StudyContext {
+    title: String,
+    description: String,
+    file: String,
+    version: &'static str,
+    sweep: String,
+    rows: usize,
+    compared: usize,
+    deviations: usize,
+    figure: String,
+    cases: Vec<CaseContext>,
+}
+
+fn c(v: &[f64; 2]) -> c64 {
+    c64::new(v[0], v[1])
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
+    let ours: Vec<c64> = r
+        .comparison
+        .as_ref()
+        .map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect())
+        .unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
+    let refs: Vec<c64> = r
+        .paper
+        .iter()
+        .chain(r.reference.iter())
+        .map(|v| c(&v.0))
+        .collect();
+    let (status, status_class, deviation) = match &r.comparison {
+        Some(cm) => (
+            cm.row_status.mark(),
+            match cm.row_status {
+                Status::Exact | Status::Noise => "ok",
+                Status::Within => "near",
+                Status::Deviation => "bad",
+            },
+            format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2),
+        ),
+        None => ("", "", String::new()),
+    };
+    let omega = if r.model == "rigid-body" {
+        format!(
+            "({}, {}, {})",
+            format::real(r.omega[0], 5),
+            format::real(r.omega[1], 5),
+            format::real(r.omega[2], 5)
+        )
+    } else {
+        format::real(r.omega[0], 6)
+    };
+    let modes = r
+        .modes
+        .iter()
+        .flatten()
+        .map(|m| ModeRow {
+            index: m.index,
+            lambda: format::complex(c(&m.lambda.0), 6, zero),
+            frequency: format::real(m.frequency_hz, 5),
+            damping: m
+                .damping_ratio
+                .map(|d| format::real(d, 3))
+                .unwrap_or_else(|| "—".into()),
+            class: m.class.label(),
+            harmonic: m.harmonic.clone(),
+            hub: pct(m.participation.hub),
+            blades: format!(
+                "{} / {} / {}",
+                pct(m.participation.collective),
+                pct(m.participation.cyclic),
+                pct(m.participation.reactionless)
+            ),
+        })
+        .collect();
+    CaseContext {
+        number: k,
+        subcase: r.subcase.clone(),
+        sweep: r
+            .sweep
+            .as_ref()
+            .map(|s| format!("{} = {}", s.parameter, s.value))
+            .unwrap_or_default(),
+        include: r.include.join(", "),
+        omega,
+        loads: r.loads.clone(),
+        listed: format::values(&ours, 5, zero),
+        reference: if refs.is_empty() {
+            String::new()
+        } else {
+            format::values(&refs, 5, 0.0)
+        },
+        deviation,
+        status,
+        status_class,
+        newton: format!(
+            "{} it., rel. residual {}",
+            r.newton_iterations,
+            format::real(r.newton_relative_residual, 2)
+        ),
+        counts: format!("{} / {}", r.finite_eigenvalues, r.infinite_eigenvalues),
+        residual: format::real(r.max_residual, 2),
+        accuracy: format::real(r.attainable_accuracy, 2),
+        modes,
+    }
+}
+
+/// The figure of a study: free-rotation eigenvalues in the complex plane (a root
+/// locus coloured by the swept parameter for sweeps), reference values as crosses.
+pub fn figure(run: &StudyRun) -> Result<String, RenderError> {
+    let style = PlotStyle::default();
+    let refs: Vec<(f64, f64)> = run
+        .runs
+        .iter()
+        .flat_map(|(_, r)| r.result.paper.iter().chain(r.result.reference.iter()))
+        .map(|v| (v.0[0], v.0[1]))
+        .collect();
+    let overlays = if refs.is_empty() {
+        vec![]
+    } else {
+        vec![Series::new("reference", refs)
+            .with_marker(Some(Marker::Cross))
+            .with_color(1)]
+    };
+    let title = format!("{} — free rotation eigenvalues", run.spec.title);
+    match &run.spec.sweep {
+        Some(s) => {
+            let pts: Vec<(f64, f64, f64)> = run
+                .runs
+                .iter()
+                .flat_map(|(_, r)| {
+                    let v = r.result.sweep.as_ref().map_or(0.0, |p| p.value);
+                    r.result
+                        .free_rotation
+                        .iter()
+                        .map(move |z| (z.0[0], z.0[1], v))
+                })
+                .collect();
+            let unit = s.parameter.unit();
+            let label = if unit.is_empty() {
+                s.parameter.label().to_string()
+            } else {
+                format!("{} ({unit})", s.parameter.label())
+            };
+            Ok(root_locus(&style, &title, &pts, &label, &overlays)?)
+        }
+        None => {
+            let ours: Vec<(f64, f64)> = run
+                .runs
+                .iter()
+                .flat_map(|(_, r)| r.result.free_rotation.iter().map(|z| (z.0[0], z.0[1])))
+                .collect();
+            let mut series = vec![Series::new("computed", ours)
+                .with_marker(Some(Marker::Circle))
+                .with_color(0)];
+            series.extend(overlays);
+            Ok(complex_plane(&style, &title, &series)?)
+        }
+    }
+}
+
+/// Escapes a string for a Markdown table cell.
+fn md_cell(s: String) -> String {
+    s.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// `(report.md, index.html)` of a study run; `figure` is the figure's relative path.
+pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderError> {
+    let zero = 1e-12;
+    let cases: Vec<CaseContext> = run
+        .runs
+        .iter()
+        .enumerate()
+        .map(|(k, (_, r))| case_context(k, &r.result, zero))
+        .collect();
+    let compared = cases.iter().filter(|c| !c.status.is_empty()).count();
+    let deviations = cases.iter().filter(|c| c.status_class == "bad").count();
+    let ctx = StudyContext {
+        title: run.spec.title.clone(),
+        description: run.spec.description.clone(),
+        file: run.file.clone(),
+        version: env!("CARGO_PKG_VERSION"),
+        sweep: run
+            .spec
+            .sweep
+            .as_ref()
+            .map(|s| {
+                format!(
+                    "{} from {} to {} ({} values)",
+                    s.parameter.label(),
+                    format::real(s.from, 6),
+                    format::real(s.to, 6),
+                    s.count
+                )
+            })
+            .unwrap_or_default(),
+        rows: cases.len(),
+        compared,
+        deviations,
+        figure: figure.into(),
+        cases,
+    };
+    let mut env = Environment::new();
+    env.set_undefined_behavior(UndefinedBehavior::Strict);
+    env.add_filter("md", md_cell);
+    env.add_template("study.md", MD)?;
+    env.add_template("study.html", HTML)?;
+    let value = minijinja::Value::from(minijinja::value::Serde(&ctx));
+    let md = env
+        .get_template("study.md")?
+        .render(minijinja::context! { s => value.clone() })?;
+    let html = env
+        .get_template("study.html")?
+        .render(minijinja::context! { s => value, css => CSS })?;
+    Ok((md, html))
+}
+
+/// A file-name-safe short form of a label.
+fn slug(s: &str) -> String {
+    let mut out = String::new();
+    for ch in s.chars() {
+        if ch.is_ascii_alphanumeric() {
+            out.push(ch.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+        if out.len() >= 40 {
+            break;
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
+/// Writes `results.json`, `report.md`, `index.html`, `figures/free_rotation.svg` into
+/// `out`, and the pencils into `matrices` (if given). Returns the written paths.
+pub fn write(
+    run: &StudyRun,
+    out: &Path,
+    matrices: Option<&Path>,
+) -> Result<Vec<PathBuf>, StudyRunError> {
+    let mut written = vec![];
+    io(std::fs::create_dir_all(out.join("figures")), out)?;
+    let mut put = |p: PathBuf, text: String| -> Result<(), StudyRunError> {
+        io(std::fs::write(&p, text), &p)?;
+        written.push(p);
+        Ok(())
+    };
+    let cases: Vec<&CaseResult> = run.runs.iter().map(|(_, r)| &r.result).collect();
+    put(
+        out.join("results.json"),
+        serde_json::to_string_pretty(&serde_json::json!({ "cases": cases }))? + "\n",
+    )?;
+    let fig = "figures/free_rotation.svg";
+    put(out.join(fig), figure(run)?)?;
+    let (md, html) = render(run, fig)?;
+    put(out.join("report.md"), md)?;
+    put(out.join("index.html"), html)?;
+    if let Some(dir) = matrices {
+        io(std::fs::create_dir_all(dir), dir)?;
+        for (k, (case, r)) in run.runs.iter().enumerate() {
+            let Some(p) = &r.pencil else { continue };
+            let mut stem = format!("row{k:03}_case{case}_{}", slug(&r.result.subcase));
+            if let Some(s) = &r.result.sweep {
+                stem.push_str(&format!("_{}-{}", s.parameter, s.value));
+            }
+            put(dir.join(format!("{stem}_A.mtx")), p.a.clone())?;
+            put(dir.join(format!("{stem}_E.mtx")), p.e.clone())?;
+            put(
+                dir.join(format!("{stem}_map.json")),
+                serde_json::to_string_pretty(&p.map)? + "\n",
+            )?;
+        }
+    }
+    Ok(written)
+}
