@@ -27,7 +27,10 @@ pub enum StudyRunError {
         path: String,
         source: std::io::Error,
     },
-    #[error("{file}: {source}")]
+    #[error("{}", match source.as_ref() {
+        StudyError::Parse { .. } => source.to_string(),
+        other => format!("{file}: {other}"),
+    })]
     Study {
         file: String,
         source: Box<StudyError>,

@@ -1,0 +1,318 @@
+//! The `study` binary end to end (issue 7): the example 4- and 5-bladed rotors and
+//! paper studies run from their files and write results.json (with per-mode data),
+//! report.md, index.html, a figure and the exported pencils; bad files and bad
+//! arguments exit non-zero with a message naming the field; `--help` works on every
+//! binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("study_cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn study(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_study"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the study binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn assert_no_panic(o: &Output) {
+    let e = stderr(o);
+    assert!(
+        !e.contains("panicked") && o.status.code() != Some(101),
+        "the binary panicked: {e}"
+    );
+}
+
+fn results(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("results.json")).expect("results.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+/// Checks the outputs of a successful run; returns the rows.
+fn check_outputs(dir: &Path, rows: usize) -> Vec<serde_json::Value> {
+    let r = results(dir);
+    let cases = r["cases"].as_array().expect("cases array").clone();
+    assert_eq!(cases.len(), rows);
+    for c in &cases {
+        // the report/ row contract
+        for key in [
+            "subcase",
+            "model",
+            "free",
+            "include",
+            "loads",
+            "omega",
+            "eigenvalues",
+            "free_rotation",
+            "max_residual",
+            "finite_eigenvalues",
+            "infinite_eigenvalues",
+            "newton_iterations",
+        ] {
+            assert!(c.get(key).is_some(), "row lacks `{key}`");
+        }
+        let modes = c["modes"].as_array().expect("modes array");
+        assert_eq!(
+            modes.len() as u64,
+            c["finite_eigenvalues"].as_u64().unwrap(),
+            "one mode per finite eigenvalue"
+        );
+        let free = c["free_rotation"].as_array().unwrap().len();
+        let classes: Vec<&str> = modes.iter().map(|m| m["class"].as_str().unwrap()).collect();
+        assert_eq!(
+            classes.iter().filter(|c| **c == "free-rotation").count(),
+            free
+        );
+        for m in modes {
+            let l = &m["lambda"];
+            let (re, im) = (l[0].as_f64().unwrap(), l[1].as_f64().unwrap());
+            let f = m["frequency_hz"].as_f64().unwrap();
+            assert!((f - im.abs() / (2.0 * std::f64::consts::PI)).abs() <= 1e-12 * (1.0 + f));
+            if let Some(z) = m["damping_ratio"].as_f64() {
+                let n = (re * re + im * im).sqrt();
+                assert!((z + re / n).abs() < 1e-12);
+            }
+            let p = &m["participation"];
+            let sum: f64 = ["hub", "collective", "cyclic", "reactionless"]
+                .iter()
+                .map(|k| p[k].as_f64().unwrap())
+                .sum();
+            assert!((sum - 1.0).abs() < 1e-9, "participation sums to {sum}");
+        }
+    }
+    for f in ["report.md", "index.html", "figures/free_rotation.svg"] {
+        let t = std::fs::read_to_string(dir.join(f)).unwrap_or_else(|_| panic!("{f} written"));
+        assert!(t.len() > 200, "{f} is too short");
+    }
+    cases
+}
+
+#[test]
+fn four_bladed_rotor_runs_end_to_end_with_matrices() {
+    let out = tmp("rotor4");
+    let mats = tmp("rotor4_matrices");
+    let o = study(&[
+        "studies/examples/rotor_4_blades.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--export-matrices",
+        mats.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = check_outputs(&out, 5);
+    // classes of a 4-bladed rotor: collective, 1c/1s cyclic, differential (blade-local)
+    let classes: std::collections::BTreeSet<String> = rows[1]["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["class"].as_str().unwrap().to_string())
+        .collect();
+    for c in ["free-rotation", "collective", "cyclic", "blade-local"] {
+        assert!(classes.contains(c), "no {c} mode in {classes:?}");
+    }
+    // the reference comparison of case 0
+    assert!(rows[0]["comparison"].is_object());
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("## Modes") && md.contains("blade-local"));
+    // pencils: A, E and the map of every row
+    let mut names: Vec<String> = std::fs::read_dir(&mats)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 15, "{names:?}");
+    let stem = names[0].trim_end_matches("_A.mtx").to_string();
+    let a = std::fs::read_to_string(mats.join(format!("{stem}_A.mtx"))).unwrap();
+    let e = std::fs::read_to_string(mats.join(format!("{stem}_E.mtx"))).unwrap();
+    let map: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(mats.join(format!("{stem}_map.json"))).unwrap(),
+    )
+    .unwrap();
+    let size = map["size"].as_u64().unwrap() as usize;
+    let (n, m) = (
+        map["n"].as_u64().unwrap() as usize,
+        map["m"].as_u64().unwrap() as usize,
+    );
+    assert_eq!(size, 2 * n + m);
+    assert_eq!(map["indices"].as_array().unwrap().len(), size);
+    assert_eq!(map["indices"][0]["body"], "hub");
+    assert_eq!(map["indices"][2 * n]["joint"], "C_R");
+    for text in [&a, &e] {
+        let mut lines = text.lines().filter(|l| !l.starts_with('%'));
+        assert!(text.starts_with("%%MatrixMarket matrix coordinate real general"));
+        let head: Vec<usize> = lines
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(&head[..2], &[size, size]);
+        let entries: Vec<&str> = lines.collect();
+        assert_eq!(entries.len(), head[2]);
+        for l in entries {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let (i, j): (usize, usize) = (f[0].parse().unwrap(), f[1].parse().unwrap());
+            assert!((1..=size).contains(&i) && (1..=size).contains(&j));
+            assert!(f[2].parse::<f64>().unwrap().is_finite());
+        }
+    }
+    // E = diag(I, M, 0): the constraint rows of E are empty
+    assert!(e.lines().filter(|l| !l.starts_with('%')).skip(1).all(|l| l
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse::<usize>()
+        .unwrap()
+        <= 2 * n));
+}
+
+#[test]
+fn five_bladed_rotor_sweep_runs_end_to_end() {
+    let out = tmp("rotor5");
+    let o = study(&[
+        "studies/examples/rotor_5_blades.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = check_outputs(&out, 8);
+    let speeds: Vec<f64> = rows
+        .iter()
+        .take(4)
+        .map(|r| r["sweep"]["value"].as_f64().unwrap())
+        .collect();
+    assert_eq!(speeds, vec![0.0, 10.0, 20.0, 30.0]);
+    assert_eq!(rows[0]["sweep"]["parameter"], "speed-rpm");
+    // ω follows the sweep in rad/s
+    let w = rows[3]["omega"][0].as_f64().unwrap();
+    assert!((w - std::f64::consts::PI).abs() < 1e-12);
+    // 5 blades: collective, 1c/1s, and reactionless 2c/2s
+    let harmonics: std::collections::BTreeSet<String> = rows[1]["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["harmonic"].as_str().unwrap().to_string())
+        .collect();
+    for h in ["collective", "cyclic 1c", "cyclic 2s"] {
+        assert!(harmonics.contains(h), "{harmonics:?}");
+    }
+}
+
+#[test]
+fn paper_study_runs_from_its_file_with_the_report_values() {
+    let out = tmp("table1");
+    let o = study(&[
+        "studies/table1_rigid_body.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = check_outputs(&out, 6);
+    // Table 1, first row: ±3.79i
+    let l = &rows[0]["eigenvalues"][0];
+    let mag = (l[0].as_f64().unwrap().powi(2) + l[1].as_f64().unwrap().powi(2)).sqrt();
+    assert!((mag - 3.7889).abs() < 1e-4, "{mag}");
+    assert_eq!(rows[0]["comparison"]["row_status"], "exact");
+    let out3 = tmp("table3");
+    let o = study(&[
+        "studies/table3_rigid_rotor.toml",
+        "--out",
+        out3.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    check_outputs(&out3, 12);
+}
+
+#[test]
+fn bad_file_exits_non_zero_naming_the_field() {
+    let dir = tmp("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let good =
+        std::fs::read_to_string(root().join("studies/examples/rotor_4_blades.toml")).unwrap();
+    for (name, from, to, field) in [
+        (
+            "length.toml",
+            "length = 7.0",
+            "length = -7.0",
+            "model.blade.length",
+        ),
+        (
+            "poisson.toml",
+            "poisson = 0.3",
+            "poisson = 0.6",
+            "model.blade.material.poisson",
+        ),
+        (
+            "unknown.toml",
+            "bearing_radius = 0.4",
+            "bearing_radius = 0.4\nradius = 1",
+            "model.radius",
+        ),
+        (
+            "newton.toml",
+            "newton_max_iterations = 60",
+            "newton_max_iterations = 1",
+            "solver.newton_max_iterations",
+        ),
+        ("syntax.toml", "blades = 4", "blades = = 4", "line"),
+    ] {
+        let p = dir.join(name);
+        std::fs::write(&p, good.replacen(from, to, 1)).unwrap();
+        let o = study(&[
+            p.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        assert_no_panic(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(field), "{name}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn bad_arguments_exit_non_zero() {
+    for args in [
+        vec![],
+        vec!["--bogus"],
+        vec!["a.toml", "b.toml"],
+        vec!["studies/examples/rotor_4_blades.toml", "--out"],
+        vec!["does/not/exist.toml"],
+        vec!["studies"],
+    ] {
+        let o = study(&args);
+        assert_no_panic(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("error"), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn every_binary_has_help() {
+    for exe in [
+        env!("CARGO_BIN_EXE_study"),
+        env!("CARGO_BIN_EXE_report"),
+        env!("CARGO_BIN_EXE_plots_demo"),
+        env!("CARGO_BIN_EXE_ks_bench"),
+    ] {
+        let o = Command::new(exe).arg("--help").output().unwrap();
+        assert!(o.status.success(), "{exe} --help failed");
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(text.contains("USAGE"), "{exe}: {text}");
+    }
+}
