@@ -1,8 +1,9 @@
 //! Study files (TOML): an experiment described as data.
 //!
 //! A study has a `[model]` table (shared by its cases) and a list of `[[case]]`
-//! tables; a case's `model` table overrides fields of the shared one (shallow merge,
-//! nested tables merged key by key, arrays replaced). Every table rejects unknown
+//! tables; a case's `model` table overrides fields of the shared one (nested tables
+//! merged key by key, arrays replaced, a tagged table replaced whole when its `kind`
+//! changes). Every table rejects unknown
 //! fields. Units: SI, speeds in rad/s (`speed`) or rpm (`speed_rpm`), forces in N.
 //! `studies/README.md` documents every field.
 //!
@@ -741,7 +742,10 @@ fn merge(base: &toml::Table, over: &toml::Table) -> toml::Table {
     let mut out = base.clone();
     for (k, v) in over {
         match (out.get(k), v) {
-            (Some(Value::Table(b)), Value::Table(o)) => {
+            // a tagged table (`kind = ...`) whose kind changes is replaced, not merged
+            (Some(Value::Table(b)), Value::Table(o))
+                if o.get("kind").is_none() || o.get("kind") == b.get("kind") =>
+            {
                 let m = merge(b, o);
                 out.insert(k.clone(), Value::Table(m));
             }

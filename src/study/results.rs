@@ -59,15 +59,37 @@ pub fn compare(ours: &[c64], paper: &[Printed], tol: &Tolerance) -> Comparison {
     let n = paper.len().min(ours.len());
     let mut idx: Vec<usize> = (0..ours.len()).collect();
     let mut best: Option<(f64, Vec<usize>)> = None;
-    permute(&mut idx, 0, &mut |perm| {
-        let cost: f64 = (0..n)
-            .map(|i| (ours[perm[i]] - paper[i].value).norm())
-            .sum();
-        if best.as_ref().is_none_or(|b| cost < b.0 - 1e-15) {
-            best = Some((cost, perm[..n].to_vec()));
-        }
-    });
-    let perm = best.map(|b| b.1).unwrap_or_default();
+    // Injective assignments of the n paper values to ours: k!/(k−n)! of them.
+    let k = ours.len();
+    let assignments = (k - n + 1..=k).try_fold(1usize, |acc, f| acc.checked_mul(f));
+    let perm = if assignments.is_some_and(|a| a <= 200_000) {
+        permute(&mut idx, 0, n, &mut |perm| {
+            let cost: f64 = (0..n)
+                .map(|i| (ours[perm[i]] - paper[i].value).norm())
+                .sum();
+            if best.as_ref().is_none_or(|b| cost < b.0 - 1e-15) {
+                best = Some((cost, perm[..n].to_vec()));
+            }
+        });
+        best.map(|b| b.1).unwrap_or_default()
+    } else {
+        // too many: greedy nearest match, paper value by paper value
+        let mut free: Vec<usize> = (0..k).collect();
+        (0..n)
+            .map(|i| {
+                let (pos, _) = free
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| {
+                        (ours[*a.1] - paper[i].value)
+                            .norm()
+                            .total_cmp(&(ours[*b.1] - paper[i].value).norm())
+                    })
+                    .unwrap_or((0, &0));
+                free.remove(pos)
+            })
+            .collect()
+    };
     let mut matched = vec![];
     let mut deviation = vec![];
     let mut status = vec![];
@@ -107,14 +129,17 @@ pub fn compare(ours: &[c64], paper: &[Printed], tol: &Tolerance) -> Comparison {
     }
 }
 
-fn permute(v: &mut Vec<usize>, k: usize, f: &mut dyn FnMut(&[usize])) {
-    if k == v.len() {
+/// Visits the arrangements of the first `depth` entries of `v` (swap recursion; the
+/// same first-visit order as the full permutation enumeration, whose deeper levels
+/// leave the prefix unchanged).
+fn permute(v: &mut Vec<usize>, k: usize, depth: usize, f: &mut dyn FnMut(&[usize])) {
+    if k >= depth || k == v.len() {
         f(v);
         return;
     }
     for i in k..v.len() {
         v.swap(k, i);
-        permute(v, k + 1, f);
+        permute(v, k + 1, depth, f);
         v.swap(k, i);
     }
 }
