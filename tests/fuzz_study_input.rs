@@ -228,7 +228,8 @@ fn perturb_number(line: &str, rng: &mut Rng) -> String {
     }
     let (s, e) = *rng.pick(&spans);
     let mut out: String = bytes[..s].iter().collect();
-    out.push_str(*rng.pick(NUMBERS));
+    let number: &&str = rng.pick(NUMBERS);
+    out.push_str(number);
     out.extend(bytes[e..].iter());
     out
 }
@@ -301,6 +302,11 @@ fn exercise(text: &str) -> (bool, usize) {
         return (false, 0);
     };
     let mut ran = 0;
+    // a short stall guard: a stalled Schur iteration costs ≤ 2 × 0.5 s here
+    let opts = AnalysisOptions {
+        eigen_stall_limit_s: 0.5,
+        ..AnalysisOptions::default()
+    };
     let outputs = PointOutputs {
         modes: true,
         pencil: true,
@@ -317,7 +323,7 @@ fn exercise(text: &str) -> (bool, usize) {
             if dofs(&m) > 130 {
                 continue;
             }
-            let _ = run_point(&spec, i, *p, &AnalysisOptions::default(), outputs);
+            let _ = run_point(&spec, i, *p, &opts, outputs);
             ran += 1;
         }
     }
@@ -383,6 +389,9 @@ fn mutated_study_files_never_panic() {
         let base = rng.pick(&corpus).clone();
         let text = mutate(&base, &mut rng);
         let t0 = Instant::now();
+        if let Ok(f) = std::env::var("FUZZ_TRACE") {
+            let _ = std::fs::write(f, &text);
+        }
         let (p, r) = check(&text, &mut failures);
         if std::env::var("FUZZ_SLOW").is_ok() && t0.elapsed() > Duration::from_millis(300) {
             eprintln!("slow ({:.2} s):\n{text}\n-----", t0.elapsed().as_secs_f64());

@@ -20,6 +20,8 @@ use faer::{c64, Mat};
 pub enum EigenError {
     #[error("eigen decomposition failed: {0}")]
     Decomposition(String),
+    #[error("the dense eigensolver stalled on a {size}×{size} state matrix (also after balancing); the model is too badly scaled (e.g. stiffnesses many orders of magnitude apart)")]
+    Stalled { size: usize },
     #[error("the reduced mass matrix is singular (smallest/largest eigenvalue {ratio:.2e}): massless unconstrained DOFs")]
     SingularMass { ratio: f64 },
 }
@@ -151,8 +153,16 @@ pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
     Ok(out)
 }
 
+/// Default base time limit [s] of the guard against a stalled Schur iteration.
+pub const STALL_LIMIT_S: f64 = 10.0;
+
 /// The main dense path (see the module docs).
 pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
+    deflated_with(p, STALL_LIMIT_S)
+}
+
+/// [`deflated`] with the base time limit `stall_limit_s` [s] of the stall guard.
+pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, EigenError> {
     let n = p.n();
     let m = p.m();
     let (mm, rr, kk, cq) = (
@@ -193,15 +203,13 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
             s[(nr + i, nr + j)] = -mrd[(i, j)];
         }
     }
-    let eig = s
-        .eigen()
-        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    let (eig_values, eig_vectors) = guarded_eigen(&s, stall_limit_s)?;
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
     for k in 0..2 * nr {
-        let lam = eig.S()[k];
-        let w = eig.U().col(k);
+        let lam = eig_values[k];
+        let w = eig_vectors.col(k);
         // z = N y (position part of the state vector)
         let mut z = vec![c64::new(0.0, 0.0); n];
         for i in 0..n {
@@ -258,6 +266,132 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
         norm_a: na,
         norm_e: ne,
     })
+}
+
+/// Eigenvalues and eigenvectors (columns) of a real matrix.
+type Eig = (Vec<c64>, Mat<c64>);
+
+/// `s.eigen()` on a helper thread, waiting at most `limit`; `None` on a stall.
+///
+/// faer parallelizes through rayon: a rayon worker that waits here keeps executing
+/// pending rayon jobs (`rayon::yield_now`), so the helper's parallel parts never wait
+/// for a blocked pool.
+fn eigen_within(s: Mat<f64>, limit: std::time::Duration) -> Option<Result<Eig, EigenError>> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("rotorfrm-eigen".into())
+        .spawn(move || {
+            let r = s
+                .eigen()
+                .map(|e| {
+                    let n = e.S().dim();
+                    ((0..n).map(|k| e.S()[k]).collect(), e.U().to_owned())
+                })
+                .map_err(|e| EigenError::Decomposition(format!("{e:?}")));
+            let _ = tx.send(r);
+        });
+    if let Err(e) = spawned {
+        return Some(Err(EigenError::Decomposition(format!(
+            "cannot start the eigensolver thread: {e}"
+        ))));
+    }
+    let t0 = std::time::Instant::now();
+    loop {
+        match rx.try_recv() {
+            Ok(r) => return Some(r),
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                return Some(Err(EigenError::Decomposition(
+                    "the eigensolver thread failed".into(),
+                )))
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) => {}
+        }
+        if t0.elapsed() > limit {
+            return None;
+        }
+        match rayon::yield_now() {
+            Some(rayon::Yield::Executed) => {}
+            _ => match rx.recv_timeout(std::time::Duration::from_micros(200)) {
+                Ok(r) => return Some(r),
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                    return Some(Err(EigenError::Decomposition(
+                        "the eigensolver thread failed".into(),
+                    )))
+                }
+            },
+        }
+    }
+}
+
+/// Diagonal balancing `B = D⁻¹ S D` (Parlett–Reinsch, powers of two, so exact):
+/// returns `(B, d)`.
+fn balance(s: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
+    let n = s.nrows();
+    let mut b = s.clone();
+    let mut d = vec![1.0f64; n];
+    for _ in 0..100 {
+        let mut done = true;
+        for i in 0..n {
+            let c: f64 = (0..n).filter(|&k| k != i).map(|k| b[(k, i)].abs()).sum();
+            let r: f64 = (0..n).filter(|&k| k != i).map(|k| b[(i, k)].abs()).sum();
+            if c == 0.0 || r == 0.0 || !(c + r).is_finite() {
+                continue;
+            }
+            let (mut c2, mut r2, mut f) = (c, r, 1.0);
+            while c2 < r2 / 2.0 {
+                c2 *= 2.0;
+                r2 /= 2.0;
+                f *= 2.0;
+            }
+            while c2 >= r2 * 2.0 {
+                c2 /= 2.0;
+                r2 *= 2.0;
+                f /= 2.0;
+            }
+            if c2 + r2 < 0.95 * (c + r) {
+                done = false;
+                d[i] *= f;
+                for k in 0..n {
+                    b[(i, k)] /= f;
+                    b[(k, i)] *= f;
+                }
+            }
+        }
+        if done {
+            break;
+        }
+    }
+    (b, d)
+}
+
+/// The eigen decomposition of the state matrix, guarded against a stall of faer's
+/// real Schur iteration (an endless eigenvalue-sorting loop in its aggressive early
+/// deflation, seen on some badly scaled matrices): the decomposition runs on a helper
+/// thread under the time limit `base_s + 5e−8·n³` seconds (far above its normal
+/// cost); on a stall it is repeated on the balanced matrix D⁻¹SD (same eigenvalues,
+/// eigenvectors D·u), and a second stall is an error. A stalled helper thread cannot
+/// be stopped and spins until the process exits. Matrices that do not stall get
+/// exactly the unguarded result.
+fn guarded_eigen(s: &Mat<f64>, base_s: f64) -> Result<Eig, EigenError> {
+    let n = s.nrows();
+    let limit = std::time::Duration::from_secs_f64(base_s.max(0.0) + 5e-8 * (n as f64).powi(3));
+    if let Some(r) = eigen_within(s.clone(), limit) {
+        return r;
+    }
+    let (b, d) = balance(s);
+    match eigen_within(b, limit) {
+        Some(Ok((values, mut vectors))) => {
+            for (i, di) in d.iter().enumerate() {
+                for j in 0..vectors.ncols() {
+                    vectors[(i, j)] *= *di;
+                }
+            }
+            Ok((values, vectors))
+        }
+        Some(Err(e)) => Err(e),
+        None => Err(EigenError::Stalled { size: n }),
+    }
 }
 
 /// faer's real QZ has index-arithmetic faults on some pencils (a panic in its

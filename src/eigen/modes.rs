@@ -5,13 +5,23 @@
 //! eigenvalues, with `d` the number of rigid-body DOFs the root joint leaves free
 //! (the paper's "smallest magnitude" rule, Sec. 2.5).
 
-use super::dense::{deflated, EigenError, Spectrum};
+use super::dense::{deflated_with, EigenError, Spectrum, STALL_LIMIT_S};
 use super::pencil::SecondOrder;
 use faer::c64;
 
 /// Solves each independent subsystem of `p` with the deflated dense path and merges
 /// the spectra (vectors scattered back to full coordinates).
 pub fn solve_blocks(p: &SecondOrder, coupling_tol: f64) -> Result<(Spectrum, usize), EigenError> {
+    solve_blocks_with(p, coupling_tol, STALL_LIMIT_S)
+}
+
+/// [`solve_blocks`] with the base time limit `stall_limit_s` [s] of the dense
+/// solver's stall guard.
+pub fn solve_blocks_with(
+    p: &SecondOrder,
+    coupling_tol: f64,
+    stall_limit_s: f64,
+) -> Result<(Spectrum, usize), EigenError> {
     let comps = p.components(coupling_tol);
     let n = p.n();
     let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
@@ -19,7 +29,7 @@ pub fn solve_blocks(p: &SecondOrder, coupling_tol: f64) -> Result<(Spectrum, usi
     let (mut na, mut ne) = (0.0_f64, 0.0_f64);
     for (dofs, rows) in &comps {
         let sub = p.subsystem(dofs, rows);
-        let s = deflated(&sub)?;
+        let s = deflated_with(&sub, stall_limit_s)?;
         finite += s.finite_count;
         infinite += s.infinite_count;
         rank += s.constraint_rank;

@@ -5,7 +5,7 @@ use super::description::{include_of, CaseSpec, ModelSpec, StudyError, StudySpec}
 use super::export::PencilExport;
 use super::results::{compare, CaseResult, Complex2, SweepPoint, TipDeflection};
 use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
-use crate::eigen::modes::{free_rotation, listed, solve_blocks};
+use crate::eigen::modes::{free_rotation, listed, solve_blocks_with};
 use crate::eigen::pencil::SecondOrder;
 use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
 use crate::model::samples::rigid_body;
@@ -68,6 +68,9 @@ pub struct AnalysisOptions {
     pub qz_max_size: usize,
     /// Couplings below this fraction of a matrix's largest entry separate blocks.
     pub coupling_tol: f64,
+    /// Base time limit [s] of the dense eigensolver's guard against a stalled Schur
+    /// iteration (see [`crate::eigen::dense`]); the limit grows with the block size.
+    pub eigen_stall_limit_s: f64,
 }
 
 impl Default for AnalysisOptions {
@@ -78,6 +81,7 @@ impl Default for AnalysisOptions {
             mbc: true,
             qz_max_size: 0,
             coupling_tol: 1e-13,
+            eigen_stall_limit_s: crate::eigen::dense::STALL_LIMIT_S,
         }
     }
 }
@@ -141,7 +145,7 @@ pub fn analyze(
         so = mbc.transform(&so);
         harmonics = Some(mbc.dofs.harmonic.clone());
     }
-    let (spectrum, blocks) = solve_blocks(&so, opts.coupling_tol)?;
+    let (spectrum, blocks) = solve_blocks_with(&so, opts.coupling_tol, opts.eigen_stall_limit_s)?;
     let d = rigid_dofs(model);
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
