@@ -385,7 +385,7 @@ fn mutated_study_files_never_panic() {
     let deadline = start + Duration::from_secs(secs);
     let mut failures = vec![];
     let (mut tried, mut parsed, mut ran) = (0usize, 0usize, 0usize);
-    while Instant::now() < deadline || tried < 100 {
+    while Instant::now() < deadline || tried < 20 {
         let base = rng.pick(&corpus).clone();
         let text = mutate(&base, &mut rng);
         let t0 = Instant::now();

@@ -207,8 +207,7 @@ pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, Ei
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
-    for k in 0..2 * nr {
-        let lam = eig_values[k];
+    for (k, &lam) in eig_values.iter().enumerate().take(2 * nr) {
         let w = eig_vectors.col(k);
         // z = N y (position part of the state vector)
         let mut z = vec![c64::new(0.0, 0.0); n];

@@ -1619,3 +1619,96 @@ fn validate_joint(j: &JointSpec, k: usize, rotor: bool, blade: bool) -> Result<(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(s: &str) -> toml::Table {
+        toml::from_str(s).unwrap()
+    }
+
+    #[test]
+    fn merge_replaces_a_tagged_table_whose_kind_changes() {
+        let base = table("loads = { kind = \"follower\", out_of_plane = 1.0 }\nblade = { length = 6.0, elements = 2 }");
+        let over = table(
+            "loads = { kind = \"constant-direction\", axial = 2.0 }\nblade = { elements = 4 }",
+        );
+        let m = merge(&base, &over);
+        let loads = m["loads"].as_table().unwrap();
+        assert!(loads.get("out_of_plane").is_none());
+        assert_eq!(loads["axial"].as_float(), Some(2.0));
+        let blade = m["blade"].as_table().unwrap();
+        assert_eq!(blade["length"].as_float(), Some(6.0));
+        assert_eq!(blade["elements"].as_integer(), Some(4));
+    }
+
+    #[test]
+    fn paths_are_found_through_tables_and_arrays() {
+        let t = table("blade = { section = { chord = 1.0 } }\ninertia = [1.0, 2.0]\nhub = 3");
+        assert!(has_path(&t, "blade.section.chord"));
+        assert!(!has_path(&t, "blade.section.thickness"));
+        assert!(has_path(&t, "inertia[1]"));
+        assert!(
+            has_path(&t, "hub.mass"),
+            "a non-table value replaces the subtree"
+        );
+        assert!(!has_path(&t, "bearing.mass"));
+    }
+
+    #[test]
+    fn sweep_values_are_equally_spaced_and_end_exactly() {
+        let s = SweepSpec {
+            parameter: SweepParameter::Speed,
+            from: 0.0,
+            to: 0.3,
+            count: 4,
+        };
+        let v = s.values();
+        assert_eq!(v.len(), 4);
+        assert_eq!(v[0], 0.0);
+        assert_eq!(v[3], 0.3);
+        assert!((v[1] - 0.1).abs() < 1e-15);
+        let one = SweepSpec {
+            count: 1,
+            to: 0.0,
+            ..s
+        };
+        assert_eq!(one.values(), vec![0.0]);
+    }
+
+    #[test]
+    fn per_node_and_total_loads_become_nodal_forces() {
+        let l = LoadSpec::Follower {
+            out_of_plane: None,
+            in_plane: None,
+            radial: None,
+            direction: Some([0.0, 0.0, 2.0]),
+            total: Some(30.0),
+            per_node: None,
+            fraction: 0.5,
+        };
+        let BladeLoads::Nodal { kind, forces } = blade_loads(&l, 3) else {
+            panic!("nodal expected")
+        };
+        assert_eq!(kind, LoadKind::Follower);
+        assert_eq!(forces, vec![[0.0, 0.0, 5.0]; 3]);
+        // the component form keeps the paper's per-blade totals
+        let paper = LoadSpec::Follower {
+            out_of_plane: Some(725630.0),
+            in_plane: Some(439010.0),
+            radial: None,
+            direction: None,
+            total: None,
+            per_node: None,
+            fraction: 1.0,
+        };
+        assert_eq!(
+            blade_loads(&paper, 11),
+            BladeLoads::Follower {
+                out_of_plane: 725630.0,
+                in_plane: 439010.0
+            }
+        );
+    }
+}
