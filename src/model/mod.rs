@@ -93,7 +93,7 @@ impl Model {
             }
         }
         for (k, e) in self.beams.iter().enumerate() {
-            if !(e.length > 0.0) || !e.length.is_finite() {
+            if e.length.is_nan() || e.length <= 0.0 || !e.length.is_finite() {
                 return bad(
                     format!("beams[{k}].length"),
                     "element length must be > 0 m",

@@ -159,6 +159,8 @@ pub struct CaseResult {
     pub blocks: usize,
     pub newton_iterations: usize,
     pub newton_relative_residual: f64,
+    /// Final Newton residual ∞-norm [N or N·m].
+    pub newton_residual: f64,
     pub released: Vec<ReleasedReaction>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip_deflection: Option<TipDeflection>,

@@ -153,15 +153,9 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
 
 /// Tip deflection of blade 1 at the operating point, in its blade frame.
 pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflection> {
-    let tip = model
-        .bodies
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| {
-            b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
-        })
-        .map(|(k, _)| k)
-        .last()?;
+    let tip = model.bodies.iter().rposition(|b| {
+        b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
+    })?;
     let d = op.state.x[tip] - model.bodies[tip].position;
     let frame = model.bodies[tip].orientation;
     let local = frame.transpose() * d;
@@ -265,6 +259,7 @@ pub fn run_case(
         blocks: a.blocks,
         newton_iterations: a.op.newton.iterations,
         newton_relative_residual: a.op.newton.relative_residual,
+        newton_residual: a.op.newton.residual,
         released: a.op.released.clone(),
         tip_deflection: tip_deflection(&model, &a.op),
         qz_deviation: a.qz_deviation,

@@ -30,9 +30,11 @@ pub fn c(v: &[f64; 2]) -> c64 {
     c64::new(v[0], v[1])
 }
 
-/// Values sorted by (Im, Re) for comparison of ± pairs.
+/// Values sorted by (Im, Re), rounded to 1e-7 so that round-off does not reorder
+/// values with equal imaginary parts, for comparing ± pairs and quadruplets.
 pub fn sorted(v: &[c64]) -> Vec<c64> {
+    let key = |z: &c64| ((z.im * 1e7).round() as i64, (z.re * 1e7).round() as i64);
     let mut v = v.to_vec();
-    v.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+    v.sort_by_key(key);
     v
 }

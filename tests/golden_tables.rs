@@ -1,0 +1,118 @@
+//! Golden values of every paper table, and the `report/results.json` contract.
+//!
+//! The report is generated once into a temporary directory; its `results.json` is
+//! checked against the contract of issue 2 and against `tests/golden/tables.json`
+//! (regenerate only explicitly: `UPDATE_GOLDEN=1 cargo test --release --test
+//! golden_tables`). Tolerances: values with |λ| ≥ 0.02 to 1e-7 relative; values below
+//! 0.02 are numerical noise of a defective zero pair and must stay below 0.02.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+fn generated() -> &'static Value {
+    static OUT: OnceLock<Value> = OnceLock::new();
+    OUT.get_or_init(|| {
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+        let out = std::env::temp_dir().join(format!("rotorfrm-golden-{}", std::process::id()));
+        rotorfrm::report::generate::generate(&root, &out).unwrap();
+        let v: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap())
+                .unwrap();
+        for f in [
+            "index.html",
+            "report.md",
+            "figures/table1.svg",
+            "figures/table6.svg",
+            "timing.json",
+        ] {
+            assert!(out.join(f).exists(), "{f} missing");
+        }
+        let _ = std::fs::remove_dir_all(&out);
+        v
+    })
+}
+
+fn pairs(v: &Value) -> Vec<[f64; 2]> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect()
+}
+
+#[test]
+fn results_json_follows_the_contract() {
+    let cases = generated()["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 6 + 2 + 12 + 14 + 10 + 4);
+    for c in cases {
+        let table = c["table"].as_u64().unwrap();
+        assert!((1..=6).contains(&table));
+        let model = c["model"].as_str().unwrap();
+        assert!(["rigid-body", "rigid-rotor", "flexible-rotor"].contains(&model));
+        assert!(["three-axes", "x-axis"].contains(&c["free"].as_str().unwrap()));
+        for t in c["include"].as_array().unwrap() {
+            assert!(["Kg", "Ki", "Ri", "Kc"].contains(&t.as_str().unwrap()));
+        }
+        assert!(["none", "follower", "constant-direction"].contains(&c["loads"].as_str().unwrap()));
+        assert_eq!(c["omega"].as_array().unwrap().len(), 3);
+        assert_eq!(c.get("inertia").is_some(), model == "rigid-body");
+        let e = pairs(&c["eigenvalues"]);
+        let p = pairs(&c["paper"]);
+        assert_eq!(
+            e.len(),
+            p.len(),
+            "a computed counterpart for every published value"
+        );
+        assert!(!e.is_empty());
+    }
+}
+
+#[test]
+fn table_values_match_the_golden_file() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden/tables.json");
+    let cases = generated()["cases"].as_array().unwrap();
+    let now: Vec<Value> = cases
+        .iter()
+        .map(|c| serde_json::json!({ "table": c["table"], "subcase": c["subcase"], "include": c["include"], "omega": c["omega"], "eigenvalues": c["eigenvalues"] }))
+        .collect();
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
+        return;
+    }
+    let golden: Vec<Value> = serde_json::from_str(
+        &std::fs::read_to_string(&path)
+            .expect("tests/golden/tables.json (UPDATE_GOLDEN=1 to create)"),
+    )
+    .unwrap();
+    assert_eq!(golden.len(), now.len());
+    for (g, n) in golden.iter().zip(&now) {
+        assert_eq!(
+            (&g["table"], &g["subcase"], &g["include"]),
+            (&n["table"], &n["subcase"], &n["include"])
+        );
+        for (a, b) in pairs(&g["eigenvalues"])
+            .iter()
+            .zip(pairs(&n["eigenvalues"]))
+        {
+            let (ma, mb) = (a[0].hypot(a[1]), b[0].hypot(b[1]));
+            if ma < 0.02 {
+                assert!(
+                    mb < 0.02,
+                    "table {} {}: noise value became {b:?}",
+                    g["table"],
+                    g["subcase"]
+                );
+            } else {
+                let d = (a[0] - b[0]).hypot(a[1] - b[1]);
+                assert!(
+                    d <= 1e-7 * ma,
+                    "table {} {} {}: golden {a:?} now {b:?}",
+                    g["table"],
+                    g["subcase"],
+                    g["include"]
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,187 @@
+//! Every analytic tangent against central finite differences of the nonlinear residual.
+//!
+//! Sketch: (1) a rigid rotor with non-zero body inertias and mass-centre offsets,
+//! spinning at 2.3 rad/s, with arbitrary multipliers (a generic state, not an
+//! equilibrium); (2) the paper's flexible rotor (3 elements per blade) with follower
+//! loads at its Newton equilibrium, ω = π. Goal: M, Ri, Ki, Kc, C_q, K_f agree with
+//! central differences to 1e-6 relative; the paper's beam tangent K_m + K_g equals the
+//! exact corotational tangent on the rigid rotation about X (the hub-rotation
+//! stiffness that decides the free rotation mode) to 1e-4.
+
+use faer::Mat;
+use nalgebra::{Matrix3, Vector3};
+use rotorfrm::linearize::fd::{constraint_jacobian, derivative, relative_deviation, Part, Wrt};
+use rotorfrm::linearize::{linearize, LinearizeOptions};
+use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
+use rotorfrm::model::samples::{paper_blade, PaperLoads};
+use rotorfrm::operating_point::{solve, NewtonParams};
+
+fn check(name: &str, analytic: &Mat<f64>, fd: &Mat<f64>, tol: f64) {
+    let d = relative_deviation(analytic, fd, 1e-12);
+    assert!(d < tol, "{name}: relative deviation {d:.3e}");
+}
+
+fn generic_rigid_rotor() -> (
+    rotorfrm::model::Model,
+    rotorfrm::operating_point::OperatingPoint,
+) {
+    let mut m = build_rotor(&RotorParams {
+        root: RootFreedom::ThreeAxes,
+        speed: 2.3,
+        bearing_inertia: [3.0, 5.0, 7.0],
+        hub_inertia: [11.0, 6.0, 6.5],
+        ..RotorParams::default()
+    })
+    .unwrap();
+    for (k, b) in m.bodies.iter_mut().enumerate() {
+        b.mass.offset = Vector3::new(0.03 * k as f64, -0.02, 0.05);
+        b.mass.inertia += Matrix3::new(0.0, 0.4, 0.1, 0.4, 0.0, -0.2, 0.1, -0.2, 0.0);
+    }
+    let mut op = solve(&m, &NewtonParams::default()).unwrap();
+    for (i, g) in op.gamma.iter_mut().enumerate() {
+        *g += 100.0 * ((i * 37 % 11) as f64 - 5.0);
+    }
+    (m, op)
+}
+
+#[test]
+fn inertial_and_constraint_tangents_of_a_generic_rigid_rotor() {
+    let (m, op) = generic_rigid_rotor();
+    let opts = LinearizeOptions::default();
+    let t = linearize(&m, &op, &opts);
+    let h = 1e-6;
+    check(
+        "M",
+        &t.mass.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::Acceleration, h),
+        1e-6,
+    );
+    check(
+        "Ri",
+        &t.ri.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::Velocity, h),
+        1e-6,
+    );
+    check(
+        "Ki",
+        &t.ki.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::Position, h),
+        1e-6,
+    );
+    check(
+        "Kc",
+        &t.kc.to_dense(),
+        &derivative(&m, &op, &opts, Part::Constraint, Wrt::Position, h),
+        1e-6,
+    );
+    check(
+        "Cq",
+        &t.cq.to_dense(),
+        &constraint_jacobian(&m, &op, &opts, h),
+        1e-6,
+    );
+    let mm = t.mass.to_dense();
+    assert!(
+        relative_deviation(&mm, &mm.transpose().to_owned(), 1e-12) < 1e-12,
+        "M is symmetric"
+    );
+}
+
+#[test]
+fn tangents_of_the_flexible_rotor_with_follower_loads() {
+    let m = build_rotor(&RotorParams {
+        blade: Some(paper_blade(3)),
+        root: RootFreedom::XAxis,
+        speed: std::f64::consts::PI,
+        loads: PaperLoads::Follower.blade_loads(1.0),
+        ..RotorParams::default()
+    })
+    .unwrap();
+    let op = solve(&m, &NewtonParams::default()).unwrap();
+    let opts = LinearizeOptions::default();
+    let t = linearize(&m, &op, &opts);
+    check(
+        "M",
+        &t.mass.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::Acceleration, 1e-6),
+        1e-6,
+    );
+    check(
+        "Ri",
+        &t.ri.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::Velocity, 1e-6),
+        1e-6,
+    );
+    check(
+        "Ki",
+        &t.ki.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::Position, 1e-6),
+        1e-6,
+    );
+    check(
+        "Kc",
+        &t.kc.to_dense(),
+        &derivative(&m, &op, &opts, Part::Constraint, Wrt::Position, 1e-6),
+        1e-6,
+    );
+    check(
+        "Kf",
+        &t.kf.to_dense(),
+        &derivative(&m, &op, &opts, Part::Load, Wrt::Position, 1e-6),
+        1e-6,
+    );
+    check(
+        "Cq",
+        &t.cq.to_dense(),
+        &constraint_jacobian(&m, &op, &opts, 1e-6),
+        1e-6,
+    );
+}
+
+/// Without external loads the blades carry only the centrifugal axial force, and the
+/// textbook K_g then carries the whole hub-rotation stiffness of the beams. (With
+/// follower loads the exact tangent also rotates shear forces and bending moments,
+/// which K_g omits — the term the consistent formulation adds.)
+#[test]
+fn paper_beam_tangent_is_exact_on_the_rigid_rotation_of_a_spinning_rotor() {
+    let m = build_rotor(&RotorParams {
+        blade: Some(paper_blade(3)),
+        root: RootFreedom::XAxis,
+        speed: std::f64::consts::PI,
+        ..RotorParams::default()
+    })
+    .unwrap();
+    let op = solve(&m, &NewtonParams::default()).unwrap();
+    let opts = LinearizeOptions::default();
+    let t = linearize(&m, &op, &opts);
+    // beam: rigid rotation about X, φ = (hub δθ_x = 1, every body's δθ = its local X axis)
+    let n = m.dof_count();
+    let mut phi = vec![0.0; n];
+    phi[6 * m.hub + 3] = 1.0;
+    for (k, _) in m.bodies.iter().enumerate() {
+        if k != m.hub {
+            let ax = op.state.r[k].transpose() * Vector3::x();
+            for i in 0..3 {
+                phi[6 * k + 3 + i] = ax[i];
+            }
+        }
+    }
+    let kfd = derivative(&m, &op, &opts, Part::Beam, Wrt::Position, 1e-7);
+    let quad = |k: &Mat<f64>| {
+        let mut s = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                s += phi[i] * k[(i, j)] * phi[j];
+            }
+        }
+        s
+    };
+    let mut kt = t.km.clone();
+    kt.add_scaled(&t.kg, 1.0);
+    let (a, b) = (quad(&kt.to_dense()), quad(&kfd));
+    assert!(
+        (a - b).abs() < 1e-4 * a.abs().max(b.abs()),
+        "hub-rotation stiffness: paper {a:.6e} vs exact {b:.6e}"
+    );
+    assert!(a.abs() > 1e3, "the rigid rotation is loaded: {a}");
+}
