@@ -3,7 +3,8 @@
 //! The report is generated once into a temporary directory; its `results.json` is
 //! checked against the contract of issue 2 and against `tests/golden/tables.json`
 //! (regenerate only explicitly: `UPDATE_GOLDEN=1 cargo test --release --test
-//! golden_tables`). Tolerances: values with |λ| ≥ 0.02 to 1e-7 relative; values below
+//! golden_tables`). Tolerances: values with |λ| ≥ 0.02 to 1e-6 relative (the
+//! flexible rotor's pencil has ‖A‖ ≈ 1e8, so round-off moves its eigenvalues by ~1e-7); values below
 //! 0.02 are numerical noise of a defective zero pair and must stay below 0.02.
 
 use serde_json::Value;
@@ -28,7 +29,25 @@ fn generated() -> &'static Value {
         ] {
             assert!(out.join(f).exists(), "{f} missing");
         }
+        // a second run gives byte-identical files (all but timing.json)
+        let out2 = std::env::temp_dir().join(format!("rotorfrm-golden-{}-b", std::process::id()));
+        rotorfrm::report::generate::generate(&root, &out2).unwrap();
+        for f in [
+            "index.html",
+            "report.md",
+            "results.json",
+            "figures/table4.svg",
+            "figures/figure6_root_locus.svg",
+            "figures/figure7_parts.svg",
+        ] {
+            assert_eq!(
+                std::fs::read(out.join(f)).unwrap(),
+                std::fs::read(out2.join(f)).unwrap(),
+                "{f} differs between runs"
+            );
+        }
         let _ = std::fs::remove_dir_all(&out);
+        let _ = std::fs::remove_dir_all(&out2);
         v
     })
 }
@@ -65,6 +84,16 @@ fn results_json_follows_the_contract() {
             "a computed counterpart for every published value"
         );
         assert!(!e.is_empty());
+    }
+    let sweeps = generated()["sweeps"].as_array().unwrap();
+    assert!(sweeps.iter().any(|s| s["figure"] == 6) && sweeps.iter().any(|s| s["figure"] == 7));
+    for s in sweeps {
+        let p = s["parameter"].as_str().unwrap();
+        assert!(["rotor_speed_rpm", "force_fraction"].contains(&p));
+        let n = s["values"].as_array().unwrap().len();
+        assert_eq!(s["eigenvalues"].as_array().unwrap().len(), n);
+        assert!(s["eigenvalues"][0].as_array().unwrap().len() == 2);
+        assert!(s.get("crossing").is_some());
     }
 }
 

@@ -10,9 +10,17 @@ use super::pencil::SecondOrder;
 use faer::c64;
 
 /// Solves each independent subsystem of `p` with the deflated dense path and merges
-/// the spectra (vectors scattered back to full coordinates).
-pub fn solve_blocks(p: &SecondOrder, coupling_tol: f64) -> Result<(Spectrum, usize), EigenError> {
-    let comps = p.components(coupling_tol);
+/// the spectra (vectors scattered back to full coordinates). With `keep`, only the
+/// subsystems containing one of those structural DOFs are solved.
+pub fn solve_blocks(
+    p: &SecondOrder,
+    coupling_tol: f64,
+    keep: Option<&[usize]>,
+) -> Result<(Spectrum, usize), EigenError> {
+    let mut comps = p.components(coupling_tol);
+    if let Some(k) = keep {
+        comps.retain(|(dofs, _)| dofs.iter().any(|d| k.contains(d)));
+    }
     let n = p.n();
     let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
     let (mut finite, mut infinite, mut rank) = (0, 0, 0);
@@ -61,15 +69,13 @@ pub fn free_rotation(s: &Spectrum, rigid_dofs: usize) -> Vec<c64> {
 
 /// The `count` values of largest magnitude among `values` (the paper lists only the
 /// non-zero pair where the other free-rotation eigenvalues are zero), ordered by
-/// (|λ| descending, Im, Re).
+/// (Im, Re).
 pub fn listed(values: &[c64], count: usize) -> Vec<c64> {
     let mut v = values.to_vec();
-    v.sort_by(|a, b| {
-        b.norm()
-            .total_cmp(&a.norm())
-            .then(a.im.total_cmp(&b.im))
-            .then(a.re.total_cmp(&b.re))
-    });
+    v.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     v.truncate(count);
+    // a deterministic order independent of round-off: by (Im, Re) rounded to 1e-9
+    let key = |z: &c64| ((z.im * 1e9).round() as i64, (z.re * 1e9).round() as i64);
+    v.sort_by_key(key);
     v
 }

@@ -56,6 +56,25 @@ pub struct Summary {
     pub values: usize,
 }
 
+/// A parameter sweep (Figs. 6–7).
+pub struct SweepOutcome {
+    pub file: String,
+    pub spec: crate::study::sweep::SweepSpec,
+    pub results: Vec<crate::study::sweep::SweepResult>,
+}
+
+#[derive(Serialize)]
+pub struct SweepContext {
+    pub figure: u32,
+    pub title: String,
+    pub description: String,
+    pub file: String,
+    pub locus: String,
+    pub parts: String,
+    pub points: usize,
+    pub findings: Vec<String>,
+}
+
 #[derive(Serialize)]
 pub struct ReportContext {
     pub version: &'static str,
@@ -63,6 +82,9 @@ pub struct ReportContext {
     pub summary: Summary,
     pub tables: Vec<TableContext>,
     pub tip: String,
+    pub sweeps: Vec<SweepContext>,
+    /// One-line summary of the speed sweep's zero crossing (paper-faithful K_g).
+    pub crossing: String,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
@@ -87,8 +109,60 @@ fn omega_label(r: &CaseResult) -> String {
     }
 }
 
+fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
+    use crate::model::beam_euler::KgLength;
+    let mut findings = vec![];
+    for r in &s.results {
+        let name = match r.variant {
+            KgLength::Reference => "K_g on the unstretched length (the paper's choice)",
+            KgLength::Current => "K_g on the current (stretched) length",
+        };
+        if s.spec.find_crossing {
+            match r.crossing {
+                Some(x) => {
+                    let line = format!("{name}: the free-rotation pair crosses zero (real → imaginary) at {} rpm (root finding on λ²; the paper: approx. 290 rpm).", format::real(x, 4));
+                    if r.variant == KgLength::Reference {
+                        *crossing = format!("Speed sweep (Fig. 6): zero crossing of the free-rotation pair at {} rpm with K_g on the unstretched length (paper: approx. 290 rpm).", format::real(x, 4));
+                    }
+                    findings.push(line);
+                }
+                None => {
+                    let last = r
+                        .eigenvalues
+                        .last()
+                        .map(|p| format::values(&[c(&p[0].0), c(&p[1].0)], 4, 1e-6))
+                        .unwrap_or_default();
+                    findings.push(format!("{name}: no zero crossing between {} and {} rpm; the pair stays real (at {} rpm: {last}).", s.spec.range[0], s.spec.range[1], s.spec.range[1]));
+                }
+            }
+        }
+        if let (Some(sl), Some(r2)) = (r.slope, r.r_squared) {
+            findings.push(format!("{name}: |Re λ| grows linearly with the follower-force amplitude, slope {} 1/s per unit fraction, R² = {} (1 − R² = {}).", format::real(sl, 5), format::real(r2, 9), format::real(1.0 - r2, 2)));
+        }
+    }
+    SweepContext {
+        figure: s.spec.figure,
+        title: s.spec.title.clone(),
+        description: s.spec.description.clone(),
+        file: s.file.clone(),
+        locus: format!("figures/figure{}_root_locus.svg", s.spec.figure),
+        parts: format!("figures/figure{}_parts.svg", s.spec.figure),
+        points: s.spec.count,
+        findings,
+    }
+}
+
 /// Builds the context. `source_digest` identifies the code and study files.
-pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext {
+pub fn build(
+    outcomes: &[StudyOutcome],
+    sweeps: &[SweepOutcome],
+    source_digest: String,
+) -> ReportContext {
+    let mut crossing = String::new();
+    let sweep_ctx: Vec<SweepContext> = sweeps
+        .iter()
+        .map(|s| sweep_context(s, &mut crossing))
+        .collect();
     let mut tables = vec![];
     let mut summary = Summary {
         rows: 0,
@@ -222,5 +296,7 @@ pub fn build(outcomes: &[StudyOutcome], source_digest: String) -> ReportContext 
         summary,
         tables,
         tip,
+        sweeps: sweep_ctx,
+        crossing,
     }
 }

@@ -2,10 +2,11 @@
 //! `{index.html, report.md, results.json, figures/}` (pure functions of the code and
 //! the study files) plus `timing.json` (run-dependent).
 
-use super::context::{build, StudyOutcome};
+use super::context::{build, StudyOutcome, SweepOutcome};
 use super::render::{render, table_figure, RenderError};
 use crate::study::description::{StudyError, StudySpec};
 use crate::study::runner::{run_case, AnalysisError, AnalysisOptions};
+use crate::study::sweep::{run_sweep, SweepSpec};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -134,6 +135,43 @@ pub fn run_paper_studies(
     Ok((outcomes, times))
 }
 
+/// The paper's sweeps (`studies/figure*.toml`), run in file order.
+pub fn run_paper_sweeps(
+    root: &Path,
+    opts: &AnalysisOptions,
+) -> Result<Vec<SweepOutcome>, GenerateError> {
+    let dir = root.join("studies");
+    let mut files: Vec<PathBuf> = io(std::fs::read_dir(&dir), &dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "toml")
+                && p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("figure"))
+        })
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| {
+            let name = format!(
+                "studies/{}",
+                f.file_name().unwrap_or_default().to_string_lossy()
+            );
+            let spec = SweepSpec::parse(&io(std::fs::read_to_string(f), f)?, &name)?;
+            let results = run_sweep(&spec, opts).map_err(|source| GenerateError::Analysis {
+                file: name.clone(),
+                case: 0,
+                source,
+            })?;
+            Ok(SweepOutcome {
+                file: name,
+                spec,
+                results,
+            })
+        })
+        .collect()
+}
+
 /// Counts of the comparison with the paper.
 pub type Summary = super::context::Summary;
 
@@ -146,9 +184,11 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     };
     let (outcomes, case_times) = run_paper_studies(root, &opts)?;
     let t_studies = t0.elapsed().as_secs_f64();
+    let sweeps = run_paper_sweeps(root, &AnalysisOptions::default())?;
+    let t_sweeps = t0.elapsed().as_secs_f64() - t_studies;
     io(std::fs::create_dir_all(out.join("figures")), out)?;
     let digest = source_digest(root, &["src", "studies", "templates"])?;
-    let ctx = build(&outcomes, digest);
+    let ctx = build(&outcomes, &sweeps, digest);
     let (md, html) = render(&ctx)?;
     let write = |name: &str, text: String| {
         let p = out.join(name);
@@ -162,11 +202,18 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
             table_figure(o)?,
         )?;
     }
+    for s in &sweeps {
+        let (locus, parts) = super::render::sweep_figures(&s.spec, &s.results)?;
+        write(
+            &format!("figures/figure{}_root_locus.svg", s.spec.figure),
+            locus,
+        )?;
+        write(&format!("figures/figure{}_parts.svg", s.spec.figure), parts)?;
+    }
     let cases: Vec<_> = outcomes.iter().flat_map(|o| o.results.iter()).collect();
-    write(
-        "results.json",
-        serde_json::to_string_pretty(&serde_json::json!({ "cases": cases }))? + "\n",
-    )?;
+    let sweep_rows: Vec<_> = sweeps.iter().flat_map(|s| s.results.iter()).collect();
+    let json = serde_json::json!({ "cases": cases, "sweeps": sweep_rows });
+    write("results.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let commit = std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])
         .current_dir(root)
@@ -177,6 +224,7 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let timing = serde_json::json!({
         "total_s": t0.elapsed().as_secs_f64(),
         "studies_s": t_studies,
+        "sweeps_s": t_sweeps,
         "cases": case_times.len(),
         "case_s_max": case_times.iter().copied().fold(0.0, f64::max),
         "git_commit": commit,

@@ -2,7 +2,8 @@
 //! undefined behaviour) and writes the figures.
 
 use super::context::{ReportContext, StudyOutcome};
-use super::plots::{complex_plane, Marker, PlotStyle, Series};
+use super::plots::{complex_plane, root_locus, xy_plot, Axes, Marker, PlotStyle, Series};
+use crate::study::sweep::{SweepParameter, SweepResult, SweepSpec};
 use minijinja::{Environment, UndefinedBehavior};
 
 /// Rendering errors.
@@ -56,4 +57,93 @@ pub fn table_figure(o: &StudyOutcome) -> Result<String, RenderError> {
         o.spec.table.unwrap_or(0)
     );
     Ok(complex_plane(&PlotStyle::default(), &title, &series)?)
+}
+
+fn param_label(p: SweepParameter) -> &'static str {
+    match p {
+        SweepParameter::RotorSpeedRpm => "rotor speed (rpm)",
+        SweepParameter::ForceFraction => "follower-force amplitude (fraction of full load)",
+    }
+}
+
+fn variant_label(r: &SweepResult) -> &'static str {
+    match r.variant {
+        crate::model::beam_euler::KgLength::Reference => "Kg on unstretched length (paper)",
+        crate::model::beam_euler::KgLength::Current => "Kg on current length",
+    }
+}
+
+/// The sweep figures: root locus of the first variant coloured by the parameter,
+/// with the paper's points; and Re λ, Im λ of every variant against the parameter.
+/// Returns `(root locus SVG, parts SVG)`.
+pub fn sweep_figures(
+    spec: &SweepSpec,
+    results: &[SweepResult],
+) -> Result<(String, String), RenderError> {
+    let style = PlotStyle::default();
+    let first = &results[0];
+    let pts: Vec<(f64, f64, f64)> = first
+        .values
+        .iter()
+        .zip(&first.eigenvalues)
+        .flat_map(|(x, p)| p.iter().map(move |z| (z.0[0], z.0[1], *x)))
+        .collect();
+    let paper: Vec<(f64, f64)> = spec
+        .paper
+        .iter()
+        .flat_map(|p| [(p.re, p.im), (-p.re, -p.im)])
+        .collect();
+    let overlays = vec![Series::new("paper", paper)
+        .with_marker(Some(Marker::Cross))
+        .with_color(1)];
+    let title = format!(
+        "Figure {} — root locus, {}",
+        spec.figure,
+        variant_label(first)
+    );
+    let locus = root_locus(&style, &title, &pts, param_label(spec.parameter), &overlays)?;
+    let mut series = vec![];
+    for (k, r) in results.iter().enumerate() {
+        let re: Vec<(f64, f64)> = r
+            .values
+            .iter()
+            .zip(&r.eigenvalues)
+            .map(|(x, p)| (*x, p[0].0[0].abs().max(p[1].0[0].abs())))
+            .collect();
+        let im: Vec<(f64, f64)> = r
+            .values
+            .iter()
+            .zip(&r.eigenvalues)
+            .map(|(x, p)| (*x, p[0].0[1].abs().max(p[1].0[1].abs())))
+            .collect();
+        series.push(Series::line(format!("|Re λ|, {}", variant_label(r)), re).with_color(2 * k));
+        series.push(
+            Series::line(format!("|Im λ|, {}", variant_label(r)), im)
+                .with_color(2 * k + 1)
+                .with_marker(Some(Marker::Circle)),
+        );
+    }
+    let pp: Vec<(f64, f64)> = spec
+        .paper
+        .iter()
+        .map(|p| (p.parameter, p.re.abs().max(p.im.abs())))
+        .collect();
+    series.push(
+        Series::new("paper |λ|", pp)
+            .with_marker(Some(Marker::Cross))
+            .with_color(6),
+    );
+    let axes = Axes::new(
+        format!("Figure {} — free rotation pair", spec.figure),
+        param_label(spec.parameter),
+        "|Re λ|, |Im λ| (1/s)",
+    );
+    let parts = xy_plot(
+        &style
+            .with_legend(super::plots::LegendPosition::OutsideRight)
+            .with_size(900, 480),
+        &axes,
+        &series,
+    )?;
+    Ok((locus, parts))
 }

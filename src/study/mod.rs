@@ -4,3 +4,4 @@ pub mod description;
 pub mod paper_value;
 pub mod results;
 pub mod runner;
+pub mod sweep;

@@ -41,6 +41,9 @@ pub struct AnalysisOptions {
     pub qz_max_size: usize,
     /// Couplings below this fraction of a matrix's largest entry separate blocks.
     pub coupling_tol: f64,
+    /// Solve only the independent blocks that contain the hub's free DOFs (where the
+    /// free rotation mode lives); used by sweeps. The spectrum is then partial.
+    pub free_rotation_only: bool,
 }
 
 impl Default for AnalysisOptions {
@@ -51,6 +54,7 @@ impl Default for AnalysisOptions {
             mbc: true,
             qz_max_size: 0,
             coupling_tol: 1e-13,
+            free_rotation_only: false,
         }
     }
 }
@@ -79,6 +83,28 @@ pub fn rigid_dofs(model: &Model) -> usize {
     }
 }
 
+/// The hub DOFs (system numbering) that the root joint leaves free: the free rotation
+/// mode lives in the blocks that contain them.
+pub fn free_hub_dofs(model: &Model) -> Vec<usize> {
+    let h = 6 * model.hub;
+    match model.root_joint {
+        None => (h..h + 6).collect(),
+        Some(j) => {
+            let m = &model.joints[j].mask;
+            (0..6)
+                .filter(|&k| {
+                    if k < 3 {
+                        !m.translation[k]
+                    } else {
+                        !m.rotation[k - 3]
+                    }
+                })
+                .map(|k| h + k)
+                .collect()
+        }
+    }
+}
+
 /// Runs the pipeline on a model with the given included terms.
 pub fn analyze(
     model: &Model,
@@ -87,6 +113,16 @@ pub fn analyze(
 ) -> Result<Analysis, AnalysisError> {
     model.validate()?;
     let op = solve(model, &opts.newton)?;
+    analyze_at(model, op, include, opts)
+}
+
+/// The pipeline from a solved operating point on (linearization → MBC → eigen).
+pub fn analyze_at(
+    model: &Model,
+    op: OperatingPoint,
+    include: &Include,
+    opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
     let terms = linearize(model, &op, &opts.linearize);
     let mut so = SecondOrder {
         mass: terms.mass.clone(),
@@ -94,17 +130,28 @@ pub fn analyze(
         stiffness: terms.stiffness(include),
         cq: terms.cq.clone(),
     };
+    let mut hub_free = free_hub_dofs(model);
     if opts.mbc && model.blade_count >= 3 && opts.linearize.blade_frames {
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
+        hub_free = hub_free
+            .iter()
+            .filter_map(|&d| mbc.dofs.non_blade_coordinate(d))
+            .collect();
     }
-    let (spectrum, blocks) = solve_blocks(&so, opts.coupling_tol)?;
+    let keep = if opts.free_rotation_only {
+        Some(hub_free.as_slice())
+    } else {
+        None
+    };
+    let (spectrum, blocks) = solve_blocks(&so, opts.coupling_tol, keep)?;
     let d = rigid_dofs(model);
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
         let mut all = vec![];
         for (dofs, rows) in so.components(opts.coupling_tol) {
-            if dofs.len() <= opts.qz_max_size {
+            // cross-check the blocks that hold the free rotation mode
+            if dofs.len() <= opts.qz_max_size && dofs.iter().any(|x| hub_free.contains(x)) {
                 all.extend(qz_reduced(&so.subsystem(&dofs, &rows))?);
             }
         }

@@ -121,6 +121,15 @@ impl IndexTransform {
         Self { t, harmonic }
     }
 
+    /// The MBC coordinate of a non-blade physical index (they map one to one).
+    pub fn non_blade_coordinate(&self, phys: usize) -> Option<usize> {
+        self.t
+            .entries
+            .iter()
+            .find(|&&(r, c, _)| r == phys && self.harmonic[c] == Harmonic::NonBlade)
+            .map(|e| e.1)
+    }
+
     pub fn to_mbc(&self, x: &[f64]) -> Vec<f64> {
         self.t.transpose().mul_vec(x)
     }
@@ -194,28 +203,38 @@ impl Mbc {
         })
     }
 
-    /// `(TᵀMT, TᵀRT, TᵀKT, T_γᵀ C_q T)`.
+    /// `(TᵀMT, TᵀRT, TᵀKT, T_γᵀ C_q T)`, computed on triplets: `T` has at most N
+    /// entries per row, so the cost is O(nnz · N²) and nothing dense is formed.
     pub fn transform(&self, p: &SecondOrder) -> SecondOrder {
-        let t = self.dofs.t.to_dense();
-        let tg = self.multipliers.t.to_dense();
-        let cong = |x: &Triplets| dense_to_triplets(&(t.transpose() * x.to_dense() * &t));
+        let rows_t = rows_of(&self.dofs.t);
+        let rows_g = rows_of(&self.multipliers.t);
+        let cong = |x: &Triplets, left: &[Vec<(usize, f64)>]| {
+            let mut out = Triplets::new(x.nrows, x.ncols);
+            for &(r, c, v) in &x.entries {
+                for &(i, a) in &left[r] {
+                    for &(j, b) in &rows_t[c] {
+                        out.push(i, j, a * v * b);
+                    }
+                }
+            }
+            out
+        };
         SecondOrder {
-            mass: cong(&p.mass),
-            damping: cong(&p.damping),
-            stiffness: cong(&p.stiffness),
-            cq: dense_to_triplets(&(tg.transpose() * p.cq.to_dense() * &t)),
+            mass: cong(&p.mass, &rows_t),
+            damping: cong(&p.damping, &rows_t),
+            stiffness: cong(&p.stiffness, &rows_t),
+            cq: cong(&p.cq, &rows_g),
         }
     }
 }
 
-fn dense_to_triplets(m: &faer::Mat<f64>) -> Triplets {
-    let mut t = Triplets::new(m.nrows(), m.ncols());
-    for j in 0..m.ncols() {
-        for i in 0..m.nrows() {
-            t.push(i, j, m[(i, j)]);
-        }
+/// The entries of each row of `t`: `rows[r] = [(column, value)]`.
+fn rows_of(t: &Triplets) -> Vec<Vec<(usize, f64)>> {
+    let mut rows = vec![vec![]; t.nrows];
+    for &(r, c, v) in &t.entries {
+        rows[r].push((c, v));
     }
-    t
+    rows
 }
 
 #[cfg(test)]

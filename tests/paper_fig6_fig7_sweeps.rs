@@ -1,0 +1,65 @@
+//! Paper Figs. 6–7: parameter sweeps of the free rotation pair (all four terms,
+//! follower loads, free about X).
+//!
+//! Goal: with K_g on the unstretched length (the paper's choice) the pair crosses
+//! zero (real → imaginary) within 3 % of the paper's ≈290 rpm; with K_g on the current
+//! length it stays real to 600 rpm (verified-facts: ±0.6707 at 290 rpm); at ω = π the
+//! real part grows linearly with the follower amplitude (slope ≈ 0.76 1/s, R² ≈ 1).
+//! Source: paper Sec. 3.3 "Parameter Sweeping Analysis"; verified-facts.
+
+mod common;
+use rotorfrm::model::beam_euler::KgLength;
+use rotorfrm::study::runner::AnalysisOptions;
+use rotorfrm::study::sweep::{lambda_squared, run_sweep, SweepSpec};
+
+fn spec(file: &str) -> SweepSpec {
+    let p = common::root().join("studies").join(file);
+    SweepSpec::parse(&std::fs::read_to_string(p).unwrap(), file).unwrap()
+}
+
+#[test]
+fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
+    let s = spec("figure6_speed_sweep.toml");
+    assert!(s.count >= 121);
+    let r = run_sweep(&s, &AnalysisOptions::default()).unwrap();
+    let paper = r.iter().find(|x| x.variant == KgLength::Reference).unwrap();
+    let current = r.iter().find(|x| x.variant == KgLength::Current).unwrap();
+    let x = paper.crossing.expect("crossing with the paper's K_g");
+    assert!((x - 290.0).abs() < 0.03 * 290.0, "crossing at {x} rpm");
+    assert!(current.crossing.is_none());
+    // λ² changes sign once for the paper variant; stays positive (real pair) for the other
+    let f: Vec<f64> = paper
+        .eigenvalues
+        .iter()
+        .map(|p| lambda_squared(&[common::c(&p[0].0), common::c(&p[1].0)]))
+        .collect();
+    assert!(f[0] > 0.0 && *f.last().unwrap() < 0.0);
+    let g: Vec<f64> = current
+        .eigenvalues
+        .iter()
+        .map(|p| lambda_squared(&[common::c(&p[0].0), common::c(&p[1].0)]))
+        .collect();
+    assert!(g.iter().all(|v| *v > 0.0));
+    let at290 = current
+        .values
+        .iter()
+        .position(|v| (*v - 290.0).abs() < 1e-9)
+        .unwrap();
+    assert!(
+        (g[at290].sqrt() - 0.6707).abs() < 0.01 * 0.6707,
+        "{}",
+        g[at290].sqrt()
+    );
+}
+
+#[test]
+fn force_sweep_real_part_is_linear_in_the_amplitude() {
+    let s = spec("figure7_force_sweep.toml");
+    assert!(s.count >= 51);
+    let r = run_sweep(&s, &AnalysisOptions::default()).unwrap();
+    let (slope, r2) = (r[0].slope.unwrap(), r[0].r_squared.unwrap());
+    assert!((slope - 0.7598).abs() < 0.01 * 0.7598, "slope {slope}");
+    assert!(r2 > 0.9999, "R² {r2}");
+    let last = &r[0].eigenvalues.last().unwrap()[0].0;
+    assert!((last[0].abs() - 0.7598).abs() < 1e-3, "{last:?}");
+}
