@@ -178,13 +178,12 @@ pub fn build(
         let zero = 1e-12;
         let mut rows = vec![];
         let mut notes = vec![];
-        for r in &o.results {
+        for (i, r) in o.results.iter().enumerate() {
             let ours: Vec<c64> = r
                 .comparison
                 .as_ref()
                 .map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect())
                 .unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
-            let paper: Vec<c64> = r.paper.iter().map(|v| c(&v.0)).collect();
             let (status, class, dev) = match &r.comparison {
                 Some(cm) => {
                     summary.rows += 1;
@@ -230,12 +229,12 @@ pub fn build(
                 omega: omega_label(r),
                 inputs,
                 ours: format::values(&ours, 5, zero),
-                paper: r
-                    .paper
-                    .iter()
-                    .map(|_| ())
-                    .next()
-                    .map(|_| format::values(&paper, 5, 0.0))
+                // the paper's cell exactly as printed
+                paper: o
+                    .spec
+                    .cases
+                    .get(i)
+                    .and_then(|c| c.paper.clone())
                     .unwrap_or_default(),
                 closed_form: r
                     .closed_form
@@ -262,6 +261,23 @@ pub fn build(
                     if r.loads == "follower" {
                         tip = line.clone();
                     }
+                    notes.push(line);
+                }
+            }
+            if let Some(h) = &r.hub_stiffness {
+                let line = format!(
+                    "Rigid-rotation stiffness φᵀKφ at ω = {} rad/s ({}), N·m/rad: K_g {}, K_i {}, K_c {}, K_m {}, K_f {} (K_f is not in the paper's formulation); rotor inertia φᵀMφ = {} kg·m². For a rigid mode λ² ≈ −ΣK/J: K_g + K_i + K_c = {}.",
+                    omega_label(r),
+                    if r.loads == "none" { "no external loads".to_string() } else { format!("{} loads", r.loads) },
+                    format::real(h.kg, 6),
+                    format::real(h.ki, 6),
+                    format::real(h.kc, 6),
+                    format::real(h.km, 2),
+                    format::real(h.kf, 6),
+                    format::real(h.inertia, 7),
+                    format::real(h.kg + h.ki + h.kc, 4)
+                );
+                if r.omega[0] != 0.0 && !notes.contains(&line) {
                     notes.push(line);
                 }
             }

@@ -167,4 +167,24 @@ pub struct CaseResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub qz_deviation: Option<f64>,
     pub formulation: String,
+    /// Rotors: the stiffness of each term along the rigid rotation about X, φᵀKφ
+    /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hub_stiffness: Option<HubStiffness>,
+}
+
+/// Stiffness of each named term along the rigid rotation about the rotor axis,
+/// `φᵀKφ` [N·m/rad], and the rotor inertia `φᵀMφ` [kg·m²]. For a mode that stays
+/// rigid, λ² ≈ −Σ(included terms)/J.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "PascalCase")]
+pub struct HubStiffness {
+    pub km: f64,
+    pub kg: f64,
+    pub ki: f64,
+    pub kc: f64,
+    pub kf: f64,
+    /// φᵀMφ [kg·m²].
+    #[serde(rename = "inertia")]
+    pub inertia: f64,
 }

@@ -213,6 +213,42 @@ pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflectio
     })
 }
 
+/// The rigid rotation about the hub X axis in floating-frame coordinates: the hub
+/// turns by 1 rad, relative positions stay, every other body turns with the hub
+/// (local components of the X axis on its rotation DOFs).
+pub fn rigid_rotation_mode(model: &Model, op: &OperatingPoint) -> Vec<f64> {
+    let mut phi = vec![0.0; model.dof_count()];
+    let h = model.hub;
+    let axis = op.state.r[h] * Vector3::x();
+    for k in 0..model.bodies.len() {
+        let local = op.state.r[k].transpose() * axis;
+        for i in 0..3 {
+            phi[6 * k + 3 + i] = local[i];
+        }
+    }
+    phi
+}
+
+/// `φᵀXφ` of every named term along the rigid rotation about X.
+pub fn hub_stiffness(model: &Model, a: &Analysis) -> super::results::HubStiffness {
+    let phi = rigid_rotation_mode(model, &a.op);
+    let q = |t: &crate::linalg::Triplets| {
+        t.entries
+            .iter()
+            .map(|&(r, c, v)| phi[r] * v * phi[c])
+            .sum::<f64>()
+    };
+    let t = &a.terms;
+    super::results::HubStiffness {
+        km: q(&t.km),
+        kg: q(&t.kg),
+        ki: q(&t.ki),
+        kc: q(&t.kc),
+        kf: q(&t.kf),
+        inertia: q(&t.mass),
+    }
+}
+
 /// Runs one case of a study.
 pub fn run_case(
     study: &StudySpec,
@@ -310,6 +346,11 @@ pub fn run_case(
         released: a.op.released.clone(),
         tip_deflection: tip_deflection(&model, &a.op),
         qz_deviation: a.qz_deviation,
+        hub_stiffness: if model.blade_count > 0 {
+            Some(hub_stiffness(&model, &a))
+        } else {
+            None
+        },
         formulation: "paper".into(),
     })
 }
