@@ -193,7 +193,10 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
             s[(nr + i, nr + j)] = -mrd[(i, j)];
         }
     }
-    let eig = s
+    // faer's real Schur iteration was measured to stall (minutes) on some of these
+    // state matrices; its complex Schur path does not, so the real matrix is solved
+    // in complex arithmetic.
+    let eig = to_complex(&s)
         .eigen()
         .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
     let (a_desc, e_desc) = p.descriptor();

@@ -32,6 +32,8 @@ pub fn external(model: &Model, state: &State) -> Vec<(Vector3<f64>, Vector3<f64>
             out[k].1 += b.mass.offset.cross(&(state.r[k].transpose() * w));
         }
     }
+    // hub torque about the hub's own X axis (follows the hub, which spins about X)
+    out[model.hub].1 += Vector3::new(model.hub_torque.torque, 0.0, 0.0);
     out
 }
 

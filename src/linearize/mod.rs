@@ -13,13 +13,14 @@ pub mod inertia;
 pub mod load;
 pub mod terms;
 
+use crate::linalg::Triplets;
 use crate::model::beam_euler::KgLength;
 use crate::model::Model;
 use crate::operating_point::OperatingPoint;
 use crate::transform::floating_frame::{FloatingFrame, State};
 use constraint::Constraints;
 use inertia::Motion;
-pub use terms::{Include, Terms};
+pub use terms::{Formulation, Include, Terms};
 
 /// Options of the linearization.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,6 +29,7 @@ pub struct LinearizeOptions {
     pub kg_length: KgLength,
     /// Express blade-body translations in their blade frames H_i (needed by MBC).
     pub blade_frames: bool,
+    pub formulation: Formulation,
 }
 
 impl Default for LinearizeOptions {
@@ -35,6 +37,7 @@ impl Default for LinearizeOptions {
         Self {
             kg_length: KgLength::Reference,
             blade_frames: true,
+            formulation: Formulation::Paper,
         }
     }
 }
@@ -86,7 +89,23 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
     let n = model.dof_count();
     let mo = Motion::steady(model, &op.state);
     let (mass, ri, ki) = inertia::matrices(model, &ff, &op.state, &mo);
-    let (km, kg, axial_forces) = beam::matrices(model, &ff, &op.state, opts.kg_length);
+    let kg_length = match opts.formulation {
+        Formulation::Paper => opts.kg_length,
+        Formulation::Consistent => KgLength::Current,
+    };
+    let (km, kg, axial_forces) = beam::matrices(model, &ff, &op.state, kg_length);
+    let mut ksm = Triplets::new(n, n);
+    if opts.formulation == Formulation::Consistent {
+        ksm = beam::consistent_tangent(model, &ff, &op.state);
+        ksm.add_scaled(&km, -1.0);
+        ksm.add_scaled(&kg, -1.0);
+    }
+    let mut rq = Triplets::new(n, n);
+    rq.push(
+        6 * model.hub + 3,
+        6 * model.hub + 3,
+        -model.hub_torque.slope,
+    );
     let kc = op.constraints.kc(&ff, &op.state, &op.gamma, n);
     let kf = load::kf(model, &ff, &op.state, n);
     let cq = op.constraints.jacobian(&ff, &op.state, n);
@@ -100,6 +119,9 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
         ki,
         kc,
         kf,
+        ksm,
+        rq,
+        formulation: opts.formulation,
         cq,
         axial_forces,
     }

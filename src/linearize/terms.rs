@@ -61,6 +61,19 @@ impl Include {
     }
 }
 
+/// Which linearization the terms follow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Formulation {
+    /// The paper's: textbook K_g (on the chosen length), no follower-load stiffness.
+    #[default]
+    Paper,
+    /// The consistent one: the exact tangent of the corotational internal forces
+    /// (K_g on the current length plus the rotation of shear forces and bending
+    /// moments, `K_sm`), and the follower-load stiffness K_f always.
+    Consistent,
+}
+
 /// The linearized system in floating-frame coordinates, term by term.
 #[derive(Clone, Debug)]
 pub struct Terms {
@@ -74,6 +87,12 @@ pub struct Terms {
     pub ki: Triplets,
     pub kc: Triplets,
     pub kf: Triplets,
+    /// Consistent formulation only: exact beam tangent − K_m − K_g(current length),
+    /// the rotation of shear forces and bending moments (zero in the paper's).
+    pub ksm: Triplets,
+    /// Damping of the hub torque law Q(Ω): `−dQ/dΩ` on the hub rotation about X.
+    pub rq: Triplets,
+    pub formulation: Formulation,
     /// Constraint Jacobian C_q (m × n).
     pub cq: Triplets,
     /// Axial force of every beam element at the operating point [N].
@@ -81,14 +100,17 @@ pub struct Terms {
 }
 
 impl Terms {
-    /// `K_z = K_m + [K_g] + [K_i] + [K_c] + [K_f]`.
+    /// `K_z = K_m + [K_g] + [K_i] + [K_c] + [K_f]`; in the consistent formulation
+    /// `[K_g]` also brings `K_sm` and `K_f` always enters.
     pub fn stiffness(&self, inc: &Include) -> Triplets {
+        let consistent = self.formulation == Formulation::Consistent;
         let mut k = self.km.clone();
         for (on, t) in [
             (inc.kg, &self.kg),
+            (inc.kg && consistent, &self.ksm),
             (inc.ki, &self.ki),
             (inc.kc, &self.kc),
-            (inc.kf, &self.kf),
+            (inc.kf || consistent, &self.kf),
         ] {
             if on {
                 k.add_scaled(t, 1.0);
@@ -96,12 +118,12 @@ impl Terms {
         }
         k
     }
-    /// `R_z = [R_i]`.
+    /// `R_z = [R_i] + R_Q` (the hub torque law's damping always enters).
     pub fn damping(&self, inc: &Include) -> Triplets {
+        let mut r = self.rq.clone();
         if inc.ri {
-            self.ri.clone()
-        } else {
-            Triplets::new(self.n, self.n)
+            r.add_scaled(&self.ri, 1.0);
         }
+        r
     }
 }

@@ -49,6 +49,18 @@ pub struct Model {
     /// Gravitational acceleration g [m/s²], inertial components (applied as a
     /// constant-direction force ν g at each mass centre).
     pub gravity: Vector3<f64>,
+    /// Torque law on the hub about X (generator reaction, aerodynamic torque).
+    pub hub_torque: HubTorque,
+}
+
+/// A torque on the hub about the rotor axis X, linear in the rotor speed around the
+/// operating point: `Q(Ω) = torque + slope·(Ω − Ω₀)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HubTorque {
+    /// Torque at the operating speed [N·m], about +X, applied to the hub.
+    pub torque: f64,
+    /// dQ/dΩ [N·m·s/rad] (aerodynamic minus generator slope).
+    pub slope: f64,
 }
 
 impl Model {

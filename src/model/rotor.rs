@@ -313,6 +313,7 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
         root_joint: Some(0),
         blade_count: n,
         gravity: Vector3::zeros(),
+        hub_torque: super::HubTorque::default(),
     };
     model.validate()?;
     Ok(model)

@@ -69,6 +69,7 @@ pub fn rigid_body(
         root_joint,
         blade_count: 0,
         gravity: Vector3::zeros(),
+        hub_torque: super::HubTorque::default(),
     };
     m.validate()?;
     Ok(m)
@@ -105,6 +106,7 @@ pub fn pendulum(mass: f64, length: f64, g: f64, inverted: bool) -> Model {
         root_joint: Some(0),
         blade_count: 0,
         gravity: Vector3::new(0.0, 0.0, -g),
+        hub_torque: super::HubTorque::default(),
     }
 }
 

@@ -184,6 +184,9 @@ pub struct HubStiffness {
     pub ki: f64,
     pub kc: f64,
     pub kf: f64,
+    /// Consistent formulation: rotation of shear forces and bending moments.
+    #[serde(rename = "shear_moment")]
+    pub shear_moment: f64,
     /// φᵀMφ [kg·m²].
     #[serde(rename = "inertia")]
     pub inertia: f64,

@@ -44,6 +44,9 @@ pub struct AnalysisOptions {
     /// Solve only the independent blocks that contain the hub's free DOFs (where the
     /// free rotation mode lives); used by sweeps. The spectrum is then partial.
     pub free_rotation_only: bool,
+    /// Balance the loads' driving torque with a hub torque before linearizing, so the
+    /// freed rotor is at a relative equilibrium (not the paper's procedure).
+    pub balance_hub_torque: bool,
 }
 
 impl Default for AnalysisOptions {
@@ -55,6 +58,7 @@ impl Default for AnalysisOptions {
             qz_max_size: 0,
             coupling_tol: 1e-13,
             free_rotation_only: false,
+            balance_hub_torque: false,
         }
     }
 }
@@ -112,8 +116,39 @@ pub fn analyze(
     opts: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
     model.validate()?;
+    if opts.balance_hub_torque {
+        let (balanced, op, _) = balance_hub_torque(model, opts)?;
+        return analyze_at(&balanced, op, include, opts);
+    }
     let op = solve(model, &opts.newton)?;
     analyze_at(model, op, include, opts)
+}
+
+/// The driving torque the root lock carries about X at the operating point [N·m]
+/// (the torque the freed rotor would accelerate under), 0 without a root joint.
+pub fn driving_torque(op: &OperatingPoint) -> f64 {
+    op.released
+        .iter()
+        .filter(|r| r.component == "rx")
+        .map(|r| r.value)
+        .sum()
+}
+
+/// Adds a hub torque (a generator reaction) that balances the driving torque of the
+/// loads, so that the freed rotor is at a relative equilibrium. The lock's reaction
+/// torque about X enters the residual as `+γ_rx`, so the balancing applied torque is
+/// `−γ_rx`, minus the driving torque. Returns the balanced model, its operating point
+/// (whose released reaction about X is then at round-off) and the driving torque.
+pub fn balance_hub_torque(
+    model: &Model,
+    opts: &AnalysisOptions,
+) -> Result<(Model, OperatingPoint, f64), AnalysisError> {
+    let op = solve(model, &opts.newton)?;
+    let q = driving_torque(&op);
+    let mut m = model.clone();
+    m.hub_torque.torque -= q;
+    let op = solve(&m, &opts.newton)?;
+    Ok((m, op, q))
 }
 
 /// The pipeline from a solved operating point on (linearization → MBC → eigen).
@@ -245,6 +280,7 @@ pub fn hub_stiffness(model: &Model, a: &Analysis) -> super::results::HubStiffnes
         ki: q(&t.ki),
         kc: q(&t.kc),
         kf: q(&t.kf),
+        shear_moment: q(&t.ksm),
         inertia: q(&t.mass),
     }
 }
@@ -351,7 +387,10 @@ pub fn run_case(
         } else {
             None
         },
-        formulation: "paper".into(),
+        formulation: match o.linearize.formulation {
+            crate::linearize::Formulation::Paper => "paper".into(),
+            crate::linearize::Formulation::Consistent => "consistent".into(),
+        },
     })
 }
 
