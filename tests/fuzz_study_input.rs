@@ -95,6 +95,12 @@ fn corpus() -> Vec<String> {
             .unwrap()
             .map(|e| e.unwrap().path())
             .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            // study files (the paper's tables and the examples), not the figure sweeps
+            .filter(|p| {
+                dir != root
+                    || p.file_name()
+                        .is_some_and(|n| n.to_string_lossy().starts_with("table"))
+            })
             .collect();
         names.sort();
         for p in names {

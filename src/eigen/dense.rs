@@ -187,7 +187,7 @@ pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, Ei
         .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
     if nr > 0 {
         let (lo, hi) = (ev[0], ev[nr - 1]);
-        if !(lo > 1e-13 * hi) {
+        if lo.is_nan() || lo <= 1e-13 * hi {
             return Err(EigenError::SingularMass { ratio: lo / hi });
         }
     }
@@ -203,6 +203,9 @@ pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, Ei
             s[(nr + i, nr + j)] = -mrd[(i, j)];
         }
     }
+    // faer's real Schur iteration was measured to stall (minutes) on some of these
+    // state matrices; its complex Schur path does not, so the real matrix is solved
+    // in complex arithmetic (under the stall guard all the same).
     let (eig_values, eig_vectors) = guarded_eigen(&s, stall_limit_s)?;
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
@@ -270,7 +273,8 @@ pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, Ei
 /// Eigenvalues and eigenvectors (columns) of a real matrix.
 type Eig = (Vec<c64>, Mat<c64>);
 
-/// `s.eigen()` on a helper thread, waiting at most `limit`; `None` on a stall.
+/// The complex eigen decomposition of `s` on a helper thread, waiting at most
+/// `limit`; `None` on a stall.
 ///
 /// faer parallelizes through rayon: a rayon worker that waits here keeps executing
 /// pending rayon jobs (`rayon::yield_now`), so the helper's parallel parts never wait
@@ -280,7 +284,7 @@ fn eigen_within(s: Mat<f64>, limit: std::time::Duration) -> Option<Result<Eig, E
     let spawned = std::thread::Builder::new()
         .name("rotorfrm-eigen".into())
         .spawn(move || {
-            let r = s
+            let r = to_complex(&s)
                 .eigen()
                 .map(|e| {
                     let n = e.S().dim();
@@ -364,9 +368,10 @@ fn balance(s: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
     (b, d)
 }
 
-/// The eigen decomposition of the state matrix, guarded against a stall of faer's
-/// real Schur iteration (an endless eigenvalue-sorting loop in its aggressive early
-/// deflation, seen on some badly scaled matrices): the decomposition runs on a helper
+/// The eigen decomposition of the state matrix (faer's complex Schur path), guarded
+/// against a stall of the Schur iteration (faer's real Schur iteration was seen to
+/// loop endlessly in the eigenvalue sorting of its aggressive early deflation on some
+/// badly scaled matrices): the decomposition runs on a helper
 /// thread under the time limit `base_s + 5e−8·n³` seconds (far above its normal
 /// cost); on a stall it is repeated on the balanced matrix D⁻¹SD (same eigenvalues,
 /// eigenvectors D·u), and a second stall is an error. A stalled helper thread cannot

@@ -6,3 +6,4 @@ pub mod modes;
 pub mod paper_value;
 pub mod results;
 pub mod runner;
+pub mod sweep;

@@ -187,12 +187,18 @@ pub struct CaseResult {
     pub blocks: usize,
     pub newton_iterations: usize,
     pub newton_relative_residual: f64,
+    /// Final Newton residual ∞-norm [N or N·m].
+    pub newton_residual: f64,
     pub released: Vec<ReleasedReaction>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip_deflection: Option<TipDeflection>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub qz_deviation: Option<f64>,
     pub formulation: String,
+    /// Rotors: the stiffness of each term along the rigid rotation about X, φᵀKφ
+    /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hub_stiffness: Option<HubStiffness>,
     /// The sweep value of this row, for studies with a `[sweep]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepPoint>,
@@ -271,4 +277,23 @@ pub struct ModeResult {
     pub participation: Participation,
     /// Residual of the eigenpair on the full pencil.
     pub residual: f64,
+}
+
+/// Stiffness of each named term along the rigid rotation about the rotor axis,
+/// `φᵀKφ` [N·m/rad], and the rotor inertia `φᵀMφ` [kg·m²]. For a mode that stays
+/// rigid, λ² ≈ −Σ(included terms)/J.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "PascalCase")]
+pub struct HubStiffness {
+    pub km: f64,
+    pub kg: f64,
+    pub ki: f64,
+    pub kc: f64,
+    pub kf: f64,
+    /// Consistent formulation: rotation of shear forces and bending moments.
+    #[serde(rename = "shear_moment")]
+    pub shear_moment: f64,
+    /// φᵀMφ [kg·m²].
+    #[serde(rename = "inertia")]
+    pub inertia: f64,
 }

@@ -68,6 +68,12 @@ pub struct AnalysisOptions {
     pub qz_max_size: usize,
     /// Couplings below this fraction of a matrix's largest entry separate blocks.
     pub coupling_tol: f64,
+    /// Solve only the independent blocks that contain the hub's free DOFs (where the
+    /// free rotation mode lives); used by sweeps. The spectrum is then partial.
+    pub free_rotation_only: bool,
+    /// Balance the loads' driving torque with a hub torque before linearizing, so the
+    /// freed rotor is at a relative equilibrium (not the paper's procedure).
+    pub balance_hub_torque: bool,
     /// Base time limit [s] of the dense eigensolver's guard against a stalled Schur
     /// iteration (see [`crate::eigen::dense`]); the limit grows with the block size.
     pub eigen_stall_limit_s: f64,
@@ -81,6 +87,8 @@ impl Default for AnalysisOptions {
             mbc: true,
             qz_max_size: 0,
             coupling_tol: 1e-13,
+            free_rotation_only: false,
+            balance_hub_torque: false,
             eigen_stall_limit_s: crate::eigen::dense::STALL_LIMIT_S,
         }
     }
@@ -114,6 +122,28 @@ pub fn rigid_dofs(model: &Model) -> usize {
     }
 }
 
+/// The hub DOFs (system numbering) that the root joint leaves free: the free rotation
+/// mode lives in the blocks that contain them.
+pub fn free_hub_dofs(model: &Model) -> Vec<usize> {
+    let h = 6 * model.hub;
+    match model.root_joint {
+        None => (h..h + 6).collect(),
+        Some(j) => {
+            let m = &model.joints[j].mask;
+            (0..6)
+                .filter(|&k| {
+                    if k < 3 {
+                        !m.translation[k]
+                    } else {
+                        !m.rotation[k - 3]
+                    }
+                })
+                .map(|k| h + k)
+                .collect()
+        }
+    }
+}
+
 /// Runs the pipeline on a model with the given included terms.
 pub fn analyze(
     model: &Model,
@@ -121,7 +151,48 @@ pub fn analyze(
     opts: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
     model.validate()?;
+    if opts.balance_hub_torque {
+        let (balanced, op, _) = balance_hub_torque(model, opts)?;
+        return analyze_at(&balanced, op, include, opts);
+    }
     let op = solve(model, &opts.newton)?;
+    analyze_at(model, op, include, opts)
+}
+
+/// The driving torque the root lock carries about X at the operating point [N·m]
+/// (the torque the freed rotor would accelerate under), 0 without a root joint.
+pub fn driving_torque(op: &OperatingPoint) -> f64 {
+    op.released
+        .iter()
+        .filter(|r| r.component == "rx")
+        .map(|r| r.value)
+        .sum()
+}
+
+/// Adds a hub torque (a generator reaction) that balances the driving torque of the
+/// loads, so that the freed rotor is at a relative equilibrium. The lock's reaction
+/// torque about X enters the residual as `+γ_rx`, so the balancing applied torque is
+/// `−γ_rx`, minus the driving torque. Returns the balanced model, its operating point
+/// (whose released reaction about X is then at round-off) and the driving torque.
+pub fn balance_hub_torque(
+    model: &Model,
+    opts: &AnalysisOptions,
+) -> Result<(Model, OperatingPoint, f64), AnalysisError> {
+    let op = solve(model, &opts.newton)?;
+    let q = driving_torque(&op);
+    let mut m = model.clone();
+    m.hub_torque.torque -= q;
+    let op = solve(&m, &opts.newton)?;
+    Ok((m, op, q))
+}
+
+/// The pipeline from a solved operating point on (linearization → MBC → eigen).
+pub fn analyze_at(
+    model: &Model,
+    op: OperatingPoint,
+    include: &Include,
+    opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
     let terms = linearize(model, &op, &opts.linearize);
     let mut so = SecondOrder {
         mass: terms.mass.clone(),
@@ -140,18 +211,30 @@ pub fn analyze(
         }
     }
     let mut harmonics = None;
+    let mut hub_free = free_hub_dofs(model);
     if opts.mbc && model.blade_count >= 3 && opts.linearize.blade_frames {
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
         harmonics = Some(mbc.dofs.harmonic.clone());
+        hub_free = hub_free
+            .iter()
+            .filter_map(|&d| mbc.dofs.non_blade_coordinate(d))
+            .collect();
     }
-    let (spectrum, blocks) = solve_blocks_with(&so, opts.coupling_tol, opts.eigen_stall_limit_s)?;
+    let keep = if opts.free_rotation_only {
+        Some(hub_free.as_slice())
+    } else {
+        None
+    };
+    let (spectrum, blocks) =
+        solve_blocks_with(&so, opts.coupling_tol, keep, opts.eigen_stall_limit_s)?;
     let d = rigid_dofs(model);
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
         let mut all = vec![];
         for (dofs, rows) in so.components(opts.coupling_tol) {
-            if dofs.len() <= opts.qz_max_size {
+            // cross-check the blocks that hold the free rotation mode
+            if dofs.len() <= opts.qz_max_size && dofs.iter().any(|x| hub_free.contains(x)) {
                 all.extend(qz_reduced(&so.subsystem(&dofs, &rows))?);
             }
         }
@@ -207,15 +290,9 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
 
 /// Tip deflection of blade 1 at the operating point, in its blade frame.
 pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflection> {
-    let tip = model
-        .bodies
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| {
-            b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
-        })
-        .map(|(k, _)| k)
-        .next_back()?;
+    let tip = model.bodies.iter().rposition(|b| {
+        b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
+    })?;
     let d = op.state.x[tip] - model.bodies[tip].position;
     let frame = model.bodies[tip].orientation;
     let local = frame.transpose() * d;
@@ -224,6 +301,43 @@ pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflectio
         in_plane: local.y,
         radial: local.x,
     })
+}
+
+/// The rigid rotation about the hub X axis in floating-frame coordinates: the hub
+/// turns by 1 rad, relative positions stay, every other body turns with the hub
+/// (local components of the X axis on its rotation DOFs).
+pub fn rigid_rotation_mode(model: &Model, op: &OperatingPoint) -> Vec<f64> {
+    let mut phi = vec![0.0; model.dof_count()];
+    let h = model.hub;
+    let axis = op.state.r[h] * Vector3::x();
+    for k in 0..model.bodies.len() {
+        let local = op.state.r[k].transpose() * axis;
+        for i in 0..3 {
+            phi[6 * k + 3 + i] = local[i];
+        }
+    }
+    phi
+}
+
+/// `φᵀXφ` of every named term along the rigid rotation about X.
+pub fn hub_stiffness(model: &Model, a: &Analysis) -> super::results::HubStiffness {
+    let phi = rigid_rotation_mode(model, &a.op);
+    let q = |t: &crate::linalg::Triplets| {
+        t.entries
+            .iter()
+            .map(|&(r, c, v)| phi[r] * v * phi[c])
+            .sum::<f64>()
+    };
+    let t = &a.terms;
+    super::results::HubStiffness {
+        km: q(&t.km),
+        kg: q(&t.kg),
+        ki: q(&t.ki),
+        kc: q(&t.kc),
+        kf: q(&t.kf),
+        shear_moment: q(&t.ksm),
+        inertia: q(&t.mass),
+    }
 }
 
 /// The analysis options of a study: `base` with the study's `[solver]` overrides and
@@ -385,10 +499,19 @@ pub fn run_point(
         blocks: a.blocks,
         newton_iterations: a.op.newton.iterations,
         newton_relative_residual: a.op.newton.relative_residual,
+        newton_residual: a.op.newton.residual,
         released: a.op.released.clone(),
         tip_deflection: tip_deflection(&model, &a.op),
         qz_deviation: a.qz_deviation,
-        formulation: "paper".into(),
+        hub_stiffness: if model.blade_count > 0 {
+            Some(hub_stiffness(&model, &a))
+        } else {
+            None
+        },
+        formulation: match o.linearize.formulation {
+            crate::linearize::Formulation::Paper => "paper".into(),
+            crate::linearize::Formulation::Consistent => "consistent".into(),
+        },
         sweep: match (sweep, &study.sweep) {
             (Some(v), Some(s)) => Some(SweepPoint {
                 parameter: s.parameter.label().into(),
