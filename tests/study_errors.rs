@@ -542,3 +542,26 @@ fn paper_and_reference_together() {
     ));
     assert_names(&m, "case[0].reference", "not both");
 }
+
+#[test]
+fn unknown_formulation() {
+    let m = parse_err(&with_table("[solver]\nformulation = \"exact\""));
+    assert_names(&m, "solver.formulation", "unknown variant");
+}
+
+#[test]
+fn consistent_formulation_and_torque_balance_run() {
+    let text = with_table("[solver]\nformulation = \"consistent\"\nbalance_hub_torque = true");
+    let spec = parse(&text, "ok.toml").unwrap();
+    let r = run(
+        spec,
+        "ok.toml",
+        &AnalysisOptions::default(),
+        PointOutputs::default(),
+    )
+    .unwrap();
+    assert!(r
+        .runs
+        .iter()
+        .all(|(_, c)| c.result.formulation == "consistent"));
+}

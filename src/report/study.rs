@@ -351,8 +351,8 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
                 format!(
                     "{} from {} to {} ({} values)",
                     s.parameter.label(),
-                    format::real(s.from, 6),
-                    format::real(s.to, 6),
+                    s.from,
+                    s.to,
                     s.count
                 )
             })

@@ -11,7 +11,7 @@
 //! (`case[2].model.blade.length`, or `model.blade.length` when the value comes from
 //! the shared `[model]` table) and the rule it breaks.
 
-use crate::linearize::Include;
+use crate::linearize::{Formulation, Include};
 use crate::model::beam_euler::{BeamSection, KgLength, Material};
 use crate::model::extra_joint::{ExtraJoint, JointKind, JointSite};
 use crate::model::load::LoadKind;
@@ -283,6 +283,14 @@ pub struct SolverSpec {
     /// Couplings below this fraction of a matrix's largest entry separate blocks (default 1e-13).
     #[serde(default)]
     pub coupling_tolerance: Option<f64>,
+    /// `paper` (default: textbook K_g, no K_f unless included) or `consistent` (exact
+    /// corotational tangent, K_g on the current length, K_f always).
+    #[serde(default)]
+    pub formulation: Option<Formulation>,
+    /// Balance the loads' driving torque with a hub torque before linearizing, so the
+    /// freed rotor is at a relative equilibrium (not the paper's procedure; default false).
+    #[serde(default)]
+    pub balance_hub_torque: Option<bool>,
 }
 
 /// The model parameter a sweep varies.

@@ -360,6 +360,12 @@ pub fn options_for(study: &StudySpec, base: &AnalysisOptions) -> AnalysisOptions
     if let Some(x) = s.coupling_tolerance {
         o.coupling_tol = x;
     }
+    if let Some(x) = s.formulation {
+        o.linearize.formulation = x;
+    }
+    if let Some(x) = s.balance_hub_torque {
+        o.balance_hub_torque = x;
+    }
     o.linearize.kg_length = study.kg_length;
     o
 }
