@@ -24,6 +24,19 @@ impl Triplets {
             self.entries.push((r, c, v));
         }
     }
+    /// The same matrix with duplicate entries summed (row-major order).
+    pub fn summed(&self) -> Triplets {
+        let mut map: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+        for &(r, c, v) in &self.entries {
+            *map.entry((r, c)).or_insert(0.0) += v;
+        }
+        Triplets {
+            nrows: self.nrows,
+            ncols: self.ncols,
+            entries: map.into_iter().map(|((r, c), v)| (r, c, v)).collect(),
+        }
+    }
+
     /// Adds `other` scaled by `s`.
     pub fn add_scaled(&mut self, other: &Triplets, s: f64) {
         assert_eq!((self.nrows, self.ncols), (other.nrows, other.ncols));

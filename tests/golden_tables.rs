@@ -62,8 +62,10 @@ fn pairs(v: &Value) -> Vec<[f64; 2]> {
 
 #[test]
 fn results_json_follows_the_contract() {
-    let cases = generated()["cases"].as_array().unwrap();
+    let all = generated()["cases"].as_array().unwrap();
+    let cases: Vec<&Value> = all.iter().filter(|c| c["formulation"] == "paper").collect();
     assert_eq!(cases.len(), 6 + 2 + 12 + 14 + 10 + 4);
+    assert!(all.iter().any(|c| c["formulation"] == "consistent"));
     for c in cases {
         let table = c["table"].as_u64().unwrap();
         assert!((1..=6).contains(&table));
@@ -103,6 +105,7 @@ fn table_values_match_the_golden_file() {
     let cases = generated()["cases"].as_array().unwrap();
     let now: Vec<Value> = cases
         .iter()
+        .filter(|c| c["formulation"] == "paper")
         .map(|c| serde_json::json!({ "table": c["table"], "subcase": c["subcase"], "include": c["include"], "omega": c["omega"], "eigenvalues": c["eigenvalues"] }))
         .collect();
     if std::env::var("UPDATE_GOLDEN").is_ok() {

@@ -76,6 +76,110 @@ pub struct SweepContext {
 }
 
 #[derive(Serialize)]
+pub struct OpenRow {
+    pub table: u32,
+    pub subcase: String,
+    pub omega: String,
+    pub loads: String,
+    pub paper_formulation: String,
+    pub consistent: String,
+    pub accuracy: String,
+    pub balancing: String,
+    pub kg: String,
+    pub ksm: String,
+    pub ki: String,
+    pub kc: String,
+    pub kf: String,
+    pub sum: String,
+}
+
+#[derive(Serialize)]
+pub struct PoleRow {
+    pub loads: String,
+    pub slope: String,
+    pub pole: String,
+    pub closed_form: String,
+    pub deviation: String,
+}
+
+#[derive(Serialize)]
+pub struct OpenQuestion {
+    pub rows: Vec<OpenRow>,
+    pub poles: Vec<PoleRow>,
+}
+
+/// The open-question section from the consistent reruns and the Q(Ω) poles.
+pub fn open_question(
+    paper: &[StudyOutcome],
+    consistent: &[CaseResult],
+    poles: &[crate::study::open_question::TorquePole],
+) -> OpenQuestion {
+    let zero = 1e-12;
+    let rows = consistent
+        .iter()
+        .map(|r| {
+            let twin = paper.iter().flat_map(|o| o.results.iter()).find(|p| {
+                p.table == r.table
+                    && p.subcase == r.subcase
+                    && p.include == r.include
+                    && p.omega == r.omega
+            });
+            let vals = |x: &CaseResult| {
+                format::values(
+                    &x.eigenvalues.iter().map(|v| c(&v.0)).collect::<Vec<_>>(),
+                    4,
+                    zero,
+                )
+            };
+            let h = r
+                .hub_stiffness
+                .unwrap_or(crate::study::results::HubStiffness {
+                    km: 0.0,
+                    kg: 0.0,
+                    ki: 0.0,
+                    kc: 0.0,
+                    kf: 0.0,
+                    shear_moment: 0.0,
+                    inertia: 0.0,
+                });
+            let balancing = r
+                .released
+                .iter()
+                .find(|x| x.component == "rx")
+                .map(|x| x.value)
+                .unwrap_or(0.0);
+            OpenRow {
+                table: r.table.unwrap_or(0),
+                subcase: r.subcase.clone(),
+                omega: omega_label(r),
+                loads: r.loads.clone(),
+                paper_formulation: twin.map(vals).unwrap_or_default(),
+                consistent: vals(r),
+                accuracy: format::real(r.attainable_accuracy, 2),
+                balancing: format::real(balancing, 2),
+                kg: format::real(h.kg, 6),
+                ksm: format::real(h.shear_moment, 6),
+                ki: format::real(h.ki, 6),
+                kc: format::real(h.kc, 6),
+                kf: format::real(h.kf, 6),
+                sum: format::real(h.km + h.kg + h.shear_moment + h.ki + h.kc + h.kf, 2),
+            }
+        })
+        .collect();
+    let poles = poles
+        .iter()
+        .map(|p| PoleRow {
+            loads: p.loads.clone(),
+            slope: format::real(p.slope, 4),
+            pole: format::real(p.pole, 7),
+            closed_form: format::real(p.closed_form, 7),
+            deviation: format::real(p.relative_deviation, 2),
+        })
+        .collect();
+    OpenQuestion { rows, poles }
+}
+
+#[derive(Serialize)]
 pub struct ReportContext {
     pub version: &'static str,
     pub source_digest: String,
@@ -85,6 +189,7 @@ pub struct ReportContext {
     pub sweeps: Vec<SweepContext>,
     /// One-line summary of the speed sweep's zero crossing (paper-faithful K_g).
     pub crossing: String,
+    pub open: Option<OpenQuestion>,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
@@ -314,5 +419,6 @@ pub fn build(
         tip,
         sweeps: sweep_ctx,
         crossing,
+        open: None,
     }
 }

@@ -188,7 +188,27 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let t_sweeps = t0.elapsed().as_secs_f64() - t_studies;
     io(std::fs::create_dir_all(out.join("figures")), out)?;
     let digest = source_digest(root, &["src", "studies", "templates"])?;
-    let ctx = build(&outcomes, &sweeps, digest);
+    let studies = paper_studies(root)?;
+    let consistent =
+        crate::study::open_question::consistent_rows(&studies, &opts).map_err(|source| {
+            GenerateError::Analysis {
+                file: "consistent reruns".into(),
+                case: 0,
+                source,
+            }
+        })?;
+    let poles =
+        crate::study::open_question::torque_poles().map_err(|source| GenerateError::Analysis {
+            file: "Q(Ω) poles".into(),
+            case: 0,
+            source,
+        })?;
+    let mut ctx = build(&outcomes, &sweeps, digest);
+    ctx.open = Some(super::context::open_question(
+        &outcomes,
+        &consistent,
+        &poles,
+    ));
     let (md, html) = render(&ctx)?;
     let write = |name: &str, text: String| {
         let p = out.join(name);
@@ -212,7 +232,8 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     }
     let cases: Vec<_> = outcomes.iter().flat_map(|o| o.results.iter()).collect();
     let sweep_rows: Vec<_> = sweeps.iter().flat_map(|s| s.results.iter()).collect();
-    let json = serde_json::json!({ "cases": cases, "sweeps": sweep_rows });
+    let cases: Vec<_> = cases.into_iter().chain(consistent.iter()).collect();
+    let json = serde_json::json!({ "cases": cases, "sweeps": sweep_rows, "torque_poles": poles });
     write("results.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let commit = std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])

@@ -1,6 +1,7 @@
 //! Study descriptions (TOML files under `studies/`), the pipeline runner and the
 //! typed results.
 pub mod description;
+pub mod open_question;
 pub mod paper_value;
 pub mod results;
 pub mod runner;
