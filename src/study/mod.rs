@@ -3,6 +3,7 @@
 pub mod description;
 pub mod export;
 pub mod modes;
+pub mod open_question;
 pub mod paper_value;
 pub mod results;
 pub mod runner;
