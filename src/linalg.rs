@@ -47,16 +47,83 @@ impl Triplets {
         faer::sparse::SparseColMat::try_new_from_triplets(self.nrows, self.ncols, &t)
             .expect("triplet indices are in range by construction")
     }
-    /// Maximum absolute row sum of the assembled matrix (∞-norm).
-    pub fn norm_inf(&self) -> f64 {
-        let mut rows = vec![0.0; self.nrows];
-        let d = self.to_dense();
-        for r in 0..self.nrows {
-            for c in 0..self.ncols {
-                rows[r] += d[(r, c)].abs();
+    /// The same matrix with duplicates summed and exact zeros dropped, entries in
+    /// column-major order (column, then row ascending). No dense storage: the work
+    /// is that of a sparse assembly, O(nnz log nnz) at worst.
+    pub fn compressed(&self) -> Triplets {
+        let s = self.to_sparse();
+        let mut out = Triplets::new(self.nrows, self.ncols);
+        out.entries.reserve(s.compute_nnz());
+        for j in 0..self.ncols {
+            for (&i, &v) in s.row_idx_of_col_raw(j).iter().zip(s.val_of_col(j)) {
+                out.push(i, j, v);
             }
         }
+        out
+    }
+    /// Number of stored (structurally nonzero) entries after summing duplicates.
+    pub fn nnz(&self) -> usize {
+        self.compressed().entries.len()
+    }
+    /// Maximum absolute row sum of the assembled matrix (∞-norm), duplicates
+    /// summed first; computed sparsely (no dense n×n storage).
+    pub fn norm_inf(&self) -> f64 {
+        let mut rows = vec![0.0; self.nrows];
+        for &(r, _, v) in &self.compressed().entries {
+            rows[r] += v.abs();
+        }
         rows.into_iter().fold(0.0, f64::max)
+    }
+    /// Largest absolute entry of the assembled matrix (duplicates summed), sparse.
+    pub fn max_abs(&self) -> f64 {
+        self.compressed()
+            .entries
+            .iter()
+            .fold(0.0, |m, e| m.max(e.2.abs()))
+    }
+    /// The sparse congruence-like product `Lᵀ X R` (`L`: `nrows × p`, `R`:
+    /// `ncols × q`, result `p × q`), for sparse transformation matrices with few
+    /// entries per row (e.g. the MBC matrices, ≤ N per row). Every entry `x_rc`
+    /// spawns `|row r of L| · |row c of R|` products; duplicates are summed.
+    ///
+    /// # Panics
+    /// If the dimensions do not conform (a programming error, not bad input).
+    pub fn congruence(&self, l: &Triplets, r: &Triplets) -> Triplets {
+        assert_eq!(
+            l.nrows, self.nrows,
+            "Lᵀ X R: rows of L must match rows of X"
+        );
+        assert_eq!(
+            r.nrows, self.ncols,
+            "Lᵀ X R: rows of R must match columns of X"
+        );
+        let rows_of = |t: &Triplets| {
+            let mut start = vec![0usize; t.nrows + 1];
+            for &(i, _, _) in &t.entries {
+                start[i + 1] += 1;
+            }
+            for i in 0..t.nrows {
+                start[i + 1] += start[i];
+            }
+            let mut fill = start.clone();
+            let mut list = vec![(0usize, 0.0f64); t.entries.len()];
+            for &(i, j, v) in &t.entries {
+                list[fill[i]] = (j, v);
+                fill[i] += 1;
+            }
+            (start, list)
+        };
+        let (ls, ll) = rows_of(l);
+        let (rs, rl) = rows_of(r);
+        let mut out = Triplets::new(l.ncols, r.ncols);
+        for &(i, j, v) in &self.entries {
+            for &(p, lv) in &ll[ls[i]..ls[i + 1]] {
+                for &(q, rv) in &rl[rs[j]..rs[j + 1]] {
+                    out.push(p, q, lv * v * rv);
+                }
+            }
+        }
+        out.compressed()
     }
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
@@ -79,4 +146,58 @@ impl Triplets {
 /// Dense `Aᵀ B A`-style congruence helper on faer matrices: returns `Tᵀ X T`.
 pub fn congruence(t: &Mat<f64>, x: &Mat<f64>) -> Mat<f64> {
     t.transpose() * x * t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Triplets {
+        let mut t = Triplets::new(3, 4);
+        t.push(0, 0, 1.0);
+        t.push(0, 0, 2.0);
+        t.push(2, 3, -4.0);
+        t.push(1, 2, 0.5);
+        t.push(1, 2, -0.5);
+        t.push(2, 1, 1.5);
+        t
+    }
+
+    #[test]
+    fn norms_and_compression_match_the_dense_matrix() {
+        let t = sample();
+        let d = t.to_dense();
+        let dense_inf = (0..3)
+            .map(|i| (0..4).map(|j| d[(i, j)].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        assert_eq!(t.norm_inf(), dense_inf);
+        assert_eq!(t.max_abs(), 4.0);
+        let c = t.compressed();
+        assert_eq!(c.entries, vec![(0, 0, 3.0), (2, 1, 1.5), (2, 3, -4.0)]);
+        assert_eq!(c.to_dense(), d);
+        assert_eq!(t.nnz(), 3);
+    }
+
+    #[test]
+    fn sparse_congruence_matches_dense_products() {
+        let x = sample();
+        let mut l = Triplets::new(3, 2);
+        l.push(0, 0, 0.5);
+        l.push(1, 0, 2.0);
+        l.push(2, 1, -1.0);
+        l.push(1, 1, 3.0);
+        let mut r = Triplets::new(4, 3);
+        for (i, j, v) in [
+            (0, 0, 1.0),
+            (1, 2, 2.0),
+            (3, 1, -0.25),
+            (2, 2, 1.0),
+            (3, 0, 4.0),
+        ] {
+            r.push(i, j, v);
+        }
+        let want = l.to_dense().transpose() * x.to_dense() * r.to_dense();
+        let got = x.congruence(&l, &r).to_dense();
+        assert!((&want - &got).norm_max() < 1e-15);
+    }
 }

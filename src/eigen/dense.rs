@@ -50,12 +50,6 @@ impl Spectrum {
     }
 }
 
-fn norm_inf(m: &Mat<f64>) -> f64 {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)].abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
 /// Null-space basis of `cq` (m × n) and its rank, plus the SVD factors for the
 /// least-squares multiplier solve.
 struct NullSpace {
@@ -197,7 +191,7 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
         .eigen()
         .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
     let (a_desc, e_desc) = p.descriptor();
-    let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
+    let (na, ne) = (a_desc.norm_inf(), e_desc.norm_inf());
     let mut pairs = vec![];
     for k in 0..2 * nr {
         let lam = eig.S()[k];

@@ -5,3 +5,4 @@ pub mod dense;
 pub mod krylov_schur;
 pub mod modes;
 pub mod pencil;
+pub mod sparse;

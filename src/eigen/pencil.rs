@@ -110,22 +110,15 @@ impl SecondOrder {
             (&self.stiffness, false),
             (&self.cq, true),
         ] {
-            let d = t.to_dense();
-            let mut mx = 0.0_f64;
-            for j in 0..d.ncols() {
-                for i in 0..d.nrows() {
-                    mx = mx.max(d[(i, j)].abs());
-                }
-            }
+            let c = t.compressed();
+            let mx = c.entries.iter().fold(0.0_f64, |m, e| m.max(e.2.abs()));
             let tol = rel_tol * mx;
-            for j in 0..d.ncols() {
-                for i in 0..d.nrows() {
-                    if d[(i, j)].abs() > tol {
-                        if is_cq {
-                            union(&mut parent, n + i, j);
-                        } else {
-                            union(&mut parent, i, j);
-                        }
+            for &(i, j, v) in &c.entries {
+                if v.abs() > tol {
+                    if is_cq {
+                        union(&mut parent, n + i, j);
+                    } else {
+                        union(&mut parent, i, j);
                     }
                 }
             }

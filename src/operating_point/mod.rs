@@ -12,8 +12,7 @@ use crate::linearize::{beam, inertia, load, residual};
 use crate::model::joint::DofMask;
 use crate::model::Model;
 use crate::transform::floating_frame::{FloatingFrame, State};
-use faer::prelude::*;
-use faer::Mat;
+use faer::linalg::solvers::Solve;
 
 /// Newton parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,7 +82,23 @@ pub struct OperatingPoint {
     pub released: Vec<ReleasedReaction>,
 }
 
-fn solve_dense(
+/// One Newton step: solves the saddle-point system
+///
+/// ```text
+/// ┌ K   C_qᵀ ┐ ┌ δq ┐     ┌ r ┐
+/// └ C_q  0   ┘ └ δγ ┘ = − └ c ┘
+/// ```
+///
+/// (K: tangent stiffness [N/m, N·m/rad], C_q: constraint Jacobian, r: residual
+/// [N, N·m], c: constraint values [m, rad]) with faer's sparse LU (partial
+/// pivoting, fill-reducing column ordering); the cost grows about linearly with the
+/// number of blade elements, against the cubic cost of a dense LU.
+///
+/// Singularity (a body neither constrained nor elastically connected, redundant
+/// joints) is detected through the quality of the solution: a structurally
+/// singular matrix, non-finite values, or a residual above 1e-6 of the right-hand
+/// side all give [`OperatingPointError::Singular`].
+fn solve_sparse(
     k: &Triplets,
     cq: &Triplets,
     r: &[f64],
@@ -91,36 +106,42 @@ fn solve_dense(
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
-    let mut a = Mat::<f64>::zeros(n + m, n + m);
-    for &(i, j, v) in &k.entries {
-        a[(i, j)] += v;
-    }
+    let mut a = Triplets::new(n + m, n + m);
+    a.entries.reserve(k.entries.len() + 2 * cq.entries.len());
+    a.entries.extend(k.entries.iter().copied());
     for &(i, j, v) in &cq.entries {
-        a[(n + i, j)] += v;
-        a[(j, n + i)] += v;
+        a.push(n + i, j, v);
+        a.push(j, n + i, v);
     }
-    let mut b = Mat::<f64>::zeros(n + m, 1);
-    for i in 0..n {
-        b[(i, 0)] = -r[i];
+    let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
+    let singular = |detail: String| {
+        OperatingPointError::Singular(format!(
+            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail}); a body is neither constrained nor elastically connected, or joints are redundant"
+        ))
+    };
+    if !a.entries.iter().all(|e| e.2.is_finite()) {
+        // as with a dense LU, non-finite data shows up as a non-finite residual
+        return Err(singular(format!("residual {:.2e}", f64::NAN)));
     }
-    for i in 0..m {
-        b[(n + i, 0)] = -c[i];
-    }
-    let lu = a.partial_piv_lu();
-    let x = lu.solve(&b);
+    let sp = a.to_sparse();
+    let lu = sp
+        .sp_lu()
+        .map_err(|e| singular(format!("sparse LU failed: {e:?}")))?;
+    let mut x = b.clone();
+    lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n + m, 1));
     // detect singularity through the solution quality
-    let res = &a * &x - &b;
-    let rn = (0..n + m).map(|i| res[(i, 0)].abs()).fold(0.0, f64::max);
-    let bn = (0..n + m).map(|i| b[(i, 0)].abs()).fold(0.0, f64::max);
+    let ax = a.mul_vec(&x);
+    let rn = ax
+        .iter()
+        .zip(&b)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    let bn = norm_inf(&b);
     if !rn.is_finite() || rn > 1e-6 * (bn + 1e-300) && bn > 0.0 {
-        return Err(OperatingPointError::Singular(format!(
-            "the locked system [K Cqᵀ; Cq 0] cannot be solved (residual {rn:.2e}); a body is neither constrained nor elastically connected, or joints are redundant"
-        )));
+        return Err(singular(format!("residual {rn:.2e}")));
     }
-    Ok((
-        (0..n).map(|i| x[(i, 0)]).collect(),
-        (0..m).map(|i| x[(n + i, 0)]).collect(),
-    ))
+    let g = x.split_off(n);
+    Ok((x, g))
 }
 
 fn norm_inf(v: &[f64]) -> f64 {
@@ -192,7 +213,7 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
         floor =
             64.0 * f64::EPSILON * xscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) = solve_dense(&k, &cq, &r, &c)?;
+        let (dq, dg) = solve_sparse(&k, &cq, &r, &c)?;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;

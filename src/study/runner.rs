@@ -6,6 +6,9 @@ use super::results::{compare, CaseResult, Complex2, TipDeflection};
 use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
 use crate::eigen::modes::{free_rotation, listed, solve_blocks};
 use crate::eigen::pencil::SecondOrder;
+use crate::eigen::sparse::{
+    free_rotation_krylov, FreeRotationParams, KrylovResult, Solver, SparseEigenError,
+};
 use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
 use crate::model::samples::rigid_body;
 use crate::model::{Model, ModelError};
@@ -27,6 +30,8 @@ pub enum AnalysisError {
     Mbc(#[from] MbcError),
     #[error("eigen: {0}")]
     Eigen(#[from] EigenError),
+    #[error("sparse eigen: {0}")]
+    SparseEigen(#[from] SparseEigenError),
 }
 
 /// Options of one analysis.
@@ -41,6 +46,12 @@ pub struct AnalysisOptions {
     pub qz_max_size: usize,
     /// Couplings below this fraction of a matrix's largest entry separate blocks.
     pub coupling_tol: f64,
+    /// Eigensolver of the free rotation mode. [`Solver::Dense`] (default): all finite
+    /// eigenvalues, block by block. [`Solver::KrylovSchur`]: only the eigenvalues
+    /// nearest a small shift, sparse throughout (see [`Analysis::spectrum`]).
+    pub solver: Solver,
+    /// Parameters of the Krylov–Schur path.
+    pub krylov: FreeRotationParams,
 }
 
 impl Default for AnalysisOptions {
@@ -51,6 +62,8 @@ impl Default for AnalysisOptions {
             mbc: true,
             qz_max_size: 0,
             coupling_tol: 1e-13,
+            solver: Solver::Dense,
+            krylov: FreeRotationParams::default(),
         }
     }
 }
@@ -60,6 +73,9 @@ impl Default for AnalysisOptions {
 pub struct Analysis {
     pub op: OperatingPoint,
     pub terms: Terms,
+    /// With [`Solver::Dense`] every finite eigenvalue; with [`Solver::KrylovSchur`]
+    /// only the computed ones nearest the shift (sorted by |λ|, the free rotation
+    /// values first), with the counts and norms of the full pencil.
     pub spectrum: Spectrum,
     /// Number of independent blocks solved.
     pub blocks: usize,
@@ -69,6 +85,11 @@ pub struct Analysis {
     pub rigid_dofs: usize,
     /// Largest distance of a free-rotation eigenvalue to the nearest QZ eigenvalue.
     pub qz_deviation: Option<f64>,
+    /// Diagnostics of the Krylov–Schur solve (attainable accuracy per value, shift,
+    /// certificate); `None` on the dense path, and when the pencil is too small for
+    /// Krylov–Schur (order ≤ `2d + extra + 1`, e.g. the free rigid body), where
+    /// [`Solver::KrylovSchur`] falls back to the dense solver.
+    pub krylov: Option<KrylovResult>,
 }
 
 /// Rigid-body DOFs of the hub left free by its root joint.
@@ -98,8 +119,19 @@ pub fn analyze(
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
     }
-    let (spectrum, blocks) = solve_blocks(&so, opts.coupling_tol)?;
     let d = rigid_dofs(model);
+    let krylov = match opts.solver {
+        Solver::Dense => None,
+        Solver::KrylovSchur => match free_rotation_krylov(&so, 2 * d, &opts.krylov) {
+            Ok(k) => Some(k),
+            Err(SparseEigenError::TooSmall { .. }) => None,
+            Err(e) => return Err(e.into()),
+        },
+    };
+    let (spectrum, blocks) = match &krylov {
+        Some(k) => (k.spectrum(so.n(), so.m()), 1),
+        None => solve_blocks(&so, opts.coupling_tol)?,
+    };
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
         let mut all = vec![];
@@ -132,6 +164,7 @@ pub fn analyze(
         free_rotation: fr,
         rigid_dofs: d,
         qz_deviation,
+        krylov,
     })
 }
 

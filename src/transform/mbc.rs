@@ -194,33 +194,58 @@ impl Mbc {
         })
     }
 
-    /// `(TᵀMT, TᵀRT, TᵀKT, T_γᵀ C_q T)`.
+    /// `(TᵀMT, TᵀRT, TᵀKT, T_γᵀ C_q T)`, computed sparsely: `T` has at most N
+    /// entries per row, so each entry of a matrix spawns at most N² products
+    /// ([`Triplets::congruence`]); no dense n×n matrix is formed. Duplicates are
+    /// summed and the results are in column-major order.
     pub fn transform(&self, p: &SecondOrder) -> SecondOrder {
-        let t = self.dofs.t.to_dense();
-        let tg = self.multipliers.t.to_dense();
-        let cong = |x: &Triplets| dense_to_triplets(&(t.transpose() * x.to_dense() * &t));
+        let t = &self.dofs.t;
+        let tg = &self.multipliers.t;
         SecondOrder {
-            mass: cong(&p.mass),
-            damping: cong(&p.damping),
-            stiffness: cong(&p.stiffness),
-            cq: dense_to_triplets(&(tg.transpose() * p.cq.to_dense() * &t)),
+            mass: p.mass.congruence(t, t),
+            damping: p.damping.congruence(t, t),
+            stiffness: p.stiffness.congruence(t, t),
+            cq: p.cq.congruence(tg, t),
         }
     }
-}
-
-fn dense_to_triplets(m: &faer::Mat<f64>) -> Triplets {
-    let mut t = Triplets::new(m.nrows(), m.ncols());
-    for j in 0..m.ncols() {
-        for i in 0..m.nrows() {
-            t.push(i, j, m[(i, j)]);
-        }
-    }
-    t
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sparse congruences equal the dense `TᵀXT` on a 10-element flexible rotor.
+    #[test]
+    fn sparse_transform_matches_dense_congruence() {
+        use crate::linearize::{linearize, Include, LinearizeOptions};
+        use crate::model::rotor::{BladeLoads, RootFreedom};
+        use crate::model::samples::paper_flexible_rotor;
+        use crate::operating_point::{solve, NewtonParams};
+        let model = paper_flexible_rotor(RootFreedom::XAxis, 1.0, BladeLoads::None).unwrap();
+        let op = solve(&model, &NewtonParams::default()).unwrap();
+        let terms = linearize(&model, &op, &LinearizeOptions::default());
+        let inc = Include::ALL_PAPER;
+        let so = SecondOrder {
+            mass: terms.mass.clone(),
+            damping: terms.damping(&inc),
+            stiffness: terms.stiffness(&inc),
+            cq: terms.cq.clone(),
+        };
+        let mbc = Mbc::new(&model, &op.constraints).unwrap();
+        let got = mbc.transform(&so);
+        let t = mbc.dofs.t.to_dense();
+        let tg = mbc.multipliers.t.to_dense();
+        for (x, y, left) in [
+            (&so.mass, &got.mass, &t),
+            (&so.damping, &got.damping, &t),
+            (&so.stiffness, &got.stiffness, &t),
+            (&so.cq, &got.cq, &tg),
+        ] {
+            let want = left.transpose() * x.to_dense() * &t;
+            let err = (&want - &y.to_dense()).norm_max();
+            assert!(err <= 1e-14 * x.max_abs(), "{err:e} vs {:e}", x.max_abs());
+        }
+    }
 
     #[test]
     fn basis_is_orthogonal_for_three_to_six_blades() {
