@@ -109,7 +109,7 @@ fn reduce(p: &SecondOrder) -> Result<Reduced, EigenError> {
     // A seeded random rotation of the reduced basis: the spectrum is unchanged, but
     // the exact block structure of MBC-decoupled pencils (which made faer's Schur
     // iteration stall on some of them) is removed. Deterministic: same seed each call.
-    let nb = &ns.basis * random_orthogonal(ns.basis.ncols(), 0x5EED_0F_F1A7);
+    let nb = &ns.basis * random_orthogonal(ns.basis.ncols(), 0x005E_ED0F_F1A7);
     let mr = nb.transpose() * &mm * &nb;
     let kr = nb.transpose() * &kk * &nb;
     let rr = nb.transpose() * &rr * &nb;
@@ -171,7 +171,7 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
         .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
     if nr > 0 {
         let (lo, hi) = (ev[0], ev[nr - 1]);
-        if !(lo > 1e-13 * hi) {
+        if lo.partial_cmp(&(1e-13 * hi)) != Some(std::cmp::Ordering::Greater) {
             return Err(EigenError::SingularMass { ratio: lo / hi });
         }
     }

@@ -28,6 +28,11 @@ use crate::model::Model;
 use crate::transform::floating_frame::{FloatingFrame, State};
 use nalgebra::{Matrix3, Vector3};
 
+/// A Jacobian as a list of (system column, 3×3 block).
+type Jacobian = Vec<(usize, Matrix3<f64>)>;
+/// (system column, block of F, block of T).
+type RowBlock = (usize, Matrix3<f64>, Matrix3<f64>);
+
 /// Velocities or accelerations in system coordinates, 6 per body: hub
 /// `[v_H (inertial), ω_H (local)]`, other bodies `[ṗ (blade frame), ω (local)]`.
 #[derive(Clone, Debug)]
@@ -133,12 +138,7 @@ pub fn matrices(
         let map = &ff.maps[k];
         let own_rot = map.rot_col;
         // Jacobians of ẍ (inertial components): lists of (column, block).
-        let (jacc, jvel, jpos, acc0): (
-            Vec<(usize, Matrix3<f64>)>,
-            Vec<(usize, Matrix3<f64>)>,
-            Vec<(usize, Matrix3<f64>)>,
-            Vector3<f64>,
-        ) = if k == h {
+        let (jacc, jvel, jpos, acc0): (Jacobian, Jacobian, Jacobian, Vector3<f64>) = if k == h {
             (
                 vec![(6 * h, Matrix3::identity())],
                 vec![],
@@ -170,7 +170,7 @@ pub fn matrices(
         let sw = skew(&w);
         let sc = skew(&c);
         // Rows of F (inertial) and T (local) as functions of system columns.
-        let mut rows: [Vec<(usize, Matrix3<f64>, Matrix3<f64>)>; 3] = [vec![], vec![], vec![]];
+        let mut rows: [Vec<RowBlock>; 3] = [vec![], vec![], vec![]];
         let push = |list: &mut Vec<(usize, Matrix3<f64>, Matrix3<f64>)>,
                     jac: &[(usize, Matrix3<f64>)]| {
             for (col, blk) in jac {

@@ -93,7 +93,9 @@ impl Model {
             }
         }
         for (k, e) in self.beams.iter().enumerate() {
-            if !(e.length > 0.0) || !e.length.is_finite() {
+            if e.length.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+                || !e.length.is_finite()
+            {
                 return bad(
                     format!("beams[{k}].length"),
                     "element length must be > 0 m",

@@ -85,6 +85,6 @@ mod tests {
             values(&[c64::new(0.0, 0.0), c64::new(-2.2e-4, 0.0)], 3, 1e-12),
             "0, −2.20e−4"
         );
-        assert_eq!(real(3.14159265, 6), "3.14159");
+        assert_eq!(real(std::f64::consts::PI, 6), "3.14159");
     }
 }

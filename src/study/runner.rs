@@ -194,7 +194,7 @@ pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflectio
             b.blade == Some(0) && b.role == crate::model::rigid_body::BodyRole::BeamNode
         })
         .map(|(k, _)| k)
-        .last()?;
+        .next_back()?;
     let d = op.state.x[tip] - model.bodies[tip].position;
     let frame = model.bodies[tip].orientation;
     let local = frame.transpose() * d;

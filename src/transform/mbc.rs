@@ -69,7 +69,7 @@ pub fn harmonics(n: usize) -> Vec<Harmonic> {
         h.push(Harmonic::Cosine(k));
         h.push(Harmonic::Sine(k));
     }
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         h.push(Harmonic::Differential);
     }
     h
@@ -84,7 +84,7 @@ pub fn coefficient(h: Harmonic, i: usize, n: usize) -> f64 {
         Harmonic::Collective => 1.0 / nf.sqrt(),
         Harmonic::Cosine(k) => (2.0 / nf).sqrt() * (k as f64 * psi).cos(),
         Harmonic::Sine(k) => (2.0 / nf).sqrt() * (k as f64 * psi).sin(),
-        Harmonic::Differential => (if i % 2 == 0 { 1.0 } else { -1.0 }) / nf.sqrt(),
+        Harmonic::Differential => (if i.is_multiple_of(2) { 1.0 } else { -1.0 }) / nf.sqrt(),
     }
 }
 
