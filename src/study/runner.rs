@@ -7,6 +7,9 @@ use super::results::{compare, CaseResult, Complex2, SweepPoint, TipDeflection};
 use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
 use crate::eigen::modes::{free_rotation, listed, solve_blocks_with};
 use crate::eigen::pencil::SecondOrder;
+use crate::eigen::sparse::{
+    free_rotation_krylov, FreeRotationParams, KrylovResult, Solver, SparseEigenError,
+};
 use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
 use crate::model::samples::rigid_body;
 use crate::model::{Model, ModelError};
@@ -30,6 +33,8 @@ pub enum AnalysisError {
     Eigen(#[from] EigenError),
     #[error("non-finite entries in the linearized matrices ({0}): the model data overflow")]
     NonFinite(String),
+    #[error("sparse eigen: {0}")]
+    SparseEigen(#[from] SparseEigenError),
 }
 
 impl AnalysisError {
@@ -52,6 +57,7 @@ impl AnalysisError {
             AnalysisError::Eigen(EigenError::SingularMass { .. }) => Some("model"),
             AnalysisError::Eigen(_) => Some("solver"),
             AnalysisError::NonFinite(_) => Some("model"),
+            AnalysisError::SparseEigen(_) => Some("solver"),
         }
     }
 }
@@ -77,6 +83,12 @@ pub struct AnalysisOptions {
     /// Base time limit [s] of the dense eigensolver's guard against a stalled Schur
     /// iteration (see [`crate::eigen::dense`]); the limit grows with the block size.
     pub eigen_stall_limit_s: f64,
+    /// Eigensolver of the free rotation mode. [`Solver::Dense`] (default): all finite
+    /// eigenvalues, block by block. [`Solver::KrylovSchur`]: only the eigenvalues
+    /// nearest a small shift, sparse throughout (see [`Analysis::spectrum`]).
+    pub solver: Solver,
+    /// Parameters of the Krylov–Schur path.
+    pub krylov: FreeRotationParams,
 }
 
 impl Default for AnalysisOptions {
@@ -90,6 +102,8 @@ impl Default for AnalysisOptions {
             free_rotation_only: false,
             balance_hub_torque: false,
             eigen_stall_limit_s: crate::eigen::dense::STALL_LIMIT_S,
+            solver: Solver::Dense,
+            krylov: FreeRotationParams::default(),
         }
     }
 }
@@ -112,6 +126,10 @@ pub struct Analysis {
     pub solved: SecondOrder,
     /// Harmonic of each coordinate of `solved` when MBC was applied.
     pub harmonics: Option<Vec<Harmonic>>,
+    /// Diagnostics of the Krylov–Schur solve (attainable accuracy per value, shift,
+    /// certificate); `None` on the dense path, and when the pencil is too small for
+    /// Krylov–Schur, where [`Solver::KrylovSchur`] falls back to the dense solver.
+    pub krylov: Option<KrylovResult>,
 }
 
 /// Rigid-body DOFs of the hub left free by its root joint.
@@ -226,9 +244,19 @@ pub fn analyze_at(
     } else {
         None
     };
-    let (spectrum, blocks) =
-        solve_blocks_with(&so, opts.coupling_tol, keep, opts.eigen_stall_limit_s)?;
     let d = rigid_dofs(model);
+    let krylov = match opts.solver {
+        Solver::Dense => None,
+        Solver::KrylovSchur => match free_rotation_krylov(&so, 2 * d, &opts.krylov) {
+            Ok(k) => Some(k),
+            Err(SparseEigenError::TooSmall { .. }) => None,
+            Err(e) => return Err(e.into()),
+        },
+    };
+    let (spectrum, blocks) = match &krylov {
+        Some(k) => (k.spectrum(so.n(), so.m()), 1),
+        None => solve_blocks_with(&so, opts.coupling_tol, keep, opts.eigen_stall_limit_s)?,
+    };
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
         let mut all = vec![];
@@ -264,6 +292,7 @@ pub fn analyze_at(
         qz_deviation,
         solved: so,
         harmonics,
+        krylov,
     })
 }
 
