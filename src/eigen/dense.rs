@@ -376,8 +376,19 @@ fn balance(s: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
 /// cost); on a stall it is repeated on the balanced matrix D⁻¹SD (same eigenvalues,
 /// eigenvectors D·u), and a second stall is an error. A stalled helper thread cannot
 /// be stopped and spins until the process exits. Matrices that do not stall get
-/// exactly the unguarded result.
+/// exactly the unguarded result. With `base_s = ∞` the guard is off and the
+/// decomposition runs on the calling thread (no helper thread, no waiting rayon
+/// worker), which keeps parallel sweeps parallel.
 fn guarded_eigen(s: &Mat<f64>, base_s: f64) -> Result<Eig, EigenError> {
+    if base_s.is_infinite() {
+        return to_complex(s)
+            .eigen()
+            .map(|e| {
+                let n = e.S().dim();
+                ((0..n).map(|k| e.S()[k]).collect(), e.U().to_owned())
+            })
+            .map_err(|e| EigenError::Decomposition(format!("{e:?}")));
+    }
     let n = s.nrows();
     let limit = std::time::Duration::from_secs_f64(base_s.max(0.0) + 5e-8 * (n as f64).powi(3));
     if let Some(r) = eigen_within(s.clone(), limit) {

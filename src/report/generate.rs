@@ -178,13 +178,22 @@ pub type Summary = super::context::Summary;
 /// Regenerates the whole report into `out`; returns the summary.
 pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let t0 = Instant::now();
+    // The paper models are known not to stall faer's complex Schur path: run the
+    // eigensolver unguarded so that the parallel cases and sweeps stay parallel.
     let opts = AnalysisOptions {
         qz_max_size: 400,
+        eigen_stall_limit_s: f64::INFINITY,
         ..AnalysisOptions::default()
     };
     let (outcomes, case_times) = run_paper_studies(root, &opts)?;
     let t_studies = t0.elapsed().as_secs_f64();
-    let sweeps = run_paper_sweeps(root, &AnalysisOptions::default())?;
+    let sweeps = run_paper_sweeps(
+        root,
+        &AnalysisOptions {
+            eigen_stall_limit_s: f64::INFINITY,
+            ..AnalysisOptions::default()
+        },
+    )?;
     let t_sweeps = t0.elapsed().as_secs_f64() - t_studies;
     io(std::fs::create_dir_all(out.join("figures")), out)?;
     let digest = source_digest(root, &["src", "studies", "templates"])?;

@@ -59,7 +59,10 @@ pub fn torque_poles() -> Result<Vec<TorquePole>, AnalysisError> {
             let speed = std::f64::consts::PI;
             let mut m = paper_flexible_rotor(RootFreedom::XAxis, speed, loads.blade_loads(1.0))?;
             m.hub_torque.slope = slope;
-            let mut o = AnalysisOptions::default();
+            let mut o = AnalysisOptions {
+                eigen_stall_limit_s: f64::INFINITY,
+                ..AnalysisOptions::default()
+            };
             o.linearize.formulation = Formulation::Consistent;
             o.free_rotation_only = true;
             let a = analyze(&m, &Include::ALL_PAPER, &o)?;
