@@ -71,26 +71,38 @@ pub fn source_digest(root: &Path, dirs: &[&str]) -> Result<String, GenerateError
     Ok(format!("{h:016x}"))
 }
 
-/// The paper studies (`studies/table*.toml`), parsed, in file order.
-pub fn paper_studies(root: &Path) -> Result<Vec<(String, StudySpec)>, GenerateError> {
+/// The files `studies/{prefix}*.toml`, sorted, with their display names.
+fn study_files(root: &Path, prefix: &str) -> Result<Vec<(String, PathBuf)>, GenerateError> {
     let dir = root.join("studies");
     let mut files: Vec<PathBuf> = io(std::fs::read_dir(&dir), &dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.extension().is_some_and(|e| e == "toml")
                 && p.file_name()
-                    .is_some_and(|n| n.to_string_lossy().starts_with("table"))
+                    .is_some_and(|n| n.to_string_lossy().starts_with(prefix))
         })
         .collect();
     files.sort();
-    files
-        .iter()
+    Ok(files
+        .into_iter()
         .map(|f| {
-            let name = format!(
-                "studies/{}",
-                f.file_name().unwrap_or_default().to_string_lossy()
-            );
-            let text = io(std::fs::read_to_string(f), f)?;
+            (
+                format!(
+                    "studies/{}",
+                    f.file_name().unwrap_or_default().to_string_lossy()
+                ),
+                f,
+            )
+        })
+        .collect())
+}
+
+/// The paper studies (`studies/table*.toml`), parsed, in file order.
+pub fn paper_studies(root: &Path) -> Result<Vec<(String, StudySpec)>, GenerateError> {
+    study_files(root, "table")?
+        .into_iter()
+        .map(|(name, f)| {
+            let text = io(std::fs::read_to_string(&f), &f)?;
             Ok((name.clone(), StudySpec::parse(&text, &name)?))
         })
         .collect()
@@ -140,24 +152,10 @@ pub fn run_paper_sweeps(
     root: &Path,
     opts: &AnalysisOptions,
 ) -> Result<Vec<SweepOutcome>, GenerateError> {
-    let dir = root.join("studies");
-    let mut files: Vec<PathBuf> = io(std::fs::read_dir(&dir), &dir)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension().is_some_and(|e| e == "toml")
-                && p.file_name()
-                    .is_some_and(|n| n.to_string_lossy().starts_with("figure"))
-        })
-        .collect();
-    files.sort();
-    files
-        .iter()
-        .map(|f| {
-            let name = format!(
-                "studies/{}",
-                f.file_name().unwrap_or_default().to_string_lossy()
-            );
-            let spec = SweepSpec::parse(&io(std::fs::read_to_string(f), f)?, &name)?;
+    study_files(root, "figure")?
+        .into_iter()
+        .map(|(name, f)| {
+            let spec = SweepSpec::parse(&io(std::fs::read_to_string(&f), &f)?, &name)?;
             let results = run_sweep(&spec, opts).map_err(|source| GenerateError::Analysis {
                 file: name.clone(),
                 case: 0,
