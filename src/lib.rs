@@ -12,5 +12,6 @@ pub mod math;
 pub mod model;
 pub mod operating_point;
 pub mod report;
+pub mod sparse_lu;
 pub mod study;
 pub mod transform;

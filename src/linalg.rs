@@ -99,6 +99,13 @@ impl Triplets {
     /// entries per row (e.g. the MBC matrices, ≤ N per row). Every entry `x_rc`
     /// spawns `|row r of L| · |row c of R|` products; duplicates are summed.
     ///
+    /// Cancellation noise is removed: an entry whose sum `s = Σ l·x·r` satisfies
+    /// `|s| ≤ 16 ε Σ |l·x·r|` is indistinguishable from zero at working precision
+    /// (the rounding error of the sum itself is of that size) and is dropped. For
+    /// the MBC of an isotropic rotor these are exactly the couplings between
+    /// different harmonics, which are zero in exact arithmetic; keeping them would
+    /// only add structural nonzeros (and fill-in in sparse LU).
+    ///
     /// # Panics
     /// If the dimensions do not conform (a programming error, not bad input).
     pub fn congruence(&self, l: &Triplets, r: &Triplets) -> Triplets {
@@ -129,14 +136,73 @@ impl Triplets {
         let (ls, ll) = rows_of(l);
         let (rs, rl) = rows_of(r);
         let mut out = Triplets::new(l.ncols, r.ncols);
+        let mut abs = Triplets::new(l.ncols, r.ncols);
         for &(i, j, v) in &self.entries {
             for &(p, lv) in &ll[ls[i]..ls[i + 1]] {
                 for &(q, rv) in &rl[rs[j]..rs[j + 1]] {
-                    out.push(p, q, lv * v * rv);
+                    let t = lv * v * rv;
+                    out.push(p, q, t);
+                    abs.push(p, q, t.abs());
                 }
             }
         }
-        out.compressed()
+        let (out, abs) = (out.to_sparse(), abs.to_sparse());
+        let mut c = Triplets::new(l.ncols, r.ncols);
+        for j in 0..r.ncols {
+            let (ri, rv) = (out.row_idx_of_col_raw(j), out.val_of_col(j));
+            let (ai, av) = (abs.row_idx_of_col_raw(j), abs.val_of_col(j));
+            debug_assert_eq!(ri, ai);
+            for ((&i, &v), &a) in ri.iter().zip(rv).zip(av) {
+                if v.abs() > 16.0 * f64::EPSILON * a {
+                    c.push(i, j, v);
+                }
+            }
+        }
+        c
+    }
+    /// Power-of-two Ruiz equilibration of `|self| + |other|` (same shape; pass an
+    /// empty matrix for a single one): diagonal `(D_r, D_c)` after `sweeps` sweeps
+    /// driving every row and column max-norm of `D_r(|A| + |B|)D_c` towards 1.
+    /// Powers of two make the scaling exact in floating point.
+    pub fn ruiz(&self, other: &Triplets, sweeps: usize) -> (Vec<f64>, Vec<f64>) {
+        let (nr, nc) = (self.nrows, self.ncols);
+        let mut dr = vec![1.0; nr];
+        let mut dc = vec![1.0; nc];
+        let pow2 = |x: f64| {
+            if x > 0.0 && x.is_finite() {
+                2f64.powi(x.log2().round() as i32)
+            } else {
+                1.0
+            }
+        };
+        for _ in 0..sweeps {
+            let mut rmax = vec![0.0_f64; nr];
+            let mut cmax = vec![0.0_f64; nc];
+            for &(i, j, v) in self.entries.iter().chain(&other.entries) {
+                let s = (v * dr[i] * dc[j]).abs();
+                rmax[i] = rmax[i].max(s);
+                cmax[j] = cmax[j].max(s);
+            }
+            for (d, m) in dr.iter_mut().zip(&rmax) {
+                *d *= pow2(1.0 / m.sqrt());
+            }
+            for (d, m) in dc.iter_mut().zip(&cmax) {
+                *d *= pow2(1.0 / m.sqrt());
+            }
+        }
+        (dr, dc)
+    }
+    /// `D_r A D_c` for diagonal scalings given as vectors.
+    pub fn scaled(&self, dr: &[f64], dc: &[f64]) -> Triplets {
+        Triplets {
+            nrows: self.nrows,
+            ncols: self.ncols,
+            entries: self
+                .entries
+                .iter()
+                .map(|&(i, j, v)| (i, j, v * dr[i] * dc[j]))
+                .collect(),
+        }
     }
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {

@@ -20,10 +20,11 @@
 //!   0.16 % at |λ| = 7.2e-3. Agreement is asserted to `1e-8·|λ| + δμ/|λ|` with
 //!   δμ = (40·√(ε‖A‖/‖E‖))²; 1e-8 relative is not attainable against the dense
 //!   path;
-//! * near-zero values (the defective pair of the Ri-only cases, exact value 0):
-//!   |λ| ≤ attainable accuracy (consistent with the double zero) and
-//!   ≤ 2·√(ε‖A‖/‖E‖); the dense path, whose own error there is ~10× larger, agrees
-//!   to the studies' zero tolerance 0.02.
+//! * near-zero (Jordan-limited) values, exact value 0: |λ| ≤ 10·√(ε‖A‖/‖E‖)
+//!   (measured: ≤ 1.7×), or — for the structurally exact Jordan blocks of the rigid
+//!   cases, where the Ritz values are limited by the solver tolerance — within
+//!   twice the reported attainable accuracy; the dense path, whose own error there
+//!   is ~15× larger, agrees to the studies' zero tolerance 0.02.
 //!
 //! Table 1 (free rigid body: 12 wanted values of a 12 × 12 pencil) is too small for
 //! Krylov–Schur; the pipeline falls back to the dense solver, checked last.
@@ -145,7 +146,10 @@ fn check_study(file: &str) {
                 // near the double zero: consistent with it, within the documented bound
                 let jb = k.jordan_accuracy;
                 worst_zero = worst_zero.max(l.norm() / jb);
-                if l.norm() > 10.0 * jb || att > 1e-3 {
+                // exactly defective (structural) zeros of the rigid cases are
+                // solver-limited (Ritz values of a Jordan block ~ √tol): covered by
+                // the attainable accuracy, which includes κ‖r‖
+                if l.norm() > (10.0 * jb).max(2.0 * att) || att > 1e-3 {
                     fails.push(format!(
                         "{label}: near-zero value {l} (√(ε‖A‖/‖E‖) = {jb:e}), attainable accuracy {att:e}"
                     ));

@@ -90,9 +90,8 @@
 //! G. W. Stewart, *A Krylov–Schur algorithm for large eigenproblems*,
 //! SIAM J. Matrix Anal. Appl. 23(3), 601–614, 2001.
 
+use crate::sparse_lu::{SparseLu, SparseLuError};
 use faer::linalg::matmul::matmul;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Lu;
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 pub use num_complex::Complex64;
@@ -219,8 +218,8 @@ pub enum KrylovSchurError {
 // ---------------------------------------------------------------------------
 
 enum Factor {
-    Real(Lu<usize, f64>),
-    Complex(Lu<usize, C>),
+    Real(SparseLu<f64>),
+    Complex(SparseLu<C>),
 }
 
 /// The shift-and-invert operator `OP = (A − σE)⁻¹ E` with `A − σE` factored
@@ -255,24 +254,24 @@ impl<'a> ShiftInvertOperator<'a> {
                 ),
             });
         }
-        let map_err = |err: faer::sparse::linalg::LuError| match err {
-            faer::sparse::linalg::LuError::SymbolicSingular { index } => {
-                KrylovSchurError::SingularShift {
-                    shift: sigma,
-                    detail: format!("structurally singular at pivot {index}"),
-                }
-            }
+        let map_err = |err: SparseLuError| match err {
+            SparseLuError::StructurallySingular(index) => KrylovSchurError::SingularShift {
+                shift: sigma,
+                detail: format!("structurally singular at pivot {index}"),
+            },
             other => KrylovSchurError::Factorization {
-                detail: format!("{other:?}"),
+                detail: other.to_string(),
             },
         };
+        // SparseLu: faer's sparse LU, bordered by dense rows/columns (the hub of a
+        // floating-frame rotor), which would otherwise make the factor dense
         let factor = if sigma.im == 0.0 {
             let s = sigma.re;
             let k = assemble_shifted(a, e, |v| v, |v| -s * v, s != 0.0)?;
-            Factor::Real(k.sp_lu().map_err(map_err)?)
+            Factor::Real(SparseLu::new(k.as_ref()).map_err(map_err)?)
         } else {
             let k = assemble_shifted(a, e, |v| C::new(v, 0.0), |v| -sigma * v, true)?;
-            Factor::Complex(k.sp_lu().map_err(map_err)?)
+            Factor::Complex(SparseLu::new(k.as_ref()).map_err(map_err)?)
         };
         let rhs_real = match factor {
             Factor::Real(_) => Mat::zeros(n, 2),

@@ -11,8 +11,8 @@ use crate::linearize::inertia::Motion;
 use crate::linearize::{beam, inertia, load, residual};
 use crate::model::joint::DofMask;
 use crate::model::Model;
+use crate::sparse_lu::SparseLu;
 use crate::transform::floating_frame::{FloatingFrame, State};
-use faer::linalg::solvers::Solve;
 
 /// Newton parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,6 +69,9 @@ pub struct NewtonReport {
     pub relative_residual: f64,
     /// Final constraint violation ∞-norm.
     pub constraint_violation: f64,
+    /// Load increments used (1: Newton from the reference with the full loads; see
+    /// [`solve`]).
+    pub load_steps: usize,
 }
 
 /// A reaction of a released root-joint component at the operating point.
@@ -99,9 +102,10 @@ pub struct OperatingPoint {
 /// ```
 ///
 /// (K: tangent stiffness [N/m, N·m/rad], C_q: constraint Jacobian, r: residual
-/// [N, N·m], c: constraint values [m, rad]) with faer's sparse LU (partial
-/// pivoting, fill-reducing column ordering); the cost grows about linearly with the
-/// number of blade elements, against the cubic cost of a dense LU.
+/// [N, N·m], c: constraint values [m, rad]) with the sparse LU of
+/// [`crate::sparse_lu::SparseLu`] (faer's sparse LU, bordered by the dense hub rows
+/// and columns of the floating-frame formulation); the cost grows about linearly
+/// with the number of blade elements, against the cubic cost of a dense LU.
 ///
 /// Singularity (a body neither constrained nor elastically connected, redundant
 /// joints) is detected through the quality of the solution: a structurally
@@ -132,12 +136,13 @@ fn solve_sparse(
         // as with a dense LU, non-finite data shows up as a non-finite residual
         return Err(singular(format!("residual {:.2e}", f64::NAN)));
     }
-    let sp = a.to_sparse();
-    let lu = sp
-        .sp_lu()
-        .map_err(|e| singular(format!("sparse LU failed: {e:?}")))?;
-    let mut x = b.clone();
+    // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
+    let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
+    let sp = a.scaled(&dr, &dc).to_sparse();
+    let lu = SparseLu::new(sp.as_ref()).map_err(|e| singular(format!("sparse LU: {e}")))?;
+    let mut x: Vec<f64> = b.iter().zip(&dr).map(|(v, d)| v * d).collect();
     lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n + m, 1));
+    x.iter_mut().zip(&dc).for_each(|(v, d)| *v *= d);
     // detect singularity through the solution quality
     let ax = a.mul_vec(&x);
     let rn = ax
@@ -153,8 +158,15 @@ fn solve_sparse(
     Ok((x, g))
 }
 
+/// ∞-norm; NaN if any entry is NaN (`f64::max` would silently drop it).
 fn norm_inf(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |a, b| a.max(b.abs()))
+    v.iter().fold(0.0, |a: f64, b| {
+        if a.is_nan() || b.is_nan() {
+            f64::NAN
+        } else {
+            a.max(b.abs())
+        }
+    })
 }
 
 /// Labels of the six joint components (translations [m], rotations [rad]).
@@ -213,63 +225,78 @@ pub fn check_independent(
     Ok(())
 }
 
-/// Solves the quasi-static operating point (hub locked) and releases the root joint.
-pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, OperatingPointError> {
-    if let Some((field, value)) = load::unsteady_load(model) {
-        return Err(OperatingPointError::UnsteadyLoad { field, value });
-    }
+/// Force scale of the convergence test: `1 + max(‖inertial‖∞, ‖load‖∞)` at the
+/// reference state.
+fn force_scale(model: &Model, locked: &Constraints) -> f64 {
+    let state = State::reference(model);
+    let ff = FloatingFrame::new(model, &state, true);
+    let gamma = vec![0.0; locked.count];
+    let r = residual(
+        model,
+        &ff,
+        &state,
+        &Motion::steady(model, &state),
+        locked,
+        &gamma,
+    );
+    1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
+}
+
+/// Newton iteration from `(state, gamma)` on `model` with the hub locked; on failure
+/// also returns the iteration at which it failed. With `abort_on_growth` (a fallback
+/// exists) the iteration gives up as diverging when, after the second step, the
+/// residual grows by more than [`DIVERGENCE_GROWTH`] in one step.
+fn newton(
+    model: &Model,
+    locked: &Constraints,
+    mut state: State,
+    mut gamma: Vec<f64>,
+    scale: f64,
+    params: &NewtonParams,
+    abort_on_growth: bool,
+) -> Result<(State, Vec<f64>, NewtonReport), (OperatingPointError, usize)> {
+    let mut previous = f64::INFINITY;
     let n = model.dof_count();
-    let locked = Constraints::locked(model);
-    let mut state = State::reference(model);
-    check_independent(model, &locked, &state)?;
-    let mut gamma = vec![0.0; locked.count];
-    // force scale: inertial and applied loads at the reference state
-    let scale = {
-        let ff = FloatingFrame::new(model, &state, true);
-        let r = residual(
-            model,
-            &ff,
-            &state,
-            &Motion::steady(model, &state),
-            &locked,
-            &gamma,
-        );
-        1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
-    };
     // Round-off floor of the residual evaluation: ε · (largest stiffness) · (size of
     // the model), re-estimated from the tangent at each iteration.
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
-    let mut report = None;
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::steady(model, &state);
-        let parts = residual(model, &ff, &state, &mo, &locked, &gamma);
+        let parts = residual(model, &ff, &state, &mo, locked, &gamma);
         let r = parts.total();
         let c = locked.values(&state);
         let rn = norm_inf(&r);
         let cn = norm_inf(&c);
         if !rn.is_finite() || !cn.is_finite() {
-            return Err(OperatingPointError::NonFinite(format!(
-                "residual at iteration {it}"
-            )));
+            return Err((
+                OperatingPointError::NonFinite(format!("residual at iteration {it}")),
+                it,
+            ));
         }
         if rn <= params.tolerance * scale + floor && cn <= 1e-12 * xscale {
-            report = Some(NewtonReport {
+            let report = NewtonReport {
                 iterations: it,
                 residual: rn,
                 relative_residual: rn / scale,
                 constraint_violation: cn,
-            });
-            break;
+                load_steps: 1,
+            };
+            return Ok((state, gamma, report));
         }
-        if it == params.max_iterations {
-            return Err(OperatingPointError::NotConverged {
-                iterations: it,
-                residual: rn,
-                relative: rn / scale,
-                tolerance: params.tolerance,
-            });
+        let diverging = abort_on_growth && it >= 2 && rn > DIVERGENCE_GROWTH * previous;
+        previous = rn;
+        if it == params.max_iterations || diverging {
+            return Err((
+                OperatingPointError::NotConverged {
+                    iterations: it,
+                    residual: rn,
+                    relative: rn / scale,
+                    tolerance: params.tolerance,
+                },
+                it,
+            ));
         }
         let (_, _, ki) = inertia::matrices(model, &ff, &state, &mo);
         let mut k = beam::consistent_tangent(model, &ff, &state);
@@ -279,18 +306,112 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
         floor =
             64.0 * f64::EPSILON * xscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) = solve_sparse(&k, &cq, &r, &c)?;
+        let (dq, dg) = solve_sparse(&k, &cq, &r, &c).map_err(|e| (e, it))?;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;
         }
     }
-    let newton = report.expect("loop either breaks with a report or returns");
+    unreachable!("the loop returns at it == max_iterations")
+}
+
+/// The model with its external loads and gravity scaled by `f`.
+fn with_load_factor(model: &Model, f: f64) -> Model {
+    let mut m = model.clone();
+    for l in &mut m.loads {
+        l.force *= f;
+        l.torque *= f;
+    }
+    m.gravity *= f;
+    m
+}
+
+/// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
+const DIVERGENCE_GROWTH: f64 = 100.0;
+
+/// Load increments tried, in order, when Newton from the reference state fails.
+const LOAD_STEPS: [usize; 2] = [4, 16];
+
+/// Solves the quasi-static operating point (hub locked) and releases the root joint.
+///
+/// Newton's method from the reference configuration with the full loads. If that
+/// diverges after a first successful step (large follower loads on finely meshed
+/// blades: the first full step overshoots), the loads and gravity are applied in
+/// `k` equal increments (k = 4, then 16), each solved by Newton from the previous
+/// one with the same tolerance; the last increment uses the force scale of the full
+/// model, so the converged point satisfies the same test as a direct solve.
+/// [`NewtonReport::load_steps`] records which was used, `iterations` the total.
+pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, OperatingPointError> {
+    if let Some((field, value)) = load::unsteady_load(model) {
+        return Err(OperatingPointError::UnsteadyLoad { field, value });
+    }
+    let locked = Constraints::locked(model);
+    let start = State::reference(model);
+    check_independent(model, &locked, &start)?;
+    let scale = force_scale(model, &locked);
+    let zero = vec![0.0; locked.count];
+    let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0;
+    let (state, gamma, newton) = match newton(
+        model,
+        &locked,
+        start.clone(),
+        zero.clone(),
+        scale,
+        params,
+        loaded,
+    ) {
+        Ok(x) => x,
+        Err((e, it)) if it == 0 || !loaded => return Err(e),
+        Err((first, _)) => {
+            let mut out = Err(first);
+            for steps in LOAD_STEPS {
+                let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
+                let mut ok = true;
+                for k in 1..=steps {
+                    let f = k as f64 / steps as f64;
+                    let mk = with_load_factor(model, f);
+                    let sk = if k == steps {
+                        scale
+                    } else {
+                        force_scale(&mk, &locked)
+                    };
+                    match newton(&mk, &locked, state, gamma, sk, params, false) {
+                        Ok((s, g, rep)) => {
+                            total += rep.iterations;
+                            if k == steps {
+                                out = Ok((
+                                    s,
+                                    g,
+                                    NewtonReport {
+                                        iterations: total,
+                                        load_steps: steps,
+                                        ..rep
+                                    },
+                                ));
+                                break;
+                            }
+                            state = s;
+                            gamma = g;
+                        }
+                        Err((e, _)) => {
+                            out = Err(e);
+                            ok = false;
+                            break;
+                        }
+                    }
+                }
+                if ok {
+                    break;
+                }
+            }
+            out?
+        }
+    };
     // Release the root joint: map the lock's multipliers onto the model's joints.
     let released_set = Constraints::of_model(model);
     let mut g = vec![0.0; released_set.count];
     let mut released = vec![];
-    let labels = ["tx", "ty", "tz", "rx", "ry", "rz"];
+    let labels = COMPONENT_LABELS;
     for (aj_l, aj) in locked.list.iter().zip(released_set.list.iter()) {
         let comps_l = aj_l.mask.components();
         for (i, comp) in comps_l.iter().enumerate() {

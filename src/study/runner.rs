@@ -67,7 +67,9 @@ impl AnalysisError {
 pub struct AnalysisOptions {
     pub linearize: LinearizeOptions,
     pub newton: NewtonParams,
-    /// Apply the MBC transformation (rotors with N ≥ 3) and solve harmonics separately.
+    /// Apply the MBC transformation (rotors with N ≥ 3) and solve harmonics separately
+    /// (dense solver only: [`Solver::KrylovSchur`] works on the physical pencil, whose
+    /// spectrum is the same and which has half the nonzeros).
     pub mbc: bool,
     /// Cross-check with QZ (on the reduced pencil) on every independent block with at
     /// most this many structural DOFs (0: no cross-check).
@@ -230,7 +232,13 @@ pub fn analyze_at(
     }
     let mut harmonics = None;
     let mut hub_free = free_hub_dofs(model);
-    if opts.mbc && model.blade_count >= 3 && opts.linearize.blade_frames {
+    // MBC is a similarity (same spectrum); it only serves the block-wise dense
+    // solver. Krylov–Schur works on the physical pencil, which has half the nonzeros.
+    if opts.mbc
+        && opts.solver == Solver::Dense
+        && model.blade_count >= 3
+        && opts.linearize.blade_frames
+    {
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
         harmonics = Some(mbc.dofs.harmonic.clone());

@@ -1,0 +1,480 @@
+//! Scaling study of one operating point of the flexible paper rotor (Sec. 3.3):
+//! free about X, Ω = π rad/s, all four terms (Kg, Ki, Ri, Kc), follower loads
+//! `PaperLoads::Follower.blade_loads(1.0)`, with 10, 30, 100, 300 and 1000 beam
+//! elements per blade.
+//!
+//! For every mesh it times, stage by stage (median of repeated runs):
+//! model assembly (`build_rotor`), the Newton solve of the operating point,
+//! linearization, MBC transformation, and the eigen stage — Krylov–Schur
+//! (`free_rotation_krylov`, sparse LU factorization included) for every mesh, the
+//! dense deflated path (`solve_blocks`) where feasible (≤ 100 elements). It also
+//! records the order and nnz of the pencil (Eq. 12), one sparse LU of `A − σE` and
+//! one triangular solve timed on their own (for the "one factorization + 2·nev
+//! solves" lower bound), the free rotation eigenvalue with its attainable accuracy,
+//! its convergence under mesh refinement, the Krylov–Schur / dense agreement and
+//! the log–log least-squares exponent of time against the number of DOFs.
+//!
+//! Usage: `cargo run --release --bin bench [-- --out bench/scaling.json]
+//! [--elements 10,30,100] [--repeats N] [--dense-max 100]`.
+//! Writes the JSON file (default `bench/scaling.json`) and prints a summary.
+//! Measured numbers only: nothing here is asserted.
+
+use faer::c64;
+use rotorfrm::eigen::krylov_schur::ShiftInvertOperator;
+use rotorfrm::eigen::modes::solve_blocks;
+use rotorfrm::eigen::pencil::SecondOrder;
+use rotorfrm::eigen::sparse::{free_rotation_krylov, FreeRotationParams, KrylovResult};
+use rotorfrm::linearize::{linearize, Include, LinearizeOptions};
+use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
+use rotorfrm::model::samples::{paper_blade, PaperLoads};
+use rotorfrm::operating_point::{solve, NewtonParams};
+use rotorfrm::transform::mbc::Mbc;
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Serialize, Default, Clone)]
+struct Stages {
+    /// Model assembly (`build_rotor`) [s].
+    assembly: f64,
+    /// Newton solve of the operating point (sparse LU per step) [s].
+    newton: f64,
+    /// Linearization into the named terms [s].
+    linearization: f64,
+    /// MBC transformation (sparse congruences) [s].
+    mbc: f64,
+    /// Eigen stage [s] (Krylov–Schur: pencil assembly, balancing, LU, iterations,
+    /// left vectors; dense: `solve_blocks`).
+    eigen: f64,
+    /// Sum of the above [s].
+    total: f64,
+}
+
+#[derive(Serialize)]
+struct Value {
+    re: f64,
+    im: f64,
+}
+
+impl From<c64> for Value {
+    fn from(v: c64) -> Self {
+        Self { re: v.re, im: v.im }
+    }
+}
+
+#[derive(Serialize)]
+struct KrylovStats {
+    shift: f64,
+    nev: usize,
+    operator_applications: usize,
+    left_operator_applications: usize,
+    restarts: usize,
+    solves: usize,
+    eigenvalues: Vec<Value>,
+    attainable_accuracy: Vec<f64>,
+    jordan_limited: Vec<bool>,
+    residuals: Vec<f64>,
+    /// `√(ε‖A‖/‖E‖)` of the pencil [1/s].
+    jordan_accuracy: f64,
+    separation: f64,
+    /// Eigen stage without the left eigenvectors (`condition = false`) [s].
+    eigen_without_condition: f64,
+}
+
+#[derive(Serialize)]
+struct Case {
+    elements_per_blade: usize,
+    /// Structural DOFs n, multipliers m, pencil order 2n + m.
+    dofs: usize,
+    multipliers: usize,
+    order: usize,
+    nnz_a: usize,
+    nnz_e: usize,
+    newton_iterations: usize,
+    repeats: usize,
+    /// Krylov–Schur path, medians [s].
+    krylov: Stages,
+    krylov_stats: KrylovStats,
+    /// One sparse LU of A − σE and one solve with it [s] (timed on their own).
+    factorization: f64,
+    triangular_solve: f64,
+    /// `factorization + 2·nev·triangular_solve` [s] and eigen / that bound.
+    lower_bound: f64,
+    eigen_over_lower_bound: f64,
+    /// Dense path, medians [s] (`None` above `--dense-max`).
+    dense: Option<Stages>,
+    dense_free_rotation: Option<Vec<Value>>,
+    /// max |λ_KS − λ_dense| / |λ| over the free rotation values.
+    krylov_vs_dense_relative: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct Fit {
+    /// Exponent p of `t ≈ c·n^p` (log–log least squares over the listed meshes).
+    exponent: f64,
+    elements: Vec<usize>,
+}
+
+#[derive(Serialize)]
+struct Convergence {
+    elements_per_blade: Vec<usize>,
+    /// The free rotation eigenvalue of largest |λ| with Re ≥ 0, Im ≥ 0 [1/s].
+    eigenvalue: Vec<Value>,
+    /// |λ(E) − λ(E_max)| [1/s].
+    difference_to_finest: Vec<f64>,
+    /// Observed order from three successive meshes, `log(|d₁|/|d₂|)/log(E₂/E₁)`.
+    observed_order: Vec<Option<f64>>,
+}
+
+#[derive(Serialize)]
+struct Report {
+    description: String,
+    model: String,
+    machine: String,
+    command: String,
+    cases: Vec<Case>,
+    krylov_total_fit: Fit,
+    krylov_eigen_fit: Fit,
+    dense_total_fit: Option<Fit>,
+    convergence: Convergence,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn fit(xs: &[f64], ts: &[f64]) -> f64 {
+    let lx: Vec<f64> = xs.iter().map(|x| x.ln()).collect();
+    let lt: Vec<f64> = ts.iter().map(|t| t.ln()).collect();
+    let n = lx.len() as f64;
+    let mx = lx.iter().sum::<f64>() / n;
+    let mt = lt.iter().sum::<f64>() / n;
+    let sxy: f64 = lx.iter().zip(&lt).map(|(x, t)| (x - mx) * (t - mt)).sum();
+    let sxx: f64 = lx.iter().map(|x| (x - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+fn params(elements: usize) -> RotorParams {
+    RotorParams {
+        root: RootFreedom::XAxis,
+        speed: std::f64::consts::PI,
+        loads: PaperLoads::Follower.blade_loads(1.0),
+        blade: Some(paper_blade(elements)),
+        ..RotorParams::default()
+    }
+}
+
+struct Run {
+    stages: Stages,
+    so: SecondOrder,
+    newton_iterations: usize,
+    dofs: usize,
+    multipliers: usize,
+    krylov: Option<KrylovResult>,
+    dense: Option<Vec<c64>>,
+}
+
+/// One operating point: assembly → Newton → linearization → MBC → eigen.
+fn run(elements: usize, dense: bool, kp: &FreeRotationParams) -> anyhow::Result<Run> {
+    let t = Instant::now();
+    let model = build_rotor(&params(elements))?;
+    let assembly = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let op = solve(&model, &NewtonParams::default())?;
+    let newton = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let terms = linearize(&model, &op, &LinearizeOptions::default());
+    let inc = Include::ALL_PAPER;
+    let so = SecondOrder {
+        mass: terms.mass.clone(),
+        damping: terms.damping(&inc),
+        stiffness: terms.stiffness(&inc),
+        cq: terms.cq.clone(),
+    };
+    let linearization = t.elapsed().as_secs_f64();
+    // MBC only for the dense (block-wise) solver, as in `analyze`
+    let t = Instant::now();
+    let so = if dense {
+        Mbc::new(&model, &op.constraints)?.transform(&so)
+    } else {
+        so
+    };
+    let mbc = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let (krylov, dense_values) = if dense {
+        let (s, _) = solve_blocks(&so, 1e-13, None)?;
+        (None, Some(s.eigenvalues.iter().take(2).copied().collect()))
+    } else {
+        (Some(free_rotation_krylov(&so, 2, kp)?), None)
+    };
+    let eigen = t.elapsed().as_secs_f64();
+    Ok(Run {
+        stages: Stages {
+            assembly,
+            newton,
+            linearization,
+            mbc,
+            eigen,
+            total: assembly + newton + linearization + mbc + eigen,
+        },
+        newton_iterations: op.newton.iterations,
+        dofs: so.n(),
+        multipliers: so.m(),
+        so,
+        krylov,
+        dense: dense_values,
+    })
+}
+
+fn median_stages(runs: &[Stages]) -> Stages {
+    let m = |f: fn(&Stages) -> f64| median(runs.iter().map(f).collect());
+    Stages {
+        assembly: m(|s| s.assembly),
+        newton: m(|s| s.newton),
+        linearization: m(|s| s.linearization),
+        mbc: m(|s| s.mbc),
+        eigen: m(|s| s.eigen),
+        total: m(|s| s.total),
+    }
+}
+
+fn arg<T: std::str::FromStr>(args: &[String], name: &str) -> Option<T> {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .and_then(|v| v.parse().ok())
+}
+
+/// The representative free rotation value: largest |λ|, folded to Re ≥ 0, Im ≥ 0
+/// (the values come as ± or complex-conjugate pairs).
+fn representative(v: &[c64]) -> c64 {
+    v.iter()
+        .map(|z| c64::new(z.re.abs(), z.im.abs()))
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap_or_default()
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let out: String = arg(&args, "--out").unwrap_or_else(|| "bench/scaling.json".into());
+    let elements: Vec<usize> = arg::<String>(&args, "--elements")
+        .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![10, 30, 100, 300, 1000]);
+    let repeats_arg: Option<usize> = arg(&args, "--repeats");
+    let dense_max: usize = arg(&args, "--dense-max").unwrap_or(100);
+    let kp = FreeRotationParams::default();
+    let kp_nocond = FreeRotationParams {
+        condition: false,
+        ..kp
+    };
+    let mut cases = vec![];
+    for &el in &elements {
+        let repeats = repeats_arg.unwrap_or(if el <= 100 { 5 } else { 3 });
+        // Krylov–Schur path
+        let mut ks_runs = vec![];
+        let mut nocond = vec![];
+        let mut last = None;
+        for _ in 0..repeats {
+            let r = run(el, false, &kp)?;
+            ks_runs.push(r.stages.clone());
+            let t = Instant::now();
+            free_rotation_krylov(&r.so, 2, &kp_nocond)?;
+            nocond.push(t.elapsed().as_secs_f64());
+            last = Some(r);
+        }
+        let r = last.expect("repeats ≥ 1");
+        let k = r.krylov.as_ref().expect("Krylov path");
+        // factorization and one solve on their own
+        let (a, e) = r.so.descriptor();
+        let (a, e) = (a.to_sparse(), e.to_sparse());
+        let mut fac = vec![];
+        let mut sol = vec![];
+        for _ in 0..repeats {
+            let t = Instant::now();
+            let mut op = ShiftInvertOperator::new(a.as_ref(), e.as_ref(), c64::new(k.shift, 0.0))?;
+            fac.push(t.elapsed().as_secs_f64());
+            let mut y = vec![1.0; a.nrows()];
+            let t = Instant::now();
+            op.solve_in_place_real(&mut y);
+            sol.push(t.elapsed().as_secs_f64());
+        }
+        let (factorization, triangular_solve) = (median(fac), median(sol));
+        let nev = k.computed.len();
+        let lower_bound = factorization + 2.0 * nev as f64 * triangular_solve;
+        let krylov = median_stages(&ks_runs);
+        // dense path
+        let (dense, dense_values) = if el <= dense_max {
+            let mut runs = vec![];
+            let mut vals = None;
+            for _ in 0..repeats.min(3) {
+                let d = run(el, true, &kp)?;
+                runs.push(d.stages.clone());
+                vals = d.dense;
+            }
+            (Some(median_stages(&runs)), vals)
+        } else {
+            (None, None)
+        };
+        let agreement = dense_values.as_ref().map(|dv| {
+            k.eigenvalues
+                .iter()
+                .map(|l| {
+                    dv.iter()
+                        .map(|d| (d - l).norm())
+                        .fold(f64::INFINITY, f64::min)
+                        / l.norm()
+                })
+                .fold(0.0, f64::max)
+        });
+        eprintln!(
+            "{el:5} elements: n = {:6}, order {:6}, nnz(A) {:8}: KS total {:.3} s (newton {:.3}, eigen {:.3}, LU {:.3}, solve {:.4}), dense {}, λ = {:.10}",
+            r.dofs,
+            k.order,
+            k.nnz_a,
+            krylov.total,
+            krylov.newton,
+            krylov.eigen,
+            factorization,
+            triangular_solve,
+            dense
+                .as_ref()
+                .map(|d| format!("{:.3} s", d.total))
+                .unwrap_or_else(|| "-".into()),
+            representative(&k.eigenvalues)
+        );
+        cases.push(Case {
+            elements_per_blade: el,
+            dofs: r.dofs,
+            multipliers: r.multipliers,
+            order: k.order,
+            nnz_a: k.nnz_a,
+            nnz_e: k.nnz_e,
+            newton_iterations: r.newton_iterations,
+            repeats,
+            krylov_stats: KrylovStats {
+                shift: k.shift,
+                nev,
+                operator_applications: k.operator_applications,
+                left_operator_applications: k.left_operator_applications,
+                restarts: k.restarts,
+                solves: k.solves,
+                eigenvalues: k.eigenvalues.iter().map(|&v| v.into()).collect(),
+                attainable_accuracy: k.attainable_accuracy.clone(),
+                jordan_limited: k.jordan_limited.clone(),
+                residuals: k.residuals.clone(),
+                jordan_accuracy: k.jordan_accuracy,
+                separation: k.separation,
+                eigen_without_condition: median(nocond),
+            },
+            eigen_over_lower_bound: krylov.eigen / lower_bound,
+            krylov,
+            factorization,
+            triangular_solve,
+            lower_bound,
+            dense,
+            dense_free_rotation: dense_values.map(|v| v.into_iter().map(Value::from).collect()),
+            krylov_vs_dense_relative: agreement,
+        });
+    }
+    let dofs: Vec<f64> = cases.iter().map(|c| c.dofs as f64).collect();
+    let els: Vec<usize> = cases.iter().map(|c| c.elements_per_blade).collect();
+    let krylov_total_fit = Fit {
+        exponent: fit(
+            &dofs,
+            &cases.iter().map(|c| c.krylov.total).collect::<Vec<_>>(),
+        ),
+        elements: els.clone(),
+    };
+    let krylov_eigen_fit = Fit {
+        exponent: fit(
+            &dofs,
+            &cases.iter().map(|c| c.krylov.eigen).collect::<Vec<_>>(),
+        ),
+        elements: els.clone(),
+    };
+    let dense_cases: Vec<&Case> = cases.iter().filter(|c| c.dense.is_some()).collect();
+    let dense_total_fit = (dense_cases.len() >= 2).then(|| Fit {
+        exponent: fit(
+            &dense_cases
+                .iter()
+                .map(|c| c.dofs as f64)
+                .collect::<Vec<_>>(),
+            &dense_cases
+                .iter()
+                .map(|c| c.dense.as_ref().map(|d| d.total).unwrap_or(f64::NAN))
+                .collect::<Vec<_>>(),
+        ),
+        elements: dense_cases.iter().map(|c| c.elements_per_blade).collect(),
+    });
+    // convergence of the free rotation eigenvalue under refinement
+    let reps: Vec<c64> = cases
+        .iter()
+        .map(|c| {
+            let v: Vec<c64> = c
+                .krylov_stats
+                .eigenvalues
+                .iter()
+                .map(|v| c64::new(v.re, v.im))
+                .collect();
+            representative(&v)
+        })
+        .collect();
+    let finest = *reps.last().unwrap_or(&c64::new(0.0, 0.0));
+    let diffs: Vec<f64> = reps.iter().map(|v| (v - finest).norm()).collect();
+    let observed_order = (0..reps.len())
+        .map(|i| {
+            if i + 2 < reps.len() {
+                let d1 = (reps[i] - reps[i + 1]).norm();
+                let d2 = (reps[i + 1] - reps[i + 2]).norm();
+                let r = els[i + 1] as f64 / els[i] as f64;
+                let r2 = els[i + 2] as f64 / els[i + 1] as f64;
+                // equal ratios assumed (10, 30, 100, 300, 1000: ≈ 3.16)
+                let ratio = (r * r2).sqrt();
+                (d1 > 0.0 && d2 > 0.0).then(|| (d1 / d2).ln() / ratio.ln())
+            } else {
+                None
+            }
+        })
+        .collect();
+    let report = Report {
+        description: "Time per operating point of the flexible paper rotor (free about X, Ω = π rad/s, Kg Ki Ri Kc, follower loads), Krylov–Schur vs dense; medians of `repeats` runs".into(),
+        model: "rotorfrm::model::rotor::build_rotor with paper_blade(elements), PaperLoads::Follower.blade_loads(1.0)".into(),
+        machine: format!(
+            "{} logical CPUs (std::thread::available_parallelism), faer 0.24, release build",
+            std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0)
+        ),
+        command: "cargo run --release --bin bench".into(),
+        cases,
+        krylov_total_fit,
+        krylov_eigen_fit,
+        dense_total_fit,
+        convergence: Convergence {
+            elements_per_blade: els,
+            eigenvalue: reps.iter().map(|&v| v.into()).collect(),
+            difference_to_finest: diffs,
+            observed_order,
+        },
+    };
+    if let Some(dir) = std::path::Path::new(&out).parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir)?;
+        }
+    }
+    std::fs::write(&out, serde_json::to_string_pretty(&report)? + "\n")?;
+    eprintln!(
+        "exponents (time vs DOFs): Krylov-Schur total {:.3}, eigen {:.3}, dense total {}; wrote {out}",
+        report.krylov_total_fit.exponent,
+        report.krylov_eigen_fit.exponent,
+        report
+            .dense_total_fit
+            .as_ref()
+            .map(|f| format!("{:.3}", f.exponent))
+            .unwrap_or_else(|| "-".into())
+    );
+    Ok(())
+}

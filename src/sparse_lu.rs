@@ -1,0 +1,380 @@
+//! Sparse LU for the arrow-shaped matrices of the floating-frame formulation.
+//!
+//! Every blade node's translation depends on the hub rotation (`δx_N = δr_H −
+//! R_H P̃ δθ_H + …`, Eq. 4), so the hub rows and columns of `K`, `M`, `R_i` — and of
+//! the Newton matrix `[K C_qᵀ; C_q 0]` and of `A − σE` — are dense: the matrix is an
+//! *arrow*. faer's sparse LU with partial pivoting bounds its fill by the structure
+//! of `AᵀA` (column elimination tree, George–Ng), which a single dense row makes
+//! dense: the factorization becomes O(n³) (measured: 11 s for `A − σE` of order
+//! 11 000 with 300 elements per blade).
+//!
+//! [`SparseLu`] therefore splits the indices into a small *border* `D` (rows or
+//! columns with more than `max(64, 8√N)` entries, closed so that no remaining row
+//! or column is left empty) and the rest `S`, and factors by blocks
+//!
+//! ```text
+//! A = ┌ B  F ┐  (B = A_SS sparse, F = A_SD, G = A_DS, H = A_DD),
+//!     └ G  H ┘
+//! Schur complement  Σ = H − G B⁻¹F  (|D| × |D|, dense LU),
+//! A x = b:  y = B⁻¹ b_S,  x_D = Σ⁻¹ (b_D − G y),  x_S = y − (B⁻¹F) x_D.
+//! ```
+//!
+//! Setup costs one sparse LU of B plus |D| solves; a solve costs one solve with B
+//! plus O(|S|·|D|). If there is no border, or the bordered factorization fails a
+//! residual check on a seeded random right-hand side, the plain faer LU of A is
+//! used instead.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Lu;
+use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::{c64, Mat, MatMut};
+
+/// Scalars of [`SparseLu`]: `f64` and `c64`.
+pub trait Scalar:
+    faer::traits::ComplexField
+    + Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::AddAssign
+    + std::ops::SubAssign
+    + PartialEq
+    + Send
+    + Sync
+    + 'static
+{
+    fn zero() -> Self;
+    fn from_f64(x: f64) -> Self;
+    fn modulus(self) -> f64;
+}
+
+impl Scalar for f64 {
+    fn zero() -> Self {
+        0.0
+    }
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+    fn modulus(self) -> f64 {
+        self.abs()
+    }
+}
+
+impl Scalar for c64 {
+    fn zero() -> Self {
+        c64::new(0.0, 0.0)
+    }
+    fn from_f64(x: f64) -> Self {
+        c64::new(x, 0.0)
+    }
+    fn modulus(self) -> f64 {
+        self.norm()
+    }
+}
+
+/// Errors of [`SparseLu::new`] (faer's message kept as text).
+#[derive(Debug, thiserror::Error)]
+pub enum SparseLuError {
+    #[error("structurally singular matrix (pivot {0})")]
+    StructurallySingular(usize),
+    #[error("sparse LU failed: {0}")]
+    Failed(String),
+}
+
+fn map_lu(e: faer::sparse::linalg::LuError) -> SparseLuError {
+    match e {
+        faer::sparse::linalg::LuError::SymbolicSingular { index } => {
+            SparseLuError::StructurallySingular(index)
+        }
+        other => SparseLuError::Failed(format!("{other:?}")),
+    }
+}
+
+struct Bordered<T: Scalar> {
+    /// Original index of every position of S, then of D.
+    s_idx: Vec<usize>,
+    d_idx: Vec<usize>,
+    b: Lu<usize, T>,
+    /// `G = A_DS` (|D| × |S|).
+    g: SparseColMat<usize, T>,
+    /// `B⁻¹F` (|S| × |D|).
+    x: Mat<T>,
+    schur: faer::linalg::solvers::PartialPivLu<T>,
+}
+
+enum Inner<T: Scalar> {
+    Plain(Box<Lu<usize, T>>),
+    Bordered(Box<Bordered<T>>),
+}
+
+/// Sparse LU of a square matrix, bordered for arrow-shaped matrices (module docs).
+pub struct SparseLu<T: Scalar> {
+    n: usize,
+    inner: Inner<T>,
+}
+
+/// Indices whose row or column has more than `max(64, 8√N)` stored entries, closed
+/// under "a row or column of the remaining block would be empty".
+pub fn dense_border<T: Scalar>(a: SparseColMatRef<'_, usize, T>) -> Vec<usize> {
+    let n = a.nrows();
+    let thr = 64usize.max((8.0 * (n as f64).sqrt()) as usize);
+    let mut rdeg = vec![0usize; n];
+    let mut cdeg = vec![0usize; n];
+    for (j, cd) in cdeg.iter_mut().enumerate() {
+        for &i in a.row_idx_of_col_raw(j) {
+            rdeg[i] += 1;
+            *cd += 1;
+        }
+    }
+    let mut border: Vec<bool> = (0..n).map(|i| rdeg[i] > thr || cdeg[i] > thr).collect();
+    if !border.iter().any(|&b| b) {
+        return vec![];
+    }
+    loop {
+        // entries of each row / column inside the S × S block
+        let mut rin = vec![0usize; n];
+        let mut cin = vec![0usize; n];
+        for j in (0..n).filter(|&j| !border[j]) {
+            for &i in a.row_idx_of_col_raw(j) {
+                if !border[i] {
+                    rin[i] += 1;
+                    cin[j] += 1;
+                }
+            }
+        }
+        let mut changed = false;
+        for i in 0..n {
+            if !border[i] && (rin[i] == 0 || cin[i] == 0) {
+                border[i] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    (0..n).filter(|&i| border[i]).collect()
+}
+
+/// Largest border handled by the bordered factorization (beyond it: plain LU).
+const MAX_BORDER: usize = 400;
+
+impl<T: Scalar> SparseLu<T> {
+    /// Factors `a` (square).
+    pub fn new(a: SparseColMatRef<'_, usize, T>) -> Result<Self, SparseLuError> {
+        let n = a.nrows();
+        assert_eq!(a.ncols(), n, "SparseLu: the matrix must be square");
+        let border = dense_border(a);
+        if !border.is_empty() && border.len() <= MAX_BORDER && border.len() < n / 4 {
+            if let Some(b) = Self::bordered(a, &border) {
+                let lu = Self {
+                    n,
+                    inner: Inner::Bordered(Box::new(b)),
+                };
+                if lu.check(a) {
+                    return Ok(lu);
+                }
+            }
+        }
+        Ok(Self {
+            n,
+            inner: Inner::Plain(Box::new(a.sp_lu().map_err(map_lu)?)),
+        })
+    }
+
+    /// Order of the matrix.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Size of the border (0: plain LU).
+    pub fn border_size(&self) -> usize {
+        match &self.inner {
+            Inner::Plain(_) => 0,
+            Inner::Bordered(b) => b.d_idx.len(),
+        }
+    }
+
+    fn bordered(a: SparseColMatRef<'_, usize, T>, border: &[usize]) -> Option<Bordered<T>> {
+        let n = a.nrows();
+        // position of every index inside S or D
+        const NONE: usize = usize::MAX;
+        let mut in_d = vec![NONE; n];
+        for (k, &i) in border.iter().enumerate() {
+            in_d[i] = k;
+        }
+        let s_idx: Vec<usize> = (0..n).filter(|&i| in_d[i] == NONE).collect();
+        let mut in_s = vec![NONE; n];
+        for (k, &i) in s_idx.iter().enumerate() {
+            in_s[i] = k;
+        }
+        let (ns, nd) = (s_idx.len(), border.len());
+        let (mut tb, mut tf, mut tg, mut th) = (vec![], vec![], vec![], vec![]);
+        for j in 0..n {
+            for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+                match (in_s[i] != NONE, in_s[j] != NONE) {
+                    (true, true) => tb.push(Triplet::new(in_s[i], in_s[j], v)),
+                    (true, false) => tf.push((in_s[i], in_d[j], v)),
+                    (false, true) => tg.push(Triplet::new(in_d[i], in_s[j], v)),
+                    (false, false) => th.push((in_d[i], in_d[j], v)),
+                }
+            }
+        }
+        let bm = SparseColMat::try_new_from_triplets(ns, ns, &tb).ok()?;
+        let b = bm.sp_lu().ok()?;
+        let g = SparseColMat::try_new_from_triplets(nd, ns, &tg).ok()?;
+        let mut x = Mat::<T>::zeros(ns, nd);
+        for &(i, k, v) in &tf {
+            x[(i, k)] += v;
+        }
+        b.solve_in_place(x.as_mut());
+        if !(0..nd).all(|k| (0..ns).all(|i| x[(i, k)].modulus().is_finite())) {
+            return None;
+        }
+        // Σ = H − G X
+        let mut s = Mat::<T>::zeros(nd, nd);
+        for &(i, k, v) in &th {
+            s[(i, k)] += v;
+        }
+        for j in 0..ns {
+            for (&i, &v) in g.row_idx_of_col_raw(j).iter().zip(g.val_of_col(j)) {
+                for k in 0..nd {
+                    let p = v * x[(j, k)];
+                    s[(i, k)] -= p;
+                }
+            }
+        }
+        let schur = s.partial_piv_lu();
+        Some(Bordered {
+            s_idx,
+            d_idx: border.to_vec(),
+            b,
+            g,
+            x,
+            schur,
+        })
+    }
+
+    /// Residual check of a bordered factorization on a seeded right-hand side.
+    fn check(&self, a: SparseColMatRef<'_, usize, T>) -> bool {
+        let n = self.n;
+        let mut state = 0x1234_5678_9ABC_DEF0u64;
+        let b: Vec<T> = (0..n)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                T::from_f64((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+            })
+            .collect();
+        let mut x = b.clone();
+        self.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, n, 1));
+        let mut r = b.clone();
+        let mut anorm = vec![0.0; n];
+        for (j, &xj) in x.iter().enumerate() {
+            for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+                r[i] -= v * xj;
+                anorm[i] += v.modulus();
+            }
+        }
+        let rn = r.iter().map(|v| v.modulus()).fold(0.0, f64::max);
+        let xn = x.iter().map(|v| v.modulus()).fold(0.0, f64::max);
+        let an = anorm.into_iter().fold(0.0, f64::max);
+        let bn = b.iter().map(|v| v.modulus()).fold(0.0, f64::max);
+        rn.is_finite() && rn <= 1e-8 * (an * xn + bn)
+    }
+
+    /// `rhs ← A⁻¹ rhs` (every column).
+    pub fn solve_in_place(&self, mut rhs: MatMut<'_, T>) {
+        assert_eq!(rhs.nrows(), self.n);
+        match &self.inner {
+            Inner::Plain(lu) => lu.solve_in_place(rhs),
+            Inner::Bordered(bd) => {
+                let (ns, nd, k) = (bd.s_idx.len(), bd.d_idx.len(), rhs.ncols());
+                let mut y = Mat::<T>::from_fn(ns, k, |i, c| rhs[(bd.s_idx[i], c)]);
+                let mut r = Mat::<T>::from_fn(nd, k, |i, c| rhs[(bd.d_idx[i], c)]);
+                bd.b.solve_in_place(y.as_mut());
+                // r ← b_D − G y
+                for j in 0..ns {
+                    for (&i, &v) in bd.g.row_idx_of_col_raw(j).iter().zip(bd.g.val_of_col(j)) {
+                        for c in 0..k {
+                            let p = v * y[(j, c)];
+                            r[(i, c)] -= p;
+                        }
+                    }
+                }
+                bd.schur.solve_in_place(r.as_mut());
+                // x_S = y − X x_D
+                let xs = &y - &bd.x * &r;
+                for c in 0..k {
+                    for (i, &p) in bd.s_idx.iter().enumerate() {
+                        rhs[(p, c)] = xs[(i, c)];
+                    }
+                    for (i, &p) in bd.d_idx.iter().enumerate() {
+                        rhs[(p, c)] = r[(i, c)];
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An arrow matrix: tridiagonal block plus two dense rows and columns.
+    fn arrow(n: usize) -> SparseColMat<usize, f64> {
+        let mut t = vec![];
+        for i in 0..n {
+            t.push(Triplet::new(i, i, 4.0 + (i % 7) as f64));
+            if i + 1 < n {
+                t.push(Triplet::new(i, i + 1, -1.0));
+                t.push(Triplet::new(i + 1, i, -1.5));
+            }
+        }
+        for d in [0usize, n / 2] {
+            for j in 0..n {
+                if j != d {
+                    t.push(Triplet::new(d, j, 0.01 * ((j % 5) as f64 - 2.0)));
+                    t.push(Triplet::new(j, d, 0.02 * ((j % 3) as f64 - 1.0)));
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
+    }
+
+    #[test]
+    fn bordered_solve_matches_plain_lu() {
+        let n = 3000;
+        let a = arrow(n);
+        let lu = SparseLu::new(a.as_ref()).unwrap();
+        assert_eq!(lu.border_size(), 2);
+        let b: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+        let mut x = b.clone();
+        lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, n, 1));
+        let mut y = b.clone();
+        a.sp_lu()
+            .unwrap()
+            .solve_in_place(MatMut::from_column_major_slice_mut(&mut y, n, 1));
+        let err = x
+            .iter()
+            .zip(&y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-12, "{err}");
+    }
+
+    #[test]
+    fn complex_and_small_matrices_use_a_working_factorization() {
+        let t: Vec<_> = (0..10)
+            .map(|i| Triplet::new(i, i, c64::new(1.0 + i as f64, 0.5)))
+            .collect();
+        let a = SparseColMat::try_new_from_triplets(10, 10, &t).unwrap();
+        let lu = SparseLu::new(a.as_ref()).unwrap();
+        assert_eq!(lu.border_size(), 0);
+        let mut x = vec![c64::new(1.0, 0.0); 10];
+        lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, 10, 1));
+        assert!((x[3] * c64::new(4.0, 0.5) - c64::new(1.0, 0.0)).norm() < 1e-15);
+    }
+}
