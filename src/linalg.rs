@@ -204,6 +204,19 @@ impl Triplets {
                 .collect(),
         }
     }
+    /// Writes the matrix (duplicates summed) in MatrixMarket coordinate format
+    /// (`real general`, 1-based indices, 17 significant digits: exact round trip).
+    pub fn write_matrix_market(&self, path: &std::path::Path) -> std::io::Result<()> {
+        use std::io::Write;
+        let c = self.compressed();
+        let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+        writeln!(w, "%%MatrixMarket matrix coordinate real general")?;
+        writeln!(w, "{} {} {}", c.nrows, c.ncols, c.entries.len())?;
+        for &(i, j, v) in &c.entries {
+            writeln!(w, "{} {} {:.17e}", i + 1, j + 1, v)?;
+        }
+        w.flush()
+    }
     /// y = A x.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.nrows];

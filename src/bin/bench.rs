@@ -15,7 +15,9 @@
 //! the log–log least-squares exponent of time against the number of DOFs.
 //!
 //! Usage: `cargo run --release --bin bench [-- --out bench/scaling.json]
-//! [--elements 10,30,100] [--repeats N] [--dense-max 100]`.
+//! [--elements 10,30,100] [--repeats N] [--dense-max 100] [--export DIR]`.
+//! `--export DIR` also writes every pencil as MatrixMarket files for
+//! `bench/peers.py` (see bench/README.md).
 //! Writes the JSON file (default `bench/scaling.json`) and prints a summary.
 //! Measured numbers only: nothing here is asserted.
 
@@ -259,6 +261,70 @@ fn representative(v: &[c64]) -> c64 {
         .unwrap_or_default()
 }
 
+/// Writes `DIR/rotor_<el>/{A,E}.mtx` (the physical descriptor pencil of Eq. 12,
+/// balanced as the Krylov–Schur path factors it) and `meta.json` with the
+/// shift, nev, ncv, tolerance and our own timings of `krylov_schur` on exactly these
+/// matrices (median of `repeats`), for the side-by-side comparison in bench/peers.py.
+fn export_pencil(
+    dir: &str,
+    el: usize,
+    so: &SecondOrder,
+    k: &KrylovResult,
+    repeats: usize,
+) -> anyhow::Result<()> {
+    use rotorfrm::eigen::krylov_schur::{krylov_schur, KrylovSchurParams};
+    let d = std::path::Path::new(dir).join(format!("rotor_{el}"));
+    std::fs::create_dir_all(&d)?;
+    // the balanced pencil (D_r A D_c, D_r E D_c) that free_rotation_krylov factors:
+    // same eigenvalues; without balancing A − σE is rejected as numerically
+    // singular (condition estimate > 1e16) from 300 elements per blade on
+    let (a, e) = so.descriptor();
+    let (dr, dc) = a.ruiz(&e, 8);
+    let (a, e) = (a.scaled(&dr, &dc), e.scaled(&dr, &dc));
+    a.write_matrix_market(&d.join("A.mtx"))?;
+    e.write_matrix_market(&d.join("E.mtx"))?;
+    let (asp, esp) = (a.to_sparse(), e.to_sparse());
+    let nev = k.computed.len();
+    let params = KrylovSchurParams {
+        nev,
+        shift: c64::new(k.shift, 0.0),
+        ncv: Some(rotorfrm::eigen::sparse::DEFAULT_NCV_FACTOR * nev),
+        tol: FreeRotationParams::default().tol,
+        ..Default::default()
+    };
+    let mut times = vec![];
+    let mut last = None;
+    for _ in 0..repeats.max(3) {
+        let t = Instant::now();
+        let r = krylov_schur(&asp, &esp, &params)?;
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(r);
+    }
+    let r = last.expect("at least one run");
+    let meta = serde_json::json!({
+        "elements_per_blade": el,
+        "order": a.nrows,
+        "nnz_a": asp.compute_nnz(),
+        "nnz_e": esp.compute_nnz(),
+        "shift": k.shift,
+        "nev": nev,
+        "ncv": params.ncv,
+        "tol": params.tol,
+        "tol_definition": "||(A - lambda E) x|| / ((||A||_1 + |lambda| ||E||_1) ||x||)",
+        "ours_krylov_schur_seconds": times,
+        "ours_krylov_schur_median": median(times.clone()),
+        "ours_operator_applications": r.operator_applications,
+        "ours_eigenvalues": r.eigenvalues.iter().map(|v| [v.re, v.im]).collect::<Vec<_>>(),
+        "ours_free_rotation": k.eigenvalues.iter().map(|v| [v.re, v.im]).collect::<Vec<_>>(),
+        "ours_attainable_accuracy": k.attainable_accuracy,
+    });
+    std::fs::write(
+        d.join("meta.json"),
+        serde_json::to_string_pretty(&meta)? + "\n",
+    )?;
+    Ok(())
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let out: String = arg(&args, "--out").unwrap_or_else(|| "bench/scaling.json".into());
@@ -267,6 +333,8 @@ fn main() -> anyhow::Result<()> {
         .unwrap_or_else(|| vec![10, 30, 100, 300, 1000]);
     let repeats_arg: Option<usize> = arg(&args, "--repeats");
     let dense_max: usize = arg(&args, "--dense-max").unwrap_or(100);
+    // pencils for bench/peers.py: `--export DIR` (MatrixMarket + meta.json per mesh)
+    let export: Option<String> = arg(&args, "--export");
     let kp = FreeRotationParams::default();
     let kp_nocond = FreeRotationParams {
         condition: false,
@@ -304,6 +372,9 @@ fn main() -> anyhow::Result<()> {
             sol.push(t.elapsed().as_secs_f64());
         }
         let (factorization, triangular_solve) = (median(fac), median(sol));
+        if let Some(dir) = &export {
+            export_pencil(dir, el, &r.so, k, repeats)?;
+        }
         let nev = k.computed.len();
         let lower_bound = factorization + 2.0 * nev as f64 * triangular_solve;
         let krylov = median_stages(&ks_runs);
@@ -311,7 +382,8 @@ fn main() -> anyhow::Result<()> {
         let (dense, dense_values) = if el <= dense_max {
             let mut runs = vec![];
             let mut vals = None;
-            for _ in 0..repeats.min(3) {
+            // the dense path is slow at 100 elements (minutes): once there
+            for _ in 0..(if el >= 100 { 1 } else { repeats.min(3) }) {
                 let d = run(el, true, &kp)?;
                 runs.push(d.stages.clone());
                 vals = d.dense;

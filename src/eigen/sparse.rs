@@ -7,7 +7,8 @@
 //! magnitude of `E y' = A y` (d: rigid-body DOFs left free by the root joint, paper
 //! Sec. 2.5). [`free_rotation_krylov`] assembles `A`, `E` sparse from
 //! [`SecondOrder::descriptor`], optionally equilibrates them (see *Balancing*),
-//! factors `A − σE` once with faer's sparse LU and runs
+//! factors `A − σE` once with a sparse LU ([`crate::sparse_lu::SparseLu`]: faer's,
+//! bordered by the dense hub rows and columns) and runs
 //! [`krylov_schur`] on `OP = (A − σE)⁻¹E` for the `nev = count + extra` eigenvalues
 //! nearest a small **real** shift σ; it then keeps the `count` of smallest `|λ|`.
 //!
@@ -54,20 +55,31 @@
 //!   vector errors) replaces the Ritz value when the value is well determined;
 //! * the componentwise condition number `κ_c = |w|ᵀ(|A| + |λ||E|)|x| / |wᵀEx|`
 //!   [1/s] gives the first-order change `f = ε κ_c` of λ under relative
-//!   perturbations ε of every stored entry (what the rounding of assembly and
-//!   factorization does). The normwise `κ = ‖w‖‖x‖/|wᵀEx|` is reported too but is
+//!   perturbations ε of every assembled summand (what the rounding of assembly
+//!   does; `|A|` is taken over the summands before duplicates are added, so that
+//!   cancellation counts). The normwise `κ = ‖w‖‖x‖/|wᵀEx|` is reported too but is
 //!   far too pessimistic here: ‖A‖ is dominated by stiff axial terms (1e10 N/m)
 //!   that do not touch the rigid rotation.
-//! * [`KrylovResult::attainable_accuracy`]: `f` where `f < |λ|/4` (well separated,
-//!   first order valid); otherwise the value is *Jordan-limited*
-//!   ([`KrylovResult::jordan_limited`]) and the 2×2 model `δμ = 2|λ| f` gives
-//!   `√(2|λ| f)`, the distance within which the value is consistent with the
-//!   unperturbed double eigenvalue. Without `condition` the crude normwise model
-//!   `δμ = ε(‖A‖ + |λ|‖E‖)/‖E‖`, `|δλ| ≈ δμ/(|λ| + √δμ)` is used.
+//! * a value is *well determined* if `|λ| > JORDAN_FACTOR·√(ε‖A‖/‖E‖)`, the
+//!   two-sided refinement moves it by at most 1 % and `f < |λ|/4`; then the
+//!   refined value is reported with [`KrylovResult::attainable_accuracy`] = `f`.
+//!   Otherwise it is *Jordan-limited* ([`KrylovResult::jordan_limited`]): the Ritz
+//!   value is kept and the attainable accuracy is
+//!   `max(√(ε‖A‖/‖E‖), √(2|λ|(f + κ‖r‖)), |λ_rq − λ|)` — the 2×2 model `δμ = 2|λ|·f`
+//!   with the data (`f`) and solver (normwise κ times the absolute residual)
+//!   errors. For a structurally exact Jordan block (rigid cases) the Ritz values
+//!   are limited by the solver tolerance (`~√tol`), which the `κ‖r‖` term covers.
+//!   Complex-conjugate partners get the same classification and exactly conjugate
+//!   values. Without `condition` the crude normwise model
+//!   `δμ = η(‖A‖ + |λ|‖E‖)/‖E‖`, `|δλ| ≈ δμ/(|λ| + √δμ)` is used.
 //!
 //! On the paper cases (tests/krylov_schur_vs_qz.rs) `ε κ_c` is ≈ 1e-9 for the
 //! simple values and 1e-5 … 6e-5 for the near-zero ones, and the values from
-//! different shifts, with and without balancing, agree within it.
+//! different shifts, with and without balancing, agree within it. Under mesh
+//! refinement `κ_c` grows (the hub rows of the floating-frame matrices sum ever more
+//! element terms that cancel): on the flexible rotor with all four terms the
+//! attainable accuracy of ±0.745 grows from 1e-9 (10 elements per blade) to 1e-5
+//! (1000), see bench/scaling.json.
 //!
 //! # Balancing
 //!
@@ -417,6 +429,9 @@ pub fn free_rotation_krylov(
             c
         };
         let (abt, ebt) = (transposed(&ab_sp), transposed(&eb_sp));
+        // |A|, |E| over the stored summands (duplicates not yet summed): the rounding
+        // of assembly is relative to every summand, so cancellation (the hub rows)
+        // shows up in κ_c
         let mut a_abs = a.clone();
         let mut e_abs = e.clone();
         a_abs.entries.iter_mut().for_each(|t| t.2 = t.2.abs());

@@ -1,0 +1,224 @@
+#!/usr/bin/env python3
+"""Side-by-side timing of rotorfrm's eigensolvers against peers on the same pencils.
+
+The pencils (A, E) of Eq. (12) are written by the bench binary
+(`cargo run --release --bin bench -- --export target/pencils`) as MatrixMarket
+files, with the shift, nev and tolerance used by rotorfrm and rotorfrm's own
+timings of `krylov_schur` on exactly those matrices (meta.json). For each pencil
+this script times, median of `--repeats` runs:
+
+* SciPy `scipy.sparse.linalg.eigs` (ARPACK) on the shift-and-invert operator
+  (A - sigma E)^-1 E, with SuperLU (`splu`) factoring A - sigma E once -- the same
+  operator, shift, number of eigenvalues and tolerance as ours;
+* SLEPc Krylov-Schur (slepc4py, Debian python3-slepc4py-real), ST sinvert with
+  shift sigma, direct LU (MUMPS if PETSc has it, else PETSc's own sparse LU);
+* `scipy.linalg.eig(A, E)` (LAPACK QZ) for the small pencils, against our dense
+  path (timed by the bench binary, bench/scaling.json);
+
+and checks that the eigenvalues agree with ours. It also times the "one
+factorization + 2 nev solves" lower bound with SuperLU for reference (ours, with
+faer, is in bench/scaling.json). Results: bench/peers.json.
+
+Usage: bash bench/peers.sh   (installs the Debian packages, exports, runs this)
+       python3 bench/peers.py [--pencils target/pencils] [--out bench/peers.json]
+                              [--repeats 3] [--dense-max-order 1300]
+"""
+
+import argparse
+import glob
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+
+import numpy as np
+import scipy
+import scipy.io
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg as spla
+
+
+def median_time(fn, repeats):
+    times, out = [], None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), times, out
+
+
+def agreement(ours, theirs):
+    """max over our values of min |ours - theirs| / max(|ours|, 1e-300)."""
+    theirs = np.asarray(theirs)
+    worst = 0.0
+    for z in ours:
+        d = np.min(np.abs(theirs - z)) if len(theirs) else np.inf
+        worst = max(worst, d / max(abs(z), 1e-300))
+    return float(worst)
+
+
+def arpack(a, e, sigma, nev, tol, ncv):
+    n = a.shape[0]
+    lu = spla.splu((a - sigma * e).tocsc())
+    op = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(e @ x), dtype=float)
+    theta = spla.eigs(op, k=nev, which="LM", tol=tol, ncv=ncv, return_eigenvectors=False)
+    return sigma + 1.0 / theta
+
+
+def lower_bound(a, e, sigma, nev):
+    lu = spla.splu((a - sigma * e).tocsc())
+    x = np.ones(a.shape[0])
+    for _ in range(2 * nev):
+        x = lu.solve(e @ x)
+        x /= np.linalg.norm(x)
+    return x
+
+
+def slepc(a, e, sigma, nev, tol, ncv):
+    from petsc4py import PETSc
+    from slepc4py import SLEPc
+
+    def mat(m):
+        m = m.tocsr()
+        return PETSc.Mat().createAIJ(size=m.shape, csr=(m.indptr, m.indices, m.data))
+
+    A, B = mat(a), mat(e)
+    eps = SLEPc.EPS().create()
+    eps.setOperators(A, B)
+    eps.setProblemType(SLEPc.EPS.ProblemType.GNHEP)
+    eps.setType(SLEPc.EPS.Type.KRYLOVSCHUR)
+    eps.setDimensions(nev=nev, ncv=ncv)
+    eps.setTolerances(tol=tol, max_it=1000)
+    eps.setTarget(sigma)
+    eps.setWhichEigenpairs(SLEPc.EPS.Which.TARGET_MAGNITUDE)
+    st = eps.getST()
+    st.setType(SLEPc.ST.Type.SINVERT)
+    st.setShift(sigma)
+    ksp = st.getKSP()
+    ksp.setType("preonly")
+    pc = ksp.getPC()
+    pc.setType("lu")
+    try:
+        pc.setFactorSolverType("mumps")
+    except Exception:
+        pass
+    eps.solve()
+    k = eps.getConverged()
+    vals = [eps.getEigenvalue(i) for i in range(k)]
+    solver = pc.getFactorSolverType()
+    eps.destroy()
+    A.destroy()
+    B.destroy()
+    return np.array(vals), solver
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--pencils", default="target/pencils")
+    ap.add_argument("--out", default="bench/peers.json")
+    ap.add_argument("--scaling", default="bench/scaling.json")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--dense-max-order", type=int, default=1300)
+    args = ap.parse_args()
+
+    scaling = {}
+    if os.path.exists(args.scaling):
+        for c in json.load(open(args.scaling))["cases"]:
+            scaling[c["elements_per_blade"]] = c
+
+    try:
+        import slepc4py  # noqa: F401
+
+        have_slepc = True
+    except ImportError:
+        have_slepc = False
+        print("slepc4py not available: SLEPc column skipped", file=sys.stderr)
+
+    rows = []
+    dirs = sorted(
+        glob.glob(os.path.join(args.pencils, "rotor_*")),
+        key=lambda d: int(d.rsplit("_", 1)[1]),
+    )
+    for d in dirs:
+        meta = json.load(open(os.path.join(d, "meta.json")))
+        el = meta["elements_per_blade"]
+        a = scipy.io.mmread(os.path.join(d, "A.mtx")).tocsc()
+        e = scipy.io.mmread(os.path.join(d, "E.mtx")).tocsc()
+        sigma, nev, tol, ncv = meta["shift"], meta["nev"], meta["tol"], meta["ncv"]
+        ours = [complex(v[0], v[1]) for v in meta["ours_eigenvalues"]]
+        row = {
+            "elements_per_blade": el,
+            "order": meta["order"],
+            "nnz_a": meta["nnz_a"],
+            "shift": sigma,
+            "nev": nev,
+            "ncv": ncv,
+            "tol": tol,
+            "ours_krylov_schur": meta["ours_krylov_schur_median"],
+        }
+        s = scaling.get(el)
+        if s:
+            row["ours_lower_bound_faer"] = s["lower_bound"]
+            row["ours_factorization_faer"] = s["factorization"]
+            row["ours_solve_faer"] = s["triangular_solve"]
+            if s.get("dense"):
+                row["ours_dense_eigen"] = s["dense"]["eigen"]
+        t, _, vals = median_time(lambda: arpack(a, e, sigma, nev, tol, ncv), args.repeats)
+        row["arpack_superlu"] = t
+        row["arpack_agreement"] = agreement(ours, vals)
+        t, _, _ = median_time(lambda: lower_bound(a, e, sigma, nev), args.repeats)
+        row["lower_bound_superlu"] = t
+        if have_slepc:
+            t, _, (vals, solver) = median_time(
+                lambda: slepc(a, e, sigma, nev, tol, ncv), args.repeats
+            )
+            row["slepc_krylov_schur"] = t
+            row["slepc_lu"] = solver
+            row["slepc_agreement"] = agreement(ours, vals)
+        if meta["order"] <= args.dense_max_order:
+            ad, ed = a.toarray(), e.toarray()
+            t, _, w = median_time(
+                lambda: scipy.linalg.eig(ad, ed, right=False), min(args.repeats, 2)
+            )
+            w = w[np.isfinite(w) & (np.abs(w) < 1e8)]
+            row["scipy_eig_lapack"] = t
+            fr = [complex(v[0], v[1]) for v in meta["ours_free_rotation"]]
+            row["scipy_eig_agreement_free_rotation"] = agreement(fr, w)
+        for peer in ["arpack_superlu", "slepc_krylov_schur"]:
+            if peer in row:
+                row[f"{peer}_over_ours"] = row[peer] / row["ours_krylov_schur"]
+        if "ours_lower_bound_faer" in row:
+            row["ours_over_lower_bound_faer"] = (
+                row["ours_krylov_schur"] / row["ours_lower_bound_faer"]
+            )
+        if "scipy_eig_lapack" in row and "ours_dense_eigen" in row:
+            row["ours_dense_over_lapack"] = row["ours_dense_eigen"] / row["scipy_eig_lapack"]
+        print(json.dumps(row), file=sys.stderr)
+        rows.append(row)
+
+    out = {
+        "description": "rotorfrm Krylov-Schur vs ARPACK (SciPy eigs + SuperLU) vs SLEPc "
+        "Krylov-Schur on the same pencils, same shift, nev, ncv and tolerance; "
+        "medians of repeated runs [s]; *_over_ours > 1 means ours is faster",
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "cpus": os.cpu_count(),
+        "repeats": args.repeats,
+        "command": "bash bench/peers.sh",
+        "pencils": rows,
+    }
+    if have_slepc:
+        import slepc4py
+
+        out["slepc4py"] = slepc4py.__version__
+    with open(args.out, "w") as f:
+        json.dump(out, f, indent=2)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    main()
