@@ -51,12 +51,16 @@ def median_time(fn, repeats):
 
 
 def agreement(ours, theirs):
-    """max over our values of min |ours - theirs| / max(|ours|, 1e-300)."""
-    theirs = np.asarray(theirs)
+    """One-to-one (greedy) matching of our values to theirs: the largest relative
+    distance |ours - theirs| / |ours|. A peer that returns one copy of a (near-)
+    double eigenvalue where we return two shows up here as a large value."""
+    left = list(np.asarray(theirs))
     worst = 0.0
-    for z in ours:
-        d = np.min(np.abs(theirs - z)) if len(theirs) else np.inf
-        worst = max(worst, d / max(abs(z), 1e-300))
+    for z in sorted(ours, key=abs):
+        if not left:
+            return float("inf")
+        j = int(np.argmin(np.abs(np.asarray(left) - z)))
+        worst = max(worst, abs(left.pop(j) - z) / max(abs(z), 1e-300))
     return float(worst)
 
 
@@ -122,6 +126,9 @@ def main():
     ap.add_argument("--scaling", default="bench/scaling.json")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--dense-max-order", type=int, default=1300)
+    ap.add_argument("--elements", default="", help="comma list, default: all exported")
+    ap.add_argument("--timeout-order", type=int, default=0,
+                    help="skip ARPACK/SuperLU above this order (0: never)")
     args = ap.parse_args()
 
     scaling = {}
@@ -142,13 +149,17 @@ def main():
         glob.glob(os.path.join(args.pencils, "rotor_*")),
         key=lambda d: int(d.rsplit("_", 1)[1]),
     )
+    only = {int(x) for x in args.elements.split(",") if x.strip()}
     for d in dirs:
         meta = json.load(open(os.path.join(d, "meta.json")))
         el = meta["elements_per_blade"]
+        if only and el not in only:
+            continue
         a = scipy.io.mmread(os.path.join(d, "A.mtx")).tocsc()
         e = scipy.io.mmread(os.path.join(d, "E.mtx")).tocsc()
         sigma, nev, tol, ncv = meta["shift"], meta["nev"], meta["tol"], meta["ncv"]
         ours = [complex(v[0], v[1]) for v in meta["ours_eigenvalues"]]
+        fr = [complex(v[0], v[1]) for v in meta["ours_free_rotation"]]
         row = {
             "elements_per_blade": el,
             "order": meta["order"],
@@ -166,11 +177,16 @@ def main():
             row["ours_solve_faer"] = s["triangular_solve"]
             if s.get("dense"):
                 row["ours_dense_eigen"] = s["dense"]["eigen"]
-        t, _, vals = median_time(lambda: arpack(a, e, sigma, nev, tol, ncv), args.repeats)
-        row["arpack_superlu"] = t
-        row["arpack_agreement"] = agreement(ours, vals)
-        t, _, _ = median_time(lambda: lower_bound(a, e, sigma, nev), args.repeats)
-        row["lower_bound_superlu"] = t
+        if not args.timeout_order or meta["order"] <= args.timeout_order:
+            # SuperLU fills in the dense hub rows: minutes at 1000 elements, run once
+            reps = 1 if meta["order"] > 20000 else args.repeats
+            row["arpack_repeats"] = reps
+            t, _, vals = median_time(lambda: arpack(a, e, sigma, nev, tol, ncv), reps)
+            row["arpack_superlu"] = t
+            row["arpack_agreement"] = agreement(ours, vals)
+            row["arpack_agreement_free_rotation"] = agreement(fr, vals)
+            t, _, _ = median_time(lambda: lower_bound(a, e, sigma, nev), reps)
+            row["lower_bound_superlu"] = t
         if have_slepc:
             t, _, (vals, solver) = median_time(
                 lambda: slepc(a, e, sigma, nev, tol, ncv), args.repeats
@@ -178,6 +194,7 @@ def main():
             row["slepc_krylov_schur"] = t
             row["slepc_lu"] = solver
             row["slepc_agreement"] = agreement(ours, vals)
+            row["slepc_agreement_free_rotation"] = agreement(fr, vals)
         if meta["order"] <= args.dense_max_order:
             ad, ed = a.toarray(), e.toarray()
             t, _, w = median_time(
@@ -185,7 +202,6 @@ def main():
             )
             w = w[np.isfinite(w) & (np.abs(w) < 1e8)]
             row["scipy_eig_lapack"] = t
-            fr = [complex(v[0], v[1]) for v in meta["ours_free_rotation"]]
             row["scipy_eig_agreement_free_rotation"] = agreement(fr, w)
         for peer in ["arpack_superlu", "slepc_krylov_schur"]:
             if peer in row:

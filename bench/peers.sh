@@ -4,7 +4,9 @@
 # times SciPy/ARPACK and SLEPc on them (bench/peers.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! python3 -c "import scipy, slepc4py" 2>/dev/null; then
+# Debian's interpreter (the Debian SciPy/SLEPc packages live there, not in pyenv)
+PY=/usr/bin/python3
+if ! "$PY" -c "import scipy, slepc4py" 2>/dev/null; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
         python3-scipy python3-petsc4py-real python3-slepc4py-real >/dev/null
@@ -21,4 +23,4 @@ fi
 if [ ! -d target/pencils ] || [ "${REEXPORT:-0}" = 1 ]; then
     cargo run --release --bin bench -- --export target/pencils
 fi
-python3 bench/peers.py --pencils target/pencils --out bench/peers.json "$@"
+"$PY" bench/peers.py --pencils target/pencils --out bench/peers.json "$@"
