@@ -30,6 +30,7 @@ import json
 import os
 import platform
 import statistics
+import subprocess
 import sys
 import time
 
@@ -48,6 +49,27 @@ def median_time(fn, repeats):
         out = fn()
         times.append(time.perf_counter() - t)
     return statistics.median(times), times, out
+
+
+def _child(q, fn):
+    q.put(fn())
+
+
+def with_timeout(fn, seconds):
+    """fn() in a forked process; None if it does not finish within `seconds`
+    (SuperLU cannot be interrupted from Python)."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=_child, args=(q, fn))
+    p.start()
+    p.join(seconds)
+    if p.is_alive():
+        p.terminate()
+        p.join()
+        return None
+    return q.get() if not q.empty() else None
 
 
 def agreement(ours, theirs):
@@ -125,6 +147,8 @@ def main():
     ap.add_argument("--out", default="bench/peers.json")
     ap.add_argument("--scaling", default="bench/scaling.json")
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--bench", default="target/release/bench")
+    ap.add_argument("--arpack-timeout", type=float, default=600.0)
     ap.add_argument("--dense-max-order", type=int, default=1300)
     ap.add_argument("--elements", default="", help="comma list, default: all exported")
     ap.add_argument("--timeout-order", type=int, default=0,
@@ -158,7 +182,6 @@ def main():
         a = scipy.io.mmread(os.path.join(d, "A.mtx")).tocsc()
         e = scipy.io.mmread(os.path.join(d, "E.mtx")).tocsc()
         sigma, nev, tol, ncv = meta["shift"], meta["nev"], meta["tol"], meta["ncv"]
-        ours = [complex(v[0], v[1]) for v in meta["ours_eigenvalues"]]
         fr = [complex(v[0], v[1]) for v in meta["ours_free_rotation"]]
         row = {
             "elements_per_blade": el,
@@ -168,25 +191,45 @@ def main():
             "nev": nev,
             "ncv": ncv,
             "tol": tol,
-            "ours_krylov_schur": meta["ours_krylov_schur_median"],
         }
+        # ours, in the same run: the bench binary on the same files
+        mine = json.loads(
+            subprocess.run(
+                [args.bench, "--solve-pencil", d, "--repeats", str(args.repeats)],
+                check=True,
+                capture_output=True,
+                text=True,
+            ).stdout
+        )
+        ours = [complex(v[0], v[1]) for v in mine["eigenvalues"]]
+        row["ours_krylov_schur"] = mine["krylov_schur"]
+        row["ours_operator_applications"] = mine["operator_applications"]
+        row["ours_lower_bound_faer"] = mine["lower_bound"]
+        row["ours_factorization_faer"] = mine["factorization"]
+        row["ours_solve_faer"] = mine["solve"]
         s = scaling.get(el)
-        if s:
-            row["ours_lower_bound_faer"] = s["lower_bound"]
-            row["ours_factorization_faer"] = s["factorization"]
-            row["ours_solve_faer"] = s["triangular_solve"]
-            if s.get("dense"):
-                row["ours_dense_eigen"] = s["dense"]["eigen"]
+        if s and s.get("dense"):
+            # our dense path is timed by the bench run (bench/scaling.json)
+            row["ours_dense_eigen"] = s["dense"]["eigen"]
         if not args.timeout_order or meta["order"] <= args.timeout_order:
             # SuperLU fills in the dense hub rows: minutes at 1000 elements, run once
+            # in a child process with a time limit
             reps = 1 if meta["order"] > 20000 else args.repeats
             row["arpack_repeats"] = reps
-            t, _, vals = median_time(lambda: arpack(a, e, sigma, nev, tol, ncv), reps)
-            row["arpack_superlu"] = t
-            row["arpack_agreement"] = agreement(ours, vals)
-            row["arpack_agreement_free_rotation"] = agreement(fr, vals)
-            t, _, _ = median_time(lambda: lower_bound(a, e, sigma, nev), reps)
-            row["lower_bound_superlu"] = t
+            res = with_timeout(
+                lambda: median_time(lambda: arpack(a, e, sigma, nev, tol, ncv), reps),
+                args.arpack_timeout,
+            )
+            if res is None:
+                row["arpack_superlu"] = None
+                row["arpack_superlu_at_least"] = args.arpack_timeout
+            else:
+                t, _, vals = res
+                row["arpack_superlu"] = t
+                row["arpack_agreement"] = agreement(ours, vals)
+                row["arpack_agreement_free_rotation"] = agreement(fr, vals)
+                t, _, _ = median_time(lambda: lower_bound(a, e, sigma, nev), reps)
+                row["lower_bound_superlu"] = t
         if have_slepc:
             t, _, (vals, solver) = median_time(
                 lambda: slepc(a, e, sigma, nev, tol, ncv), args.repeats
@@ -204,7 +247,7 @@ def main():
             row["scipy_eig_lapack"] = t
             row["scipy_eig_agreement_free_rotation"] = agreement(fr, w)
         for peer in ["arpack_superlu", "slepc_krylov_schur"]:
-            if peer in row:
+            if row.get(peer):
                 row[f"{peer}_over_ours"] = row[peer] / row["ours_krylov_schur"]
         if "ours_lower_bound_faer" in row:
             row["ours_over_lower_bound_faer"] = (

@@ -325,8 +325,95 @@ fn export_pencil(
     Ok(())
 }
 
+/// Reads a MatrixMarket `coordinate real general` file (as written by
+/// [`rotorfrm::linalg::Triplets::write_matrix_market`]).
+fn read_matrix_market(path: &std::path::Path) -> anyhow::Result<rotorfrm::linalg::Triplets> {
+    let text = std::fs::read_to_string(path)?;
+    let mut lines = text.lines().filter(|l| !l.starts_with('%'));
+    let head: Vec<usize> = lines
+        .next()
+        .ok_or_else(|| anyhow::anyhow!("{}: empty file", path.display()))?
+        .split_whitespace()
+        .map(|x| x.parse())
+        .collect::<Result<_, _>>()?;
+    anyhow::ensure!(head.len() == 3, "{}: bad size line", path.display());
+    let mut t = rotorfrm::linalg::Triplets::new(head[0], head[1]);
+    for l in lines {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        anyhow::ensure!(f.len() == 3, "{}: bad entry line {l:?}", path.display());
+        let (i, j): (usize, usize) = (f[0].parse()?, f[1].parse()?);
+        anyhow::ensure!(
+            (1..=head[0]).contains(&i) && (1..=head[1]).contains(&j),
+            "{}: index out of range in {l:?}",
+            path.display()
+        );
+        t.push(i - 1, j - 1, f[2].parse()?);
+    }
+    Ok(t)
+}
+
+/// `--solve-pencil DIR`: times our Krylov–Schur (and one LU + one solve) on an
+/// exported pencil with the parameters of its meta.json; prints JSON to stdout
+/// (used by bench/peers.py to measure ours in the same run as the peers).
+fn solve_pencil(dir: &str, repeats: usize) -> anyhow::Result<()> {
+    use rotorfrm::eigen::krylov_schur::{krylov_schur, KrylovSchurParams};
+    let d = std::path::Path::new(dir);
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("meta.json"))?)?;
+    let get = |k: &str| {
+        meta[k]
+            .as_f64()
+            .ok_or_else(|| anyhow::anyhow!("meta.json: missing {k}"))
+    };
+    let a = read_matrix_market(&d.join("A.mtx"))?.to_sparse();
+    let e = read_matrix_market(&d.join("E.mtx"))?.to_sparse();
+    let (shift, nev, ncv, tol) = (
+        get("shift")?,
+        get("nev")? as usize,
+        get("ncv")? as usize,
+        get("tol")?,
+    );
+    let params = KrylovSchurParams {
+        nev,
+        shift: c64::new(shift, 0.0),
+        ncv: Some(ncv),
+        tol,
+        ..Default::default()
+    };
+    let (mut ks, mut fac, mut sol) = (vec![], vec![], vec![]);
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        last = Some(krylov_schur(&a, &e, &params)?);
+        ks.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        let mut op = ShiftInvertOperator::new(a.as_ref(), e.as_ref(), c64::new(shift, 0.0))?;
+        fac.push(t.elapsed().as_secs_f64());
+        let mut y = vec![1.0; a.nrows()];
+        let t = Instant::now();
+        op.solve_in_place_real(&mut y);
+        sol.push(t.elapsed().as_secs_f64());
+    }
+    let r = last.expect("repeats ≥ 1");
+    let (f, s) = (median(fac), median(sol));
+    let out = serde_json::json!({
+        "krylov_schur": median(ks.clone()),
+        "krylov_schur_runs": ks,
+        "factorization": f,
+        "solve": s,
+        "lower_bound": f + 2.0 * nev as f64 * s,
+        "operator_applications": r.operator_applications,
+        "eigenvalues": r.eigenvalues.iter().map(|v| [v.re, v.im]).collect::<Vec<_>>(),
+    });
+    println!("{out}");
+    Ok(())
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
+    if let Some(dir) = arg::<String>(&args, "--solve-pencil") {
+        return solve_pencil(&dir, arg(&args, "--repeats").unwrap_or(3));
+    }
     let out: String = arg(&args, "--out").unwrap_or_else(|| "bench/scaling.json".into());
     let elements: Vec<usize> = arg::<String>(&args, "--elements")
         .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())

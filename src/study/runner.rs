@@ -115,6 +115,10 @@ impl Default for AnalysisOptions {
 pub struct Analysis {
     pub op: OperatingPoint,
     pub terms: Terms,
+    /// With [`Solver::Dense`] every finite eigenvalue; with [`Solver::KrylovSchur`]
+    /// only the computed ones nearest the shift (sorted by |λ|, the free rotation
+    /// values first; vectors in physical floating-frame coordinates, no MBC), with
+    /// the counts and norms of the full pencil.
     pub spectrum: Spectrum,
     /// Number of independent blocks solved.
     pub blocks: usize,
