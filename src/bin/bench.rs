@@ -80,6 +80,11 @@ struct KrylovStats {
     separation: f64,
     /// Eigen stage without the left eigenvectors (`condition = false`) [s].
     eigen_without_condition: f64,
+    /// The representative free rotation value from the shifts σ = 0.05, 0.3, −0.2,
+    /// 0.01 (different Krylov spaces and factorizations) and their largest
+    /// distance [1/s]: an empirical accuracy to set against `attainable_accuracy`.
+    shift_study: Vec<(f64, Value)>,
+    shift_spread: f64,
 }
 
 #[derive(Serialize)]
@@ -459,6 +464,17 @@ fn main() -> anyhow::Result<()> {
             sol.push(t.elapsed().as_secs_f64());
         }
         let (factorization, triangular_solve) = (median(fac), median(sol));
+        let mut shift_study = vec![];
+        for (shift, seed) in [(0.05, 1u64), (0.3, 7), (-0.2, 5), (0.01, 3)] {
+            let p = FreeRotationParams { shift, seed, ..kp };
+            if let Ok(kk) = free_rotation_krylov(&r.so, 2, &p) {
+                shift_study.push((shift, representative(&kk.eigenvalues)));
+            }
+        }
+        let shift_spread = shift_study
+            .iter()
+            .flat_map(|a| shift_study.iter().map(move |b| (a.1 - b.1).norm()))
+            .fold(0.0, f64::max);
         if let Some(dir) = &export {
             export_pencil(dir, el, &r.so, k, repeats)?;
         }
@@ -529,6 +545,8 @@ fn main() -> anyhow::Result<()> {
                 jordan_accuracy: k.jordan_accuracy,
                 separation: k.separation,
                 eigen_without_condition: median(nocond),
+                shift_study: shift_study.iter().map(|&(s, v)| (s, v.into())).collect(),
+                shift_spread,
             },
             eigen_over_lower_bound: krylov.eigen / lower_bound,
             krylov,

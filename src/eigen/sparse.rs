@@ -62,7 +62,11 @@
 //!   that do not touch the rigid rotation.
 //! * a value is *well determined* if `|λ| > JORDAN_FACTOR·√(ε‖A‖/‖E‖)`, the
 //!   two-sided refinement moves it by at most 1 % and `f < |λ|/4`; then the
-//!   refined value is reported with [`KrylovResult::attainable_accuracy`] = `f`.
+//!   refined value is reported with [`KrylovResult::attainable_accuracy`] =
+//!   `max(f, |λ_rq − λ_ritz|)`: the data error, or the solver error estimated by the
+//!   refinement step (it dominates on fine meshes, where κ grows: on the
+//!   1000-element rotor the values from four different shifts spread by 1.4e-4
+//!   while `f` = 1.3e-5 and the refinement step is 1.1e-4).
 //!   Otherwise it is *Jordan-limited* ([`KrylovResult::jordan_limited`]): the Ritz
 //!   value is kept and the attainable accuracy is
 //!   `max(√(ε‖A‖/‖E‖), √(2|λ|(f + κ‖r‖)), |λ_rq − λ|)` — the 2×2 model `δμ = 2|λ|·f`
@@ -588,7 +592,10 @@ pub fn free_rotation_krylov(
                     let moved = (refined[k] - values[k]).norm();
                     if l > JORDAN_FACTOR * jb && moved <= 0.01 * l && data < 0.25 * l {
                         final_values[k] = refined[k];
-                        attainable[k] = data;
+                        // data error, or the solver's: the refinement step is an
+                        // estimate of the Ritz value's error, which bounds the
+                        // refined value's in practice (fine meshes: it dominates)
+                        attainable[k] = data.max(moved);
                     } else {
                         jordan_limited[k] = true;
                         attainable[k] = jb.max((2.0 * l * data).sqrt()).max(moved);
