@@ -22,6 +22,12 @@ pub enum EigenError {
     Decomposition(String),
     #[error("the dense eigensolver stalled on a {size}×{size} state matrix (also after balancing); the model is too badly scaled (e.g. stiffnesses many orders of magnitude apart)")]
     Stalled { size: usize },
+    #[error("coordinate {coordinate} is not cyclic: its stiffness column has 1-norm {stiffness:.3e} and its constraint column {constraint:.3e} (both must be exactly zero to deflate it)")]
+    NotCyclic {
+        coordinate: usize,
+        stiffness: f64,
+        constraint: f64,
+    },
     #[error("the reduced mass matrix is singular (smallest/largest eigenvalue {ratio:.2e}): massless unconstrained DOFs")]
     SingularMass { ratio: f64 },
 }
@@ -106,7 +112,7 @@ struct Reduced {
     rr: Mat<f64>,
 }
 
-fn reduce(p: &SecondOrder) -> Result<Reduced, EigenError> {
+fn reduce(p: &SecondOrder, cyclic: Option<usize>) -> Result<Reduced, EigenError> {
     let (mm, rr, kk, cq) = (
         p.mass.to_dense(),
         p.damping.to_dense(),
@@ -117,18 +123,51 @@ fn reduce(p: &SecondOrder) -> Result<Reduced, EigenError> {
     // A seeded random rotation of the reduced basis: the spectrum is unchanged, but
     // the exact block structure of MBC-decoupled pencils (which made faer's Schur
     // iteration stall on some of them) is removed. Deterministic: same seed each call.
-    let nb = &ns.basis * random_orthogonal(ns.basis.ncols(), 0x005E_ED0F_F1A7);
+    let seed = 0x005E_ED0F_F1A7;
+    let nb = match cyclic {
+        None => &ns.basis * random_orthogonal(ns.basis.ncols(), seed),
+        Some(c) => {
+            let n = p.n();
+            let col_norm = |x: &Mat<f64>| (0..x.nrows()).map(|i| x[(i, c)].abs()).sum::<f64>();
+            let (kc, cc) = (col_norm(&kk), col_norm(&cq));
+            if kc != 0.0 || cc != 0.0 {
+                return Err(EigenError::NotCyclic {
+                    coordinate: c,
+                    stiffness: kc,
+                    constraint: cc,
+                });
+            }
+            // null(C_q) = span(e_c) ⊕ null(C_q without column c)
+            let others: Vec<usize> = (0..n).filter(|&j| j != c).collect();
+            let cq_minus = Mat::from_fn(cq.nrows(), n - 1, |i, j| cq[(i, others[j])]);
+            let nm = null_space(&cq_minus)?;
+            let rot = &nm.basis * random_orthogonal(nm.basis.ncols(), seed);
+            let k = rot.ncols() + 1;
+            Mat::from_fn(n, k, |i, j| match (i == c, j == 0) {
+                (true, true) => 1.0,
+                (true, false) | (false, true) => 0.0,
+                (false, false) => rot[(if i < c { i } else { i - 1 }, j - 1)],
+            })
+        }
+    };
     let mr = nb.transpose() * &mm * &nb;
     let kr = nb.transpose() * &kk * &nb;
     let rr = nb.transpose() * &rr * &nb;
     Ok(Reduced { ns, nb, mr, kr, rr })
 }
 
+/// `m` without row and column `k`.
+fn delete(m: &Mat<f64>, k: usize) -> Mat<f64> {
+    let idx = |i: usize| if i < k { i } else { i + 1 };
+    Mat::from_fn(m.nrows() - 1, m.ncols() - 1, |i, j| m[(idx(i), idx(j))])
+}
+
 /// QZ on the reduced first-order pencil `([0 I; −K_r −R_r], diag(I, M_r))` — a
 /// cross-check of [`deflated`] by a different algorithm (no inverse of M_r, no
-/// Hessenberg QR), free of infinite eigenvalues. Sorted by |λ|.
-pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
-    let r = reduce(p)?;
+/// Hessenberg QR), free of infinite eigenvalues. Sorted by |λ|. With a `cyclic`
+/// coordinate (see [`deflated_with`]) its known zero is deflated the same way.
+pub fn qz_reduced(p: &SecondOrder, cyclic: Option<usize>) -> Result<Vec<c64>, EigenError> {
+    let r = reduce(p, cyclic)?;
     let nr = r.nb.ncols();
     let mut a = Mat::<f64>::zeros(2 * nr, 2 * nr);
     let mut e = Mat::<f64>::zeros(2 * nr, 2 * nr);
@@ -141,6 +180,20 @@ pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
             e[(nr + i, nr + j)] = r.mr[(i, j)];
         }
     }
+    // The deflated displacement state is replaced by a decoupled dummy eigenvalue d
+    // far outside the spectrum (removed below) instead of being deleted: faer 0.24's
+    // complex QZ panics on some odd orders (measured: a scratch-buffer assertion).
+    let dummy = -(1.0 + 2.0 * norm_inf(&a) + norm_inf(&e));
+    if cyclic.is_some() {
+        for j in 0..2 * nr {
+            a[(0, j)] = 0.0;
+            a[(j, 0)] = 0.0;
+            e[(0, j)] = 0.0;
+            e[(j, 0)] = 0.0;
+        }
+        a[(0, 0)] = dummy;
+        e[(0, 0)] = 1.0;
+    }
     let (ac, ec) = (to_complex(&a), to_complex(&e));
     let g = ac
         .generalized_eigen(&ec)
@@ -149,6 +202,16 @@ pub fn qz_reduced(p: &SecondOrder) -> Result<Vec<c64>, EigenError> {
         .filter(|&k| g.S_b()[k].norm() > 0.0)
         .map(|k| g.S_a()[k] / g.S_b()[k])
         .collect();
+    if cyclic.is_some() {
+        let k = (0..out.len())
+            .min_by(|&i, &j| {
+                (out[i] - dummy)
+                    .norm()
+                    .total_cmp(&(out[j] - dummy).norm())
+            })
+            .expect("the dummy eigenvalue is among them");
+        out[k] = c64::new(0.0, 0.0);
+    }
     out.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
     Ok(out)
 }
@@ -158,11 +221,23 @@ pub const STALL_LIMIT_S: f64 = 10.0;
 
 /// The main dense path (see the module docs).
 pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
-    deflated_with(p, STALL_LIMIT_S)
+    deflated_with(p, STALL_LIMIT_S, None)
 }
 
-/// [`deflated`] with the base time limit `stall_limit_s` [s] of the stall guard.
-pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, EigenError> {
+/// [`deflated`] with the base time limit `stall_limit_s` [s] of the stall guard and
+/// an optional `cyclic` coordinate c: one whose stiffness and constraint columns are
+/// exactly zero (`K e_c = 0`, `C_q e_c = 0`; see
+/// [`SecondOrder::with_mode_coordinate`]). Its displacement state then has a zero
+/// column in the state matrix: λ = 0 with eigenvector `e_c` is known exactly and is
+/// deflated (row and column removed) before the Schur decomposition, so the rest of
+/// the spectrum — including the second eigenvalue of the free rotation pair, now
+/// simple — is computed to the accuracy of a simple eigenvalue instead of the
+/// `√(ε‖A‖)` of a defective one.
+pub fn deflated_with(
+    p: &SecondOrder,
+    stall_limit_s: f64,
+    cyclic: Option<usize>,
+) -> Result<Spectrum, EigenError> {
     let n = p.n();
     let m = p.m();
     let (mm, rr, kk, cq) = (
@@ -177,7 +252,7 @@ pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, Ei
         mr,
         kr,
         rr: rrd,
-    } = reduce(p)?;
+    } = reduce(p, cyclic)?;
     let nb = &nb;
     let nr = nb.ncols();
     // check M_r
@@ -206,12 +281,39 @@ pub fn deflated_with(p: &SecondOrder, stall_limit_s: f64) -> Result<Spectrum, Ei
     // faer's real Schur iteration was measured to stall (minutes) on some of these
     // state matrices; its complex Schur path does not, so the real matrix is solved
     // in complex arithmetic (under the stall guard all the same).
-    let (eig_values, eig_vectors) = guarded_eigen(&s, stall_limit_s)?;
+    let mut states: Vec<(c64, Vec<c64>)> = vec![];
+    if cyclic.is_some() {
+        // state [y₀, y', ẏ₀, ẏ'] without y₀ (zero column): y₀ = ẏ₀/λ afterwards
+        let (vals, vecs) = guarded_eigen(&delete(&s, 0), stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr - 1) {
+            let w = vecs.col(k);
+            let mut y = vec![c64::new(0.0, 0.0); nr];
+            y[0] = if lam.norm() > 0.0 {
+                w[nr - 1] / lam
+            } else {
+                c64::new(0.0, 0.0)
+            };
+            for j in 1..nr {
+                y[j] = w[j - 1];
+            }
+            states.push((lam, y));
+        }
+        let mut y = vec![c64::new(0.0, 0.0); nr];
+        y[0] = c64::new(1.0, 0.0);
+        states.push((c64::new(0.0, 0.0), y));
+    } else {
+        let (vals, vecs) = guarded_eigen(&s, stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
+            let w = vecs.col(k);
+            states.push((lam, (0..nr).map(|j| w[j]).collect()));
+        }
+    }
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
-    for (k, &lam) in eig_values.iter().enumerate().take(2 * nr) {
-        let w = eig_vectors.col(k);
+    for (lam, w) in states {
+        let lam = &lam;
+        let lam = *lam;
         // z = N y (position part of the state vector)
         let mut z = vec![c64::new(0.0, 0.0); n];
         for i in 0..n {

@@ -56,6 +56,71 @@ impl SecondOrder {
         (a, e)
     }
 
+    /// The same system in the coordinates `z = T w`, `T = I + (φ − e_p) e_pᵀ` (column
+    /// p of the identity replaced by φ; requires φ_p ≠ 0): `X' = TᵀXT` for M, R, K and
+    /// `C_q' = C_q T`. A congruence, so the spectrum is unchanged; `w_p` is the
+    /// amplitude of the mode φ. If `Kφ = 0` and `C_qφ = 0` (a symmetry), column p of
+    /// K' and C_q' vanishes and `w_p` is a cyclic coordinate.
+    pub fn with_mode_coordinate(&self, phi: &[f64], p: usize) -> SecondOrder {
+        let n = self.n();
+        assert_eq!(phi.len(), n, "mode length");
+        // nonzeros of row r of T: (r, r, 1) for r ≠ p, and (r, p, φ_r)
+        let t_row = |r: usize| -> [(usize, f64); 2] {
+            if r == p {
+                [(p, phi[p]), (usize::MAX, 0.0)]
+            } else {
+                [(r, 1.0), (p, phi[r])]
+            }
+        };
+        let congruence = |x: &Triplets| {
+            let mut o = Triplets::new(n, n);
+            for &(r, c, v) in &x.entries {
+                for (a, ta) in t_row(r) {
+                    for (b, tb) in t_row(c) {
+                        if a != usize::MAX && b != usize::MAX && ta != 0.0 && tb != 0.0 {
+                            o.push(a, b, ta * v * tb);
+                        }
+                    }
+                }
+            }
+            o.compressed()
+        };
+        let mut cq = Triplets::new(self.m(), n);
+        for &(r, c, v) in &self.cq.entries {
+            for (b, tb) in t_row(c) {
+                if b != usize::MAX && tb != 0.0 {
+                    cq.push(r, b, v * tb);
+                }
+            }
+        }
+        SecondOrder {
+            mass: congruence(&self.mass),
+            damping: congruence(&self.damping),
+            stiffness: congruence(&self.stiffness),
+            cq: cq.compressed(),
+        }
+    }
+
+    /// 1-norms of column `p` of K and of C_q.
+    pub fn column_norms(&self, p: usize) -> (f64, f64) {
+        let col = |t: &Triplets| {
+            t.compressed()
+                .entries
+                .iter()
+                .filter(|e| e.1 == p)
+                .map(|e| e.2.abs())
+                .sum::<f64>()
+        };
+        (col(&self.stiffness), col(&self.cq))
+    }
+
+    /// Sets column `p` of K and of C_q to exactly zero (deflation of a known null
+    /// vector once [`SecondOrder::column_norms`] has been checked).
+    pub fn drop_columns(&mut self, p: usize) {
+        self.stiffness.entries.retain(|e| e.1 != p);
+        self.cq.entries.retain(|e| e.1 != p);
+    }
+
     /// The subsystem on structural DOFs `dofs` and multiplier rows `rows`.
     pub fn subsystem(&self, dofs: &[usize], rows: &[usize]) -> SecondOrder {
         let mut dmap = vec![usize::MAX; self.n()];

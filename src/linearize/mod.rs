@@ -96,9 +96,7 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
     let (km, kg, axial_forces) = beam::matrices(model, &ff, &op.state, kg_length);
     let mut ksm = Triplets::new(n, n);
     if opts.formulation == Formulation::Consistent {
-        // element-level central differences (numerical, ≈ 1e-8 of the largest
-        // stiffness): their noise couples the MBC harmonics, so consistent analyses
-        // solve one larger block
+        // exact tangent (automatic differentiation) minus the paper's two parts
         ksm = beam::consistent_tangent(model, &ff, &op.state);
         ksm.add_scaled(&km, -1.0);
         ksm.add_scaled(&kg, -1.0);

@@ -18,7 +18,7 @@
 //! * Lumped mass: each element end receives half the element's mass `ρA·L₀/2` and the
 //!   rotary inertia `diag(ρ(I_y+I_z), ρI_y, ρI_z)·L₀/2` in the element frame.
 
-use crate::math::{exp_so3, log_so3, rotation_between};
+use crate::math::{exp_so3, log_so3, norm, rotation_between, Dual, Real};
 use crate::model::rigid_body::MassProperties;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
@@ -232,15 +232,16 @@ pub struct BeamElement {
     pub offset_b: Matrix3<f64>,
 }
 
-/// The corotated frame and the local deformation of an element.
+/// The corotated frame and the local deformation of an element (scalar `T`: `f64`,
+/// or [`Dual`] when differentiating).
 #[derive(Clone, Debug)]
-pub struct Corotation {
+pub struct Corotation<T: Real = f64> {
     /// Rotation tensor R_F of the corotated frame F (local → inertial).
-    pub frame: Matrix3<f64>,
+    pub frame: Matrix3<T>,
     /// Current chord length l [m].
-    pub chord: f64,
-    /// Local deformation `[0,0,0, θ_A, l−L₀, 0,0, θ_B]`.
-    pub d_local: V12,
+    pub chord: T,
+    /// Local deformation `[0,0,0, θ_A, l−L₀, 0,0, θ_B]` [m, rad].
+    pub d_local: SVector<T, 12>,
 }
 
 /// The paper's beam tangent split into its two named parts (mixed basis, 12×12).
@@ -256,26 +257,29 @@ pub struct BeamTangent {
 
 impl BeamElement {
     /// The corotated frame F at mid-span and the local deformation, for node poses
-    /// `(x_a, R_a)`, `(x_b, R_b)` (inertial).
-    pub fn corotation(
+    /// `(x_a, R_a)`, `(x_b, R_b)` (inertial) [m, −].
+    ///
+    /// F: the mean of the two node frames `G_m = G_A exp(½ log(G_AᵀG_B))`, turned by
+    /// the smallest rotation that aligns its x axis with the chord.
+    pub fn corotation<T: Real>(
         &self,
-        xa: &Vector3<f64>,
-        ra: &Matrix3<f64>,
-        xb: &Vector3<f64>,
-        rb: &Matrix3<f64>,
-    ) -> Corotation {
+        xa: &Vector3<T>,
+        ra: &Matrix3<T>,
+        xb: &Vector3<T>,
+        rb: &Matrix3<T>,
+    ) -> Corotation<T> {
         let chord_vec = xb - xa;
-        let l = chord_vec.norm();
+        let l = norm(&chord_vec);
         let e1 = chord_vec / l;
-        let ga = ra * self.offset_a;
-        let gb = rb * self.offset_b;
-        let gm = ga * exp_so3(&(log_so3(&(ga.transpose() * gb)) * 0.5));
+        let ga = ra * self.offset_a.map(T::cst);
+        let gb = rb * self.offset_b.map(T::cst);
+        let gm = ga * exp_so3(&(log_so3(&(ga.transpose() * gb)) * T::cst(0.5)));
         let f = rotation_between(&gm.column(0).into_owned(), &e1) * gm;
         let ta = log_so3(&(f.transpose() * ga));
         let tb = log_so3(&(f.transpose() * gb));
-        let mut d = V12::zeros();
+        let mut d = SVector::<T, 12>::zeros();
         d.fixed_rows_mut::<3>(3).copy_from(&ta);
-        d[6] = l - self.length;
+        d[6] = l - T::cst(self.length);
         d.fixed_rows_mut::<3>(9).copy_from(&tb);
         Corotation {
             frame: f,
@@ -285,8 +289,12 @@ impl BeamElement {
     }
 
     /// `R◇ = diag[R_F, R_AᵀR_F, R_F, R_BᵀR_F]` (Eq. 2).
-    pub fn r_diamond(frame: &Matrix3<f64>, ra: &Matrix3<f64>, rb: &Matrix3<f64>) -> M12 {
-        let mut r = M12::zeros();
+    pub fn r_diamond<T: Real>(
+        frame: &Matrix3<T>,
+        ra: &Matrix3<T>,
+        rb: &Matrix3<T>,
+    ) -> SMatrix<T, 12, 12> {
+        let mut r = SMatrix::<T, 12, 12>::zeros();
         r.fixed_view_mut::<3, 3>(0, 0).copy_from(frame);
         r.fixed_view_mut::<3, 3>(3, 3)
             .copy_from(&(ra.transpose() * frame));
@@ -300,16 +308,46 @@ impl BeamElement {
     /// inertial [N], moments node-local [N·m]) of the simplified corotational
     /// formulation: `f = R◇ K_m d_local`. It is the force the nodes exert on the
     /// element (it enters the residual with a + sign).
-    pub fn internal_force(
+    pub fn internal_force<T: Real>(
+        &self,
+        xa: &Vector3<T>,
+        ra: &Matrix3<T>,
+        xb: &Vector3<T>,
+        rb: &Matrix3<T>,
+    ) -> SVector<T, 12> {
+        let c = self.corotation(xa, ra, xb, rb);
+        let fl = local_material_stiffness(&self.section, self.length).map(T::cst) * c.d_local;
+        Self::r_diamond(&c.frame, ra, rb) * fl
+    }
+
+    /// The consistent tangent `∂f/∂q` of [`BeamElement::internal_force`] (12×12, mixed
+    /// basis; columns: node translations [m] and local rotation increments [rad],
+    /// `R ← R exp(δθ̃)`), by forward-mode automatic differentiation: one dual-number
+    /// evaluation of the internal force per column, exact to round-off. It contains
+    /// `R◇ K_m R◇ᵀ`, the geometric stiffness of the axial force on the current length,
+    /// and the rotation of shear forces and bending moments.
+    pub fn consistent_tangent(
         &self,
         xa: &Vector3<f64>,
         ra: &Matrix3<f64>,
         xb: &Vector3<f64>,
         rb: &Matrix3<f64>,
-    ) -> V12 {
-        let c = self.corotation(xa, ra, xb, rb);
-        let fl = local_material_stiffness(&self.section, self.length) * c.d_local;
-        Self::r_diamond(&c.frame, ra, rb) * fl
+    ) -> M12 {
+        let lift3 = |v: &Vector3<f64>| v.map(Dual::cst);
+        let lift33 = |m: &Matrix3<f64>| m.map(Dual::cst);
+        let mut k = M12::zeros();
+        for col in 0..12 {
+            let mut d = [Dual::cst(0.0); 12];
+            d[col] = Dual::new(0.0, 1.0);
+            let v = |i: usize| Vector3::new(d[i], d[i + 1], d[i + 2]);
+            let xa2 = lift3(xa) + v(0);
+            let ra2 = lift33(ra) * exp_so3(&v(3));
+            let xb2 = lift3(xb) + v(6);
+            let rb2 = lift33(rb) * exp_so3(&v(9));
+            let f = self.internal_force(&xa2, &ra2, &xb2, &rb2);
+            k.set_column(col, &f.map(|x| x.du));
+        }
+        k
     }
 
     /// Axial force N = EA (l − L₀)/L₀ [N] of the current configuration.
@@ -566,5 +604,52 @@ mod tests {
             assert!(err < 1e-6 * scale, "col {col}: {err}");
         }
         assert!(t.kg.norm() < 1e-9 * scale);
+    }
+
+    /// The automatic-differentiation tangent of a stretched, bent and twisted element
+    /// against central differences of the internal force (h = 1e-6 · scale; the FD
+    /// truncation error O(h²) is ≈1e-11 of ‖K‖), and at the unstressed state against
+    /// `R◇ K_m R◇ᵀ` to round-off.
+    #[test]
+    fn ad_tangent_matches_fd_and_reduces_to_km_when_unstressed() {
+        let s = blade_section();
+        let e = BeamElement {
+            a: 0,
+            b: 1,
+            section: s,
+            length: 0.6,
+            offset_a: exp_so3(&Vector3::new(0.0, 0.0, 0.1)),
+            offset_b: exp_so3(&Vector3::new(0.0, 0.0, 0.1)),
+        };
+        let ra = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
+        let rb = exp_so3(&Vector3::new(0.25, 0.05, -0.32));
+        let xa = Vector3::new(0.1, -0.2, 0.3);
+        let xb = xa + ra * Vector3::new(0.603, 0.01, -0.02);
+        let k = e.consistent_tangent(&xa, &ra, &xb, &rb);
+        let scale = k.norm();
+        for col in 0..12 {
+            let h = 1e-6;
+            let f = |sg: f64| {
+                let mut d = [0.0; 12];
+                d[col] = sg * h;
+                let xa2 = xa + Vector3::new(d[0], d[1], d[2]);
+                let ra2 = ra * exp_so3(&Vector3::new(d[3], d[4], d[5]));
+                let xb2 = xb + Vector3::new(d[6], d[7], d[8]);
+                let rb2 = rb * exp_so3(&Vector3::new(d[9], d[10], d[11]));
+                e.internal_force(&xa2, &ra2, &xb2, &rb2)
+            };
+            let fd = (f(1.0) - f(-1.0)) / (2.0 * h);
+            let err = (fd - k.column(col)).norm();
+            assert!(err < 1e-7 * scale, "col {col}: {:.3e}", err / scale);
+        }
+        // unstressed straight element: exactly the paper's K_m part
+        let xb0 = xa + ra * e.offset_a * Vector3::new(0.6, 0.0, 0.0);
+        let k0 = e.consistent_tangent(&xa, &ra, &xb0, &ra);
+        let t = e.tangent(&xa, &ra, &xb0, &ra, KgLength::Reference);
+        assert!(
+            (k0 - t.km).norm() <= 1e-12 * t.km.norm(),
+            "{:.3e}",
+            (k0 - t.km).norm() / t.km.norm()
+        );
     }
 }

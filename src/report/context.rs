@@ -100,6 +100,9 @@ pub struct PoleRow {
     pub pole: String,
     pub closed_form: String,
     pub deviation: String,
+    pub quasi_static: String,
+    pub quasi_static_deviation: String,
+    pub inertia_growth: String,
 }
 
 #[derive(Serialize)]
@@ -174,6 +177,9 @@ pub fn open_question(
             pole: format::real(p.pole, 7),
             closed_form: format::real(p.closed_form, 7),
             deviation: format::real(p.relative_deviation, 2),
+            quasi_static: format::real(p.quasi_static, 7),
+            quasi_static_deviation: format::real(p.quasi_static_deviation, 2),
+            inertia_growth: format::real(p.inertia_growth, 2),
         })
         .collect();
     OpenQuestion { rows, poles }

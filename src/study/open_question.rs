@@ -6,10 +6,16 @@
 
 use super::description::StudySpec;
 use super::results::CaseResult;
-use super::runner::{analyze, hub_stiffness, run_case, AnalysisError, AnalysisOptions};
+use super::runner::{
+    analyze, driving_torque, hub_stiffness, rigid_rotation_mode, run_case, AnalysisError,
+    AnalysisOptions,
+};
+use crate::linearize::linearize;
 use crate::linearize::{Formulation, Include};
 use crate::model::rotor::RootFreedom;
 use crate::model::samples::{paper_flexible_rotor, PaperLoads};
+use crate::model::Model;
+use crate::operating_point::solve;
 use serde::Serialize;
 
 /// One Q(Ω) experiment: the computed pole against its closed form.
@@ -26,6 +32,79 @@ pub struct TorquePole {
     /// (dQ/dΩ)/J with J = φᵀMφ [1/s].
     pub closed_form: f64,
     pub relative_deviation: f64,
+    /// (dQ/dΩ)/(dH/dΩ) along the family of relative equilibria ([`speed_mode`]) [1/s].
+    pub quasi_static: f64,
+    pub quasi_static_deviation: f64,
+    /// Ω dJ/dΩ / J: how much the deformation's growth with speed adds to the inertia.
+    pub inertia_growth: f64,
+}
+
+/// The free-rotation speed mode of a rotor in closed form, from the family of its
+/// relative equilibria: with the rotor speed Ω perturbed, the quasi-static operating
+/// point moves along q(Ω), the hub torque changes by
+/// `dQ/dΩ = (hub torque slope) + dQ_loads/dΩ` (the loads' torque about X changes with
+/// the deformation) and the angular momentum about X, `H = J(Ω) Ω`, by
+/// `dH/dΩ = J + Ω dJ/dΩ` (J = φᵀMφ of the deformed rotor). The pole of the speed
+/// mode is `λ = (dQ/dΩ) / (dH/dΩ)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SpeedMode {
+    /// Rotor speed Ω [rad/s].
+    pub speed: f64,
+    /// The hub torque law's slope [N·m·s/rad].
+    pub slope: f64,
+    /// dQ_loads/dΩ of the applied loads' torque about X [N·m·s/rad].
+    pub load_torque_slope: f64,
+    /// J = φᵀMφ [kg·m²].
+    pub inertia: f64,
+    /// dJ/dΩ [kg·m²·s/rad].
+    pub inertia_slope: f64,
+    /// dH/dΩ = J + Ω dJ/dΩ [kg·m²].
+    pub momentum_slope: f64,
+    /// (dQ/dΩ)/(dH/dΩ) [1/s].
+    pub pole: f64,
+}
+
+/// [`SpeedMode`] of `model` (speed `model.spin.x`) by central differences of its
+/// operating points at Ω ± h and Ω ± h/2, Richardson-extrapolated (error O(h⁴)),
+/// h = 0.1 rad/s, Newton tolerance 1e-13 (the loads' torque changes by only
+/// ~1e-7 of itself over 2h). The operating points are solved as in the analysis (hub locked).
+pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, AnalysisError> {
+    let omega = model.spin.x;
+    let at = |w: f64| -> Result<(f64, f64), AnalysisError> {
+        let mut m = model.clone();
+        m.spin.x = w;
+        let mut newton = opts.newton;
+        newton.tolerance = newton.tolerance.min(1e-13);
+        let op = solve(&m, &newton)?;
+        let t = linearize(&m, &op, &opts.linearize);
+        let phi = rigid_rotation_mode(&m, &op);
+        let mphi = t.mass.mul_vec(&phi);
+        let j: f64 = phi.iter().zip(&mphi).map(|(a, b)| a * b).sum();
+        // the lock's reaction about X balances the applied torque about X
+        Ok((driving_torque(&op), j))
+    };
+    let h = 0.1;
+    let d = |h: f64| -> Result<(f64, f64), AnalysisError> {
+        let (qp, jp) = at(omega + h)?;
+        let (qm, jm) = at(omega - h)?;
+        Ok(((qp - qm) / (2.0 * h), (jp - jm) / (2.0 * h)))
+    };
+    let (q1, j1) = d(h)?;
+    let (q2, j2) = d(h / 2.0)?;
+    let dq = (4.0 * q2 - q1) / 3.0;
+    let dj = (4.0 * j2 - j1) / 3.0;
+    let (_, j) = at(omega)?;
+    let dh = j + omega * dj;
+    let slope = model.hub_torque.slope;
+    Ok(SpeedMode {
+        speed: omega,
+        slope,
+        load_torque_slope: dq,
+        inertia: j,
+        inertia_slope: dj,
+        momentum_slope: dh,
+        pole: (slope + dq) / dh,
+    })
 }
 
 /// The consistent reruns of the all-four rows of the flexible-rotor tables.
@@ -74,6 +153,7 @@ pub fn torque_poles() -> Result<Vec<TorquePole>, AnalysisError> {
                 .max_by(|x, y| x.norm().total_cmp(&y.norm()))
                 .unwrap_or_default();
             let cf = slope / j;
+            let sm = speed_mode(&m, &o)?;
             out.push(TorquePole {
                 slope,
                 speed,
@@ -86,6 +166,9 @@ pub fn torque_poles() -> Result<Vec<TorquePole>, AnalysisError> {
                 pole_imag: pole.im,
                 closed_form: cf,
                 relative_deviation: (pole.re - cf).abs() / cf.abs(),
+                quasi_static: sm.pole,
+                quasi_static_deviation: (pole.re - sm.pole).abs() / sm.pole.abs(),
+                inertia_growth: speed * sm.inertia_slope / sm.inertia,
             });
         }
     }

@@ -15,6 +15,7 @@ use crate::model::samples::rigid_body;
 use crate::model::{Model, ModelError};
 use crate::operating_point::{solve, NewtonParams, OperatingPoint, OperatingPointError};
 use crate::transform::mbc::{Harmonic, Mbc, MbcError};
+use crate::transform::rotation_symmetry::{deflate, RotationDeflation, RotationSymmetry};
 use faer::c64;
 use nalgebra::Vector3;
 
@@ -91,6 +92,10 @@ pub struct AnalysisOptions {
     pub solver: Solver,
     /// Parameters of the Krylov–Schur path.
     pub krylov: FreeRotationParams,
+    /// Deflate the known zero of the rigid rotation about X when the linearization
+    /// has that symmetry (consistent formulation; see
+    /// [`crate::transform::rotation_symmetry`]).
+    pub rotation_deflation: RotationDeflation,
 }
 
 impl Default for AnalysisOptions {
@@ -106,6 +111,7 @@ impl Default for AnalysisOptions {
             eigen_stall_limit_s: crate::eigen::dense::STALL_LIMIT_S,
             solver: Solver::Dense,
             krylov: FreeRotationParams::default(),
+            rotation_deflation: RotationDeflation::default(),
         }
     }
 }
@@ -136,6 +142,9 @@ pub struct Analysis {
     /// certificate); `None` on the dense path, and when the pencil is too small for
     /// Krylov–Schur, where [`Solver::KrylovSchur`] falls back to the dense solver.
     pub krylov: Option<KrylovResult>,
+    /// Rotors: how well the rigid rotation about X is a null vector of the
+    /// linearization, and whether its zero was deflated.
+    pub symmetry: Option<RotationSymmetry>,
 }
 
 /// Rigid-body DOFs of the hub left free by its root joint.
@@ -236,6 +245,22 @@ pub fn analyze_at(
     }
     let mut harmonics = None;
     let mut hub_free = free_hub_dofs(model);
+    let mut cyclic = None;
+    let symmetry = if model.blade_count > 0 {
+        let t = &terms;
+        let parts = [&t.km, &t.kg, &t.ksm, &t.ki, &t.kc, &t.kf];
+        let (deflated, mut info) = deflate(model, &op, &so, &parts, opts.rotation_deflation);
+        match deflated {
+            Some(d) if hub_free.contains(&info.coordinate) => {
+                so = d;
+                cyclic = Some(info.coordinate);
+            }
+            _ => info.deflated = false,
+        }
+        Some(info)
+    } else {
+        None
+    };
     // MBC is a similarity (same spectrum); it only serves the block-wise dense
     // solver. Krylov–Schur works on the physical pencil, which has half the nonzeros.
     if opts.mbc
@@ -246,6 +271,7 @@ pub fn analyze_at(
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
         harmonics = Some(mbc.dofs.harmonic.clone());
+        cyclic = cyclic.and_then(|c| mbc.dofs.non_blade_coordinate(c));
         hub_free = hub_free
             .iter()
             .filter_map(|&d| mbc.dofs.non_blade_coordinate(d))
@@ -267,7 +293,13 @@ pub fn analyze_at(
     };
     let (spectrum, blocks) = match &krylov {
         Some(k) => (k.spectrum(so.n(), so.m()), 1),
-        None => solve_blocks_with(&so, opts.coupling_tol, keep, opts.eigen_stall_limit_s)?,
+        None => solve_blocks_with(
+            &so,
+            opts.coupling_tol,
+            keep,
+            opts.eigen_stall_limit_s,
+            cyclic,
+        )?,
     };
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
@@ -275,7 +307,8 @@ pub fn analyze_at(
         for (dofs, rows) in so.components(opts.coupling_tol) {
             // cross-check the blocks that hold the free rotation mode
             if dofs.len() <= opts.qz_max_size && dofs.iter().any(|x| hub_free.contains(x)) {
-                all.extend(qz_reduced(&so.subsystem(&dofs, &rows))?);
+                let local = cyclic.and_then(|c| dofs.iter().position(|&d| d == c));
+                all.extend(qz_reduced(&so.subsystem(&dofs, &rows), local)?);
             }
         }
         if all.is_empty() {
@@ -305,6 +338,7 @@ pub fn analyze_at(
         solved: so,
         harmonics,
         krylov,
+        symmetry,
     })
 }
 
@@ -344,21 +378,7 @@ pub fn tip_deflection(model: &Model, op: &OperatingPoint) -> Option<TipDeflectio
     })
 }
 
-/// The rigid rotation about the hub X axis in floating-frame coordinates: the hub
-/// turns by 1 rad, relative positions stay, every other body turns with the hub
-/// (local components of the X axis on its rotation DOFs).
-pub fn rigid_rotation_mode(model: &Model, op: &OperatingPoint) -> Vec<f64> {
-    let mut phi = vec![0.0; model.dof_count()];
-    let h = model.hub;
-    let axis = op.state.r[h] * Vector3::x();
-    for k in 0..model.bodies.len() {
-        let local = op.state.r[k].transpose() * axis;
-        for i in 0..3 {
-            phi[6 * k + 3 + i] = local[i];
-        }
-    }
-    phi
-}
+pub use crate::transform::rotation_symmetry::rigid_rotation_mode;
 
 /// `φᵀXφ` of every named term along the rigid rotation about X.
 pub fn hub_stiffness(model: &Model, a: &Analysis) -> super::results::HubStiffness {
