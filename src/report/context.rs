@@ -190,6 +190,8 @@ pub struct ReportContext {
     /// One-line summary of the speed sweep's zero crossing (paper-faithful K_g).
     pub crossing: String,
     pub open: Option<OpenQuestion>,
+    /// Solver performance from the committed benchmark files (`bench/*.json`).
+    pub performance: Option<super::benchmarks::PerformanceContext>,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
@@ -420,5 +422,6 @@ pub fn build(
         sweeps: sweep_ctx,
         crossing,
         open: None,
+        performance: None,
     }
 }

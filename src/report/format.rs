@@ -16,6 +16,23 @@ pub fn real(x: f64, sig: usize) -> String {
     format!("{:.*}", digits, x).replace('-', "−")
 }
 
+/// A non-negative integer with its digits in groups of three, separated by a narrow
+/// no-break space (36 125, 559 173); four-digit numbers stay ungrouped (1205).
+pub fn integer(n: u64) -> String {
+    let digits = n.to_string();
+    if digits.len() <= 4 {
+        return digits;
+    }
+    let mut out = String::new();
+    for (i, ch) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push('\u{202F}');
+        }
+        out.push(ch);
+    }
+    out
+}
+
 /// One complex value, with the imaginary unit; parts below `zero` print as 0.
 pub fn complex(z: c64, sig: usize, zero: f64) -> String {
     let (re, im) = (
@@ -86,5 +103,9 @@ mod tests {
             "0, −2.20e−4"
         );
         assert_eq!(real(1.234567891, 6), "1.23457");
+        assert_eq!(integer(485), "485");
+        assert_eq!(integer(1205), "1205");
+        assert_eq!(integer(36125), "36\u{202F}125");
+        assert_eq!(integer(1559173), "1\u{202F}559\u{202F}173");
     }
 }

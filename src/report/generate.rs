@@ -31,6 +31,8 @@ pub enum GenerateError {
     Render(#[from] RenderError),
     #[error("json: {0}")]
     Json(#[from] serde_json::Error),
+    #[error(transparent)]
+    Benchmarks(#[from] super::benchmarks::BenchmarkError),
 }
 
 fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, GenerateError> {
@@ -216,6 +218,8 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         &consistent,
         &poles,
     ));
+    let bench = super::benchmarks::load(root)?;
+    ctx.performance = Some(super::benchmarks::context(bench.as_ref()));
     let (md, html) = render(&ctx)?;
     let write = |name: &str, text: String| {
         let p = out.join(name);
@@ -236,6 +240,9 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
             locus,
         )?;
         write(&format!("figures/figure{}_parts.svg", s.spec.figure), parts)?;
+    }
+    for (name, svg) in super::benchmarks::figures(bench.as_ref())? {
+        write(&name, svg)?;
     }
     let cases: Vec<_> = outcomes.iter().flat_map(|o| o.results.iter()).collect();
     let sweep_rows: Vec<_> = sweeps.iter().flat_map(|s| s.results.iter()).collect();

@@ -1,6 +1,7 @@
 //! Report rendering: a typed context (numbers already formatted) → minijinja
 //! templates in `templates/` → `report/{index.html, report.md, results.json,
 //! figures/*.svg}`. This layer knows no physics.
+pub mod benchmarks;
 pub mod context;
 pub mod format;
 pub mod generate;

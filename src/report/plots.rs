@@ -227,6 +227,8 @@ pub struct Series {
     pub marker: Option<Marker>,
     /// Whether consecutive points are joined by a line.
     pub line: bool,
+    /// Whether that line is dashed (dashes and gaps of a few line widths, in pixels).
+    pub dashed: bool,
     /// Index into [`PlotStyle::palette`] (taken modulo its length).
     pub color: usize,
 }
@@ -239,6 +241,7 @@ impl Series {
             points,
             marker: Some(Marker::Circle),
             line: false,
+            dashed: false,
             color: 0,
         }
     }
@@ -261,6 +264,13 @@ impl Series {
     /// Sets whether points are joined by a line.
     pub fn with_line(mut self, line: bool) -> Self {
         self.line = line;
+        self
+    }
+
+    /// Draws the line dashed (implies a line).
+    pub fn with_dash(mut self, dashed: bool) -> Self {
+        self.dashed = dashed;
+        self.line |= dashed;
         self
     }
 
@@ -1018,6 +1028,64 @@ fn clipped_runs(
     runs
 }
 
+/// Splits a pixel polyline into dashes of length `on` separated by gaps of length `off`
+/// (pixels, measured along the line; the pattern continues across vertices).
+fn dash_pieces(px: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
+    let mut pieces: Vec<Vec<(i32, i32)>> = vec![];
+    // position within the current period [0, on + off)
+    let mut phase = 0.0;
+    let round = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
+    for w in px.windows(2) {
+        let (ax, ay) = (f64::from(w[0].0), f64::from(w[0].1));
+        let (dx, dy) = (f64::from(w[1].0) - ax, f64::from(w[1].1) - ay);
+        let len = dx.hypot(dy);
+        let mut t = 0.0;
+        while t < len {
+            let drawing = phase < on;
+            let left = if drawing {
+                on - phase
+            } else {
+                on + off - phase
+            };
+            let step = left.min(len - t);
+            if drawing {
+                let a = round(ax + dx * t / len, ay + dy * t / len);
+                let b = round(ax + dx * (t + step) / len, ay + dy * (t + step) / len);
+                match pieces.last_mut() {
+                    // the dash continues from the previous segment
+                    Some(p) if phase > 0.0 && t == 0.0 => p.push(b),
+                    _ => pieces.push(vec![a, b]),
+                }
+            }
+            t += step;
+            phase = (phase + step) % (on + off);
+        }
+    }
+    pieces
+}
+
+/// Strokes a pixel polyline, solid or dashed, with the style's line width.
+fn stroke(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    px: &[(i32, i32)],
+    dashed: bool,
+    style: &PlotStyle,
+    color: RGBColor,
+) -> Result<(), PlotError> {
+    let lw = style.line_width.max(1);
+    let pieces = if dashed {
+        let lw = f64::from(lw);
+        dash_pieces(px, 4.0 * lw + 2.0, 2.0 * lw + 2.0)
+    } else {
+        vec![px.to_vec()]
+    };
+    for p in pieces {
+        root.draw(&PathElement::new(p, color.stroke_width(lw)))
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
 /// Draws the series on the chart; returns the pixel positions it covered (for the legend).
 fn draw_series(
     root: &DrawingArea<SVGBackend<'_>, Shift>,
@@ -1048,11 +1116,7 @@ fn draw_series(
                         ));
                     }
                 }
-                root.draw(&PathElement::new(
-                    px,
-                    color.stroke_width(style.line_width.max(1)),
-                ))
-                .map_err(draw_err)?;
+                stroke(root, &px, s.dashed, style, color)?;
             }
         }
         if let Some(marker) = s.effective_marker() {
@@ -1074,6 +1138,7 @@ struct LegendEntry {
     label: String,
     marker: Option<Marker>,
     line: bool,
+    dashed: bool,
     color: RGBColor,
 }
 
@@ -1085,6 +1150,7 @@ fn legend_entries(style: &PlotStyle, series: &[Series]) -> Vec<LegendEntry> {
             label: s.label.clone(),
             marker: s.effective_marker(),
             line: s.line,
+            dashed: s.dashed,
             color: style.color(s.color),
         })
         .collect()
@@ -1200,11 +1266,13 @@ fn draw_legend(
         let cy = by + pad + fs / 2 + row * i as i32;
         let sx = bx + pad;
         if e.line {
-            root.draw(&PathElement::new(
-                vec![(sx, cy), (sx + sample, cy)],
-                e.color.stroke_width(style.line_width.max(1)),
-            ))
-            .map_err(draw_err)?;
+            stroke(
+                root,
+                &[(sx, cy), (sx + sample, cy)],
+                e.dashed,
+                style,
+                e.color,
+            )?;
         }
         if let Some(m) = e.marker {
             draw_marker(root, (sx + sample / 2, cy), m, style.marker_size, e.color)?;
@@ -1963,5 +2031,29 @@ mod tests {
         assert!(svg.contains("font-size=\"13\"") && svg.contains("font-size=\"16\""));
         assert!(!svg.contains("0000000"), "long float in SVG");
         assert!(svg.contains("font-family=\"serif\""));
+    }
+
+    #[test]
+    fn dashes_follow_the_line_across_vertices() {
+        // 30 px right then 30 px down, dashes 8 on / 4 off
+        let pieces = dash_pieces(&[(0, 0), (30, 0), (30, 30)], 8.0, 4.0);
+        assert_eq!(pieces[0], vec![(0, 0), (8, 0)]);
+        assert_eq!(pieces[1], vec![(12, 0), (20, 0)]);
+        // the third dash starts at 24 and turns the corner: 6 px right, 2 px down
+        assert_eq!(pieces[2], vec![(24, 0), (30, 0), (30, 2)]);
+        assert_eq!(pieces.len(), 5);
+        let svg = xy_plot(
+            &PlotStyle::default(),
+            &Axes::new("t", "x", "y"),
+            &[Series::line("ref", vec![(0.0, 0.0), (1.0, 1.0)]).with_dash(true)],
+        )
+        .unwrap();
+        assert_valid(&svg);
+        // many short strokes instead of one polyline (plus the legend sample's dashes)
+        assert!(
+            count(&svg, "<polyline") > 20,
+            "{}",
+            count(&svg, "<polyline")
+        );
     }
 }
