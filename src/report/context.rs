@@ -196,6 +196,8 @@ pub struct ReportContext {
     /// One-line summary of the speed sweep's zero crossing (paper-faithful K_g).
     pub crossing: String,
     pub open: Option<OpenQuestion>,
+    /// Solver performance from the committed benchmark files (`bench/*.json`).
+    pub performance: Option<super::benchmarks::PerformanceContext>,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
@@ -426,5 +428,6 @@ pub fn build(
         sweeps: sweep_ctx,
         crossing,
         open: None,
+        performance: None,
     }
 }
