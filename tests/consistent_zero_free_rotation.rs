@@ -49,7 +49,7 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
     for (free, speed, loads, balance) in rows() {
         let m = paper_flexible_rotor(free, speed, loads.blade_loads(1.0)).unwrap();
         let a = analyze(&m, &Include::ALL_PAPER, &consistent(balance)).unwrap();
-        let sym = a.symmetry.expect("rotor");
+        let sym = a.symmetry[0];
         // the symmetry itself: ‖Kφ‖ at round-off relative to the terms
         // the pair of the rotation about X: the two smallest values
         let pair = &a.free_rotation[..2];
@@ -74,8 +74,12 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
             "{free:?} ω={speed:.4} {loads:?}: ‖Kφ‖/max‖K_tφ‖ = {:.2e}, ‖Kφ‖/(‖K‖‖φ‖) = {:.2e}, pair {:?}, expected speed mode {expect:.4e}",
             sym.stiffness_residual, sym.stiffness_backward, pair
         );
+        // every free-rotation value but the gyroscopic precession pair (±3.14i of
+        // the three-axes rows at speed) is a rigid-body zero
+        let zeros: Vec<_> = a.free_rotation.iter().filter(|z| z.norm() < 0.1).collect();
+        println!("   all free-rotation values {:?}", a.free_rotation);
         let bad = if expect == 0.0 {
-            pair.iter().any(|z| z.norm() > 1e-6)
+            zeros.len() < 2 || zeros.iter().any(|z| z.norm() > 1e-6)
         } else {
             // measured 1.6e-3 relative (the loads' torque slope is a difference of
             // operating points ~1e-7 of the torque apart)

@@ -112,7 +112,7 @@ struct Reduced {
     rr: Mat<f64>,
 }
 
-fn reduce(p: &SecondOrder, cyclic: Option<usize>) -> Result<Reduced, EigenError> {
+fn reduce(p: &SecondOrder, cyclic: &[usize]) -> Result<Reduced, EigenError> {
     let (mm, rr, kk, cq) = (
         p.mass.to_dense(),
         p.damping.to_dense(),
@@ -124,10 +124,11 @@ fn reduce(p: &SecondOrder, cyclic: Option<usize>) -> Result<Reduced, EigenError>
     // the exact block structure of MBC-decoupled pencils (which made faer's Schur
     // iteration stall on some of them) is removed. Deterministic: same seed each call.
     let seed = 0x005E_ED0F_F1A7;
-    let nb = match cyclic {
-        None => &ns.basis * random_orthogonal(ns.basis.ncols(), seed),
-        Some(c) => {
-            let n = p.n();
+    let nb = if cyclic.is_empty() {
+        &ns.basis * random_orthogonal(ns.basis.ncols(), seed)
+    } else {
+        let n = p.n();
+        for &c in cyclic {
             let col_norm = |x: &Mat<f64>| (0..x.nrows()).map(|i| x[(i, c)].abs()).sum::<f64>();
             let (kc, cc) = (col_norm(&kk), col_norm(&cq));
             if kc != 0.0 || cc != 0.0 {
@@ -137,18 +138,23 @@ fn reduce(p: &SecondOrder, cyclic: Option<usize>) -> Result<Reduced, EigenError>
                     constraint: cc,
                 });
             }
-            // null(C_q) = span(e_c) ⊕ null(C_q without column c)
-            let others: Vec<usize> = (0..n).filter(|&j| j != c).collect();
-            let cq_minus = Mat::from_fn(cq.nrows(), n - 1, |i, j| cq[(i, others[j])]);
-            let nm = null_space(&cq_minus)?;
-            let rot = &nm.basis * random_orthogonal(nm.basis.ncols(), seed);
-            let k = rot.ncols() + 1;
-            Mat::from_fn(n, k, |i, j| match (i == c, j == 0) {
-                (true, true) => 1.0,
-                (true, false) | (false, true) => 0.0,
-                (false, false) => rot[(if i < c { i } else { i - 1 }, j - 1)],
-            })
         }
+        // null(C_q) = span(e_c, c ∈ cyclic) ⊕ null(C_q without those columns)
+        let others: Vec<usize> = (0..n).filter(|j| !cyclic.contains(j)).collect();
+        let cq_minus = Mat::from_fn(cq.nrows(), others.len(), |i, j| cq[(i, others[j])]);
+        let nm = null_space(&cq_minus)?;
+        let rot = &nm.basis * random_orthogonal(nm.basis.ncols(), seed);
+        let kc = cyclic.len();
+        let mut nb = Mat::<f64>::zeros(n, kc + rot.ncols());
+        for (j, &c) in cyclic.iter().enumerate() {
+            nb[(c, j)] = 1.0;
+        }
+        for (i, &o) in others.iter().enumerate() {
+            for j in 0..rot.ncols() {
+                nb[(o, kc + j)] = rot[(i, j)];
+            }
+        }
+        nb
     };
     let mr = nb.transpose() * &mm * &nb;
     let kr = nb.transpose() * &kk * &nb;
@@ -156,17 +162,16 @@ fn reduce(p: &SecondOrder, cyclic: Option<usize>) -> Result<Reduced, EigenError>
     Ok(Reduced { ns, nb, mr, kr, rr })
 }
 
-/// `m` without row and column `k`.
-fn delete(m: &Mat<f64>, k: usize) -> Mat<f64> {
-    let idx = |i: usize| if i < k { i } else { i + 1 };
-    Mat::from_fn(m.nrows() - 1, m.ncols() - 1, |i, j| m[(idx(i), idx(j))])
+/// `m` without its first `k` rows and columns.
+fn delete_leading(m: &Mat<f64>, k: usize) -> Mat<f64> {
+    Mat::from_fn(m.nrows() - k, m.ncols() - k, |i, j| m[(i + k, j + k)])
 }
 
 /// QZ on the reduced first-order pencil `([0 I; −K_r −R_r], diag(I, M_r))` — a
 /// cross-check of [`deflated`] by a different algorithm (no inverse of M_r, no
 /// Hessenberg QR), free of infinite eigenvalues. Sorted by |λ|. With a `cyclic`
 /// coordinate (see [`deflated_with`]) its known zero is deflated the same way.
-pub fn qz_reduced(p: &SecondOrder, cyclic: Option<usize>) -> Result<Vec<c64>, EigenError> {
+pub fn qz_reduced(p: &SecondOrder, cyclic: &[usize]) -> Result<Vec<c64>, EigenError> {
     let r = reduce(p, cyclic)?;
     let nr = r.nb.ncols();
     let mut a = Mat::<f64>::zeros(2 * nr, 2 * nr);
@@ -180,35 +185,40 @@ pub fn qz_reduced(p: &SecondOrder, cyclic: Option<usize>) -> Result<Vec<c64>, Ei
             e[(nr + i, nr + j)] = r.mr[(i, j)];
         }
     }
-    // The deflated displacement state is replaced by a decoupled dummy eigenvalue d
+    // The deflated displacement states are replaced by decoupled dummy eigenvalues
     // far outside the spectrum (removed below) instead of being deleted: faer 0.24's
     // complex QZ panics on some odd orders (measured: a scratch-buffer assertion).
-    let dummy = -(1.0 + 2.0 * norm_inf(&a) + norm_inf(&e));
-    if cyclic.is_some() {
+    let big = 1.0 + 2.0 * norm_inf(&a) + norm_inf(&e);
+    let dummies: Vec<f64> = (0..cyclic.len()).map(|i| -big * (1.0 + i as f64)).collect();
+    for (i, &d) in dummies.iter().enumerate() {
         for j in 0..2 * nr {
-            a[(0, j)] = 0.0;
-            a[(j, 0)] = 0.0;
-            e[(0, j)] = 0.0;
-            e[(j, 0)] = 0.0;
+            a[(i, j)] = 0.0;
+            a[(j, i)] = 0.0;
+            e[(i, j)] = 0.0;
+            e[(j, i)] = 0.0;
         }
-        a[(0, 0)] = dummy;
-        e[(0, 0)] = 1.0;
+        a[(i, i)] = d;
+        e[(i, i)] = 1.0;
     }
-    let (ac, ec) = (to_complex(&a), to_complex(&e));
+    // QZ on the shifted pencil (A − σE, E), σ complex: the undamped pencils (ω = 0)
+    // have a spectrum symmetric under λ → −λ and λ → λ̄, on which faer's complex QZ
+    // was measured to iterate for seconds (5 s instead of 0.02 s); the shift breaks
+    // both symmetries. λ = μ + σ.
+    let sigma = c64::new(0.0137, 0.0291);
+    let ec = to_complex(&e);
+    let ac = Mat::<c64>::from_fn(2 * nr, 2 * nr, |i, j| {
+        c64::new(a[(i, j)], 0.0) - sigma * ec[(i, j)]
+    });
     let g = ac
         .generalized_eigen(&ec)
         .map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
     let mut out: Vec<c64> = (0..2 * nr)
         .filter(|&k| g.S_b()[k].norm() > 0.0)
-        .map(|k| g.S_a()[k] / g.S_b()[k])
+        .map(|k| g.S_a()[k] / g.S_b()[k] + sigma)
         .collect();
-    if cyclic.is_some() {
+    for &d in &dummies {
         let k = (0..out.len())
-            .min_by(|&i, &j| {
-                (out[i] - dummy)
-                    .norm()
-                    .total_cmp(&(out[j] - dummy).norm())
-            })
+            .min_by(|&i, &j| (out[i] - d).norm().total_cmp(&(out[j] - d).norm()))
             .expect("the dummy eigenvalue is among them");
         out[k] = c64::new(0.0, 0.0);
     }
@@ -221,11 +231,11 @@ pub const STALL_LIMIT_S: f64 = 10.0;
 
 /// The main dense path (see the module docs).
 pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
-    deflated_with(p, STALL_LIMIT_S, None)
+    deflated_with(p, STALL_LIMIT_S, &[])
 }
 
 /// [`deflated`] with the base time limit `stall_limit_s` [s] of the stall guard and
-/// an optional `cyclic` coordinate c: one whose stiffness and constraint columns are
+/// optional `cyclic` coordinates c: ones whose stiffness and constraint columns are
 /// exactly zero (`K e_c = 0`, `C_q e_c = 0`; see
 /// [`SecondOrder::with_mode_coordinate`]). Its displacement state then has a zero
 /// column in the state matrix: λ = 0 with eigenvector `e_c` is known exactly and is
@@ -236,7 +246,7 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
 pub fn deflated_with(
     p: &SecondOrder,
     stall_limit_s: f64,
-    cyclic: Option<usize>,
+    cyclic: &[usize],
 ) -> Result<Spectrum, EigenError> {
     let n = p.n();
     let m = p.m();
@@ -282,25 +292,32 @@ pub fn deflated_with(
     // state matrices; its complex Schur path does not, so the real matrix is solved
     // in complex arithmetic (under the stall guard all the same).
     let mut states: Vec<(c64, Vec<c64>)> = vec![];
-    if cyclic.is_some() {
-        // state [y₀, y', ẏ₀, ẏ'] without y₀ (zero column): y₀ = ẏ₀/λ afterwards
-        let (vals, vecs) = guarded_eigen(&delete(&s, 0), stall_limit_s)?;
-        for (k, &lam) in vals.iter().enumerate().take(2 * nr - 1) {
+    let kc = cyclic.len();
+    if kc > 0 {
+        // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
+        let (vals, vecs) = guarded_eigen(&delete_leading(&s, kc), stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
             let w = vecs.col(k);
             let mut y = vec![c64::new(0.0, 0.0); nr];
-            y[0] = if lam.norm() > 0.0 {
-                w[nr - 1] / lam
-            } else {
-                c64::new(0.0, 0.0)
-            };
-            for j in 1..nr {
-                y[j] = w[j - 1];
+            // λ = 0 exactly (a decoupled cyclic speed, e.g. at rest): the velocity
+            // ẏ_c is the mode shape (a Jordan chain of the full pencil)
+            for (i, yi) in y.iter_mut().enumerate().take(kc) {
+                *yi = if lam.norm() > 0.0 {
+                    w[nr - kc + i] / lam
+                } else {
+                    w[nr - kc + i]
+                };
+            }
+            for j in kc..nr {
+                y[j] = w[j - kc];
             }
             states.push((lam, y));
         }
-        let mut y = vec![c64::new(0.0, 0.0); nr];
-        y[0] = c64::new(1.0, 0.0);
-        states.push((c64::new(0.0, 0.0), y));
+        for i in 0..kc {
+            let mut y = vec![c64::new(0.0, 0.0); nr];
+            y[i] = c64::new(1.0, 0.0);
+            states.push((c64::new(0.0, 0.0), y));
+        }
     } else {
         let (vals, vecs) = guarded_eigen(&s, stall_limit_s)?;
         for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
@@ -592,4 +609,57 @@ pub fn qz(p: &SecondOrder, finite: usize) -> Result<Vec<c64>, EigenError> {
     out.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
     out.truncate(finite);
     Ok(out)
+}
+
+#[cfg(test)]
+mod deflation_tests {
+    use super::*;
+    use crate::linalg::Triplets;
+
+    /// A cyclic coordinate 0 (2ÿ₀ + 0.5ẏ₀ = 0) beside an oscillator (ÿ₁ + 4y₁ = 0):
+    /// eigenvalues 0, −0.25, ±2i. Deflated, the zero is exact and the rest agree
+    /// with the undeflated solve and with QZ.
+    #[test]
+    fn cyclic_coordinate_is_deflated_exactly() {
+        let mut m = Triplets::new(2, 2);
+        m.push(0, 0, 2.0);
+        m.push(1, 1, 1.0);
+        let mut r = Triplets::new(2, 2);
+        r.push(0, 0, 0.5);
+        let mut k = Triplets::new(2, 2);
+        k.push(1, 1, 4.0);
+        let p = SecondOrder {
+            mass: m,
+            damping: r,
+            stiffness: k,
+            cq: Triplets::new(0, 2),
+        };
+        let want = [
+            c64::new(0.0, 0.0),
+            c64::new(-0.25, 0.0),
+            c64::new(0.0, -2.0),
+            c64::new(0.0, 2.0),
+        ];
+        let d = deflated_with(&p, STALL_LIMIT_S, &[0]).unwrap();
+        assert_eq!(d.eigenvalues[0], c64::new(0.0, 0.0));
+        let q = qz_reduced(&p, &[0]).unwrap();
+        let plain = deflated(&p).unwrap();
+        for set in [&d.eigenvalues, &q, &plain.eigenvalues] {
+            for w in &want {
+                let e = set
+                    .iter()
+                    .map(|z| (z - w).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(e < 1e-12, "{w} missing from {set:?}");
+            }
+        }
+        assert!(d.residuals.iter().all(|&x| x < 1e-14), "{:?}", d.residuals);
+        // a coordinate with stiffness is refused
+        let mut p2 = p.clone();
+        p2.stiffness.push(0, 1, 1.0);
+        assert!(matches!(
+            deflated_with(&p2, STALL_LIMIT_S, &[1]),
+            Err(EigenError::NotCyclic { coordinate: 1, .. })
+        ));
+    }
 }

@@ -17,19 +17,19 @@ pub fn solve_blocks(
     coupling_tol: f64,
     keep: Option<&[usize]>,
 ) -> Result<(Spectrum, usize), EigenError> {
-    solve_blocks_with(p, coupling_tol, keep, STALL_LIMIT_S, None)
+    solve_blocks_with(p, coupling_tol, keep, STALL_LIMIT_S, &[])
 }
 
 /// [`solve_blocks`] with the base time limit `stall_limit_s` [s] of the dense
-/// solver's stall guard, and an optional `cyclic` coordinate of `p` whose known zero
-/// eigenvalue is deflated in the block that holds it (see
+/// solver's stall guard, and the `cyclic` coordinates of `p` whose known zero
+/// eigenvalues are deflated in the blocks that hold them (see
 /// [`super::dense::deflated_with`]).
 pub fn solve_blocks_with(
     p: &SecondOrder,
     coupling_tol: f64,
     keep: Option<&[usize]>,
     stall_limit_s: f64,
-    cyclic: Option<usize>,
+    cyclic: &[usize],
 ) -> Result<(Spectrum, usize), EigenError> {
     let mut comps = p.components(coupling_tol);
     if let Some(k) = keep {
@@ -41,8 +41,11 @@ pub fn solve_blocks_with(
     let (mut na, mut ne) = (0.0_f64, 0.0_f64);
     for (dofs, rows) in &comps {
         let sub = p.subsystem(dofs, rows);
-        let local = cyclic.and_then(|c| dofs.iter().position(|&d| d == c));
-        let s = deflated_with(&sub, stall_limit_s, local)?;
+        let local: Vec<usize> = cyclic
+            .iter()
+            .filter_map(|c| dofs.iter().position(|d| d == c))
+            .collect();
+        let s = deflated_with(&sub, stall_limit_s, &local)?;
         finite += s.finite_count;
         infinite += s.infinite_count;
         rank += s.constraint_rank;

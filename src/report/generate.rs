@@ -178,11 +178,15 @@ pub type Summary = super::context::Summary;
 /// Regenerates the whole report into `out`; returns the summary.
 pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let t0 = Instant::now();
-    // The paper models are known not to stall faer's complex Schur path: run the
-    // eigensolver unguarded so that the parallel cases and sweeps stay parallel.
+    // The free rotation mode of every paper case from Krylov–Schur (shift-invert,
+    // sparse), cross-checked by QZ on the reduced pencil; the models too small for
+    // Krylov–Schur (Table 1) fall back to the dense solver. The paper models are known
+    // not to stall faer's complex Schur path: the dense solver runs unguarded so that
+    // the parallel cases and sweeps stay parallel.
     let opts = AnalysisOptions {
         qz_max_size: 400,
         eigen_stall_limit_s: f64::INFINITY,
+        solver: crate::eigen::sparse::Solver::KrylovSchur,
         ..AnalysisOptions::default()
     };
     let (outcomes, case_times) = run_paper_studies(root, &opts)?;
@@ -256,12 +260,24 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         .ok()
         .filter(|o| o.status.success())
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let mut slowest: Vec<(String, f64)> = outcomes
+        .iter()
+        .flat_map(|o| {
+            o.results
+                .iter()
+                .map(move |r| format!("{} {} ω={:.3}", o.file, r.subcase, r.omega[0]))
+        })
+        .zip(case_times.iter().copied())
+        .collect();
+    slowest.sort_by(|a, b| b.1.total_cmp(&a.1));
+    slowest.truncate(5);
     let timing = serde_json::json!({
         "total_s": t0.elapsed().as_secs_f64(),
         "studies_s": t_studies,
         "sweeps_s": t_sweeps,
         "cases": case_times.len(),
         "case_s_max": case_times.iter().copied().fold(0.0, f64::max),
+        "slowest_cases": slowest,
         "git_commit": commit,
         "threads": rayon::current_num_threads(),
     });

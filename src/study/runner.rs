@@ -15,7 +15,7 @@ use crate::model::samples::rigid_body;
 use crate::model::{Model, ModelError};
 use crate::operating_point::{solve, NewtonParams, OperatingPoint, OperatingPointError};
 use crate::transform::mbc::{Harmonic, Mbc, MbcError};
-use crate::transform::rotation_symmetry::{deflate, RotationDeflation, RotationSymmetry};
+use crate::transform::rotation_symmetry::{deflate, undo, RotationDeflation, RotationSymmetry};
 use faer::c64;
 use nalgebra::Vector3;
 
@@ -142,9 +142,9 @@ pub struct Analysis {
     /// certificate); `None` on the dense path, and when the pencil is too small for
     /// Krylov–Schur, where [`Solver::KrylovSchur`] falls back to the dense solver.
     pub krylov: Option<KrylovResult>,
-    /// Rotors: how well the rigid rotation about X is a null vector of the
-    /// linearization, and whether its zero was deflated.
-    pub symmetry: Option<RotationSymmetry>,
+    /// Rotors: how well the rigid rotation about each free hub axis (X first) is a
+    /// null vector of the linearization, and whether its zero was deflated.
+    pub symmetry: Vec<RotationSymmetry>,
 }
 
 /// Rigid-body DOFs of the hub left free by its root joint.
@@ -245,21 +245,21 @@ pub fn analyze_at(
     }
     let mut harmonics = None;
     let mut hub_free = free_hub_dofs(model);
-    let mut cyclic = None;
-    let symmetry = if model.blade_count > 0 {
+    let mut cyclic: Vec<usize> = vec![];
+    let mut undeflated: Option<SecondOrder> = None;
+    let mut changes: Vec<(Vec<f64>, usize)> = vec![];
+    let symmetry = if model.dof_count() > 0 {
         let t = &terms;
         let parts = [&t.km, &t.kg, &t.ksm, &t.ki, &t.kc, &t.kf];
-        let (deflated, mut info) = deflate(model, &op, &so, &parts, opts.rotation_deflation);
-        match deflated {
-            Some(d) if hub_free.contains(&info.coordinate) => {
-                so = d;
-                cyclic = Some(info.coordinate);
-            }
-            _ => info.deflated = false,
+        let d = deflate(model, &op, &so, &parts, opts.rotation_deflation, &hub_free);
+        if let Some(x) = d.system {
+            undeflated = Some(std::mem::replace(&mut so, x));
+            cyclic = d.cyclic;
+            changes = d.changes;
         }
-        Some(info)
+        d.checks
     } else {
-        None
+        vec![]
     };
     // MBC is a similarity (same spectrum); it only serves the block-wise dense
     // solver. Krylov–Schur works on the physical pencil, which has half the nonzeros.
@@ -270,8 +270,19 @@ pub fn analyze_at(
     {
         let mbc = Mbc::new(model, &op.constraints)?;
         so = mbc.transform(&so);
+        undeflated = undeflated.map(|u| mbc.transform(&u));
+        for (w, p) in changes.iter_mut() {
+            *w = mbc.dofs.to_mbc(w);
+            *p = mbc
+                .dofs
+                .non_blade_coordinate(*p)
+                .expect("hub DOFs are non-blade coordinates");
+        }
         harmonics = Some(mbc.dofs.harmonic.clone());
-        cyclic = cyclic.and_then(|c| mbc.dofs.non_blade_coordinate(c));
+        cyclic = cyclic
+            .iter()
+            .filter_map(|&c| mbc.dofs.non_blade_coordinate(c))
+            .collect();
         hub_free = hub_free
             .iter()
             .filter_map(|&d| mbc.dofs.non_blade_coordinate(d))
@@ -291,24 +302,35 @@ pub fn analyze_at(
             Err(e) => return Err(e.into()),
         },
     };
-    let (spectrum, blocks) = match &krylov {
+    let (mut spectrum, blocks) = match &krylov {
         Some(k) => (k.spectrum(so.n(), so.m()), 1),
         None => solve_blocks_with(
             &so,
             opts.coupling_tol,
             keep,
             opts.eigen_stall_limit_s,
-            cyclic,
+            &cyclic,
         )?,
     };
+    // eigenvectors back to the coordinates of the undeflated system
+    for v in spectrum.vectors.iter_mut().filter(|v| v.len() == so.n()) {
+        undo(&changes, v);
+        let nv = v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+        if nv > 0.0 {
+            v.iter_mut().for_each(|x| *x /= nv);
+        }
+    }
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = if opts.qz_max_size > 0 {
         let mut all = vec![];
         for (dofs, rows) in so.components(opts.coupling_tol) {
             // cross-check the blocks that hold the free rotation mode
             if dofs.len() <= opts.qz_max_size && dofs.iter().any(|x| hub_free.contains(x)) {
-                let local = cyclic.and_then(|c| dofs.iter().position(|&d| d == c));
-                all.extend(qz_reduced(&so.subsystem(&dofs, &rows), local)?);
+                let local: Vec<usize> = cyclic
+                    .iter()
+                    .filter_map(|c| dofs.iter().position(|d| d == c))
+                    .collect();
+                all.extend(qz_reduced(&so.subsystem(&dofs, &rows), &local)?);
             }
         }
         if all.is_empty() {
@@ -335,7 +357,7 @@ pub fn analyze_at(
         free_rotation: fr,
         rigid_dofs: d,
         qz_deviation,
-        solved: so,
+        solved: undeflated.unwrap_or(so),
         harmonics,
         krylov,
         symmetry,
