@@ -298,12 +298,30 @@ pub fn constraint_rank(cq: &Triplets) -> Result<usize, SparseEigenError> {
         return Ok(0);
     }
     let d = cq.to_dense();
-    let s = d
-        .singular_values()
-        .map_err(|e| SparseEigenError::Rank(format!("{e:?}")))?;
-    let smax = s.iter().copied().fold(0.0, f64::max);
-    let tol = 1e-10 * smax.max(1e-300) * (m.max(n) as f64);
-    Ok(s.iter().filter(|&&x| x > tol).count())
+    let tol = |smax: f64| 1e-10 * smax.max(1e-300) * (m.max(n) as f64);
+    match d.singular_values() {
+        Ok(s) => {
+            let t = tol(s.iter().copied().fold(0.0, f64::max));
+            Ok(s.iter().filter(|&&x| x > t).count())
+        }
+        // faer's SVD was measured to fail to converge on some constraint Jacobians
+        // of the speed sweep; QR with column pivoting of C_qᵀ reveals the rank too
+        // (|R_kk| non-increasing).
+        Err(_) => {
+            let qr = d.transpose().to_owned().col_piv_qr();
+            let r = qr.thin_R();
+            let k = r.nrows().min(r.ncols());
+            let diag: Vec<f64> = (0..k).map(|i| r[(i, i)].abs()).collect();
+            let t = tol(diag.first().copied().unwrap_or(0.0));
+            let rank = diag.iter().filter(|&&x| x > t).count();
+            if diag.iter().any(|x| !x.is_finite()) {
+                return Err(SparseEigenError::Rank(
+                    "non-finite entries in the QR of C_qᵀ".into(),
+                ));
+            }
+            Ok(rank)
+        }
+    }
 }
 
 fn norm2(x: &[c64]) -> f64 {

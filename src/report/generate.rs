@@ -195,12 +195,14 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         root,
         &AnalysisOptions {
             eigen_stall_limit_s: f64::INFINITY,
+            solver: crate::eigen::sparse::Solver::KrylovSchur,
             ..AnalysisOptions::default()
         },
     )?;
     let t_sweeps = t0.elapsed().as_secs_f64() - t_studies;
     io(std::fs::create_dir_all(out.join("figures")), out)?;
     let digest = source_digest(root, &["src", "studies", "templates"])?;
+    let t_open = Instant::now();
     let studies = paper_studies(root)?;
     let consistent =
         crate::study::open_question::consistent_rows(&studies, &opts).map_err(|source| {
@@ -216,6 +218,7 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
             case: 0,
             source,
         })?;
+    let t_open = t_open.elapsed().as_secs_f64();
     let mut ctx = build(&outcomes, &sweeps, digest);
     ctx.open = Some(super::context::open_question(
         &outcomes,
@@ -275,6 +278,7 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         "total_s": t0.elapsed().as_secs_f64(),
         "studies_s": t_studies,
         "sweeps_s": t_sweeps,
+        "open_question_s": t_open,
         "cases": case_times.len(),
         "case_s_max": case_times.iter().copied().fold(0.0, f64::max),
         "slowest_cases": slowest,

@@ -16,6 +16,7 @@ use crate::model::rotor::RootFreedom;
 use crate::model::samples::{paper_flexible_rotor, PaperLoads};
 use crate::model::Model;
 use crate::operating_point::solve;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// One Q(Ω) experiment: the computed pole against its closed form.
@@ -112,65 +113,74 @@ pub fn consistent_rows(
     studies: &[(String, StudySpec)],
     opts: &AnalysisOptions,
 ) -> Result<Vec<CaseResult>, AnalysisError> {
-    let mut out = vec![];
-    for (_, s) in studies {
-        if !matches!(s.table, Some(4..=6)) {
-            continue;
-        }
-        for (i, c) in s.cases.iter().enumerate() {
-            if c.include.len() < 4 {
-                continue;
-            }
+    let jobs: Vec<(&StudySpec, usize)> = studies
+        .iter()
+        .filter(|(_, s)| matches!(s.table, Some(4..=6)))
+        .flat_map(|(_, s)| {
+            s.cases
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.include.len() >= 4)
+                .map(move |(i, _)| (s, i))
+        })
+        .collect();
+    // independent cases in parallel, results in table/case order
+    jobs.par_iter()
+        .map(|&(s, i)| {
             let mut o = *opts;
             o.linearize.formulation = Formulation::Consistent;
             o.balance_hub_torque = true;
-            out.push(run_case(s, i, &o)?);
-        }
-    }
-    Ok(out)
+            run_case(s, i, &o)
+        })
+        .collect()
 }
 
 /// Q(Ω) poles for a few slopes on the unloaded and the axially loaded rotor at π rad/s.
 pub fn torque_poles() -> Result<Vec<TorquePole>, AnalysisError> {
-    let mut out = vec![];
-    for loads in [PaperLoads::None, PaperLoads::ConstantDirection] {
-        for slope in [-2.0e4, -5.0e3, 3.0e3] {
-            let speed = std::f64::consts::PI;
-            let mut m = paper_flexible_rotor(RootFreedom::XAxis, speed, loads.blade_loads(1.0))?;
-            m.hub_torque.slope = slope;
-            let mut o = AnalysisOptions {
-                eigen_stall_limit_s: f64::INFINITY,
-                ..AnalysisOptions::default()
-            };
-            o.linearize.formulation = Formulation::Consistent;
-            o.free_rotation_only = true;
-            let a = analyze(&m, &Include::ALL_PAPER, &o)?;
-            let j = hub_stiffness(&m, &a).inertia;
-            let pole = a
-                .free_rotation
-                .iter()
-                .copied()
-                .max_by(|x, y| x.norm().total_cmp(&y.norm()))
-                .unwrap_or_default();
-            let cf = slope / j;
-            let sm = speed_mode(&m, &o)?;
-            out.push(TorquePole {
-                slope,
-                speed,
-                loads: match loads {
-                    PaperLoads::None => "none".into(),
-                    PaperLoads::Follower => "follower".into(),
-                    PaperLoads::ConstantDirection => "constant-direction".into(),
-                },
-                pole: pole.re,
-                pole_imag: pole.im,
-                closed_form: cf,
-                relative_deviation: (pole.re - cf).abs() / cf.abs(),
-                quasi_static: sm.pole,
-                quasi_static_deviation: (pole.re - sm.pole).abs() / sm.pole.abs(),
-                inertia_growth: speed * sm.inertia_slope / sm.inertia,
-            });
-        }
-    }
-    Ok(out)
+    let jobs: Vec<(PaperLoads, f64)> = [PaperLoads::None, PaperLoads::ConstantDirection]
+        .into_iter()
+        .flat_map(|l| [-2.0e4, -5.0e3, 3.0e3].map(|s| (l, s)))
+        .collect();
+    jobs.par_iter()
+        .map(|&(loads, slope)| torque_pole(loads, slope))
+        .collect()
+}
+
+/// One [`TorquePole`] at π rad/s.
+fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisError> {
+    let speed = std::f64::consts::PI;
+    let mut m = paper_flexible_rotor(RootFreedom::XAxis, speed, loads.blade_loads(1.0))?;
+    m.hub_torque.slope = slope;
+    let mut o = AnalysisOptions {
+        eigen_stall_limit_s: f64::INFINITY,
+        ..AnalysisOptions::default()
+    };
+    o.linearize.formulation = Formulation::Consistent;
+    o.free_rotation_only = true;
+    let a = analyze(&m, &Include::ALL_PAPER, &o)?;
+    let j = hub_stiffness(&m, &a).inertia;
+    let pole = a
+        .free_rotation
+        .iter()
+        .copied()
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .unwrap_or_default();
+    let cf = slope / j;
+    let sm = speed_mode(&m, &o)?;
+    Ok(TorquePole {
+        slope,
+        speed,
+        loads: match loads {
+            PaperLoads::None => "none".into(),
+            PaperLoads::Follower => "follower".into(),
+            PaperLoads::ConstantDirection => "constant-direction".into(),
+        },
+        pole: pole.re,
+        pole_imag: pole.im,
+        closed_form: cf,
+        relative_deviation: (pole.re - cf).abs() / cf.abs(),
+        quasi_static: sm.pole,
+        quasi_static_deviation: (pole.re - sm.pole).abs() / sm.pole.abs(),
+        inertia_growth: speed * sm.inertia_slope / sm.inertia,
+    })
 }

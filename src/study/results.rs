@@ -180,7 +180,10 @@ pub struct CaseResult {
     pub comparison: Option<Comparison>,
     /// Largest residual ‖(A−λE)x‖/((‖A‖+|λ|‖E‖)‖x‖) over all eigenpairs.
     pub max_residual: f64,
-    /// √(ε‖A‖/‖E‖): the accuracy to which a defective (Jordan) eigenvalue is determined.
+    /// Attainable accuracy of the free rotation values [1/s]: with Krylov–Schur the
+    /// worst of its per-value estimates (condition number × backward error, or
+    /// √(ε‖A‖/‖E‖) where the pair is defective); on the dense path √(ε‖A‖/‖E‖), the
+    /// accuracy of a defective (Jordan) eigenvalue.
     pub attainable_accuracy: f64,
     pub finite_eigenvalues: usize,
     pub infinite_eigenvalues: usize,
@@ -195,6 +198,8 @@ pub struct CaseResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub qz_deviation: Option<f64>,
     pub formulation: String,
+    /// Eigensolver that produced the free rotation values: "krylov-schur" or "dense".
+    pub solver: String,
     /// Rotors: the stiffness of each term along the rigid rotation about X, φᵀKφ
     /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -582,7 +582,17 @@ pub fn run_point(
         closed_form: closed_form.map(|v| v.iter().map(Complex2::from).collect()),
         comparison: cmp,
         max_residual,
-        attainable_accuracy: a.spectrum.jordan_accuracy(),
+        attainable_accuracy: match &a.krylov {
+            // per value from Krylov–Schur (condition-based, Jordan-limited where the
+            // pair is defective), the worst of the free rotation values
+            Some(k) => k
+                .attainable_accuracy
+                .iter()
+                .take(a.free_rotation.len())
+                .copied()
+                .fold(0.0, f64::max),
+            None => a.spectrum.jordan_accuracy(),
+        },
         finite_eigenvalues: a.spectrum.finite_count,
         infinite_eigenvalues: a.spectrum.infinite_count,
         blocks: a.blocks,
@@ -596,6 +606,11 @@ pub fn run_point(
             Some(hub_stiffness(&model, &a))
         } else {
             None
+        },
+        solver: if a.krylov.is_some() {
+            "krylov-schur".into()
+        } else {
+            "dense".into()
         },
         formulation: match o.linearize.formulation {
             crate::linearize::Formulation::Paper => "paper".into(),
