@@ -8,9 +8,8 @@
 //! Source: paper Sec. 3.3 "Parameter Sweeping Analysis"; verified-facts.
 
 mod common;
-use rotorfrm::model::beam_euler::KgLength;
 use rotorfrm::study::runner::AnalysisOptions;
-use rotorfrm::study::sweep::{lambda_squared, run_sweep, SweepSpec};
+use rotorfrm::study::sweep::{lambda_squared, run_sweep, SweepSpec, SweepVariant};
 
 fn spec(file: &str) -> SweepSpec {
     let p = common::root().join("studies").join(file);
@@ -22,8 +21,14 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
     let s = spec("figure6_speed_sweep.toml");
     assert!(s.count >= 121);
     let r = run_sweep(&s, &AnalysisOptions::default()).unwrap();
-    let paper = r.iter().find(|x| x.variant == KgLength::Reference).unwrap();
-    let current = r.iter().find(|x| x.variant == KgLength::Current).unwrap();
+    let paper = r
+        .iter()
+        .find(|x| x.variant == SweepVariant::Reference)
+        .unwrap();
+    let current = r
+        .iter()
+        .find(|x| x.variant == SweepVariant::Current)
+        .unwrap();
     let x = paper.crossing.expect("crossing with the paper's K_g");
     assert!((x - 290.0).abs() < 0.03 * 290.0, "crossing at {x} rpm");
     assert!(current.crossing.is_none());
@@ -50,6 +55,20 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         "{}",
         g[at290].sqrt()
     );
+    // the consistent, balanced curve: one zero (the deflated rotor angle) and the small
+    // physical speed-mode pole (measured at most 1.6e-4 1/s) at every speed
+    let consistent = r
+        .iter()
+        .find(|x| x.variant == SweepVariant::Consistent)
+        .unwrap();
+    assert!(consistent.crossing.is_none());
+    for (v, p) in consistent.values.iter().zip(&consistent.eigenvalues) {
+        let m: Vec<f64> = p.iter().map(|z| z.0[0].hypot(z.0[1])).collect();
+        assert!(
+            m[0].min(m[1]) <= 1e-9 && m[0].max(m[1]) <= 1e-3,
+            "{v} rpm: {p:?}"
+        );
+    }
 }
 
 #[test]

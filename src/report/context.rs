@@ -223,18 +223,33 @@ fn omega_label(r: &CaseResult) -> String {
 }
 
 fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
-    use crate::model::beam_euler::KgLength;
+    use crate::study::sweep::SweepVariant;
     let mut findings = vec![];
     for r in &s.results {
         let name = match r.variant {
-            KgLength::Reference => "K_g on the unstretched length (the paper's choice)",
-            KgLength::Current => "K_g on the current (stretched) length",
+            SweepVariant::Reference => "K_g on the unstretched length (the paper's choice)",
+            SweepVariant::Current => "K_g on the current (stretched) length",
+            SweepVariant::Consistent => "Consistent formulation, driving torque balanced",
         };
-        if s.spec.find_crossing {
+        if r.variant == SweepVariant::Consistent {
+            let (mut big, mut at) = (0.0_f64, 0.0);
+            for (x, p) in r.values.iter().zip(&r.eigenvalues) {
+                let m = p[0].0[0].hypot(p[0].0[1]).max(p[1].0[0].hypot(p[1].0[1]));
+                if m > big {
+                    big = m;
+                    at = *x;
+                }
+            }
+            let unit = match s.spec.parameter {
+                crate::study::sweep::SweepParameter::RotorSpeedRpm => " rpm",
+                crate::study::sweep::SweepParameter::ForceFraction => " of the full load",
+            };
+            findings.push(format!("{name}: one eigenvalue is zero to round-off (the rotor angle, deflated) and the other, the speed mode, stays at most {} 1/s (at {}{unit}). It is the physical pole (dQ_loads/dΩ)/(dH/dΩ): the follower loads' torque grows with speed through the blade deformation (see the open-question section).", format::real(big, 3), format::real(at, 4)));
+        } else if s.spec.find_crossing {
             match r.crossing {
                 Some(x) => {
                     let line = format!("{name}: the free-rotation pair crosses zero (real → imaginary) at {} rpm (root finding on λ²; the paper: approx. 290 rpm).", format::real(x, 4));
-                    if r.variant == KgLength::Reference {
+                    if r.variant == SweepVariant::Reference {
                         *crossing = format!("Speed sweep (Fig. 6): zero crossing of the free-rotation pair at {} rpm with K_g on the unstretched length (paper: approx. 290 rpm).", format::real(x, 4));
                     }
                     findings.push(line);

@@ -67,9 +67,11 @@ fn param_label(p: SweepParameter) -> &'static str {
 }
 
 fn variant_label(r: &SweepResult) -> &'static str {
+    use crate::study::sweep::SweepVariant;
     match r.variant {
-        crate::model::beam_euler::KgLength::Reference => "Kg on unstretched length (paper)",
-        crate::model::beam_euler::KgLength::Current => "Kg on current length",
+        SweepVariant::Reference => "Kg on unstretched length (paper)",
+        SweepVariant::Current => "Kg on current length",
+        SweepVariant::Consistent => "consistent, balanced",
     }
 }
 

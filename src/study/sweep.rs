@@ -9,7 +9,8 @@
 
 use super::description::{include_of, ModelSpec, StudyError, Term};
 use super::results::Complex2;
-use super::runner::{analyze_at, build_model, AnalysisError, AnalysisOptions};
+use super::runner::{analyze_at, build_model, driving_torque, AnalysisError, AnalysisOptions};
+use crate::linearize::Formulation;
 use crate::model::beam_euler::KgLength;
 use crate::operating_point::solve;
 use faer::c64;
@@ -26,6 +27,36 @@ pub enum SweepParameter {
     RotorSpeedRpm,
     /// Fraction of the study's external loads [−].
     ForceFraction,
+}
+
+/// One curve of a sweep: the paper-faithful formulation with K_g on either length,
+/// or the consistent formulation at a relative equilibrium.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SweepVariant {
+    /// The paper's split, K_g on the unstretched length L₀ (the paper's choice).
+    Reference,
+    /// The paper's split, K_g on the current chord length.
+    Current,
+    /// The consistent formulation (exact beam tangent, K_f), loads' driving torque
+    /// balanced by a hub torque: the physical free rotation pair.
+    Consistent,
+}
+
+impl SweepVariant {
+    /// The analysis options of this curve on top of `base`.
+    pub fn options(self, base: &AnalysisOptions) -> AnalysisOptions {
+        let mut o = *base;
+        match self {
+            Self::Reference => o.linearize.kg_length = KgLength::Reference,
+            Self::Current => o.linearize.kg_length = KgLength::Current,
+            Self::Consistent => {
+                o.linearize.formulation = Formulation::Consistent;
+                o.balance_hub_torque = true;
+            }
+        }
+        o
+    }
 }
 
 /// A published point to overlay: parameter value and eigenvalue.
@@ -52,8 +83,8 @@ pub struct SweepSpec {
     /// Number of points (≥ 2).
     pub count: usize,
     pub include: Vec<Term>,
-    /// K_g length variants to sweep (each one curve).
-    pub variants: Vec<KgLength>,
+    /// The curves to sweep ("reference", "current", "consistent").
+    pub variants: Vec<SweepVariant>,
     #[serde(default)]
     pub find_crossing: bool,
     #[serde(default)]
@@ -68,8 +99,8 @@ pub struct SweepSpec {
 pub struct SweepResult {
     pub figure: u32,
     pub parameter: SweepParameter,
-    /// K_g length variant: "reference" (the paper's) or "current".
-    pub variant: KgLength,
+    /// The curve: "reference" (the paper's), "current" or "consistent".
+    pub variant: SweepVariant,
     pub values: Vec<f64>,
     /// The free-rotation pair at each value, ordered (Re, Im) descending-first.
     pub eigenvalues: Vec<[Complex2; 2]>,
@@ -105,7 +136,10 @@ impl SweepSpec {
             );
         }
         if s.variants.is_empty() {
-            return bad("variants", "give at least one K_g length variant".into());
+            return bad(
+                "variants",
+                "give at least one of \"reference\", \"current\", \"consistent\"".into(),
+            );
         }
         if !matches!(s.model, ModelSpec::Rotor(_)) {
             return bad("model.kind", "sweeps need a rotor model".into());
@@ -149,10 +183,19 @@ impl SweepSpec {
         self.variants
             .iter()
             .map(|v| {
-                let mut o = *opts;
-                o.linearize.kg_length = *v;
+                let mut o = v.options(opts);
                 o.free_rotation_only = true;
-                let a = analyze_at(&model, op.clone(), &inc, &o)?;
+                let a = if o.balance_hub_torque {
+                    // the balancing torque from this point's operating point; the
+                    // balanced model is solved once more (its reactions change)
+                    let mut m = model.clone();
+                    m.hub_torque.torque -= driving_torque(&op);
+                    let op_b = solve(&m, &o.newton)?;
+                    o.balance_hub_torque = false;
+                    analyze_at(&m, op_b, &inc, &o)?
+                } else {
+                    analyze_at(&model, op.clone(), &inc, &o)?
+                };
                 let mut pair = [a.free_rotation[0], a.free_rotation[1]];
                 pair.sort_by(|p, q| (p.re + p.im).total_cmp(&(q.re + q.im)).reverse());
                 Ok(pair)
@@ -192,7 +235,7 @@ pub fn run_sweep(
     let mut out = vec![];
     for (vi, v) in spec.variants.iter().enumerate() {
         let pairs: Vec<[c64; 2]> = pts.iter().map(|p| p[vi]).collect();
-        let crossing = if spec.find_crossing {
+        let crossing = if spec.find_crossing && *v != SweepVariant::Consistent {
             find_crossing(spec, vi, &xs, &pairs, opts)?
         } else {
             None
