@@ -290,6 +290,27 @@ fn too_many_elements_for_the_dense_solver() {
 }
 
 #[test]
+fn krylov_schur_admits_large_models_but_not_unbounded_ones() {
+    // 600 elements per blade (10 842 DOFs): too large for the dense path, fine for
+    // Krylov–Schur; 100 000 elements per blade is too large for either
+    let big = edit("elements = 2", "elements = 600");
+    assert_names(&parse_err(&big), "model.blade.elements", "krylov-schur");
+    let ks = format!("{big}\n[solver]\neigensolver = \"krylov-schur\"\n");
+    assert!(StudySpec::parse(&ks, "test.toml").is_ok());
+    let huge =
+        edit("elements = 2", "elements = 100000") + "\n[solver]\neigensolver = \"krylov-schur\"\n";
+    assert_names(&parse_err(&huge), "model.blade.elements", "at most 200000");
+}
+
+#[test]
+fn unknown_eigensolver_and_deflation_names() {
+    let m = parse_err(&(BASE.to_string() + "\n[solver]\neigensolver = \"qr\"\n"));
+    assert_names(&m, "solver.eigensolver", "unknown variant");
+    let m = parse_err(&(BASE.to_string() + "\n[solver]\nrotation_deflation = \"always\"\n"));
+    assert_names(&m, "solver.rotation_deflation", "unknown variant");
+}
+
+#[test]
 fn poisson_ratio_at_one_half() {
     let m = parse_err(&edit("poisson = 0.3", "poisson = 0.5"));
     assert_names(&m, "model.blade.material.poisson", "must be in (−1, 0.5)");

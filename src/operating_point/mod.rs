@@ -140,17 +140,37 @@ fn solve_sparse(
     let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
     let sp = a.scaled(&dr, &dc).to_sparse();
     let lu = SparseLu::new(sp.as_ref()).map_err(|e| singular(format!("sparse LU: {e}")))?;
-    let mut x: Vec<f64> = b.iter().zip(&dr).map(|(v, d)| v * d).collect();
-    lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n + m, 1));
-    x.iter_mut().zip(&dc).for_each(|(v, d)| *v *= d);
-    // detect singularity through the solution quality
-    let ax = a.mul_vec(&x);
-    let rn = ax
-        .iter()
-        .zip(&b)
-        .map(|(p, q)| (p - q).abs())
-        .fold(0.0, f64::max);
+    let solve = |rhs: &[f64]| -> Vec<f64> {
+        let mut y: Vec<f64> = rhs.iter().zip(&dr).map(|(v, d)| v * d).collect();
+        lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut y, n + m, 1));
+        y.iter_mut().zip(&dc).for_each(|(v, d)| *v *= d);
+        y
+    };
+    let residual_of = |x: &[f64]| -> (Vec<f64>, f64) {
+        let ax = a.mul_vec(x);
+        let d: Vec<f64> = b.iter().zip(&ax).map(|(q, p)| q - p).collect();
+        let rn = norm_inf(&d);
+        (d, rn)
+    };
+    let mut x = solve(&b);
+    let (mut d, mut rn) = residual_of(&x);
     let bn = norm_inf(&b);
+    // Iterative refinement (at most 3 steps): fine meshes (mm-long elements,
+    // EA/L ~ 1e13) leave the first LU solve at ~1e-5 relative.
+    for _ in 0..3 {
+        if !(rn.is_finite() && rn > 1e-12 * bn) {
+            break;
+        }
+        let dx = solve(&d);
+        let x2: Vec<f64> = x.iter().zip(&dx).map(|(p, q)| p + q).collect();
+        let (d2, rn2) = residual_of(&x2);
+        if !(rn2 < rn) {
+            break;
+        }
+        x = x2;
+        d = d2;
+        rn = rn2;
+    }
     if !rn.is_finite() || rn > 1e-6 * (bn + 1e-300) && bn > 0.0 {
         return Err(singular(format!("residual {rn:.2e}")));
     }

@@ -33,6 +33,8 @@ pub enum StudyError {
 
 /// Largest model the dense eigensolver path accepts [structural DOFs].
 pub const MAX_DOFS: usize = 3000;
+/// Largest model the Krylov–Schur path accepts [structural DOFs].
+pub const MAX_DOFS_KRYLOV: usize = 200_000;
 /// Largest number of sweep points.
 pub const MAX_SWEEP_POINTS: usize = 1000;
 
@@ -291,6 +293,14 @@ pub struct SolverSpec {
     /// freed rotor is at a relative equilibrium (not the paper's procedure; default false).
     #[serde(default)]
     pub balance_hub_torque: Option<bool>,
+    /// `dense` (default: every finite eigenvalue, ≤ 3000 DOFs) or `krylov-schur`
+    /// (the free rotation values nearest a small shift, sparse; ≤ 200 000 DOFs).
+    #[serde(default)]
+    pub eigensolver: Option<crate::eigen::sparse::Solver>,
+    /// `when-symmetric` (default: deflate the exact zero of a rigid rotation that is a
+    /// null vector of the linearization) or `off`.
+    #[serde(default)]
+    pub rotation_deflation: Option<crate::transform::rotation_symmetry::RotationDeflation>,
 }
 
 /// The model parameter a sweep varies.
@@ -1093,8 +1103,11 @@ impl StudySpec {
             sweep: sw,
         };
         let spec = model_from_table(&t).map_err(|e| origin.error(e))?;
-        spec.validate(self.solver.mbc.unwrap_or(true))
-            .map_err(|e| origin.error(e))?;
+        let max_dofs = match self.solver.eigensolver {
+            Some(crate::eigen::sparse::Solver::KrylovSchur) => MAX_DOFS_KRYLOV,
+            _ => MAX_DOFS,
+        };
+        spec.validate(max_dofs).map_err(|e| origin.error(e))?;
         Ok(spec)
     }
 }
@@ -1105,7 +1118,7 @@ fn finite_vec(v: &[f64]) -> bool {
 
 impl ModelSpec {
     /// Checks the physical rules of the model; errors are relative to the model table.
-    fn validate(&self, _mbc: bool) -> Result<(), FieldError> {
+    fn validate(&self, max_dofs: usize) -> Result<(), FieldError> {
         let err = |rel: &str, rule: String| {
             Err(FieldError {
                 rel: rel.into(),
@@ -1171,16 +1184,22 @@ impl ModelSpec {
                 if let Some(b) = &r.blade {
                     validate_blade(b)?;
                 }
-                if dofs > MAX_DOFS {
+                if dofs > max_dofs {
                     return err(
                         if r.blade.is_some() {
                             "blade.elements"
                         } else {
                             "blades"
                         },
-                        format!(
-                            "the model would have {dofs} structural DOFs; the dense eigensolver path supports at most {MAX_DOFS} (fewer blades or elements per blade)"
-                        ),
+                        if max_dofs == MAX_DOFS {
+                            format!(
+                                "the model would have {dofs} structural DOFs; the dense eigensolver path supports at most {MAX_DOFS} (fewer blades or elements per blade, or `solver.eigensolver = \"krylov-schur\"` for up to {MAX_DOFS_KRYLOV})"
+                            )
+                        } else {
+                            format!(
+                                "the model would have {dofs} structural DOFs; the Krylov–Schur path supports at most {MAX_DOFS_KRYLOV}"
+                            )
+                        },
                     );
                 }
                 validate_loads(&r.loads, r.blade.as_ref(), speed)?;

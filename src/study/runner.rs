@@ -437,6 +437,12 @@ pub fn options_for(study: &StudySpec, base: &AnalysisOptions) -> AnalysisOptions
     if let Some(x) = s.mbc {
         o.mbc = x;
     }
+    if let Some(x) = s.eigensolver {
+        o.solver = x;
+    }
+    if let Some(x) = s.rotation_deflation {
+        o.rotation_deflation = x;
+    }
     if let Some(x) = s.qz_check_max_size {
         o.qz_max_size = x;
     }
