@@ -109,8 +109,9 @@ pub struct OperatingPoint {
 ///
 /// Singularity (a body neither constrained nor elastically connected, redundant
 /// joints) is detected through the quality of the solution: a structurally
-/// singular matrix, non-finite values, or a residual above 1e-6 of the right-hand
-/// side all give [`OperatingPointError::Singular`].
+/// singular matrix, non-finite values, or a normwise backward error above 1e-9 (after
+/// up to three steps of iterative refinement) all give
+/// [`OperatingPointError::Singular`].
 fn solve_sparse(
     k: &Triplets,
     cq: &Triplets,
@@ -171,8 +172,22 @@ fn solve_sparse(
         d = d2;
         rn = rn2;
     }
-    if !rn.is_finite() || rn > 1e-6 * (bn + 1e-300) && bn > 0.0 {
-        return Err(singular(format!("residual {rn:.2e}")));
+    // Normwise backward error η = ‖b − Ax‖ / (‖A‖‖x‖ + ‖b‖): a backward-stable solve
+    // of a well-posed system gives η ≈ ε even when the system is ill-conditioned
+    // (mm-long elements: ‖A‖‖x‖ ≫ ‖b‖), a singular one gives a large η or a
+    // non-finite x.
+    let a_norm = {
+        let mut rows = vec![0.0; n + m];
+        for &(i, _, v) in &a.entries {
+            rows[i] += v.abs();
+        }
+        rows.into_iter().fold(0.0, f64::max)
+    };
+    let eta = rn / (a_norm * norm_inf(&x) + bn).max(f64::MIN_POSITIVE);
+    if !rn.is_finite() || !eta.is_finite() || eta > 1e-9 && bn > 0.0 {
+        return Err(singular(format!(
+            "residual {rn:.2e}, backward error {eta:.2e}"
+        )));
     }
     let g = x.split_off(n);
     Ok((x, g))
