@@ -957,7 +957,20 @@ fn peer_targets(p: &Peers, out: &mut Vec<String>) {
                 format::real(r, 3),
                 format::real(100.0 * (1.0 - r / TARGET_ARPACK), 2)
             ),
-            None => "; ARPACK has no time at that pencil".into(),
+            None => match last.arpack_superlu_at_least {
+                // a timed-out run bounds the ratio from below
+                Some(t) if t / last.ours_krylov_schur >= TARGET_ARPACK => format!(
+                    "; at that pencil ARPACK did not finish within {} s, so ARPACK/ours ≥ {} (met there)",
+                    format::real(t, 3),
+                    format::real(t / last.ours_krylov_schur, 3)
+                ),
+                Some(t) => format!(
+                    "; at that pencil ARPACK did not finish within {} s (ARPACK/ours ≥ {}, not enough to decide)",
+                    format::real(t, 3),
+                    format::real(t / last.ours_krylov_schur, 3)
+                ),
+                None => "; ARPACK has no time at that pencil".into(),
+            },
         };
         out.push(format!(
             "At least {}× faster than ARPACK + SuperLU at ≈ {} unknowns (ARPACK/ours ≥ {}): {size}{there}. Over all pencils: {}.",
