@@ -1016,7 +1016,7 @@ mod tests {
                 .iter()
                 .map(|c| c.elements_per_blade)
                 .collect::<Vec<_>>(),
-            [10, 30, 100, 300, 1000]
+            [10, 30, 100, 300, 1000, 3000]
         );
         assert!(s.cases.iter().filter(|c| c.dense.is_some()).count() >= 2);
         assert!(s.krylov_total_fit.is_some());
@@ -1025,8 +1025,8 @@ mod tests {
         assert!(p.pencils.iter().any(|c| c.scipy_eig_lapack.is_none()));
         let ctx = context(Some(&b));
         assert!(ctx.missing.is_empty());
-        assert_eq!(ctx.scaling.as_ref().unwrap().rows.len(), 5);
-        assert_eq!(ctx.scaling.as_ref().unwrap().rows[4].dense_total, DASH);
+        assert_eq!(ctx.scaling.as_ref().unwrap().rows.len(), 6);
+        assert_eq!(ctx.scaling.as_ref().unwrap().rows[5].dense_total, DASH);
         assert_eq!(ctx.targets.len(), 4);
         // the order of the largest pencil as the file has it
         assert!(
