@@ -7,9 +7,9 @@
 //! φᵀKφ, vanishes to round-off relative to the individual terms (≈ 2e6 N·m/rad), and
 //! the free-rotation pair is at the noise level, while the paper's split gives
 //! ±0.0072i; (2) a hub torque that balances the follower loads' driving torque
-//! (3 × 1.405e6 N·m) makes the freed rotor a relative equilibrium; (3) a speed-
-//! dependent hub torque Q(Ω) gives the pole (dQ/dΩ)/J. Source: verified-facts, "What
-//! the free rotation mode physically is".
+//! (3 × 1.405e6 N·m) makes the freed rotor a relative equilibrium. The speed-dependent
+//! torque Q(Ω) and the |λ| ≤ 1e-6 criteria are in `consistent_zero_free_rotation.rs`.
+//! Source: verified-facts, "What the free rotation mode physically is".
 
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::rotor::RootFreedom;
@@ -77,28 +77,4 @@ fn balancing_hub_torque_makes_the_follower_case_an_equilibrium() {
     );
 }
 
-#[test]
-fn speed_dependent_torque_gives_the_pole_dq_domega_over_j() {
-    for slope in [-2.0e4, -5.0e3, 3.0e3] {
-        let mut m = paper_flexible_rotor(RootFreedom::XAxis, PI, PaperLoads::None.blade_loads(1.0))
-            .unwrap();
-        m.hub_torque.slope = slope;
-        let mut o = consistent();
-        o.free_rotation_only = true;
-        let a = analyze(&m, &Include::ALL_PAPER, &o).unwrap();
-        let j = hub_stiffness(&m, &a).inertia;
-        let pole = a
-            .free_rotation
-            .iter()
-            .copied()
-            .max_by(|x, y| x.norm().total_cmp(&y.norm()))
-            .unwrap();
-        let expect = slope / j;
-        // measured agreement 1e-5 … 7e-4 relative: the residual defective-zero noise
-        // (≈ √(ε‖A‖)) of the angle eigenvalue shifts the pole by the same amount
-        assert!(
-            (pole.re - expect).abs() < 1e-3 * expect.abs() && pole.im.abs() < 1e-6,
-            "slope {slope}: {pole} vs {expect}"
-        );
-    }
-}
+// The Q(Ω) pole against its closed forms: `tests/consistent_zero_free_rotation.rs`.

@@ -12,7 +12,7 @@
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::rotor::RootFreedom;
 use rotorfrm::model::samples::{paper_flexible_rotor, PaperLoads};
-use rotorfrm::study::open_question::speed_mode;
+use rotorfrm::study::open_question::{speed_mode, speed_pole};
 use rotorfrm::study::runner::{analyze, balance_hub_torque, hub_stiffness, AnalysisOptions};
 use std::f64::consts::PI;
 
@@ -105,13 +105,7 @@ fn speed_dependent_torque_pole_matches_closed_form_to_1e_6() {
                 let a = analyze(&m, &Include::ALL_PAPER, &o).unwrap();
                 let j = hub_stiffness(&m, &a).inertia;
                 let sm = speed_mode(&m, &o).unwrap();
-                println!("   speed mode {sm:?}, slope/J = {:.8e}", slope / j);
-                let pole = a
-                    .free_rotation
-                    .iter()
-                    .copied()
-                    .max_by(|x, y| x.norm().total_cmp(&y.norm()))
-                    .unwrap();
+                let pole = speed_pole(&a);
                 let expect = slope / j;
                 let rel = (pole.re - expect).abs() / expect.abs();
                 let rel_qs = (pole.re - sm.pole).abs() / sm.pole.abs();

@@ -570,6 +570,26 @@ mod tests {
         assert!((fb - r * Vector3::new(s.ea * 1e-4, 0.0, 0.0)).norm() < 1e-3 * fb.norm());
     }
 
+    /// Column `col` of the tangent of the internal force by central differences with
+    /// step `h` (translations [m], local rotation increments [rad]).
+    fn fd_column(
+        e: &BeamElement,
+        (xa, ra, xb, rb): (&Vector3<f64>, &Matrix3<f64>, &Vector3<f64>, &Matrix3<f64>),
+        col: usize,
+        h: f64,
+    ) -> V12 {
+        let f = |sg: f64| {
+            let mut d = [0.0; 12];
+            d[col] = sg * h;
+            let xa2 = xa + Vector3::new(d[0], d[1], d[2]);
+            let ra2 = ra * exp_so3(&Vector3::new(d[3], d[4], d[5]));
+            let xb2 = xb + Vector3::new(d[6], d[7], d[8]);
+            let rb2 = rb * exp_so3(&Vector3::new(d[9], d[10], d[11]));
+            e.internal_force(&xa2, &ra2, &xb2, &rb2)
+        };
+        (f(1.0) - f(-1.0)) / (2.0 * h)
+    }
+
     #[test]
     fn paper_tangent_matches_fd_of_internal_force_for_unloaded_element() {
         // At the unstressed state the shear/moment-rotation terms vanish, so the
@@ -587,19 +607,9 @@ mod tests {
         let xa = Vector3::zeros();
         let xb = r * Vector3::new(0.6, 0.0, 0.0);
         let t = e.tangent(&xa, &r, &xb, &r, KgLength::Reference);
-        let h = 1e-7;
-        let fpert = |col: usize, sgn: f64| {
-            let mut d = [0.0; 12];
-            d[col] = sgn * h;
-            let xa2 = xa + Vector3::new(d[0], d[1], d[2]);
-            let ra2 = r * exp_so3(&Vector3::new(d[3], d[4], d[5]));
-            let xb2 = xb + Vector3::new(d[6], d[7], d[8]);
-            let rb2 = r * exp_so3(&Vector3::new(d[9], d[10], d[11]));
-            e.internal_force(&xa2, &ra2, &xb2, &rb2)
-        };
         let scale = t.km.norm();
         for col in 0..12 {
-            let fd = (fpert(col, 1.0) - fpert(col, -1.0)) / (2.0 * h);
+            let fd = fd_column(&e, (&xa, &r, &xb, &r), col, 1e-7);
             let err = (fd - t.km.column(col)).norm();
             assert!(err < 1e-6 * scale, "col {col}: {err}");
         }
@@ -628,17 +638,7 @@ mod tests {
         let k = e.consistent_tangent(&xa, &ra, &xb, &rb);
         let scale = k.norm();
         for col in 0..12 {
-            let h = 1e-6;
-            let f = |sg: f64| {
-                let mut d = [0.0; 12];
-                d[col] = sg * h;
-                let xa2 = xa + Vector3::new(d[0], d[1], d[2]);
-                let ra2 = ra * exp_so3(&Vector3::new(d[3], d[4], d[5]));
-                let xb2 = xb + Vector3::new(d[6], d[7], d[8]);
-                let rb2 = rb * exp_so3(&Vector3::new(d[9], d[10], d[11]));
-                e.internal_force(&xa2, &ra2, &xb2, &rb2)
-            };
-            let fd = (f(1.0) - f(-1.0)) / (2.0 * h);
+            let fd = fd_column(&e, (&xa, &ra, &xb, &rb), col, 1e-6);
             let err = (fd - k.column(col)).norm();
             assert!(err < 1e-7 * scale, "col {col}: {:.3e}", err / scale);
         }

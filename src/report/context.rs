@@ -176,7 +176,10 @@ pub fn open_question(
             slope: format::real(p.slope, 4),
             pole: format::real(p.pole, 7),
             closed_form: format::real(p.closed_form, 7),
-            deviation: format::real(p.relative_deviation, 2),
+            deviation: p
+                .relative_deviation
+                .map(|d| format::real(d, 2))
+                .unwrap_or_else(|| "—".into()),
             quasi_static: format::real(p.quasi_static, 7),
             quasi_static_deviation: format::real(p.quasi_static_deviation, 2),
             inertia_growth: format::real(p.inertia_growth, 2),

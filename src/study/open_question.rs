@@ -7,8 +7,8 @@
 use super::description::StudySpec;
 use super::results::CaseResult;
 use super::runner::{
-    analyze, driving_torque, hub_stiffness, rigid_rotation_mode, run_case, AnalysisError,
-    AnalysisOptions,
+    analyze, balance_hub_torque, driving_torque, hub_stiffness, rigid_rotation_mode, run_case,
+    AnalysisError, AnalysisOptions,
 };
 use crate::linearize::linearize;
 use crate::linearize::{Formulation, Include};
@@ -30,9 +30,10 @@ pub struct TorquePole {
     /// Computed pole [1/s] (real part; imaginary part below).
     pub pole: f64,
     pub pole_imag: f64,
-    /// (dQ/dΩ)/J with J = φᵀMφ [1/s].
+    /// (dQ/dΩ)/J with J = φᵀMφ [1/s] (the hub torque law's slope only).
     pub closed_form: f64,
-    pub relative_deviation: f64,
+    /// Relative deviation from `closed_form`; `None` where that is zero (no slope).
+    pub relative_deviation: Option<f64>,
     /// (dQ/dΩ)/(dH/dΩ) along the family of relative equilibria ([`speed_mode`]) [1/s].
     pub quasi_static: f64,
     pub quasi_static_deviation: f64,
@@ -108,6 +109,16 @@ pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, An
     })
 }
 
+/// The speed-mode eigenvalue of a free-about-X analysis: the free rotation value of
+/// largest magnitude (its partner is the rotor angle's zero) [1/s].
+pub fn speed_pole(a: &crate::study::runner::Analysis) -> faer::c64 {
+    a.free_rotation
+        .iter()
+        .copied()
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .unwrap_or_default()
+}
+
 /// The consistent reruns of the all-four rows of the flexible-rotor tables.
 pub fn consistent_rows(
     studies: &[(String, StudySpec)],
@@ -137,10 +148,14 @@ pub fn consistent_rows(
 
 /// Q(Ω) poles for a few slopes on the unloaded and the axially loaded rotor at π rad/s.
 pub fn torque_poles() -> Result<Vec<TorquePole>, AnalysisError> {
-    let jobs: Vec<(PaperLoads, f64)> = [PaperLoads::None, PaperLoads::ConstantDirection]
+    // the two loads whose torque about X does not depend on the speed, with three
+    // slopes; and the balanced follower loads without a torque law, whose torque
+    // grows with speed through the deformation
+    let mut jobs: Vec<(PaperLoads, f64)> = [PaperLoads::None, PaperLoads::ConstantDirection]
         .into_iter()
         .flat_map(|l| [-2.0e4, -5.0e3, 3.0e3].map(|s| (l, s)))
         .collect();
+    jobs.push((PaperLoads::Follower, 0.0));
     jobs.par_iter()
         .map(|&(loads, slope)| torque_pole(loads, slope))
         .collect()
@@ -151,6 +166,10 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisErro
     let speed = std::f64::consts::PI;
     let mut m = paper_flexible_rotor(RootFreedom::XAxis, speed, loads.blade_loads(1.0))?;
     m.hub_torque.slope = slope;
+    if loads == PaperLoads::Follower {
+        let (balanced, _, _) = balance_hub_torque(&m, &AnalysisOptions::default())?;
+        m = balanced;
+    }
     let mut o = AnalysisOptions {
         eigen_stall_limit_s: f64::INFINITY,
         ..AnalysisOptions::default()
@@ -159,12 +178,7 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisErro
     o.free_rotation_only = true;
     let a = analyze(&m, &Include::ALL_PAPER, &o)?;
     let j = hub_stiffness(&m, &a).inertia;
-    let pole = a
-        .free_rotation
-        .iter()
-        .copied()
-        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
-        .unwrap_or_default();
+    let pole = speed_pole(&a);
     let cf = slope / j;
     let sm = speed_mode(&m, &o)?;
     Ok(TorquePole {
@@ -172,13 +186,13 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisErro
         speed,
         loads: match loads {
             PaperLoads::None => "none".into(),
-            PaperLoads::Follower => "follower".into(),
+            PaperLoads::Follower => "follower, balanced".into(),
             PaperLoads::ConstantDirection => "constant-direction".into(),
         },
         pole: pole.re,
         pole_imag: pole.im,
         closed_form: cf,
-        relative_deviation: (pole.re - cf).abs() / cf.abs(),
+        relative_deviation: (cf != 0.0).then(|| (pole.re - cf).abs() / cf.abs()),
         quasi_static: sm.pole,
         quasi_static_deviation: (pole.re - sm.pole).abs() / sm.pole.abs(),
         inertia_growth: speed * sm.inertia_slope / sm.inertia,
