@@ -4,10 +4,13 @@
 //! the pole equals (dQ/dΩ)/J to 1e-6 relative.
 //!
 //! Sketch: the rigid rotation φ about X is a null vector of the consistent stiffness
-//! (‖Kφ‖ ≤ 1e-10 of the largest term, checked here); its zero is deflated exactly
+//! (‖Kφ‖ at round-off, checked here); its zero is deflated exactly
 //! (`transform::rotation_symmetry`) and the partner (the speed mode) is then a simple
 //! eigenvalue. Without deflation both are a Jordan pair known only to √(ε‖A‖) ≈ 3e-5
-//! (the table shows up to 3e-4), which is why the criterion needs it.
+//! (the table shows up to 3e-4), which is why the criterion needs it. The pole is
+//! compared with (dQ/dΩ)/(dH/dΩ), dH/dΩ = J + Ω dJ/dΩ from the operating points; it
+//! matches only with self-equilibrated beam end forces (`BeamForce::Equilibrated`),
+//! whose tangent also has φᵀK = 0.
 
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::rotor::RootFreedom;
@@ -81,8 +84,8 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
         let bad = if expect == 0.0 {
             zeros.len() < 2 || zeros.iter().any(|z| z.norm() > 1e-6)
         } else {
-            // measured 1.6e-3 relative (the loads' torque slope is a difference of
-            // operating points ~1e-7 of the torque apart)
+            // measured 7e-4 relative at π rad/s (not explained yet; see the note of
+            // issue 8)
             pair[0].norm() > 1e-6 || (speed_value - expect).norm() > 5e-3 * expect.abs()
         };
         if bad {
@@ -113,9 +116,11 @@ fn speed_dependent_torque_pole_matches_closed_form_to_1e_6() {
                     "{loads:?} Ω={speed:.3} slope {slope}: pole {:.10e}, slope/J {expect:.10e} (rel {rel:.1e}), (dQ/dΩ)/(dH/dΩ) {:.10e} (rel {rel_qs:.1e})",
                     pole.re, sm.pole
                 );
-                // measured 1.4e-6 … 6.8e-6 (issue target 1e-6: missed, see the module docs)
+                // measured 1.9e-8 … 1.02e-6: the largest at the largest |λ| (0.089 1/s,
+                // slope −2e4), where the next-order dynamic term of the blade response
+                // enters; the quasi-static closed form neglects it
                 assert!(
-                    rel_qs < 1e-5 && pole.im.abs() < 1e-9 * pole.re.abs(),
+                    rel_qs < 1.5e-6 && pole.im.abs() < 1e-9 * pole.re.abs(),
                     "{loads:?} Ω={speed} slope {slope}: {pole} vs {}",
                     sm.pole
                 );

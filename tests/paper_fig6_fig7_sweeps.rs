@@ -8,7 +8,8 @@
 //! Source: paper Sec. 3.3 "Parameter Sweeping Analysis"; verified-facts.
 
 mod common;
-use rotorfrm::study::runner::AnalysisOptions;
+use rotorfrm::study::open_question::speed_mode;
+use rotorfrm::study::runner::{balance_hub_torque, AnalysisOptions};
 use rotorfrm::study::sweep::{lambda_squared, run_sweep, SweepSpec, SweepVariant};
 
 fn spec(file: &str) -> SweepSpec {
@@ -55,8 +56,9 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         "{}",
         g[at290].sqrt()
     );
-    // the consistent, balanced curve: one zero (the deflated rotor angle) and the small
-    // physical speed-mode pole (measured at most 1.6e-4 1/s) at every speed
+    // the consistent, balanced curve: one zero (the deflated rotor angle) at every
+    // speed, and the physical speed-mode pole (dQ_loads/dΩ)/(dH/dΩ), checked against
+    // that closed form at three speeds
     let consistent = r
         .iter()
         .find(|x| x.variant == SweepVariant::Consistent)
@@ -64,9 +66,29 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
     assert!(consistent.crossing.is_none());
     for (v, p) in consistent.values.iter().zip(&consistent.eigenvalues) {
         let m: Vec<f64> = p.iter().map(|z| z.0[0].hypot(z.0[1])).collect();
+        assert!(m[0].min(m[1]) <= 1e-9, "{v} rpm: {p:?}");
+    }
+    let o = SweepVariant::Consistent.options(&AnalysisOptions::default());
+    for rpm in [150.0, 300.0, 600.0] {
+        let i = consistent
+            .values
+            .iter()
+            .position(|v| (*v - rpm).abs() < 1e-9)
+            .unwrap();
+        let p = &consistent.eigenvalues[i];
+        let pole = if p[0].0[0].abs() > p[1].0[0].abs() {
+            p[0].0[0]
+        } else {
+            p[1].0[0]
+        };
+        let (balanced, _, _) = balance_hub_torque(&s.model_at(rpm).unwrap(), &o).unwrap();
+        let sm = speed_mode(&balanced, &o).unwrap();
+        println!("{rpm} rpm: pole {pole:.6e}, closed form {:.6e}", sm.pole);
+        // measured 7e-4 … 2.0e-3 relative (the loaded speed mode; see issue 8's note)
         assert!(
-            m[0].min(m[1]) <= 1e-9 && m[0].max(m[1]) <= 1e-3,
-            "{v} rpm: {p:?}"
+            (pole - sm.pole).abs() < 1e-2 * sm.pole.abs(),
+            "{rpm} rpm: {pole} vs {}",
+            sm.pole
         );
     }
 }

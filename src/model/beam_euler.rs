@@ -218,6 +218,23 @@ fn symmetrize_upper(k: &mut M12) {
     }
 }
 
+/// Which local end forces the corotational element produces from its local
+/// deformation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BeamForce {
+    /// The paper's simplified corotational force `f = R◇ K_m d_local`: the shear
+    /// forces of `K_m` balance the end moments over the unstretched length L₀, so the
+    /// element's end forces leave a moment `V·(l − L₀)` in the current configuration.
+    #[default]
+    Paper,
+    /// The same axial force, torsion and end moments, with the shear forces from
+    /// moment equilibrium over the current chord l (`V = −(M_A + M_B)/l`): the end
+    /// forces are self-equilibrated in the current configuration, so rigid rotations
+    /// of the deformed element are an exact symmetry of both its force (column) and
+    /// its work (row): `Kφ = 0` and `φᵀK = 0`. Used by the consistent formulation.
+    Equilibrated,
+}
+
 /// A two-node beam element between bodies `a` and `b` (both beam nodes).
 #[derive(Clone, Debug)]
 pub struct BeamElement {
@@ -230,6 +247,8 @@ pub struct BeamElement {
     pub offset_a: Matrix3<f64>,
     /// Element frame in node b's local frame (`S_B`).
     pub offset_b: Matrix3<f64>,
+    /// The end-force model.
+    pub force: BeamForce,
 }
 
 /// The corotated frame and the local deformation of an element (scalar `T`: `f64`,
@@ -316,7 +335,17 @@ impl BeamElement {
         rb: &Matrix3<T>,
     ) -> SVector<T, 12> {
         let c = self.corotation(xa, ra, xb, rb);
-        let fl = local_material_stiffness(&self.section, self.length).map(T::cst) * c.d_local;
+        let mut fl = local_material_stiffness(&self.section, self.length).map(T::cst) * c.d_local;
+        if self.force == BeamForce::Equilibrated {
+            // local order [F_A, M_A, F_B, M_B]; x–y plane: F_yB l + M_zA + M_zB = 0,
+            // x–z plane: −F_zB l + M_yA + M_yB = 0
+            let vy = -(fl[5] + fl[11]) / c.chord;
+            let vz = (fl[4] + fl[10]) / c.chord;
+            fl[7] = vy;
+            fl[1] = -vy;
+            fl[8] = vz;
+            fl[2] = -vz;
+        }
         Self::r_diamond(&c.frame, ra, rb) * fl
     }
 
@@ -553,6 +582,7 @@ mod tests {
             length: 0.6,
             offset_a: Matrix3::identity(),
             offset_b: Matrix3::identity(),
+            force: BeamForce::Paper,
         };
         let r = exp_so3(&Vector3::new(0.4, -0.7, 1.1));
         let xa = Vector3::new(1.0, 2.0, 3.0);
@@ -602,6 +632,7 @@ mod tests {
             length: 0.6,
             offset_a: Matrix3::identity(),
             offset_b: Matrix3::identity(),
+            force: BeamForce::Paper,
         };
         let r = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
         let xa = Vector3::zeros();
@@ -630,6 +661,7 @@ mod tests {
             length: 0.6,
             offset_a: exp_so3(&Vector3::new(0.0, 0.0, 0.1)),
             offset_b: exp_so3(&Vector3::new(0.0, 0.0, 0.1)),
+            force: BeamForce::Paper,
         };
         let ra = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
         let rb = exp_so3(&Vector3::new(0.25, 0.05, -0.32));
@@ -650,6 +682,44 @@ mod tests {
             (k0 - t.km).norm() <= 1e-12 * t.km.norm(),
             "{:.3e}",
             (k0 - t.km).norm() / t.km.norm()
+        );
+    }
+
+    /// Net force and moment (about the origin, inertial) of the element's end forces
+    /// in a stretched, bent configuration: zero to round-off for the equilibrated
+    /// forces; the paper's leave the moment V·(l − L₀).
+    #[test]
+    fn equilibrated_end_forces_have_no_net_force_or_moment() {
+        let mut e = BeamElement {
+            a: 0,
+            b: 1,
+            section: blade_section(),
+            length: 0.6,
+            offset_a: Matrix3::identity(),
+            offset_b: Matrix3::identity(),
+            force: BeamForce::Equilibrated,
+        };
+        let ra = exp_so3(&Vector3::new(0.1, -0.2, 0.3));
+        let rb = exp_so3(&Vector3::new(0.12, -0.15, 0.33));
+        let xa = Vector3::new(0.3, 0.1, -0.2);
+        let xb = xa + ra * Vector3::new(0.6006, 0.004, -0.003);
+        let net = |e: &BeamElement| {
+            let f = e.internal_force(&xa, &ra, &xb, &rb);
+            let v = |i: usize| Vector3::new(f[i], f[i + 1], f[i + 2]);
+            let force = v(0) + v(6);
+            let moment = xa.cross(&v(0)) + xb.cross(&v(6)) + ra * v(3) + rb * v(9);
+            (force.norm(), moment.norm(), f.norm())
+        };
+        let (fe, me, scale) = net(&e);
+        assert!(
+            fe < 1e-12 * scale && me < 1e-12 * scale,
+            "{fe:e} {me:e} of {scale:e}"
+        );
+        e.force = BeamForce::Paper;
+        let (_, mp, scale) = net(&e);
+        assert!(
+            mp > 1e-6 * scale,
+            "the paper's forces leave a moment: {mp:e}"
         );
     }
 }

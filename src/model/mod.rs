@@ -65,6 +65,15 @@ pub struct HubTorque {
 }
 
 impl Model {
+    /// The same model with every beam element's end-force model set to `force`.
+    pub fn with_beam_force(&self, force: beam_euler::BeamForce) -> Model {
+        let mut m = self.clone();
+        for e in &mut m.beams {
+            e.force = force;
+        }
+        m
+    }
+
     pub fn dof_count(&self) -> usize {
         6 * self.bodies.len()
     }

@@ -270,6 +270,7 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
                     length: h,
                     offset_a: Matrix3::identity(),
                     offset_b: Matrix3::identity(),
+                    force: crate::model::beam_euler::BeamForce::Paper,
                 };
                 for (node, off) in [(e.a, e.offset_a), (e.b, e.offset_b)] {
                     let m = e.lumped_end_mass(&off);

@@ -7,8 +7,8 @@
 use super::description::StudySpec;
 use super::results::CaseResult;
 use super::runner::{
-    analyze, balance_hub_torque, driving_torque, hub_stiffness, rigid_rotation_mode, run_case,
-    AnalysisError, AnalysisOptions,
+    analyze, balance_hub_torque, driving_torque, hub_stiffness, model_for, rigid_rotation_mode,
+    run_case, AnalysisError, AnalysisOptions,
 };
 use crate::linearize::linearize;
 use crate::linearize::{Formulation, Include};
@@ -71,6 +71,7 @@ pub struct SpeedMode {
 /// h = 0.1 rad/s, Newton tolerance 1e-13 (the loads' torque changes by only
 /// ~1e-7 of itself over 2h). The operating points are solved as in the analysis (hub locked).
 pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, AnalysisError> {
+    let model = &model_for(model, opts);
     let omega = model.spin.x;
     let at = |w: f64| -> Result<(f64, f64), AnalysisError> {
         let mut m = model.clone();
@@ -166,16 +167,16 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisErro
     let speed = std::f64::consts::PI;
     let mut m = paper_flexible_rotor(RootFreedom::XAxis, speed, loads.blade_loads(1.0))?;
     m.hub_torque.slope = slope;
-    if loads == PaperLoads::Follower {
-        let (balanced, _, _) = balance_hub_torque(&m, &AnalysisOptions::default())?;
-        m = balanced;
-    }
     let mut o = AnalysisOptions {
         eigen_stall_limit_s: f64::INFINITY,
         ..AnalysisOptions::default()
     };
     o.linearize.formulation = Formulation::Consistent;
     o.free_rotation_only = true;
+    if loads == PaperLoads::Follower {
+        let (balanced, _, _) = balance_hub_torque(&m, &o)?;
+        m = balanced;
+    }
     let a = analyze(&m, &Include::ALL_PAPER, &o)?;
     let j = hub_stiffness(&m, &a).inertia;
     let pole = speed_pole(&a);

@@ -11,6 +11,7 @@ use crate::eigen::sparse::{
     free_rotation_krylov, FreeRotationParams, KrylovResult, Solver, SparseEigenError,
 };
 use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
+use crate::model::beam_euler::BeamForce;
 use crate::model::samples::rigid_body;
 use crate::model::{Model, ModelError};
 use crate::operating_point::{solve, NewtonParams, OperatingPoint, OperatingPointError};
@@ -184,12 +185,28 @@ pub fn analyze(
     opts: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
     model.validate()?;
+    let model = &model_for(model, opts);
     if opts.balance_hub_torque {
         let (balanced, op, _) = balance_hub_torque(model, opts)?;
         return analyze_at(&balanced, op, include, opts);
     }
     let op = solve(model, &opts.newton)?;
     analyze_at(model, op, include, opts)
+}
+
+/// The model as the formulation of `opts` sees it: the consistent formulation uses
+/// self-equilibrated beam end forces ([`BeamForce::Equilibrated`]) for the operating
+/// point and the linearization alike; the paper's formulation the paper's forces.
+pub fn model_for(model: &Model, opts: &AnalysisOptions) -> Model {
+    let force = match opts.linearize.formulation {
+        crate::linearize::Formulation::Paper => BeamForce::Paper,
+        crate::linearize::Formulation::Consistent => BeamForce::Equilibrated,
+    };
+    if model.beams.iter().all(|e| e.force == force) {
+        model.clone()
+    } else {
+        model.with_beam_force(force)
+    }
 }
 
 /// The driving torque the root lock carries about X at the operating point [N·m]
@@ -211,6 +228,7 @@ pub fn balance_hub_torque(
     model: &Model,
     opts: &AnalysisOptions,
 ) -> Result<(Model, OperatingPoint, f64), AnalysisError> {
+    let model = &model_for(model, opts);
     let op = solve(model, &opts.newton)?;
     let q = driving_torque(&op);
     let mut m = model.clone();
@@ -220,12 +238,14 @@ pub fn balance_hub_torque(
 }
 
 /// The pipeline from a solved operating point on (linearization → MBC → eigen).
+/// `op` must have been solved on [`model_for`]`(model, opts)`.
 pub fn analyze_at(
     model: &Model,
     op: OperatingPoint,
     include: &Include,
     opts: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
+    let model = &model_for(model, opts);
     let terms = linearize(model, &op, &opts.linearize);
     let mut so = SecondOrder {
         mass: terms.mass.clone(),

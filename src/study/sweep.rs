@@ -9,7 +9,9 @@
 
 use super::description::{include_of, ModelSpec, StudyError, Term};
 use super::results::Complex2;
-use super::runner::{analyze_at, build_model, driving_torque, AnalysisError, AnalysisOptions};
+use super::runner::{
+    analyze_at, build_model, driving_torque, model_for, AnalysisError, AnalysisOptions,
+};
 use crate::linearize::Formulation;
 use crate::model::beam_euler::KgLength;
 use crate::operating_point::solve;
@@ -155,7 +157,8 @@ impl SweepSpec {
             .collect()
     }
 
-    fn model_at(&self, x: f64) -> Result<crate::model::Model, AnalysisError> {
+    /// The model at parameter value `x`.
+    pub fn model_at(&self, x: f64) -> Result<crate::model::Model, AnalysisError> {
         let mut spec = self.model.clone();
         if let ModelSpec::Rotor(r) = &mut spec {
             match self.parameter {
@@ -188,8 +191,9 @@ impl SweepSpec {
                 let a = if o.balance_hub_torque {
                     // the balancing torque from this point's operating point; the
                     // balanced model is solved once more (its reactions change)
-                    let mut m = model.clone();
-                    m.hub_torque.torque -= driving_torque(&op);
+                    let mut m = model_for(&model, &o);
+                    let op_c = solve(&m, &o.newton)?;
+                    m.hub_torque.torque -= driving_torque(&op_c);
                     let op_b = solve(&m, &o.newton)?;
                     o.balance_hub_torque = false;
                     analyze_at(&m, op_b, &inc, &o)?
