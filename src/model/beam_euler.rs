@@ -647,8 +647,8 @@ mod tests {
         assert!(t.kg.norm() < 1e-9 * scale);
     }
 
-    /// The automatic-differentiation tangent of a stretched, bent and twisted element
-    /// against central differences of the internal force (h = 1e-6 · scale; the FD
+    /// The automatic-differentiation tangent of a stretched, bent and twisted element,
+    /// for both end-force models, against central differences of the internal force (h = 1e-6 · scale; the FD
     /// truncation error O(h²) is ≈1e-11 of ‖K‖), and at the unstressed state against
     /// `R◇ K_m R◇ᵀ` to round-off.
     #[test]
@@ -667,12 +667,19 @@ mod tests {
         let rb = exp_so3(&Vector3::new(0.25, 0.05, -0.32));
         let xa = Vector3::new(0.1, -0.2, 0.3);
         let xb = xa + ra * Vector3::new(0.603, 0.01, -0.02);
-        let k = e.consistent_tangent(&xa, &ra, &xb, &rb);
-        let scale = k.norm();
-        for col in 0..12 {
-            let fd = fd_column(&e, (&xa, &ra, &xb, &rb), col, 1e-6);
-            let err = (fd - k.column(col)).norm();
-            assert!(err < 1e-7 * scale, "col {col}: {:.3e}", err / scale);
+        for force in [BeamForce::Paper, BeamForce::Equilibrated] {
+            let e = BeamElement { force, ..e.clone() };
+            let k = e.consistent_tangent(&xa, &ra, &xb, &rb);
+            let scale = k.norm();
+            for col in 0..12 {
+                let fd = fd_column(&e, (&xa, &ra, &xb, &rb), col, 1e-6);
+                let err = (fd - k.column(col)).norm();
+                assert!(
+                    err < 1e-7 * scale,
+                    "{force:?} col {col}: {:.3e}",
+                    err / scale
+                );
+            }
         }
         // unstressed straight element: exactly the paper's K_m part
         let xb0 = xa + ra * e.offset_a * Vector3::new(0.6, 0.0, 0.0);
