@@ -185,3 +185,36 @@ fn paper_beam_tangent_is_exact_on_the_rigid_rotation_of_a_spinning_rotor() {
     );
     assert!(a.abs() > 1e3, "the rigid rotation is loaded: {a}");
 }
+
+/// The consistent formulation's beam stiffness K_m + K_g(current) + K_sm is the exact
+/// tangent of the assembled self-equilibrated beam forces (follower loads, ω = π):
+/// against central differences of the full nonlinear residual's beam part, 1e-6.
+#[test]
+fn consistent_beam_tangent_of_the_assembled_rotor() {
+    use rotorfrm::linearize::Formulation;
+    use rotorfrm::model::beam_euler::BeamForce;
+    let m = build_rotor(&RotorParams {
+        blade: Some(paper_blade(3)),
+        root: RootFreedom::XAxis,
+        speed: std::f64::consts::PI,
+        loads: PaperLoads::Follower.blade_loads(1.0),
+        ..RotorParams::default()
+    })
+    .unwrap()
+    .with_beam_force(BeamForce::Equilibrated);
+    let op = solve(&m, &NewtonParams::default()).unwrap();
+    let opts = LinearizeOptions {
+        formulation: Formulation::Consistent,
+        ..LinearizeOptions::default()
+    };
+    let t = linearize(&m, &op, &opts);
+    let mut kb = t.km.clone();
+    kb.add_scaled(&t.kg, 1.0);
+    kb.add_scaled(&t.ksm, 1.0);
+    check(
+        "K_m + K_g + K_sm",
+        &kb.to_dense(),
+        &derivative(&m, &op, &opts, Part::Beam, Wrt::Position, 1e-7),
+        1e-6,
+    );
+}
