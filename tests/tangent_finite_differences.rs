@@ -87,8 +87,14 @@ fn inertial_and_constraint_tangents_of_a_generic_rigid_rotor() {
     );
 }
 
-#[test]
-fn tangents_of_the_flexible_rotor_with_follower_loads() {
+/// The paper's flexible rotor (3 elements per blade) with follower loads at ω = π,
+/// its beams using `force`, at its Newton equilibrium.
+fn follower_rotor(
+    force: rotorfrm::model::beam_euler::BeamForce,
+) -> (
+    rotorfrm::model::Model,
+    rotorfrm::operating_point::OperatingPoint,
+) {
     let m = build_rotor(&RotorParams {
         blade: Some(paper_blade(3)),
         root: RootFreedom::XAxis,
@@ -96,8 +102,15 @@ fn tangents_of_the_flexible_rotor_with_follower_loads() {
         loads: PaperLoads::Follower.blade_loads(1.0),
         ..RotorParams::default()
     })
-    .unwrap();
+    .unwrap()
+    .with_beam_force(force);
     let op = solve(&m, &NewtonParams::default()).unwrap();
+    (m, op)
+}
+
+#[test]
+fn tangents_of_the_flexible_rotor_with_follower_loads() {
+    let (m, op) = follower_rotor(rotorfrm::model::beam_euler::BeamForce::Paper);
     let opts = LinearizeOptions::default();
     let t = linearize(&m, &op, &opts);
     check(
@@ -193,16 +206,7 @@ fn paper_beam_tangent_is_exact_on_the_rigid_rotation_of_a_spinning_rotor() {
 fn consistent_beam_tangent_of_the_assembled_rotor() {
     use rotorfrm::linearize::Formulation;
     use rotorfrm::model::beam_euler::BeamForce;
-    let m = build_rotor(&RotorParams {
-        blade: Some(paper_blade(3)),
-        root: RootFreedom::XAxis,
-        speed: std::f64::consts::PI,
-        loads: PaperLoads::Follower.blade_loads(1.0),
-        ..RotorParams::default()
-    })
-    .unwrap()
-    .with_beam_force(BeamForce::Equilibrated);
-    let op = solve(&m, &NewtonParams::default()).unwrap();
+    let (m, op) = follower_rotor(BeamForce::Equilibrated);
     let opts = LinearizeOptions {
         formulation: Formulation::Consistent,
         ..LinearizeOptions::default()

@@ -329,8 +329,6 @@ pub fn deflated_with(
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
     for (lam, w) in states {
-        let lam = &lam;
-        let lam = *lam;
         // z = N y (position part of the state vector)
         let mut z = vec![c64::new(0.0, 0.0); n];
         for i in 0..n {

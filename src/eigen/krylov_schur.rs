@@ -387,7 +387,7 @@ where
 
 /// `y = A x` for a real sparse `A`.
 fn spmv<T: Field>(a: SparseColMatRef<'_, usize, f64>, x: &[T], y: &mut [T]) {
-    let zero = T::from_re(0.0);
+    let zero = T::from_f64(0.0);
     y.fill(zero);
     for (j, &xj) in x.iter().enumerate().take(a.ncols()) {
         if xj == zero {
@@ -815,19 +815,10 @@ fn real_basis(q: &Mat<C>, nl: usize, p: usize) -> Mat<C> {
 
 /// Scalar of the Krylov basis: `f64` for a real shift (the operator is then
 /// real and so is the basis), `Complex64` otherwise.
-trait Field:
-    faer::traits::ComplexField
-    + Copy
-    + std::ops::Add<Output = Self>
-    + std::ops::Sub<Output = Self>
-    + std::ops::Mul<Output = Self>
-    + std::ops::AddAssign
-    + 'static
-{
+trait Field: crate::sparse_lu::Scalar {
     const REAL: bool;
     fn from_c(z: C) -> Self;
     fn to_c(self) -> C;
-    fn from_re(x: f64) -> Self;
     fn scale(self, s: f64) -> Self;
     fn abs2(self) -> f64;
     fn finite(self) -> bool;
@@ -844,9 +835,6 @@ impl Field for f64 {
     }
     fn to_c(self) -> C {
         C::new(self, 0.0)
-    }
-    fn from_re(x: f64) -> Self {
-        x
     }
     fn scale(self, s: f64) -> Self {
         self * s
@@ -885,9 +873,6 @@ impl Field for C {
     }
     fn to_c(self) -> C {
         self
-    }
-    fn from_re(x: f64) -> Self {
-        C::new(x, 0.0)
     }
     fn scale(self, s: f64) -> Self {
         self * s
@@ -973,7 +958,7 @@ impl<T: Field> Krylov<'_, T> {
         let n = self.n;
         let norm0 = norm2_t(&self.w);
         for i in 0..j {
-            self.coef[(i, 0)] = T::from_re(0.0);
+            self.coef[(i, 0)] = T::from_f64(0.0);
         }
         if j == 0 {
             return (norm0, norm0, true);
@@ -989,7 +974,7 @@ impl<T: Field> Krylov<'_, T> {
                 Accum::Replace,
                 vj.adjoint(),
                 MatRef::from_column_major_slice(&self.w, n, 1),
-                T::from_re(1.0),
+                T::from_f64(1.0),
                 par,
             );
             matmul(
@@ -997,7 +982,7 @@ impl<T: Field> Krylov<'_, T> {
                 Accum::Add,
                 vj,
                 self.gs.as_ref().subrows(0, j),
-                T::from_re(-1.0),
+                T::from_f64(-1.0),
                 par,
             );
             for i in 0..j {
@@ -1022,7 +1007,7 @@ impl<T: Field> Krylov<'_, T> {
     }
 
     fn zero_col(&mut self, j: usize) {
-        self.v.col_as_slice_mut(j).fill(T::from_re(0.0));
+        self.v.col_as_slice_mut(j).fill(T::from_f64(0.0));
     }
 
     /// Puts a fresh unit vector `OP r` (r pseudo-random), orthogonal to
@@ -1031,7 +1016,7 @@ impl<T: Field> Krylov<'_, T> {
     fn fresh_vector(&mut self, j: usize) -> Result<bool, KrylovSchurError> {
         for _ in 0..3 {
             for ri in self.r.iter_mut() {
-                *ri = T::from_re(self.rng.next_signed());
+                *ri = T::from_f64(self.rng.next_signed());
             }
             T::op_apply(&mut self.op, &self.r, &mut self.w);
             self.opapps += 1;
@@ -1066,11 +1051,11 @@ impl<T: Field> Krylov<'_, T> {
             }
             let floor = 100.0 * f64::EPSILON * ((j + 1) as f64).sqrt();
             if ok && n0 > 0.0 && beta > floor * n0 {
-                self.h[(j + 1, j)] = T::from_re(beta);
+                self.h[(j + 1, j)] = T::from_f64(beta);
                 self.set_col_scaled(j + 1, 1.0 / beta);
             } else {
                 // invariant subspace: continue with a fresh direction
-                self.h[(j + 1, j)] = T::from_re(0.0);
+                self.h[(j + 1, j)] = T::from_f64(0.0);
                 if j + 1 < self.m {
                     if !self.fresh_vector(j + 1)? {
                         self.zero_col(j + 1);
@@ -1135,7 +1120,7 @@ impl<T: Field> Krylov<'_, T> {
                     Accum::Replace,
                     self.v.as_ref().get(r0..r0 + nr, 0..mm),
                     z,
-                    T::from_re(1.0),
+                    T::from_f64(1.0),
                     Par::Seq,
                 );
                 self.v
@@ -1187,7 +1172,7 @@ impl<T: Field> Krylov<'_, T> {
         self.truncate_basis(zt.as_ref(), mm, p);
         for j in 0..self.m {
             for i in 0..=self.m {
-                self.h[(i, j)] = T::from_re(0.0);
+                self.h[(i, j)] = T::from_f64(0.0);
             }
         }
         for j in 0..p {
@@ -1497,7 +1482,7 @@ fn solve_with<'a, T: Field>(
 ) -> Result<KrylovSchurResult, KrylovSchurError> {
     let n = a.nrows();
     let sigma = params.shift;
-    let zero = T::from_re(0.0);
+    let zero = T::from_f64(0.0);
     let mut ks = Krylov::<T> {
         a,
         e,
@@ -1526,7 +1511,7 @@ fn solve_with<'a, T: Field>(
     // start vector v₀ = OP r / ‖OP r‖ (purges ker E); the same solve gives a
     // one-sided estimate of cond₁(A − σE)
     for ri in ks.r.iter_mut() {
-        *ri = T::from_re(ks.rng.next_signed());
+        *ri = T::from_f64(ks.rng.next_signed());
     }
     spmv(ks.e, &ks.r, &mut ks.te);
     let er_norm1: f64 = ks.te.iter().map(|v| v.abs2().sqrt()).sum();

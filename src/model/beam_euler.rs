@@ -432,6 +432,20 @@ mod tests {
         BeamSection::rectangle(0.6, 0.2, &Material::steel())
     }
 
+    /// A 0.6 m element of the paper's blade section between bodies 0 and 1, with the
+    /// same element frame `offset` at both nodes and the paper's end forces.
+    fn element(offset: Matrix3<f64>) -> BeamElement {
+        BeamElement {
+            a: 0,
+            b: 1,
+            section: blade_section(),
+            length: 0.6,
+            offset_a: offset,
+            offset_b: offset,
+            force: BeamForce::Paper,
+        }
+    }
+
     #[test]
     fn section_properties_of_the_paper_blade() {
         let s = blade_section();
@@ -575,15 +589,7 @@ mod tests {
     #[test]
     fn corotational_force_vanishes_for_rigid_motion_and_axial_force_is_ea_strain() {
         let s = blade_section();
-        let e = BeamElement {
-            a: 0,
-            b: 1,
-            section: s,
-            length: 0.6,
-            offset_a: Matrix3::identity(),
-            offset_b: Matrix3::identity(),
-            force: BeamForce::Paper,
-        };
+        let e = element(Matrix3::identity());
         let r = exp_so3(&Vector3::new(0.4, -0.7, 1.1));
         let xa = Vector3::new(1.0, 2.0, 3.0);
         let xb = xa + r * Vector3::new(0.6, 0.0, 0.0);
@@ -624,16 +630,7 @@ mod tests {
     fn paper_tangent_matches_fd_of_internal_force_for_unloaded_element() {
         // At the unstressed state the shear/moment-rotation terms vanish, so the
         // corotational tangent is exactly R◇ K_m R◇ᵀ.
-        let s = blade_section();
-        let e = BeamElement {
-            a: 0,
-            b: 1,
-            section: s,
-            length: 0.6,
-            offset_a: Matrix3::identity(),
-            offset_b: Matrix3::identity(),
-            force: BeamForce::Paper,
-        };
+        let e = element(Matrix3::identity());
         let r = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
         let xa = Vector3::zeros();
         let xb = r * Vector3::new(0.6, 0.0, 0.0);
@@ -653,16 +650,7 @@ mod tests {
     /// `R◇ K_m R◇ᵀ` to round-off.
     #[test]
     fn ad_tangent_matches_fd_and_reduces_to_km_when_unstressed() {
-        let s = blade_section();
-        let e = BeamElement {
-            a: 0,
-            b: 1,
-            section: s,
-            length: 0.6,
-            offset_a: exp_so3(&Vector3::new(0.0, 0.0, 0.1)),
-            offset_b: exp_so3(&Vector3::new(0.0, 0.0, 0.1)),
-            force: BeamForce::Paper,
-        };
+        let e = element(exp_so3(&Vector3::new(0.0, 0.0, 0.1)));
         let ra = exp_so3(&Vector3::new(0.2, 0.1, -0.3));
         let rb = exp_so3(&Vector3::new(0.25, 0.05, -0.32));
         let xa = Vector3::new(0.1, -0.2, 0.3);
@@ -698,13 +686,8 @@ mod tests {
     #[test]
     fn equilibrated_end_forces_have_no_net_force_or_moment() {
         let mut e = BeamElement {
-            a: 0,
-            b: 1,
-            section: blade_section(),
-            length: 0.6,
-            offset_a: Matrix3::identity(),
-            offset_b: Matrix3::identity(),
             force: BeamForce::Equilibrated,
+            ..element(Matrix3::identity())
         };
         let ra = exp_so3(&Vector3::new(0.1, -0.2, 0.3));
         let rb = exp_so3(&Vector3::new(0.12, -0.15, 0.33));

@@ -201,6 +201,10 @@ pub struct ReportContext {
     pub open: Option<OpenQuestion>,
     /// Solver performance from the committed benchmark files (`bench/*.json`).
     pub performance: Option<super::benchmarks::PerformanceContext>,
+    /// The Krylov–Schur shift σ [1/s] the report's analyses use.
+    pub shift: String,
+    /// The tolerance of the rotation-symmetry check that decides the deflation.
+    pub symmetry_tol: String,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
@@ -447,5 +451,7 @@ pub fn build(
         crossing,
         open: None,
         performance: None,
+        shift: format::real(crate::eigen::sparse::FreeRotationParams::default().shift, 1),
+        symmetry_tol: format::real(crate::transform::rotation_symmetry::SYMMETRY_TOL, 1),
     }
 }

@@ -203,7 +203,11 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     io(std::fs::create_dir_all(out.join("figures")), out)?;
     let digest = source_digest(root, &["src", "studies", "templates"])?;
     let t_open = Instant::now();
-    let studies = paper_studies(root)?;
+    // the specs already parsed for the tables (no second read of the study files)
+    let studies: Vec<(String, StudySpec)> = outcomes
+        .iter()
+        .map(|o| (o.file.clone(), o.spec.clone()))
+        .collect();
     let consistent =
         crate::study::open_question::consistent_rows(&studies, &opts).map_err(|source| {
             GenerateError::Analysis {

@@ -10,12 +10,13 @@ use super::runner::{
     analyze, balance_hub_torque, driving_torque, hub_stiffness, model_for, rigid_rotation_mode,
     run_case, AnalysisError, AnalysisOptions,
 };
-use crate::linearize::linearize;
+use crate::linearize::inertia::{self, Motion};
 use crate::linearize::{Formulation, Include};
 use crate::model::rotor::RootFreedom;
 use crate::model::samples::{paper_flexible_rotor, PaperLoads};
 use crate::model::Model;
 use crate::operating_point::solve;
+use crate::transform::floating_frame::FloatingFrame;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -74,14 +75,16 @@ pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, An
     let model = &model_for(model, opts);
     let omega = model.spin.x;
     let at = |w: f64| -> Result<(f64, f64), AnalysisError> {
-        let mut m = model.clone();
+        let mut m = model.as_ref().clone();
         m.spin.x = w;
         let mut newton = opts.newton;
         newton.tolerance = newton.tolerance.min(1e-13);
         let op = solve(&m, &newton)?;
-        let t = linearize(&m, &op, &opts.linearize);
+        // only the mass matrix is needed: J = φᵀMφ
+        let ff = FloatingFrame::new(&m, &op.state, opts.linearize.blade_frames);
+        let (mass, _, _) = inertia::matrices(&m, &ff, &op.state, &Motion::steady(&m, &op.state));
         let phi = rigid_rotation_mode(&m, &op);
-        let mphi = t.mass.mul_vec(&phi);
+        let mphi = mass.mul_vec(&phi);
         let j: f64 = phi.iter().zip(&mphi).map(|(a, b)| a * b).sum();
         // the lock's reaction about X balances the applied torque about X
         Ok((driving_torque(&op), j))

@@ -19,6 +19,7 @@ use crate::transform::mbc::{Harmonic, Mbc, MbcError};
 use crate::transform::rotation_symmetry::{deflate, undo, RotationDeflation, RotationSymmetry};
 use faer::c64;
 use nalgebra::Vector3;
+use std::borrow::Cow;
 
 /// Errors of the pipeline, by stage.
 #[derive(Debug, thiserror::Error)]
@@ -197,15 +198,16 @@ pub fn analyze(
 /// The model as the formulation of `opts` sees it: the consistent formulation uses
 /// self-equilibrated beam end forces ([`BeamForce::Equilibrated`]) for the operating
 /// point and the linearization alike; the paper's formulation the paper's forces.
-pub fn model_for(model: &Model, opts: &AnalysisOptions) -> Model {
+/// Borrows `model` when it already has them (the common case: no copy).
+pub fn model_for<'m>(model: &'m Model, opts: &AnalysisOptions) -> Cow<'m, Model> {
     let force = match opts.linearize.formulation {
         crate::linearize::Formulation::Paper => BeamForce::Paper,
         crate::linearize::Formulation::Consistent => BeamForce::Equilibrated,
     };
     if model.beams.iter().all(|e| e.force == force) {
-        model.clone()
+        Cow::Borrowed(model)
     } else {
-        model.with_beam_force(force)
+        Cow::Owned(model.with_beam_force(force))
     }
 }
 
@@ -228,10 +230,9 @@ pub fn balance_hub_torque(
     model: &Model,
     opts: &AnalysisOptions,
 ) -> Result<(Model, OperatingPoint, f64), AnalysisError> {
-    let model = &model_for(model, opts);
-    let op = solve(model, &opts.newton)?;
+    let mut m = model_for(model, opts).into_owned();
+    let op = solve(&m, &opts.newton)?;
     let q = driving_torque(&op);
-    let mut m = model.clone();
     m.hub_torque.torque -= q;
     let op = solve(&m, &opts.newton)?;
     Ok((m, op, q))
@@ -274,7 +275,7 @@ pub fn analyze_at(
         let d = deflate(model, &op, &so, &parts, opts.rotation_deflation, &hub_free);
         if let Some(x) = d.system {
             undeflated = Some(std::mem::replace(&mut so, x));
-            cyclic = d.cyclic;
+            cyclic = d.changes.iter().map(|c| c.1).collect();
             changes = d.changes;
         }
         d.checks

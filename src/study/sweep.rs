@@ -9,9 +9,7 @@
 
 use super::description::{include_of, ModelSpec, StudyError, Term};
 use super::results::Complex2;
-use super::runner::{
-    analyze_at, build_model, driving_torque, model_for, AnalysisError, AnalysisOptions,
-};
+use super::runner::{analyze, analyze_at, build_model, AnalysisError, AnalysisOptions};
 use crate::linearize::Formulation;
 use crate::model::beam_euler::KgLength;
 use crate::operating_point::solve;
@@ -188,15 +186,10 @@ impl SweepSpec {
             .map(|v| {
                 let mut o = v.options(opts);
                 o.free_rotation_only = true;
-                let a = if o.balance_hub_torque {
-                    // the balancing torque from this point's operating point; the
-                    // balanced model is solved once more (its reactions change)
-                    let mut m = model_for(&model, &o);
-                    let op_c = solve(&m, &o.newton)?;
-                    m.hub_torque.torque -= driving_torque(&op_c);
-                    let op_b = solve(&m, &o.newton)?;
-                    o.balance_hub_torque = false;
-                    analyze_at(&m, op_b, &inc, &o)?
+                // the shared operating point serves the paper-faithful curves; a
+                // curve with its own force model or a balancing torque solves its own
+                let a = if o.balance_hub_torque || o.linearize.formulation != Formulation::Paper {
+                    analyze(&model, &inc, &o)?
                 } else {
                     analyze_at(&model, op.clone(), &inc, &o)?
                 };

@@ -103,10 +103,9 @@ pub struct Deflation {
     /// The system in the new coordinates with the cyclic columns dropped (`None`:
     /// nothing deflated, use the original).
     pub system: Option<SecondOrder>,
-    /// The cyclic coordinates (in deflation order).
-    pub cyclic: Vec<usize>,
     /// The coordinate changes, in order: `(w, p)` with `T = I + (w − e_p) e_pᵀ`
-    /// (w in the coordinates left by the previous changes).
+    /// (w in the coordinates left by the previous changes); the p are the cyclic
+    /// coordinates.
     pub changes: Vec<(Vec<f64>, usize)>,
     /// One record per free hub rotation axis that was checked, X first.
     pub checks: Vec<RotationSymmetry>,
@@ -190,7 +189,6 @@ pub fn deflate(
     }
     Deflation {
         system: current,
-        cyclic: done.iter().map(|d| d.1).collect(),
         changes: done,
         checks,
     }
