@@ -8,10 +8,16 @@
 //! (`transform::rotation_symmetry`) and the partner (the speed mode) is then a simple
 //! eigenvalue. Without deflation both are a Jordan pair known only to √(ε‖A‖) ≈ 3e-5
 //! (the table shows up to 3e-4), which is why the criterion needs it. The pole is
-//! compared with (dQ/dΩ)/(dH/dΩ), dH/dΩ = J + Ω dJ/dΩ from the operating points; it
-//! matches only with self-equilibrated beam end forces (`BeamForce::Equilibrated`),
-//! whose tangent also has φᵀK = 0.
+//! compared with its closed form from quasi-static snapshots of the nonlinear model
+//! (`open_question::speed_mode`): to first order Q_Ω/(H_Ω − Q_Ω̇), H_Ω = J + Ω dJ/dΩ,
+//! Q_Ω̇ the loads' torque per unit angular acceleration; the cubic adds the next
+//! terms. It matches only with self-equilibrated beam end forces
+//! (`BeamForce::Equilibrated`, whose tangent also has φᵀK = 0) and with the kinematic
+//! terms of true rotation increments (`inertia::rotation_kinematics`). The eigenvalues
+//! come from Krylov–Schur, as in the report: the dense path resolves a value this
+//! small only to ~1e-8 absolute.
 
+use rotorfrm::eigen::sparse::Solver;
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::rotor::RootFreedom;
 use rotorfrm::model::samples::{paper_flexible_rotor, PaperLoads};
@@ -22,6 +28,7 @@ use std::f64::consts::PI;
 fn consistent(balance: bool) -> AnalysisOptions {
     let mut o = AnalysisOptions {
         balance_hub_torque: balance,
+        solver: Solver::KrylovSchur,
         ..AnalysisOptions::default()
     };
     o.linearize.formulation = Formulation::Consistent;
@@ -84,12 +91,27 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
         let bad = if expect == 0.0 {
             zeros.len() < 2 || zeros.iter().any(|z| z.norm() > 1e-6)
         } else {
-            // measured 7e-4 relative at π rad/s (not explained yet; see the note of
-            // issue 8)
-            pair[0].norm() > 1e-6 || (speed_value - expect).norm() > 5e-3 * expect.abs()
+            // measured 4.4e-8 relative at π rad/s (the closed form's finite
+            // differences of a torque that changes by ~1e-7 of itself)
+            pair[0].norm() > 1e-6 || (speed_value - expect).norm() > 1e-6 * expect.abs()
         };
         if bad {
             fails.push(format!("{free:?} ω={speed} {loads:?}: {pair:?}"));
+        }
+        // three axes at speed: the kinematic pair ±iΩ of true rotation increments (a
+        // tilt fixed in inertial space seen from the turning hub frame); measured
+        // 1e-11 from ±iΩ
+        if free == RootFreedom::ThreeAxes && speed > 0.0 {
+            for target in [faer::c64::new(0.0, speed), faer::c64::new(0.0, -speed)] {
+                let d = a
+                    .free_rotation
+                    .iter()
+                    .map(|z| (z - target).norm())
+                    .fold(f64::INFINITY, f64::min);
+                if d > 1e-9 {
+                    fails.push(format!("{free:?} ω={speed}: ±iΩ missing by {d:e}"));
+                }
+            }
         }
     }
     assert!(fails.is_empty(), "{fails:#?}");
@@ -112,16 +134,17 @@ fn speed_dependent_torque_pole_matches_closed_form_to_1e_6() {
                 let expect = slope / j;
                 let rel = (pole.re - expect).abs() / expect.abs();
                 let rel_qs = (pole.re - sm.pole).abs() / sm.pole.abs();
+                let rel_first = (pole.re - sm.first_order_pole).abs() / sm.first_order_pole.abs();
                 println!(
-                    "{loads:?} Ω={speed:.3} slope {slope}: pole {:.10e}, slope/J {expect:.10e} (rel {rel:.1e}), (dQ/dΩ)/(dH/dΩ) {:.10e} (rel {rel_qs:.1e})",
-                    pole.re, sm.pole
+                    "{loads:?} Ω={speed:.3} slope {slope}: pole {:.12e}, slope/J {expect:.10e} (rel {rel:.1e}), Q_Ω/(H_Ω − Q_Ω̇) {:.12e} (rel {rel_first:.1e}), cubic {:.12e} (rel {rel_qs:.1e})",
+                    pole.re, sm.first_order_pole, sm.pole
                 );
-                // measured 1.9e-8 … 1.02e-6: the largest at the largest |λ| (0.089 1/s,
-                // slope −2e4), where the next-order dynamic term of the blade response
-                // enters; the quasi-static closed form neglects it
+                // first order: measured 1.9e-8 … 1.0e-6, growing like (λ/ω_blade)²
+                // (largest at λ = 0.089 1/s, slope −2e4); the cubic: measured ≤ 1e-11
                 assert!(
-                    rel_qs < 1.5e-6 && pole.im.abs() < 1e-9 * pole.re.abs(),
-                    "{loads:?} Ω={speed} slope {slope}: {pole} vs {}",
+                    rel_first < 1.2e-6 && rel_qs < 1e-9 && pole.im.abs() < 1e-9 * pole.re.abs(),
+                    "{loads:?} Ω={speed} slope {slope}: {pole} vs {} / {}",
+                    sm.first_order_pole,
                     sm.pole
                 );
             }

@@ -8,6 +8,7 @@
 //! Source: paper Sec. 3.3 "Parameter Sweeping Analysis"; verified-facts.
 
 mod common;
+use rotorfrm::eigen::sparse::Solver;
 use rotorfrm::study::open_question::speed_mode;
 use rotorfrm::study::runner::{balance_hub_torque, AnalysisOptions};
 use rotorfrm::study::sweep::{lambda_squared, run_sweep, SweepSpec, SweepVariant};
@@ -21,7 +22,13 @@ fn spec(file: &str) -> SweepSpec {
 fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
     let s = spec("figure6_speed_sweep.toml");
     assert!(s.count >= 121);
-    let r = run_sweep(&s, &AnalysisOptions::default()).unwrap();
+    // Krylov–Schur, as the report: the dense path resolves the small consistent
+    // speed-mode pole only to ~5e-10 absolute
+    let base = AnalysisOptions {
+        solver: Solver::KrylovSchur,
+        ..AnalysisOptions::default()
+    };
+    let r = run_sweep(&s, &base).unwrap();
     let paper = r
         .iter()
         .find(|x| x.variant == SweepVariant::Reference)
@@ -68,7 +75,7 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         let m: Vec<f64> = p.iter().map(|z| z.0[0].hypot(z.0[1])).collect();
         assert!(m[0].min(m[1]) <= 1e-9, "{v} rpm: {p:?}");
     }
-    let o = SweepVariant::Consistent.options(&AnalysisOptions::default());
+    let o = SweepVariant::Consistent.options(&base);
     for rpm in [150.0, 300.0, 600.0] {
         let i = consistent
             .values
@@ -83,10 +90,15 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         };
         let (balanced, _, _) = balance_hub_torque(&s.model_at(rpm).unwrap(), &o).unwrap();
         let sm = speed_mode(&balanced, &o).unwrap();
-        println!("{rpm} rpm: pole {pole:.6e}, closed form {:.6e}", sm.pole);
-        // measured 7e-4 … 2.0e-3 relative (the loaded speed mode; see issue 8's note)
+        println!(
+            "{rpm} rpm: pole {pole:.9e}, closed form {:.9e} (rel {:.1e})",
+            sm.pole,
+            (pole - sm.pole).abs() / sm.pole.abs()
+        );
+        // measured 2.5e-11 … 9.8e-11 relative (Krylov–Schur pole against the closed
+        // form from quasi-static snapshots)
         assert!(
-            (pole - sm.pole).abs() < 1e-2 * sm.pole.abs(),
+            (pole - sm.pole).abs() < 1e-6 * sm.pole.abs(),
             "{rpm} rpm: {pole} vs {}",
             sm.pole
         );

@@ -222,3 +222,48 @@ fn consistent_beam_tangent_of_the_assembled_rotor() {
         1e-6,
     );
 }
+
+/// The consistent formulation's inertial terms: K_i + R_i S is the tangent of the
+/// steady residual (every body keeps spinning with the hub at the perturbed
+/// configuration), and R_i + M S the derivative with respect to true relative
+/// velocities (with the turning of the local spin components). Follower loads,
+/// ω = π, against central differences of the nonlinear residual, 1e-6.
+#[test]
+fn consistent_inertial_tangents_with_rotation_kinematics() {
+    use rotorfrm::linearize::Formulation;
+    use rotorfrm::model::beam_euler::BeamForce;
+    let (m, op) = follower_rotor(BeamForce::Equilibrated);
+    let opts = LinearizeOptions {
+        formulation: Formulation::Consistent,
+        ..LinearizeOptions::default()
+    };
+    let t = linearize(&m, &op, &opts);
+    check(
+        "Ki + Ri S",
+        &t.ki.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::SteadyPosition, 1e-6),
+        1e-6,
+    );
+    check(
+        "Ri + M S",
+        &t.ri.to_dense(),
+        &derivative(&m, &op, &opts, Part::Inertial, Wrt::RelativeVelocity, 1e-6),
+        1e-6,
+    );
+    // the kinematic terms are not negligible on the rotation rows: the paper's
+    // velocity-level K_i misses the steady residual's tangent there
+    let paper = linearize(&m, &op, &LinearizeOptions::default());
+    let fd = derivative(&m, &op, &opts, Part::Inertial, Wrt::SteadyPosition, 1e-6);
+    let worst_row = (0..fd.nrows())
+        .map(|r| {
+            let d = (0..fd.ncols())
+                .map(|c| (paper.ki.to_dense()[(r, c)] - fd[(r, c)]).abs())
+                .fold(0.0, f64::max);
+            let s = (0..fd.ncols())
+                .map(|c| fd[(r, c)].abs())
+                .fold(0.0, f64::max);
+            d / s.max(1e-300)
+        })
+        .fold(0.0, f64::max);
+    assert!(worst_row > 1e-3, "row-relative deviation {worst_row:.2e}");
+}

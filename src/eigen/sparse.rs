@@ -61,7 +61,10 @@
 //!   far too pessimistic here: ‖A‖ is dominated by stiff axial terms (1e10 N/m)
 //!   that do not touch the rigid rotation.
 //! * a value is *well determined* if `|λ| > JORDAN_FACTOR·√(ε‖A‖/‖E‖)`, the
-//!   two-sided refinement moves it by at most 1 % and `f < |λ|/4`; then the
+//!   two-sided refinement moves it by at most 1 % and `f < |λ|/4` (with cyclic
+//!   states removed, [`free_rotation_krylov_with`], the partners of their zeros are
+//!   simple even near 0: there `|λ|` is replaced by `max(|λ|, √(ε‖A‖/‖E‖))` and the
+//!   first condition dropped); then the
 //!   refined value is reported with [`KrylovResult::attainable_accuracy`] =
 //!   `max(f, |λ_rq − λ_ritz|)`: the data error, or the solver error estimated by the
 //!   refinement step (it dominates on fine meshes, where κ grows: on the
@@ -130,6 +133,15 @@ pub fn jordan_bound(norm_a: f64, norm_e: f64) -> f64 {
 /// the solver's generic default 20 needs 114.
 pub const DEFAULT_NCV_FACTOR: usize = 2;
 
+/// Smallest default Krylov subspace: with one or two wanted values (a deflated rigid
+/// rotor), `2·nev` vectors cannot also resolve the nilpotent part of the infinite
+/// eigenvalues (index-3 constraints), and the Ritz residual stalls near 1e-7.
+pub const MIN_NCV: usize = 8;
+
+fn default_ncv(nev: usize) -> usize {
+    (DEFAULT_NCV_FACTOR * nev).max(MIN_NCV)
+}
+
 /// Factor by which the shift is enlarged when `A − σE` is too ill-conditioned.
 pub const SHIFT_GROWTH: f64 = 7.3;
 
@@ -145,7 +157,7 @@ pub struct FreeRotationParams {
     /// factored). Default 1e-10: tighter values make clustered near-defective
     /// pairs converge very slowly and buy nothing after the two-sided refinement.
     pub tol: f64,
-    /// Krylov subspace dimension; `None`: `DEFAULT_NCV_FACTOR · nev`.
+    /// Krylov subspace dimension; `None`: `max(DEFAULT_NCV_FACTOR · nev, MIN_NCV)`.
     pub ncv: Option<usize>,
     /// Restarts per solve. Default 300.
     pub max_restarts: usize,
@@ -324,6 +336,23 @@ pub fn constraint_rank(cq: &Triplets) -> Result<usize, SparseEigenError> {
     }
 }
 
+/// `t` (square, of a descriptor pencil) without the rows and columns `del` (sorted).
+fn without_states(t: &Triplets, del: &[usize]) -> Triplets {
+    let shift = |i: usize| -> Option<usize> {
+        match del.binary_search(&i) {
+            Ok(_) => None,
+            Err(k) => Some(i - k),
+        }
+    };
+    let mut o = Triplets::new(t.nrows - del.len(), t.ncols - del.len());
+    for &(r, c, v) in &t.entries {
+        if let (Some(r), Some(c)) = (shift(r), shift(c)) {
+            o.push(r, c, v);
+        }
+    }
+    o
+}
+
 fn norm2(x: &[c64]) -> f64 {
     x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
 }
@@ -387,6 +416,104 @@ pub fn free_rotation_krylov(
     count: usize,
     params: &FreeRotationParams,
 ) -> Result<KrylovResult, SparseEigenError> {
+    free_rotation_krylov_with(p, count, params, &[])
+}
+
+/// [`free_rotation_krylov`] with known cyclic coordinates (see
+/// [`crate::transform::rotation_symmetry`]): the position state of each coordinate
+/// in `cyclic` has a zero column in A (its columns of K and C_q vanish), so
+/// `det(A − λE) = (−λ)^{k} det(A' − λE')` with A', E' the pencil without those
+/// states (rows and columns). Each gives an exact zero eigenvalue with eigenvector
+/// `e_c`, reported first with attainable accuracy 0; Krylov–Schur runs on the
+/// reduced pencil for the other `count − k` values, whose eigenvectors get
+/// `q_c = q̇_c/λ` back. Their partners are then simple eigenvalues instead of halves
+/// of a Jordan pair.
+///
+/// # Errors
+/// As [`free_rotation_krylov`], and [`SparseEigenError::Invalid`] (`cyclic`) if a
+/// coordinate's column of K or C_q is not zero, is out of range or repeated, or if
+/// `count` does not exceed the number of cyclic coordinates.
+pub fn free_rotation_krylov_with(
+    p: &SecondOrder,
+    count: usize,
+    params: &FreeRotationParams,
+    cyclic: &[usize],
+) -> Result<KrylovResult, SparseEigenError> {
+    let kc = cyclic.len();
+    let n = p.n();
+    let mut sorted = cyclic.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    if sorted.len() != kc || sorted.last().is_some_and(|&c| c >= n) {
+        return Err(SparseEigenError::Invalid {
+            field: "cyclic",
+            rule: format!("coordinates must be distinct and below {n}, got {cyclic:?}"),
+        });
+    }
+    if kc > 0 && count <= kc {
+        return Err(SparseEigenError::Invalid {
+            field: "cyclic",
+            rule: format!("{count} values wanted, not more than the {kc} cyclic zeros"),
+        });
+    }
+    if let Some(&(r, c, v)) = p
+        .stiffness
+        .entries
+        .iter()
+        .chain(&p.cq.entries)
+        .find(|e| e.2 != 0.0 && sorted.binary_search(&e.1).is_ok())
+    {
+        return Err(SparseEigenError::Invalid {
+            field: "cyclic",
+            rule: format!("coordinate {c} is not cyclic: entry ({r}, {c}) = {v:e} of K or C_q"),
+        });
+    }
+    let full = krylov_core(p, count - kc, params, &sorted)?;
+    if kc == 0 {
+        return Ok(full);
+    }
+    // the exact zeros first
+    let zero = c64::new(0.0, 0.0);
+    let pre = |v: Vec<c64>| -> Vec<c64> { std::iter::repeat_n(zero, kc).chain(v).collect() };
+    let pre_f = |v: Vec<f64>| -> Vec<f64> { std::iter::repeat_n(0.0, kc).chain(v).collect() };
+    let unit = |c: usize| {
+        let mut v = vec![zero; n];
+        v[c] = c64::new(1.0, 0.0);
+        v
+    };
+    Ok(KrylovResult {
+        eigenvalues: pre(full.eigenvalues),
+        attainable_accuracy: pre_f(full.attainable_accuracy),
+        jordan_limited: std::iter::repeat_n(false, kc)
+            .chain(full.jordan_limited)
+            .collect(),
+        ritz_values: pre(full.ritz_values),
+        residuals: pre_f(full.residuals),
+        condition: std::iter::repeat_n(None, kc)
+            .chain(full.condition)
+            .collect(),
+        componentwise_condition: std::iter::repeat_n(None, kc)
+            .chain(full.componentwise_condition)
+            .collect(),
+        vectors: sorted
+            .iter()
+            .map(|&c| unit(c))
+            .chain(full.vectors)
+            .collect(),
+        computed: pre(full.computed),
+        computed_residuals: pre_f(full.computed_residuals),
+        ..full
+    })
+}
+
+/// The Krylov–Schur solve of [`free_rotation_krylov_with`] on the pencil without the
+/// position states `cyclic` (sorted; their columns of K and C_q are zero).
+fn krylov_core(
+    p: &SecondOrder,
+    count: usize,
+    params: &FreeRotationParams,
+    cyclic: &[usize],
+) -> Result<KrylovResult, SparseEigenError> {
     if count == 0 {
         return Err(SparseEigenError::Invalid {
             field: "count",
@@ -403,10 +530,33 @@ pub fn free_rotation_krylov(
         });
     }
     let n = p.n();
+    let kc = cyclic.len();
     let (a, e) = p.descriptor();
+    let full_order = a.nrows;
+    let (a, e) = if kc > 0 {
+        (without_states(&a, cyclic), without_states(&e, cyclic))
+    } else {
+        (a, e)
+    };
     let order = a.nrows;
     let constraint_rank = constraint_rank(&p.cq)?;
-    let finite = 2 * (n - constraint_rank.min(n));
+    let finite = 2 * (n - constraint_rank.min(n)) - kc;
+    // structural part (coordinates of `p`) of a reduced state x of eigenvalue l:
+    // positions without the cyclic ones, then all n velocities
+    let structural = |x: &[c64], l: c64| -> Vec<c64> {
+        let mut z = Vec::with_capacity(n);
+        let mut skipped = 0;
+        for j in 0..n {
+            if cyclic.get(skipped) == Some(&j) {
+                skipped += 1;
+                let v = x[n - kc + j];
+                z.push(if l.norm() > 0.0 { v / l } else { v });
+            } else {
+                z.push(x[j - skipped]);
+            }
+        }
+        z
+    };
     if count > finite {
         return Err(SparseEigenError::Invalid {
             field: "count",
@@ -478,7 +628,7 @@ pub fn free_rotation_krylov(
         let ks = KrylovSchurParams {
             nev,
             shift: c64::new(sigma, 0.0),
-            ncv: Some(ncv.unwrap_or(DEFAULT_NCV_FACTOR * nev).min(order - 1)),
+            ncv: Some(ncv.unwrap_or(default_ncv(nev)).min(order - 1)),
             tol: params.tol,
             max_restarts: params.max_restarts,
             seed: params.seed,
@@ -494,7 +644,7 @@ pub fn free_rotation_krylov(
                 // not converged (or a failed dense Schur step): a larger subspace
                 last = err.to_string();
                 last_err = Some(err);
-                ncv = Some((2 * ncv.unwrap_or(DEFAULT_NCV_FACTOR * nev)).min(order - 1));
+                ncv = Some((2 * ncv.unwrap_or(default_ncv(nev))).min(order - 1));
                 continue;
             }
         };
@@ -533,7 +683,7 @@ pub fn free_rotation_krylov(
                 .collect();
             values.push(l);
             residuals.push(pencil_residual(&a_sp, &e_sp, norm_a, norm_e, l, &x));
-            let mut z = x[..n].to_vec();
+            let mut z = structural(&x, l);
             let zn = norm2(&z);
             if zn > 0.0 {
                 z.iter_mut().for_each(|v| *v /= zn);
@@ -608,7 +758,12 @@ pub fn free_rotation_krylov(
                     // a refinement that moves the value by more than 1% means that
                     // first-order theory does not hold: a (near-)defective value
                     let moved = (refined[k] - values[k]).norm();
-                    if l > JORDAN_FACTOR * jb && moved <= 0.01 * l && data < 0.25 * l {
+                    // With cyclic states removed, the partners of their zeros are
+                    // simple even at |λ| ≈ 0: first-order theory is then judged against
+                    // the Jordan bound instead of |λ| itself.
+                    let scale_l = if cyclic.is_empty() { l } else { l.max(jb) };
+                    let beyond_jordan = !cyclic.is_empty() || l > JORDAN_FACTOR * jb;
+                    if beyond_jordan && moved <= 0.01 * scale_l && data < 0.25 * scale_l {
                         final_values[k] = refined[k];
                         // data error, or the solver's: the refinement step is an
                         // estimate of the Ritz value's error, which bounds the
@@ -686,7 +841,7 @@ pub fn free_rotation_krylov(
             jordan_accuracy: jordan_bound(norm_a, norm_e),
             norm_a,
             norm_e,
-            order,
+            order: full_order,
             nnz_a: a_sp.compute_nnz(),
             nnz_e: e_sp.compute_nnz(),
             constraint_rank,

@@ -1,12 +1,13 @@
 //! Central finite differences of the nonlinear residual, to check every analytic
 //! tangent (used by unit and integration tests, and available to users).
 
-use super::inertia::Motion;
+use super::inertia::{Motion, SpinUp};
 use super::{residual, LinearizeOptions, ResidualParts};
 use crate::model::Model;
 use crate::operating_point::OperatingPoint;
 use crate::transform::floating_frame::FloatingFrame;
 use faer::Mat;
+use nalgebra::Vector3;
 
 /// Which part of the residual to differentiate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,6 +36,13 @@ pub enum Wrt {
     Velocity,
     /// Accelerations (mass).
     Acceleration,
+    /// Configuration increments with every body's local angular velocity re-evaluated
+    /// at the perturbed state, `R_kᵀ w` for the operating point's inertial spin w:
+    /// the consistent formulation's stiffness.
+    SteadyPosition,
+    /// True relative velocities ([`SpinUp::relative`]; a body turning relative to
+    /// the spin also sees its local spin components turn): the consistent damping.
+    RelativeVelocity,
 }
 
 /// `∂(part)/∂(wrt)` by central differences with step `h` (frozen floating frame).
@@ -77,6 +85,39 @@ pub fn derivative(
                     ),
                     part,
                 ),
+                Wrt::SteadyPosition => {
+                    let st = ff.apply_increment(&op.state, &d);
+                    // the spin's inertial axis stays put when the hub is perturbed
+                    let w = op.state.r[model.hub] * model.spin;
+                    let mut mo = Motion::steady(model, &st);
+                    for (k, v) in mo.vel.iter_mut().enumerate() {
+                        v[1] = st.r[k].transpose() * w;
+                    }
+                    pick(
+                        &residual(model, &ff, &st, &mo, &op.constraints, &op.gamma),
+                        part,
+                    )
+                }
+                Wrt::RelativeVelocity => {
+                    let v3 = |i: usize| Vector3::new(d[i], d[i + 1], d[i + 2]);
+                    let spin_up = SpinUp {
+                        relative: (0..model.bodies.len())
+                            .map(|k| [v3(6 * k), v3(6 * k + 3)])
+                            .collect(),
+                        ..SpinUp::default()
+                    };
+                    pick(
+                        &residual(
+                            model,
+                            &ff,
+                            &op.state,
+                            &Motion::spinning_up(model, &op.state, &spin_up),
+                            &op.constraints,
+                            &op.gamma,
+                        ),
+                        part,
+                    )
+                }
                 Wrt::Acceleration => pick(
                     &residual(
                         model,

@@ -21,6 +21,11 @@
 //! `ω̃J − (Jω)~` (Ri — the gyroscopic matrix, Eq. 14 corrected); `−ν R (ω̃ω̃c)~`,
 //! `ν c̃ (Rᵀẍ)~` (Ki). The hub block's `P̃ f̃`-type entry of Ki is the paper's
 //! `k₂₂ = −r̃_N f̃_c`.
+//!
+//! The velocity-level convention `δθ̇ = δω` is the paper's. At a spinning reference a
+//! true rotation increment gives `δω = δθ̇ + ω̃₀δθ`; the consistent formulation adds
+//! those kinematic terms ([`rotation_kinematics`]), and so does the operating-point
+//! Newton iteration, whose steady residual depends on them.
 
 use crate::linalg::Triplets;
 use crate::math::skew;
@@ -41,23 +46,61 @@ pub struct Motion {
     pub acc: Vec<[Vector3<f64>; 2]>,
 }
 
+/// One instant of a rotor spinning up uniformly, for quasi-static operating points
+/// away from a relative equilibrium (the speed mode's closed form): the hub's
+/// angular acceleration and the deformation rate of the blades. The default is the
+/// steady spin.
+#[derive(Clone, Debug, Default)]
+pub struct SpinUp {
+    /// Angular acceleration of the hub Ω̇_H [rad/s²], hub-local components (the Euler
+    /// forces `−ν Ω̇ × r`).
+    pub acceleration: Vector3<f64>,
+    /// Relative velocity of each body (index = body; missing = at rest in the
+    /// rotating frame): `[ṗ (blade frame) [m/s], θ̇ (local) [rad/s]]` (the Coriolis
+    /// forces of the deforming blades).
+    pub relative: Vec<[Vector3<f64>; 2]>,
+    /// Relative acceleration of each body (as `relative`): `[p̈ [m/s²], θ̈ [rad/s²]]`.
+    pub relative_acceleration: Vec<[Vector3<f64>; 2]>,
+}
+
 impl Motion {
     /// The steady spin: hub at Ω_H, every body rotating rigidly with it.
     pub fn steady(model: &Model, state: &State) -> Self {
+        Self::spinning_up(model, state, &SpinUp::default())
+    }
+    /// One instant of a spin-up ([`SpinUp`]): the steady spin plus the hub's angular
+    /// acceleration (carried by every body) and the bodies' relative velocities
+    /// and accelerations (a body turning at θ̇ relative to the spin also sees its
+    /// local spin components turn, `ω̇ = Ω̇ + ω₀ × θ̇ + θ̈`).
+    pub fn spinning_up(model: &Model, state: &State, s: &SpinUp) -> Self {
         let h = model.hub;
-        let w = state.r[h] * model.spin; // inertial components of the spin
-        let vel = (0..model.bodies.len())
-            .map(|k| {
-                if k == h {
-                    [Vector3::zeros(), model.spin]
-                } else {
-                    [Vector3::zeros(), state.r[k].transpose() * w]
-                }
-            })
-            .collect();
+        let rh = state.r[h];
+        // hub-local vector → every body's local components
+        let carried = |k: usize, v: &Vector3<f64>| {
+            if k == h {
+                *v
+            } else {
+                state.r[k].transpose() * (rh * v)
+            }
+        };
+        let zero = [Vector3::zeros(); 2];
+        let rel = |k: usize| s.relative.get(k).unwrap_or(&zero);
+        let rel_acc = |k: usize| s.relative_acceleration.get(k).unwrap_or(&zero);
+        let n = model.bodies.len();
         Self {
-            vel,
-            acc: vec![[Vector3::zeros(); 2]; model.bodies.len()],
+            vel: (0..n)
+                .map(|k| [rel(k)[0], carried(k, &model.spin) + rel(k)[1]])
+                .collect(),
+            // ω = R_kᵀ w + θ̇ with R_k turning at θ̇: ω̇ = carried Ω̇_H + ω₀ × θ̇
+            acc: (0..n)
+                .map(|k| {
+                    let w0 = carried(k, &model.spin);
+                    [
+                        rel_acc(k)[0],
+                        carried(k, &s.acceleration) + w0.cross(&rel(k)[1]) + rel_acc(k)[1],
+                    ]
+                })
+                .collect(),
         }
     }
     /// Adds a system-coordinate increment to the velocities (`which = 0`) or
@@ -211,4 +254,75 @@ pub fn matrices(
         }
     }
     (mm, ri, ki)
+}
+
+/// The kinematics of rotation increments at a steady spin, for the consistent
+/// formulation. With `R = R₀ exp(δθ̃)` (local increments) and the steady local
+/// angular velocity ω₀ of each body (constant in time),
+///
+/// ```text
+/// ω = ω₀ + δθ̇ + ω̃₀ δθ,        ω̇ = δθ̈ + ω̃₀ δθ̇
+/// ```
+///
+/// so a force F(ω, ω̇) linearized at velocity level (the paper's `δθ̇ = δω`, Eq. 12)
+/// also depends on δθ through ω and on δθ̇ through ω̇: `K_w = R S` and `R_w = M S`,
+/// `S = diag(0, ω̃₀)` per body (zero on translation columns). `mass`, `ri` are the
+/// velocity-level M and Ri of [`matrices`] (any part of them); returns (K_w, R_w).
+/// Along a rigid rotation of the whole rotor about the spin axis, `S φ = 0`.
+pub fn rotation_kinematics(mo: &Motion, mass: &Triplets, ri: &Triplets) -> (Triplets, Triplets) {
+    let times_s = |x: &Triplets| {
+        let mut out = Triplets::new(x.nrows, x.ncols);
+        for &(r, c, v) in &x.entries {
+            if c % 6 < 3 {
+                continue;
+            }
+            let k = c / 6;
+            let s = skew(&mo.vel[k][1]);
+            let t = c % 6 - 3;
+            for j in 0..3 {
+                if s[(t, j)] != 0.0 {
+                    out.push(r, 6 * k + 3 + j, v * s[(t, j)]);
+                }
+            }
+        }
+        out
+    };
+    (times_s(ri), times_s(mass))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::rotor::RootFreedom;
+    use crate::model::samples::{paper_flexible_rotor, PaperLoads};
+    use crate::operating_point::{solve, NewtonParams};
+    use crate::transform::rotation_symmetry::rigid_rotation_mode;
+
+    /// `S φ = 0`: a rigid rotation about the spin axis turns no body's local spin, so
+    /// the kinematic terms leave the rotor angle cyclic; across the spin axis they do
+    /// not vanish.
+    #[test]
+    fn rotation_kinematics_vanish_along_the_spin() {
+        let m = paper_flexible_rotor(
+            RootFreedom::ThreeAxes,
+            std::f64::consts::PI,
+            PaperLoads::Follower.blade_loads(1.0),
+        )
+        .unwrap();
+        let op = solve(&m, &NewtonParams::default()).unwrap();
+        let ff = FloatingFrame::new(&m, &op.state, true);
+        let mo = Motion::steady(&m, &op.state);
+        let (mass, ri, _) = matrices(&m, &ff, &op.state, &mo);
+        let (kw, rw) = rotation_kinematics(&mo, &mass, &ri);
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let phi = rigid_rotation_mode(&m, &op);
+        let scale = kw.max_abs() * norm(&phi);
+        assert!(scale > 0.0);
+        assert!(norm(&kw.mul_vec(&phi)) <= 1e-13 * scale);
+        assert!(norm(&rw.mul_vec(&phi)) <= 1e-13 * rw.max_abs() * norm(&phi));
+        // a hub tilt about Y: the spin Ω e_x turns, ω̃₀ e_y = Ω e_z ≠ 0
+        let mut tilt = vec![0.0; m.dof_count()];
+        tilt[6 * m.hub + 4] = 1.0;
+        assert!(norm(&rw.mul_vec(&tilt)) > 1e-3 * rw.max_abs());
+    }
 }

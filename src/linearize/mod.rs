@@ -88,7 +88,12 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
     let ff = FloatingFrame::new(model, &op.state, opts.blade_frames);
     let n = model.dof_count();
     let mo = Motion::steady(model, &op.state);
-    let (mass, ri, ki) = inertia::matrices(model, &ff, &op.state, &mo);
+    let (mass, mut ri, mut ki) = inertia::matrices(model, &ff, &op.state, &mo);
+    if opts.formulation == Formulation::Consistent {
+        let (kw, rw) = inertia::rotation_kinematics(&mo, &mass, &ri);
+        ki.add_scaled(&kw, 1.0);
+        ri.add_scaled(&rw, 1.0);
+    }
     let kg_length = match opts.formulation {
         Formulation::Paper => opts.kg_length,
         Formulation::Consistent => KgLength::Current,

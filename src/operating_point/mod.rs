@@ -7,7 +7,7 @@
 
 use crate::linalg::Triplets;
 use crate::linearize::constraint::Constraints;
-use crate::linearize::inertia::Motion;
+use crate::linearize::inertia::{Motion, SpinUp};
 use crate::linearize::{beam, inertia, load, residual};
 use crate::model::joint::DofMask;
 use crate::model::Model;
@@ -277,19 +277,32 @@ fn force_scale(model: &Model, locked: &Constraints) -> f64 {
     1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
 }
 
+/// What stays fixed over the Newton iterations (and load steps) of one solve.
+#[derive(Clone, Copy)]
+struct Setup<'a> {
+    /// The model's joints with the root joint replaced by a full lock.
+    locked: &'a Constraints,
+    params: &'a NewtonParams,
+    spin_up: &'a SpinUp,
+}
+
 /// Newton iteration from `(state, gamma)` on `model` with the hub locked; on failure
 /// also returns the iteration at which it failed. With `abort_on_growth` (a fallback
 /// exists) the iteration gives up as diverging when, after the second step, the
 /// residual grows by more than [`DIVERGENCE_GROWTH`] in one step.
 fn newton(
     model: &Model,
-    locked: &Constraints,
+    setup: &Setup,
     mut state: State,
     mut gamma: Vec<f64>,
     scale: f64,
-    params: &NewtonParams,
     abort_on_growth: bool,
 ) -> Result<(State, Vec<f64>, NewtonReport), (OperatingPointError, usize)> {
+    let Setup {
+        locked,
+        params,
+        spin_up,
+    } = *setup;
     let mut previous = f64::INFINITY;
     let n = model.dof_count();
     // Round-off floor of the residual evaluation: ε · (largest stiffness) · (size of
@@ -298,7 +311,7 @@ fn newton(
     let mut floor = 0.0;
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
-        let mo = Motion::steady(model, &state);
+        let mo = Motion::spinning_up(model, &state, spin_up);
         let parts = residual(model, &ff, &state, &mo, locked, &gamma);
         let r = parts.total();
         let c = locked.values(&state);
@@ -333,9 +346,13 @@ fn newton(
                 it,
             ));
         }
-        let (_, _, ki) = inertia::matrices(model, &ff, &state, &mo);
+        // the exact tangent of the steady residual: every body's local angular
+        // velocity R_kᵀ(R_H Ω_H) turns with its rotation increment (K_w)
+        let (mass, ri, ki) = inertia::matrices(model, &ff, &state, &mo);
+        let (kw, _) = inertia::rotation_kinematics(&mo, &mass, &ri);
         let mut k = beam::consistent_tangent(model, &ff, &state);
         k.add_scaled(&ki, 1.0);
+        k.add_scaled(&kw, 1.0);
         k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
         k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
         floor =
@@ -377,6 +394,17 @@ const LOAD_STEPS: [usize; 2] = [4, 16];
 /// model, so the converged point satisfies the same test as a direct solve.
 /// [`NewtonReport::load_steps`] records which was used, `iterations` the total.
 pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, OperatingPointError> {
+    solve_spinning_up(model, params, &SpinUp::default())
+}
+
+/// [`solve`] at one instant of a spin-up ([`SpinUp`]): the quasi-static deformation
+/// under the Euler and Coriolis forces of a uniformly accelerating rotor (hub locked;
+/// its reaction then also carries the inertial torque).
+pub fn solve_spinning_up(
+    model: &Model,
+    params: &NewtonParams,
+    spin_up: &SpinUp,
+) -> Result<OperatingPoint, OperatingPointError> {
     if let Some((field, value)) = load::unsteady_load(model) {
         return Err(OperatingPointError::UnsteadyLoad { field, value });
     }
@@ -386,62 +414,60 @@ pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, Ope
     let scale = force_scale(model, &locked);
     let zero = vec![0.0; locked.count];
     let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0;
-    let (state, gamma, newton) = match newton(
-        model,
-        &locked,
-        start.clone(),
-        zero.clone(),
-        scale,
+    let setup = Setup {
+        locked: &locked,
         params,
-        loaded,
-    ) {
-        Ok(x) => x,
-        Err((e, it)) if it == 0 || !loaded => return Err(e),
-        Err((first, _)) => {
-            let mut out = Err(first);
-            for steps in LOAD_STEPS {
-                let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
-                let mut ok = true;
-                for k in 1..=steps {
-                    let f = k as f64 / steps as f64;
-                    let mk = with_load_factor(model, f);
-                    let sk = if k == steps {
-                        scale
-                    } else {
-                        force_scale(&mk, &locked)
-                    };
-                    match newton(&mk, &locked, state, gamma, sk, params, false) {
-                        Ok((s, g, rep)) => {
-                            total += rep.iterations;
-                            if k == steps {
-                                out = Ok((
-                                    s,
-                                    g,
-                                    NewtonReport {
-                                        iterations: total,
-                                        load_steps: steps,
-                                        ..rep
-                                    },
-                                ));
+        spin_up,
+    };
+    let (state, gamma, newton) =
+        match newton(model, &setup, start.clone(), zero.clone(), scale, loaded) {
+            Ok(x) => x,
+            Err((e, it)) if it == 0 || !loaded => return Err(e),
+            Err((first, _)) => {
+                let mut out = Err(first);
+                for steps in LOAD_STEPS {
+                    let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
+                    let mut ok = true;
+                    for k in 1..=steps {
+                        let f = k as f64 / steps as f64;
+                        let mk = with_load_factor(model, f);
+                        let sk = if k == steps {
+                            scale
+                        } else {
+                            force_scale(&mk, &locked)
+                        };
+                        match newton(&mk, &setup, state, gamma, sk, false) {
+                            Ok((s, g, rep)) => {
+                                total += rep.iterations;
+                                if k == steps {
+                                    out = Ok((
+                                        s,
+                                        g,
+                                        NewtonReport {
+                                            iterations: total,
+                                            load_steps: steps,
+                                            ..rep
+                                        },
+                                    ));
+                                    break;
+                                }
+                                state = s;
+                                gamma = g;
+                            }
+                            Err((e, _)) => {
+                                out = Err(e);
+                                ok = false;
                                 break;
                             }
-                            state = s;
-                            gamma = g;
-                        }
-                        Err((e, _)) => {
-                            out = Err(e);
-                            ok = false;
-                            break;
                         }
                     }
+                    if ok {
+                        break;
+                    }
                 }
-                if ok {
-                    break;
-                }
+                out?
             }
-            out?
-        }
-    };
+        };
     // Release the root joint: map the lock's multipliers onto the model's joints.
     let released_set = Constraints::of_model(model);
     let mut g = vec![0.0; released_set.count];

@@ -100,9 +100,12 @@ pub struct PoleRow {
     pub pole: String,
     pub closed_form: String,
     pub deviation: String,
+    pub first_order: String,
+    pub first_order_deviation: String,
     pub quasi_static: String,
     pub quasi_static_deviation: String,
     pub inertia_growth: String,
+    pub lag_inertia: String,
 }
 
 #[derive(Serialize)]
@@ -180,9 +183,12 @@ pub fn open_question(
                 .relative_deviation
                 .map(|d| format::real(d, 2))
                 .unwrap_or_else(|| "—".into()),
+            first_order: format::real(p.first_order, 7),
+            first_order_deviation: format::real(p.first_order_deviation, 2),
             quasi_static: format::real(p.quasi_static, 7),
             quasi_static_deviation: format::real(p.quasi_static_deviation, 2),
             inertia_growth: format::real(p.inertia_growth, 2),
+            lag_inertia: format::real(p.lag_inertia, 2),
         })
         .collect();
     OpenQuestion { rows, poles }

@@ -7,20 +7,24 @@
 use super::description::StudySpec;
 use super::results::CaseResult;
 use super::runner::{
-    analyze, balance_hub_torque, driving_torque, hub_stiffness, model_for, rigid_rotation_mode,
-    run_case, AnalysisError, AnalysisOptions,
+    analyze, balance_hub_torque, hub_stiffness, model_for, rigid_rotation_mode, run_case,
+    AnalysisError, AnalysisOptions,
 };
-use crate::linearize::inertia::{self, Motion};
+use crate::eigen::sparse::Solver;
+use crate::linearize::inertia::{self, Motion, SpinUp};
+use crate::linearize::load;
 use crate::linearize::{Formulation, Include};
+use crate::math::log_so3;
 use crate::model::rotor::RootFreedom;
 use crate::model::samples::{paper_flexible_rotor, PaperLoads};
 use crate::model::Model;
-use crate::operating_point::solve;
-use crate::transform::floating_frame::FloatingFrame;
+use crate::operating_point::solve_spinning_up;
+use crate::transform::floating_frame::{FloatingFrame, State};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-/// One Q(Ω) experiment: the computed pole against its closed form.
+/// One Q(Ω) experiment: the computed pole against its closed forms.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TorquePole {
     /// dQ/dΩ [N·m·s/rad].
@@ -35,20 +39,41 @@ pub struct TorquePole {
     pub closed_form: f64,
     /// Relative deviation from `closed_form`; `None` where that is zero (no slope).
     pub relative_deviation: Option<f64>,
-    /// (dQ/dΩ)/(dH/dΩ) along the family of relative equilibria ([`speed_mode`]) [1/s].
+    /// First-order quasi-static pole Q_Ω/(H_Ω − Q_Ω̇) ([`SpeedMode`]) [1/s].
+    pub first_order: f64,
+    pub first_order_deviation: f64,
+    /// The cubic's root ([`SpeedMode::pole`]) [1/s].
     pub quasi_static: f64,
     pub quasi_static_deviation: f64,
     /// Ω dJ/dΩ / J: how much the deformation's growth with speed adds to the inertia.
     pub inertia_growth: f64,
+    /// −Q_Ω̇/J: how much the loads' torque under the blades' lag adds to the inertia.
+    pub lag_inertia: f64,
 }
 
-/// The free-rotation speed mode of a rotor in closed form, from the family of its
-/// relative equilibria: with the rotor speed Ω perturbed, the quasi-static operating
-/// point moves along q(Ω), the hub torque changes by
-/// `dQ/dΩ = (hub torque slope) + dQ_loads/dΩ` (the loads' torque about X changes with
-/// the deformation) and the angular momentum about X, `H = J(Ω) Ω`, by
-/// `dH/dΩ = J + Ω dJ/dΩ` (J = φᵀMφ of the deformed rotor). The pole of the speed
-/// mode is `λ = (dQ/dΩ) / (dH/dΩ)`.
+/// The free-rotation speed mode of a rotor in closed form, from its quasi-static
+/// operating points. With the rotor speed perturbed, `Ω = Ω₀ + δΩ e^{λt}`, the blades
+/// follow the slow motion quasi-statically: along the family of relative equilibria
+/// q(Ω), lagging under the Euler forces of the angular acceleration `Ω̇ = λ δΩ` and
+/// the Coriolis forces of their own stretching, and so on with the jerk `Ω̈ = λ² δΩ`.
+/// The loads' torque about X and the angular momentum about X of each snapshot,
+///
+/// ```text
+/// δQ = (Q_Ω + Q_Ω̇ λ + Q_Ω̈ λ²) δΩ,     δH = (H_Ω + H_Ω̇ λ + H_Ω̈ λ²) δΩ
+/// ```
+///
+/// (Q_Ω includes the hub torque law's slope; H_Ω = J + Ω dJ/dΩ with J = φᵀMφ of the
+/// deformed rotor), in `dH/dt = Q` give the pole as the root of
+///
+/// ```text
+/// H_Ω̈ λ³ + (H_Ω̇ − Q_Ω̈) λ² + (H_Ω − Q_Ω̇) λ − Q_Ω = 0
+/// ```
+///
+/// nearest `λ₁ = Q_Ω/(H_Ω − Q_Ω̇)`. The first-order value λ₁ holds to relative order
+/// λ/ω_blade; the cubic to (λ/ω_blade)³. Q_Ω̇ matters for loads that turn with the
+/// blades (follower loads, whose torque changes with the lag): the rotor then
+/// behaves as if its inertia were `H_Ω − Q_Ω̇`. H_Ω̈ is mostly the angular momentum
+/// of the lag rate.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SpeedMode {
     /// Rotor speed Ω [rad/s].
@@ -57,59 +82,191 @@ pub struct SpeedMode {
     pub slope: f64,
     /// dQ_loads/dΩ of the applied loads' torque about X [N·m·s/rad].
     pub load_torque_slope: f64,
+    /// Q_Ω̇ = dQ_loads/dΩ̇: the loads' torque per unit angular acceleration [kg·m²].
+    pub lag_torque_slope: f64,
+    /// Q_Ω̈: the loads' torque per unit angular jerk [kg·m²·s].
+    pub jerk_torque_slope: f64,
     /// J = φᵀMφ [kg·m²].
     pub inertia: f64,
     /// dJ/dΩ [kg·m²·s/rad].
     pub inertia_slope: f64,
-    /// dH/dΩ = J + Ω dJ/dΩ [kg·m²].
+    /// H_Ω = dH/dΩ = J + Ω dJ/dΩ [kg·m²].
     pub momentum_slope: f64,
-    /// (dQ/dΩ)/(dH/dΩ) [1/s].
+    /// H_Ω̇ [kg·m²·s].
+    pub momentum_lag_slope: f64,
+    /// H_Ω̈ [kg·m²·s²].
+    pub momentum_jerk_slope: f64,
+    /// H_Ω − Q_Ω̇ [kg·m²].
+    pub effective_inertia: f64,
+    /// The first-order pole λ₁ = Q_Ω/(H_Ω − Q_Ω̇) [1/s].
+    pub first_order_pole: f64,
+    /// The root of the cubic [1/s].
     pub pole: f64,
 }
 
-/// [`SpeedMode`] of `model` (speed `model.spin.x`) by central differences of its
-/// operating points at Ω ± h and Ω ± h/2, Richardson-extrapolated (error O(h⁴)),
-/// h = 0.1 rad/s, Newton tolerance 1e-13 (the loads' torque changes by only
-/// ~1e-7 of itself over 2h). The operating points are solved as in the analysis (hub locked).
+/// One quasi-static snapshot of [`speed_mode`].
+struct Snapshot {
+    /// Loads' torque about X [N·m].
+    torque: f64,
+    /// J = φᵀMφ [kg·m²].
+    inertia: f64,
+    /// H = φᵀM v, v = Ω φ + the relative velocities [kg·m²/s].
+    momentum: f64,
+    state: State,
+}
+
+/// Richardson-extrapolated central differences of a family of snapshots `at(e)`
+/// (steps e = ±h, ±h/2): (dQ/de, dJ/de, dH/de) and the deformation rate per unit e of
+/// every body, `[dp/de (blade frame), dθ/de (local, at `center`)]`.
+struct FamilySlope {
+    torque: f64,
+    inertia: f64,
+    momentum: f64,
+    rate: Vec<[Vector3<f64>; 2]>,
+}
+
+fn family_slope(
+    model: &Model,
+    ff: &FloatingFrame,
+    center: &State,
+    h: f64,
+    at: &dyn Fn(f64) -> Result<Snapshot, AnalysisError>,
+) -> Result<FamilySlope, AnalysisError> {
+    let (p1, m1, p2, m2) = (at(h)?, at(-h)?, at(h / 2.0)?, at(-h / 2.0)?);
+    let d = |f: &dyn Fn(&Snapshot) -> f64| {
+        let d1 = (f(&p1) - f(&m1)) / (2.0 * h);
+        let d2 = (f(&p2) - f(&m2)) / h;
+        (4.0 * d2 - d1) / 3.0
+    };
+    let rh = center.r[model.hub];
+    let rate = (0..model.bodies.len())
+        .map(|k| {
+            if k == model.hub {
+                // locked
+                return [Vector3::zeros(); 2];
+            }
+            let th = |s: &State| log_so3(&(center.r[k].transpose() * s.r[k]));
+            let dx = ((p2.state.x[k] - m2.state.x[k]) * 4.0 / h
+                - (p1.state.x[k] - m1.state.x[k]) / (2.0 * h))
+                / 3.0;
+            let dt = ((th(&p2.state) - th(&m2.state)) * 4.0 / h
+                - (th(&p1.state) - th(&m1.state)) / (2.0 * h))
+                / 3.0;
+            [ff.maps[k].blade_rot.transpose() * (rh.transpose() * dx), dt]
+        })
+        .collect();
+    Ok(FamilySlope {
+        torque: d(&|s| s.torque),
+        inertia: d(&|s| s.inertia),
+        momentum: d(&|s| s.momentum),
+        rate,
+    })
+}
+
+/// [`SpeedMode`] of `model` (speed `model.spin.x`) from quasi-static snapshots (hub
+/// locked, as in the analysis; Newton tolerance 1e-13, the loads' torque changes by
+/// only ~1e-7 of itself over the steps), each a central difference with steps ±h,
+/// ±h/2, Richardson-extrapolated (error O(h⁴)):
+/// * the relative equilibria at Ω ± 0.1 rad/s: Q_Ω, dJ/dΩ, H_Ω and the deformation
+///   rate per unit Ω̇, y₀ = dq/dΩ;
+/// * spin-ups ([`SpinUp`]) at Ω̇ = ±0.1 rad/s², the blades deforming at y₀Ω̇:
+///   Q_Ω̇, H_Ω̇ and the lag per unit Ω̇, y₁ = dq/dΩ̇;
+/// * jerks Ω̈ = ±0.1 rad/s³ (at Ω̇ = 0: deformation rate y₁Ω̈, acceleration y₀Ω̈):
+///   Q_Ω̈, H_Ω̈.
+///
+/// The loads' torque about X is the generalized force of the applied loads along the
+/// rigid rotation φ, each snapshot in its own floating frame.
 pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, AnalysisError> {
-    let model = &model_for(model, opts);
+    let model = model_for(model, opts);
     let omega = model.spin.x;
-    let at = |w: f64| -> Result<(f64, f64), AnalysisError> {
+    let mut newton = opts.newton;
+    newton.tolerance = newton.tolerance.min(1e-13);
+    let snapshot = |w: f64, spin_up: &SpinUp| -> Result<Snapshot, AnalysisError> {
         let mut m = model.as_ref().clone();
         m.spin.x = w;
-        let mut newton = opts.newton;
-        newton.tolerance = newton.tolerance.min(1e-13);
-        let op = solve(&m, &newton)?;
-        // only the mass matrix is needed: J = φᵀMφ
+        let op = solve_spinning_up(&m, &newton, spin_up)?;
         let ff = FloatingFrame::new(&m, &op.state, opts.linearize.blade_frames);
-        let (mass, _, _) = inertia::matrices(&m, &ff, &op.state, &Motion::steady(&m, &op.state));
+        let mo = Motion::spinning_up(&m, &op.state, spin_up);
+        let (mass, _, _) = inertia::matrices(&m, &ff, &op.state, &mo);
         let phi = rigid_rotation_mode(&m, &op);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut v: Vec<f64> = phi.iter().map(|p| p * w).collect();
+        for (k, r) in spin_up.relative.iter().enumerate() {
+            for i in 0..3 {
+                v[6 * k + i] += r[0][i];
+                v[6 * k + 3 + i] += r[1][i];
+            }
+        }
         let mphi = mass.mul_vec(&phi);
-        let j: f64 = phi.iter().zip(&mphi).map(|(a, b)| a * b).sum();
-        // the lock's reaction about X balances the applied torque about X
-        Ok((driving_torque(&op), j))
+        // the load part of the residual is −Bᵀ F_ext
+        let mut f = vec![0.0; m.dof_count()];
+        load::force(&m, &ff, &op.state, &mut f);
+        Ok(Snapshot {
+            torque: -dot(&phi, &f),
+            inertia: dot(&phi, &mphi),
+            momentum: dot(&mphi, &v),
+            state: op.state,
+        })
     };
-    let h = 0.1;
-    let d = |h: f64| -> Result<(f64, f64), AnalysisError> {
-        let (qp, jp) = at(omega + h)?;
-        let (qm, jm) = at(omega - h)?;
-        Ok(((qp - qm) / (2.0 * h), (jp - jm) / (2.0 * h)))
+    let steady = SpinUp::default();
+    let center = snapshot(omega, &steady)?;
+    let ff = FloatingFrame::new(&model, &center.state, opts.linearize.blade_frames);
+    let scaled = |r: &[[Vector3<f64>; 2]], e: f64| r.iter().map(|x| [x[0] * e, x[1] * e]).collect();
+    let fam = |h: f64, at: &dyn Fn(f64) -> Result<Snapshot, AnalysisError>| {
+        family_slope(&model, &ff, &center.state, h, at)
     };
-    let (q1, j1) = d(h)?;
-    let (q2, j2) = d(h / 2.0)?;
-    let dq = (4.0 * q2 - q1) / 3.0;
-    let dj = (4.0 * j2 - j1) / 3.0;
-    let (_, j) = at(omega)?;
-    let dh = j + omega * dj;
+    let speed = fam(0.1, &|e| snapshot(omega + e, &steady))?;
+    let lag = fam(0.1, &|e| {
+        snapshot(
+            omega,
+            &SpinUp {
+                acceleration: Vector3::new(e, 0.0, 0.0),
+                relative: scaled(&speed.rate, e),
+                ..SpinUp::default()
+            },
+        )
+    })?;
+    let jerk = fam(0.1, &|e| {
+        snapshot(
+            omega,
+            &SpinUp {
+                relative: scaled(&lag.rate, e),
+                relative_acceleration: scaled(&speed.rate, e),
+                ..SpinUp::default()
+            },
+        )
+    })?;
     let slope = model.hub_torque.slope;
+    let q_w = slope + speed.torque;
+    let b = speed.momentum - lag.torque;
+    let first = q_w / b;
+    // Newton on the cubic from the first-order root
+    let c2 = lag.momentum - jerk.torque;
+    let c3 = jerk.momentum;
+    let mut pole = first;
+    for _ in 0..20 {
+        let f = ((c3 * pole + c2) * pole + b) * pole - q_w;
+        let df = (3.0 * c3 * pole + 2.0 * c2) * pole + b;
+        let step = f / df;
+        pole -= step;
+        if step.abs() <= 1e-15 * pole.abs() {
+            break;
+        }
+    }
     Ok(SpeedMode {
         speed: omega,
         slope,
-        load_torque_slope: dq,
-        inertia: j,
-        inertia_slope: dj,
-        momentum_slope: dh,
-        pole: (slope + dq) / dh,
+        load_torque_slope: speed.torque,
+        lag_torque_slope: lag.torque,
+        jerk_torque_slope: jerk.torque,
+        inertia: center.inertia,
+        inertia_slope: speed.inertia,
+        momentum_slope: speed.momentum,
+        momentum_lag_slope: lag.momentum,
+        momentum_jerk_slope: jerk.momentum,
+        effective_inertia: b,
+        first_order_pole: first,
+        pole,
     })
 }
 
@@ -170,7 +327,10 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisErro
     let speed = std::f64::consts::PI;
     let mut m = paper_flexible_rotor(RootFreedom::XAxis, speed, loads.blade_loads(1.0))?;
     m.hub_torque.slope = slope;
+    // Krylov–Schur with its two-sided refinement: the dense path resolves a small
+    // eigenvalue only to ~1e-8 absolute (ε times the stiff axial modes' scale)
     let mut o = AnalysisOptions {
+        solver: Solver::KrylovSchur,
         eigen_stall_limit_s: f64::INFINITY,
         ..AnalysisOptions::default()
     };
@@ -197,8 +357,11 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, AnalysisErro
         pole_imag: pole.im,
         closed_form: cf,
         relative_deviation: (cf != 0.0).then(|| (pole.re - cf).abs() / cf.abs()),
+        first_order: sm.first_order_pole,
+        first_order_deviation: (pole.re - sm.first_order_pole).abs() / sm.first_order_pole.abs(),
         quasi_static: sm.pole,
         quasi_static_deviation: (pole.re - sm.pole).abs() / sm.pole.abs(),
         inertia_growth: speed * sm.inertia_slope / sm.inertia,
+        lag_inertia: -sm.lag_torque_slope / sm.inertia,
     })
 }

@@ -8,7 +8,7 @@ use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
 use crate::eigen::modes::{free_rotation, listed, solve_blocks_with};
 use crate::eigen::pencil::SecondOrder;
 use crate::eigen::sparse::{
-    free_rotation_krylov, FreeRotationParams, KrylovResult, Solver, SparseEigenError,
+    free_rotation_krylov_with, FreeRotationParams, KrylovResult, Solver, SparseEigenError,
 };
 use crate::linearize::{linearize, Include, LinearizeOptions, Terms};
 use crate::model::beam_euler::BeamForce;
@@ -317,7 +317,7 @@ pub fn analyze_at(
     let d = rigid_dofs(model);
     let krylov = match opts.solver {
         Solver::Dense => None,
-        Solver::KrylovSchur => match free_rotation_krylov(&so, 2 * d, &opts.krylov) {
+        Solver::KrylovSchur => match free_rotation_krylov_with(&so, 2 * d, &opts.krylov, &cyclic) {
             Ok(k) => Some(k),
             Err(SparseEigenError::TooSmall { .. }) => None,
             Err(e) => return Err(e.into()),
