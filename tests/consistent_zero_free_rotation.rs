@@ -73,8 +73,11 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
             0.0
         };
         // The symmetry: ‖Kφ‖ relative to the largest term along φ (measured
-        // 8e-11 … 3.6e-10; unloaded at rest every term vanishes along φ, so only the
-        // backward error ‖Kφ‖/(‖K‖_F‖φ‖), measured ≤ 5e-17, is meaningful there).
+        // 3.4e-11 … 5.5e-11 at speed, 1.5e-10 and 4.1e-10 at rest with loads, where
+        // the terms along φ are smallest: the floor is ε·(EA/L)·|c| per element,
+        // the rounding of a stiff element matrix times its rigid rotation; unloaded
+        // at rest every term vanishes along φ, so only the backward error
+        // ‖Kφ‖/(‖K‖_F‖φ‖), measured ≤ 3.1e-17, is meaningful there).
         let along = sym.term_scale < 1.0 || sym.stiffness_residual <= 1e-9;
         if !along || sym.stiffness_backward > 1e-15 || !sym.deflated {
             fails.push(format!("{free:?} ω={speed} {loads:?}: symmetry {sym:?}"));

@@ -6,6 +6,13 @@ use crate::model::beam_euler::{KgLength, M12};
 use crate::model::Model;
 use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::Mat;
+use nalgebra::Vector3;
+
+/// An element's forces depend on its nodes' positions only through the chord
+/// `x_B − x_A`; it is passed as `(0, chord)` ([`State::chord`], full precision).
+fn zero() -> Vector3<f64> {
+    Vector3::zeros()
+}
 
 fn to_mat(k: &M12) -> Mat<f64> {
     Mat::from_fn(12, 12, |i, j| k[(i, j)])
@@ -14,7 +21,8 @@ fn to_mat(k: &M12) -> Mat<f64> {
 /// Adds the projected elastic forces `B_fcᵀ f_int` to `out`.
 pub fn force(model: &Model, ff: &FloatingFrame, state: &State, out: &mut [f64]) {
     for e in &model.beams {
-        let f = e.internal_force(&state.x[e.a], &state.r[e.a], &state.x[e.b], &state.r[e.b]);
+        let c = state.chord(model, e.a, e.b);
+        let f = e.internal_force(&zero(), &state.r[e.a], &c, &state.r[e.b]);
         ff.project_force(&[e.a, e.b], f.as_slice(), out);
     }
 }
@@ -31,15 +39,10 @@ pub fn matrices(
     let (mut km, mut kg) = (Triplets::new(n, n), Triplets::new(n, n));
     let mut axial = vec![];
     for e in &model.beams {
-        let t = e.tangent(
-            &state.x[e.a],
-            &state.r[e.a],
-            &state.x[e.b],
-            &state.r[e.b],
-            kg_length,
-        );
-        ff.project_matrix(&[e.a, e.b], &to_mat(&t.km), &mut km);
-        ff.project_matrix(&[e.a, e.b], &to_mat(&t.kg), &mut kg);
+        let c = state.chord(model, e.a, e.b);
+        let t = e.tangent(&zero(), &state.r[e.a], &c, &state.r[e.b], kg_length);
+        ff.project_element(e.a, e.b, &c, &to_mat(&t.km), &mut km);
+        ff.project_element(e.a, e.b, &c, &to_mat(&t.kg), &mut kg);
         axial.push(t.axial_force);
     }
     (km, kg, axial)
@@ -53,8 +56,9 @@ pub fn consistent_tangent(model: &Model, ff: &FloatingFrame, state: &State) -> T
     let n = model.dof_count();
     let mut out = Triplets::new(n, n);
     for e in &model.beams {
-        let k = e.consistent_tangent(&state.x[e.a], &state.r[e.a], &state.x[e.b], &state.r[e.b]);
-        ff.project_matrix(&[e.a, e.b], &to_mat(&k), &mut out);
+        let c = state.chord(model, e.a, e.b);
+        let k = e.consistent_tangent(&zero(), &state.r[e.a], &c, &state.r[e.b]);
+        ff.project_element(e.a, e.b, &c, &to_mat(&k), &mut out);
     }
     out
 }

@@ -47,6 +47,24 @@ pub fn exp_so3<T: Real>(theta: &Vector3<T>) -> Matrix3<T> {
     Matrix3::identity() + k * a + k * k * b
 }
 
+/// `exp(θ̃) − I` without cancellation: `θ̃ sin|θ|/|θ| + θ̃² (1 − cos|θ|)/|θ|²`, with
+/// `1 − cos t = 2 sin²(t/2)`.
+pub fn exp_so3_minus_identity(theta: &Vector3<f64>) -> Matrix3<f64> {
+    let t2 = theta.dot(theta);
+    let k = skew(theta);
+    let (a, b) = if t2 < 1e-12 {
+        (
+            1.0 - t2 / 6.0 + t2 * t2 / 120.0,
+            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+        )
+    } else {
+        let t = t2.sqrt();
+        let h = (0.5 * t).sin();
+        (t.sin() / t, 2.0 * h * h / t2)
+    };
+    k * a + k * k * b
+}
+
 /// The rotation vector `θ` [rad] of a rotation tensor (inverse of [`exp_so3`]), |θ| < π.
 ///
 /// With `v = vect(R) = sin|θ| n` and `c = cos|θ|`: `|θ| = atan2(|v|, c)` (accurate at

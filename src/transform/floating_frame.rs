@@ -21,7 +21,7 @@
 //! body's residual times `∂Bᵀ/∂q`, zero at an equilibrium, but it moves stiffness
 //! between the named terms (this is how the paper splits Ki and Kc).
 
-use crate::math::{exp_so3, skew};
+use crate::math::{exp_so3, exp_so3_minus_identity, skew};
 use crate::model::Model;
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
@@ -30,6 +30,11 @@ use nalgebra::{Matrix3, Vector3};
 #[derive(Clone, Debug)]
 pub struct State {
     pub x: Vec<Vector3<f64>>,
+    /// Displacement from the reference position `x − X` [m], inertial, accumulated
+    /// from the increments themselves: the difference of two nearby positions
+    /// (a beam chord) is then `(X_b − X_a) + (u_b − u_a)`, accurate to ε|u| instead
+    /// of ε|x|.
+    pub u: Vec<Vector3<f64>>,
     pub r: Vec<Matrix3<f64>>,
 }
 
@@ -38,8 +43,13 @@ impl State {
     pub fn reference(model: &Model) -> Self {
         Self {
             x: model.bodies.iter().map(|b| b.position).collect(),
+            u: vec![Vector3::zeros(); model.bodies.len()],
             r: model.bodies.iter().map(|b| b.orientation).collect(),
         }
+    }
+    /// `x_b − x_a` from the reference positions and the displacements [m].
+    pub fn chord(&self, model: &Model, a: usize, b: usize) -> Vector3<f64> {
+        (model.bodies[b].position - model.bodies[a].position) + (self.u[b] - self.u[a])
     }
 }
 
@@ -160,6 +170,48 @@ impl FloatingFrame {
         }
     }
 
+    /// [`Self::project_matrix`] for a two-node element `(a, b)` whose forces depend on
+    /// the nodes' positions only through the chord and balance as forces
+    /// (`K [I 0 I 0]ᵀ = 0`, `[I 0 I 0] K = 0`: a beam element). The hub's translation
+    /// then drops out exactly, and its rotation enters as a rotation about node A,
+    /// `δx_B − δx_A = −R_H (R_Hᵀc)~ δθ_H` with the chord `c = x_B − x_A` [m,
+    /// inertial]: the stiff axial terms never multiply the nodes' distances from the
+    /// hub, whose rounding (ε|P| per node) would otherwise leave ε·(EA/L)·|P| in the
+    /// hub-rotation column, where a rigid rotation must give zero.
+    pub fn project_element(
+        &self,
+        a: usize,
+        b: usize,
+        chord: &Vector3<f64>,
+        k: &Mat<f64>,
+        out: &mut crate::linalg::Triplets,
+    ) {
+        let h = self.hub;
+        if a == h || b == h {
+            return self.project_matrix(&[a, b], k, out);
+        }
+        let (cols, mut bm) = self.b_dense(&[a, b]);
+        let pos = |c: usize| cols.binary_search(&c).expect("hub columns are in every B");
+        let about_a = -(self.hub_rot * skew(&(self.hub_rot.transpose() * chord)));
+        for j in 0..3 {
+            let (ct, cr) = (pos(6 * h + j), pos(6 * h + 3 + j));
+            for i in 0..3 {
+                bm[(i, ct)] = 0.0;
+                bm[(6 + i, ct)] = 0.0;
+                bm[(i, cr)] = 0.0;
+                bm[(6 + i, cr)] = about_a[(i, j)];
+            }
+        }
+        let p = bm.transpose() * k * &bm;
+        for (i, &ci) in cols.iter().enumerate() {
+            for (j, &cj) in cols.iter().enumerate() {
+                if p[(i, j)] != 0.0 {
+                    out.push(ci, cj, p[(i, j)]);
+                }
+            }
+        }
+    }
+
     /// Adds `Bᵀ f` of an original-basis force over `bodies` to the generalized force `out`.
     pub fn project_force(&self, bodies: &[usize], f: &[f64], out: &mut [f64]) {
         for (bi, &k) in bodies.iter().enumerate() {
@@ -202,10 +254,13 @@ impl FloatingFrame {
         let w3 = |k: usize| Vector3::new(dq[6 * k + 3], dq[6 * k + 4], dq[6 * k + 5]);
         let xh = xh_old + v3(hub);
         let rh = rh_old * exp_so3(&w3(hub));
+        // R_H − R_H,old without the cancellation of exp − I
+        let drh = rh_old * exp_so3_minus_identity(&w3(hub));
         let mut out = state.clone();
         for k in 0..state.x.len() {
             if k == hub {
                 out.x[k] = xh;
+                out.u[k] = state.u[k] + v3(hub);
                 out.r[k] = rh;
                 continue;
             }
@@ -213,8 +268,72 @@ impl FloatingFrame {
             let p_old = psi.transpose() * rh_old.transpose() * (state.x[k] - xh_old);
             let p = p_old + v3(k);
             out.x[k] = xh + rh * psi * p;
+            out.u[k] = state.u[k] + v3(hub) + drh * (psi * p_old) + rh * (psi * v3(k));
             out.r[k] = state.r[k] * exp_so3(&w3(k));
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::Triplets;
+    use crate::model::beam_euler::KgLength;
+    use crate::model::rotor::RootFreedom;
+    use crate::model::samples::{paper_flexible_rotor, PaperLoads};
+    use crate::operating_point::{solve, NewtonParams};
+
+    /// At a deformed, loaded, spinning operating point: the chords accumulated from
+    /// the displacements equal the position differences (to the latter's rounding),
+    /// and the element projection relative to node A equals the plain `BᵀKB`.
+    #[test]
+    fn element_projection_and_chords_agree_with_absolute_positions() {
+        let m = paper_flexible_rotor(
+            RootFreedom::XAxis,
+            std::f64::consts::PI,
+            PaperLoads::Follower.blade_loads(1.0),
+        )
+        .unwrap();
+        let op = solve(&m, &NewtonParams::default()).unwrap();
+        let s = &op.state;
+        let ff = FloatingFrame::new(&m, s, true);
+        let n = m.dof_count();
+        let xscale = s.x.iter().map(|x| x.norm()).fold(0.0, f64::max);
+        for e in &m.beams {
+            let c = s.chord(&m, e.a, e.b);
+            let d = s.x[e.b] - s.x[e.a];
+            assert!((c - d).norm() <= 64.0 * f64::EPSILON * xscale, "{c} {d}");
+            let t = e.tangent(
+                &Vector3::zeros(),
+                &s.r[e.a],
+                &c,
+                &s.r[e.b],
+                KgLength::Current,
+            );
+            let k = Mat::from_fn(12, 12, |i, j| t.km[(i, j)] + t.kg[(i, j)]);
+            let (mut plain, mut rel) = (Triplets::new(n, n), Triplets::new(n, n));
+            ff.project_matrix(&[e.a, e.b], &k, &mut plain);
+            ff.project_element(e.a, e.b, &c, &k, &mut rel);
+            let (p, r) = (plain.to_dense(), rel.to_dense());
+            let scale = plain.max_abs();
+            let dev = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| (p[(i, j)] - r[(i, j)]).abs())
+                .fold(0.0, f64::max);
+            // the plain projection's rounding: ε·(EA/L)·|P| on the hub columns
+            assert!(
+                dev <= 1e-10 * scale,
+                "element {}–{}: {dev:e} vs {scale:e}",
+                e.a,
+                e.b
+            );
+            // the hub's translation drops out exactly
+            for i in 0..n {
+                for j in 0..3 {
+                    assert_eq!(r[(i, 6 * m.hub + j)], 0.0);
+                }
+            }
+        }
     }
 }
