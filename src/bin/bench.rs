@@ -414,8 +414,46 @@ fn solve_pencil(dir: &str, repeats: usize) -> anyhow::Result<()> {
     Ok(())
 }
 
+const HELP: &str = "bench — scaling study of the flexible paper rotor (writes bench/scaling.json)
+
+USAGE: cargo run --release --bin bench -- [OPTIONS]
+
+  --out FILE          output JSON (default bench/scaling.json, committed: the report
+                      draws its solver-performance section from it)
+  --elements LIST     elements per blade, comma-separated (default 10,30,100,300,1000)
+  --repeats N         timed repeats per mesh (default 5 up to 100 elements, else 3)
+  --dense-max N       largest mesh also solved densely (default 100)
+  --export DIR        also write every pencil as MatrixMarket files for bench/peers.py
+  --solve-pencil DIR  time our solver on exported pencils (with --repeats)
+  --help              this text
+
+Takes several minutes with the default meshes.";
+
+/// Options that take a value.
+const OPTIONS: [&str; 6] = [
+    "--out",
+    "--elements",
+    "--repeats",
+    "--dense-max",
+    "--export",
+    "--solve-pencil",
+];
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
+    if args.iter().skip(1).any(|a| a == "--help" || a == "-h") {
+        println!("{HELP}");
+        return Ok(());
+    }
+    let mut it = args.iter().skip(1);
+    while let Some(a) = it.next() {
+        if !OPTIONS.contains(&a.as_str()) {
+            anyhow::bail!("unknown argument {a}\n\n{HELP}");
+        }
+        if it.next().is_none() {
+            anyhow::bail!("{a} needs a value\n\n{HELP}");
+        }
+    }
     if let Some(dir) = arg::<String>(&args, "--solve-pencil") {
         return solve_pencil(&dir, arg(&args, "--repeats").unwrap_or(3));
     }
