@@ -79,13 +79,16 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
         // at rest every term vanishes along φ, so only the backward error
         // ‖Kφ‖/(‖K‖_F‖φ‖), measured ≤ 3.1e-17, is meaningful there).
         let along = sym.term_scale < 1.0 || sym.stiffness_residual <= 1e-9;
-        if !along || sym.stiffness_backward > 1e-15 || !sym.deflated {
+        // relative to the largest product K_ij φ_j: measured ≤ 6.8e-15 (round-off of
+        // sums of ~30 summands)
+        let componentwise = sym.stiffness_componentwise <= 1e-14;
+        if !along || !componentwise || sym.stiffness_backward > 1e-15 || !sym.deflated {
             fails.push(format!("{free:?} ω={speed} {loads:?}: symmetry {sym:?}"));
         }
         let speed_value = pair[1];
         println!(
-            "{free:?} ω={speed:.4} {loads:?}: ‖Kφ‖/max‖K_tφ‖ = {:.2e}, ‖Kφ‖/(‖K‖‖φ‖) = {:.2e}, pair {:?}, expected speed mode {expect:.4e}",
-            sym.stiffness_residual, sym.stiffness_backward, pair
+            "{free:?} ω={speed:.4} {loads:?}: ‖Kφ‖/max‖K_tφ‖ = {:.2e}, ‖Kφ‖∞/max|K_ij φ_j| = {:.2e}, ‖Kφ‖/(‖K‖‖φ‖) = {:.2e}, pair {:?}, expected speed mode {expect:.4e}",
+            sym.stiffness_residual, sym.stiffness_componentwise, sym.stiffness_backward, pair
         );
         // every free-rotation value but the gyroscopic precession pair (±3.14i of
         // the three-axes rows at speed) is a rigid-body zero

@@ -91,6 +91,8 @@ pub struct OpenRow {
     pub kc: String,
     pub kf: String,
     pub sum: String,
+    /// ‖Kφ‖ relative to the largest product K_ij φ_j and to the largest named term.
+    pub symmetry: String,
 }
 
 #[derive(Serialize)]
@@ -168,6 +170,16 @@ pub fn open_question(
                 ki: format::real(h.ki, 6),
                 kc: format::real(h.kc, 6),
                 kf: format::real(h.kf, 6),
+                symmetry: r
+                    .rotation_symmetry
+                    .map(|s| {
+                        format!(
+                            "{} / {}",
+                            format::real(s.stiffness_componentwise, 1),
+                            format::real(s.stiffness_residual, 1)
+                        )
+                    })
+                    .unwrap_or_else(|| "—".into()),
                 sum: format::real(h.km + h.kg + h.shear_moment + h.ki + h.kc + h.kf, 2),
             }
         })

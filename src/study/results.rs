@@ -204,6 +204,10 @@ pub struct CaseResult {
     /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hub_stiffness: Option<HubStiffness>,
+    /// Rotors free about X: how exactly the rigid rotation about X is a null vector
+    /// of the linearization, and whether its zero was deflated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotation_symmetry: Option<crate::transform::rotation_symmetry::RotationSymmetry>,
     /// The sweep value of this row, for studies with a `[sweep]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepPoint>,

@@ -634,6 +634,11 @@ pub fn run_point(
         } else {
             None
         },
+        rotation_symmetry: if model.blade_count > 0 {
+            a.symmetry.iter().find(|s| s.axis == 0).copied()
+        } else {
+            None
+        },
         solver: if a.krylov.is_some() {
             "krylov-schur".into()
         } else {

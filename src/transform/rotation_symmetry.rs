@@ -51,6 +51,14 @@ pub struct RotationSymmetry {
     pub stiffness_residual: f64,
     /// Backward error `‖Kφ‖₂ / (‖K‖_F ‖φ‖₂)` [−]: what the deflation drops.
     pub stiffness_backward: f64,
+    /// `‖Kφ‖∞ / max |K_ij φ_j|` [−], the maximum over the stored summands of K
+    /// (element contributions before assembly): relative to the largest single
+    /// product of the matrix–vector product, the magnitude its round-off scales with
+    /// (≈ ε times the number of summands of a row when Kφ = 0 exactly). The named terms
+    /// (`stiffness_residual`) are themselves sums that cancel: at rest with loads
+    /// they are ~1e5 N·m/rad against products of ~1e10·1 m (stiff axial terms times
+    /// lever arms), so that ratio cannot fall below ~1e-10 in double precision.
+    pub stiffness_componentwise: f64,
     /// `‖C_q φ‖₂ / (‖C_q‖_F ‖φ‖₂)` [−].
     pub constraint_residual: f64,
     /// The largest term magnitude `max_t ‖K_t φ‖₂` [N·m/rad].
@@ -147,7 +155,16 @@ pub fn deflate(
             .iter()
             .map(|t| norm2(&t.mul_vec(&phi)))
             .fold(0.0, f64::max);
-        let kphi = norm2(&so.stiffness.mul_vec(&phi));
+        let kphi_vec = so.stiffness.mul_vec(&phi);
+        let kphi = norm2(&kphi_vec);
+        let largest_product = so
+            .stiffness
+            .entries
+            .iter()
+            .map(|&(_, c, v)| (v * phi[c]).abs())
+            .fold(0.0, f64::max);
+        let k_comp = kphi_vec.iter().map(|x| x.abs()).fold(0.0, f64::max)
+            / largest_product.max(f64::MIN_POSITIVE);
         let k_res = kphi / term_scale.max(f64::MIN_POSITIVE);
         let k_back = kphi / (k_fro * norm2(&phi)).max(f64::MIN_POSITIVE);
         let c_res = if so.m() == 0 {
@@ -164,6 +181,7 @@ pub fn deflate(
             coordinate: p,
             stiffness_residual: k_res,
             stiffness_backward: k_back,
+            stiffness_componentwise: k_comp,
             constraint_residual: c_res,
             term_scale,
             deflated: ok,
