@@ -82,6 +82,8 @@ pub struct OpenRow {
     pub omega: String,
     pub loads: String,
     pub paper_formulation: String,
+    /// The paper's table has this row (else the paper formulation was computed).
+    pub paper_row: bool,
     pub consistent: String,
     pub accuracy: String,
     pub balancing: String,
@@ -120,18 +122,23 @@ pub struct OpenQuestion {
 pub fn open_question(
     paper: &[StudyOutcome],
     consistent: &[CaseResult],
+    paper_all_terms: &[CaseResult],
     poles: &[crate::study::open_question::TorquePole],
 ) -> OpenQuestion {
     let zero = 1e-12;
     let rows = consistent
         .iter()
         .map(|r| {
-            let twin = paper.iter().flat_map(|o| o.results.iter()).find(|p| {
+            let same = |p: &&CaseResult| {
                 p.table == r.table
                     && p.subcase == r.subcase
                     && p.include == r.include
                     && p.omega == r.omega
-            });
+            };
+            // the published row, else the paper formulation computed for it
+            let published = paper.iter().flat_map(|o| o.results.iter()).find(same);
+            let computed = paper_all_terms.iter().find(same);
+            let twin = published.or(computed);
             let vals = |x: &CaseResult| {
                 format::values(
                     &x.eigenvalues.iter().map(|v| c(&v.0)).collect::<Vec<_>>(),
@@ -162,6 +169,7 @@ pub fn open_question(
                 omega: omega_label(r),
                 loads: r.loads.clone(),
                 paper_formulation: twin.map(vals).unwrap_or_default(),
+                paper_row: published.is_some(),
                 consistent: vals(r),
                 accuracy: format::real(r.attainable_accuracy, 2),
                 balancing: format::real(balancing, 2),

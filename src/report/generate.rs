@@ -208,7 +208,7 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         .iter()
         .map(|o| (o.file.clone(), o.spec.clone()))
         .collect();
-    let consistent =
+    let (consistent, paper_all_terms) =
         crate::study::open_question::consistent_rows(&studies, &opts).map_err(|source| {
             GenerateError::Analysis {
                 file: "consistent reruns".into(),
@@ -227,6 +227,7 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     ctx.open = Some(super::context::open_question(
         &outcomes,
         &consistent,
+        &paper_all_terms,
         &poles,
     ));
     let bench = super::benchmarks::load(root)?;

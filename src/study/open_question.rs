@@ -4,7 +4,7 @@
 //! is a relative equilibrium), and a speed-dependent hub torque Q(Ω) shows the pole a
 //! speed controller is tuned on, (dQ/dΩ)/J.
 
-use super::description::StudySpec;
+use super::description::{paper_terms, StudySpec};
 use super::results::CaseResult;
 use super::runner::{
     analyze, balance_hub_torque, hub_stiffness, model_for, rigid_rotation_mode, run_case,
@@ -280,31 +280,64 @@ pub fn speed_pole(a: &crate::study::runner::Analysis) -> faer::c64 {
         .unwrap_or_default()
 }
 
-/// The consistent reruns of the all-four rows of the flexible-rotor tables.
+/// The consistent reruns of the flexible-rotor tables (4–6): every distinct
+/// operating point (subcase and model overrides) with all four terms. Where a table
+/// has an all-four row it is rerun; where it has none (Table 6 lists only R_i and
+/// K_g + R_i), its first row of that operating point is rerun with all four terms, in
+/// both formulations. Returns (consistent rows, paper-formulation rows computed for
+/// the operating points the paper's tables do not list with all four terms).
 pub fn consistent_rows(
     studies: &[(String, StudySpec)],
     opts: &AnalysisOptions,
-) -> Result<Vec<CaseResult>, AnalysisError> {
-    let jobs: Vec<(&StudySpec, usize)> = studies
+) -> Result<(Vec<CaseResult>, Vec<CaseResult>), AnalysisError> {
+    // (spec to run, case index, also rerun the paper formulation)
+    let mut jobs: Vec<(StudySpec, usize, bool)> = vec![];
+    for (_, s) in studies
         .iter()
         .filter(|(_, s)| matches!(s.table, Some(4..=6)))
-        .flat_map(|(_, s)| {
-            s.cases
+    {
+        let mut seen: Vec<(String, Option<toml::Table>)> = vec![];
+        for (i, c) in s.cases.iter().enumerate() {
+            let key = (c.subcase.clone(), c.model.clone());
+            if seen.contains(&key) {
+                continue;
+            }
+            let same = |d: &&crate::study::description::CaseSpec| {
+                d.subcase == c.subcase && d.model == c.model
+            };
+            match s
+                .cases
                 .iter()
-                .enumerate()
-                .filter(|(_, c)| c.include.len() >= 4)
-                .map(move |(i, _)| (s, i))
-        })
-        .collect();
+                .position(|d| same(&d) && d.include.len() >= 4)
+            {
+                Some(j) => jobs.push((s.clone(), j, false)),
+                None => {
+                    let mut all = s.clone();
+                    all.cases[i].include = paper_terms();
+                    jobs.push((all, i, true));
+                }
+            }
+            seen.push(key);
+        }
+    }
     // independent cases in parallel, results in table/case order
-    jobs.par_iter()
-        .map(|&(s, i)| {
+    let done: Vec<(CaseResult, Option<CaseResult>)> = jobs
+        .par_iter()
+        .map(|(s, i, paper_too)| {
             let mut o = *opts;
             o.linearize.formulation = Formulation::Consistent;
             o.balance_hub_torque = true;
-            run_case(s, i, &o)
+            let consistent = run_case(s, *i, &o)?;
+            let paper = if *paper_too {
+                Some(run_case(s, *i, opts)?)
+            } else {
+                None
+            };
+            Ok((consistent, paper))
         })
-        .collect()
+        .collect::<Result<_, AnalysisError>>()?;
+    let (consistent, paper): (Vec<_>, Vec<_>) = done.into_iter().unzip();
+    Ok((consistent, paper.into_iter().flatten().collect()))
 }
 
 /// Q(Ω) poles for a few slopes on the unloaded and the axially loaded rotor at π rad/s.
