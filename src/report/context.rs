@@ -444,8 +444,20 @@ pub fn build(
             }
             for rel in &r.released {
                 if rel.value.abs() > 1e-6 && rel.component == "rx" && r.include.len() == 1 {
+                    // the freed rotor accelerates at Q/J (J = φᵀMφ about X)
+                    let accel = r
+                        .hub_stiffness
+                        .filter(|h| h.inertia > 0.0)
+                        .map(|h| {
+                            format!(
+                                "; freed, the rotor accelerates at Q/J = {} rad/s² (J = {} kg·m²)",
+                                format::real(rel.value / h.inertia, 4),
+                                format::real(h.inertia, 6)
+                            )
+                        })
+                        .unwrap_or_default();
                     let line = format!(
-                        "Released reaction of {} about X at ω = {}: {} N·m — the driving torque of the in-plane loads that the freed rotor no longer balances (the paper's operating point is then not an equilibrium).",
+                        "Released reaction of {} about X at ω = {}: {} N·m — the driving torque of the in-plane loads that the freed rotor no longer balances{accel} (the paper's operating point is then not an equilibrium).",
                         rel.joint,
                         omega_label(r),
                         format::real(rel.value, 5)
