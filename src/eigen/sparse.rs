@@ -904,6 +904,44 @@ mod tests {
         ));
     }
 
+    /// The free mass (coordinate 2) is cyclic: its zero is exact and its partner (the
+    /// mass's speed) a simple zero, no longer half of a Jordan pair.
+    #[test]
+    fn cyclic_coordinate_gives_an_exact_zero_and_a_simple_partner() {
+        let p = oscillators();
+        let params = FreeRotationParams {
+            extra: 1,
+            ..Default::default()
+        };
+        let r = free_rotation_krylov_with(&p, 2, &params, &[2]).unwrap();
+        assert_eq!(r.eigenvalues[0], c64::new(0.0, 0.0));
+        assert_eq!(r.attainable_accuracy[0], 0.0);
+        // the eigenvector of the exact zero is the cyclic coordinate
+        assert_eq!(r.vectors[0][2], c64::new(1.0, 0.0));
+        // the partner: simple, far better than the Jordan pair's √ε
+        assert!(!r.jordan_limited[1]);
+        assert!(r.eigenvalues[1].norm() <= 1e-14, "{}", r.eigenvalues[1]);
+        assert!(r.attainable_accuracy[1] <= 1e-14);
+        assert_eq!(r.order, 6);
+        // a coordinate with stiffness is not cyclic; indices are checked
+        for bad in [vec![0], vec![3], vec![2, 2]] {
+            assert!(matches!(
+                free_rotation_krylov_with(&p, 2, &params, &bad),
+                Err(SparseEigenError::Invalid {
+                    field: "cyclic",
+                    ..
+                })
+            ));
+        }
+        assert!(matches!(
+            free_rotation_krylov_with(&p, 1, &params, &[2]),
+            Err(SparseEigenError::Invalid {
+                field: "cyclic",
+                ..
+            })
+        ));
+    }
+
     #[test]
     fn smallest_values_of_a_small_pencil() {
         let p = oscillators();
