@@ -369,12 +369,7 @@ pub fn deflated_with(
         let res = r2.sqrt() / ((na + lam.norm() * ne) * xn);
         pairs.push((lam, z, res));
     }
-    pairs.sort_by(|a, b| {
-        a.0.norm()
-            .total_cmp(&b.0.norm())
-            .then(a.0.im.total_cmp(&b.0.im))
-            .then(a.0.re.total_cmp(&b.0.re))
-    });
+    pairs.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
     Ok(Spectrum {
         eigenvalues: pairs.iter().map(|p| p.0).collect(),
         residuals: pairs.iter().map(|p| p.2).collect(),

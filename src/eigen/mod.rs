@@ -6,3 +6,12 @@ pub mod krylov_schur;
 pub mod modes;
 pub mod pencil;
 pub mod sparse;
+
+/// The order of every eigenvalue list: by |λ|, then Im λ, then Re λ (conjugate
+/// pairs negative imaginary part first; deterministic for equal magnitudes).
+pub fn by_magnitude(a: &faer::c64, b: &faer::c64) -> std::cmp::Ordering {
+    a.norm()
+        .total_cmp(&b.norm())
+        .then(a.im.total_cmp(&b.im))
+        .then(a.re.total_cmp(&b.re))
+}

@@ -59,12 +59,7 @@ pub fn solve_blocks_with(
             all.push((l, full, r));
         }
     }
-    all.sort_by(|a, b| {
-        a.0.norm()
-            .total_cmp(&b.0.norm())
-            .then(a.0.im.total_cmp(&b.0.im))
-            .then(a.0.re.total_cmp(&b.0.re))
-    });
+    all.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
     Ok((
         Spectrum {
             eigenvalues: all.iter().map(|a| a.0).collect(),

@@ -100,6 +100,7 @@
 //! with balancing (errors ~5e-10 instead of ~1e-8); after the two-sided refinement
 //! both reach the componentwise limit.
 
+use super::by_magnitude;
 use super::dense::Spectrum;
 use super::krylov_schur::{krylov_schur, KrylovSchurError, KrylovSchurParams};
 use super::pencil::SecondOrder;
@@ -391,13 +392,6 @@ fn pencil_residual(
             .collect::<Vec<_>>(),
     );
     r / ((norm_a + l.norm() * norm_e) * norm2(x).max(f64::MIN_POSITIVE))
-}
-
-fn by_magnitude(a: &c64, b: &c64) -> std::cmp::Ordering {
-    a.norm()
-        .total_cmp(&b.norm())
-        .then(a.im.total_cmp(&b.im))
-        .then(a.re.total_cmp(&b.re))
 }
 
 /// The `count` smallest-magnitude finite eigenvalues of the descriptor pencil of

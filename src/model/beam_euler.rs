@@ -129,40 +129,15 @@ pub fn local_material_stiffness(s: &BeamSection, l: f64) -> M12 {
     k[(3, 3)] = gj;
     k[(3, 9)] = -gj;
     k[(9, 9)] = gj;
-    // x–y plane: v (1, 7), θz (5, 11), EI_z
-    let (a, b, c, d) = (
-        12.0 * s.ei_z / l.powi(3),
-        6.0 * s.ei_z / l.powi(2),
-        4.0 * s.ei_z / l,
-        2.0 * s.ei_z / l,
-    );
-    k[(1, 1)] = a;
-    k[(1, 5)] = b;
-    k[(1, 7)] = -a;
-    k[(1, 11)] = b;
-    k[(5, 5)] = c;
-    k[(5, 7)] = -b;
-    k[(5, 11)] = d;
-    k[(7, 7)] = a;
-    k[(7, 11)] = -b;
-    k[(11, 11)] = c;
-    // x–z plane: w (2, 8), θy (4, 10), EI_y
-    let (a, b, c, d) = (
-        12.0 * s.ei_y / l.powi(3),
-        6.0 * s.ei_y / l.powi(2),
-        4.0 * s.ei_y / l,
-        2.0 * s.ei_y / l,
-    );
-    k[(2, 2)] = a;
-    k[(2, 4)] = -b;
-    k[(2, 8)] = -a;
-    k[(2, 10)] = -b;
-    k[(4, 4)] = c;
-    k[(4, 8)] = b;
-    k[(4, 10)] = d;
-    k[(8, 8)] = a;
-    k[(8, 10)] = b;
-    k[(10, 10)] = c;
+    let bending = |ei: f64| {
+        [
+            12.0 * ei / l.powi(3),
+            6.0 * ei / l.powi(2),
+            4.0 * ei / l,
+            2.0 * ei / l,
+        ]
+    };
+    add_bending_planes(&mut k, bending(s.ei_z), bending(s.ei_y));
     symmetrize_upper(&mut k);
     k
 }
@@ -179,28 +154,7 @@ pub fn local_geometric_stiffness(n: f64, l: f64, polar_gyration2: f64) -> M12 {
         2.0 * l * l / 15.0 * p,
         -l * l / 30.0 * p,
     );
-    // x–y plane (v, θz)
-    k[(1, 1)] = a;
-    k[(1, 5)] = b;
-    k[(1, 7)] = -a;
-    k[(1, 11)] = b;
-    k[(5, 5)] = c;
-    k[(5, 7)] = -b;
-    k[(5, 11)] = d;
-    k[(7, 7)] = a;
-    k[(7, 11)] = -b;
-    k[(11, 11)] = c;
-    // x–z plane (w, θy)
-    k[(2, 2)] = a;
-    k[(2, 4)] = -b;
-    k[(2, 8)] = -a;
-    k[(2, 10)] = -b;
-    k[(4, 4)] = c;
-    k[(4, 8)] = b;
-    k[(4, 10)] = d;
-    k[(8, 8)] = a;
-    k[(8, 10)] = b;
-    k[(10, 10)] = c;
+    add_bending_planes(&mut k, [a, b, c, d], [a, b, c, d]);
     // torsion
     let t = p * polar_gyration2;
     k[(3, 3)] = t;
@@ -208,6 +162,27 @@ pub fn local_geometric_stiffness(n: f64, l: f64, polar_gyration2: f64) -> M12 {
     k[(9, 9)] = t;
     symmetrize_upper(&mut k);
     k
+}
+
+/// Sets the upper triangle of both bending planes from their coefficients
+/// `[a, b, c, d]` (the `[12, 6L, 4L², 2L²]`-type pattern of K_m and K_g): the x–y plane
+/// couples v (1, 7) with θz (5, 11), the x–z plane w (2, 8) with θy (4, 10), with
+/// the opposite sign of the v–θ coupling (θy = −dw/dx).
+fn add_bending_planes(k: &mut M12, xy: [f64; 4], xz: [f64; 4]) {
+    for ((v, t, sign), [a, b, c, d]) in [((1, 5, 1.0), xy), ((2, 4, -1.0), xz)] {
+        let (v2, t2) = (v + 6, t + 6);
+        let b = sign * b;
+        k[(v, v)] = a;
+        k[(v, t)] = b;
+        k[(v, v2)] = -a;
+        k[(v, t2)] = b;
+        k[(t, t)] = c;
+        k[(t, v2)] = -b;
+        k[(t, t2)] = d;
+        k[(v2, v2)] = a;
+        k[(v2, t2)] = -b;
+        k[(t2, t2)] = c;
+    }
 }
 
 fn symmetrize_upper(k: &mut M12) {
