@@ -68,11 +68,13 @@ fn check_outputs(dir: &Path, rows: usize) -> Vec<serde_json::Value> {
             assert!(c.get(key).is_some(), "row lacks `{key}`");
         }
         let modes = c["modes"].as_array().expect("modes array");
-        assert_eq!(
-            modes.len() as u64,
-            c["finite_eigenvalues"].as_u64().unwrap(),
-            "one mode per finite eigenvalue"
-        );
+        let finite = c["finite_eigenvalues"].as_u64().unwrap();
+        if c["solver"] == "krylov-schur" {
+            // only the computed values nearest the shift
+            assert!(modes.len() as u64 <= finite && !modes.is_empty());
+        } else {
+            assert_eq!(modes.len() as u64, finite, "one mode per finite eigenvalue");
+        }
         let free = c["free_rotation"].as_array().unwrap().len();
         let classes: Vec<&str> = modes.iter().map(|m| m["class"].as_str().unwrap()).collect();
         assert_eq!(
@@ -315,4 +317,44 @@ fn every_binary_has_help() {
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(text.contains("USAGE"), "{exe}: {text}");
     }
+}
+
+/// A controller designer's study: a hub torque law with the consistent formulation
+/// and Krylov–Schur (which also lists its computed modes). The free rotation pair is
+/// the rotor angle's exact zero and the speed pole slope/J_total, within Ω J′/J
+/// (measured 3e-6) of slope/J; without the law both are zero.
+#[test]
+fn speed_controller_study_gives_the_torque_law_pole() {
+    let out = tmp("speed_controller");
+    let o = study(&[
+        "studies/examples/rotor_speed_controller.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_no_panic(&o);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = check_outputs(&out, 2);
+    let pair = |r: &serde_json::Value| -> Vec<(f64, f64)> {
+        r["free_rotation"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|z| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
+            .collect()
+    };
+    let j = rows[0]["hub_stiffness"]["inertia"].as_f64().unwrap();
+    let p = pair(&rows[0]);
+    assert_eq!(p[0], (0.0, 0.0), "the deflated rotor angle");
+    let expect = -2000.0 / j;
+    assert!(
+        (p[1].0 - expect).abs() < 1e-4 * expect.abs() && p[1].1 == 0.0,
+        "{p:?} vs {expect}"
+    );
+    assert!(pair(&rows[1]).iter().all(|z| z.0.hypot(z.1) < 1e-9));
+    assert_eq!(rows[0]["solver"], "krylov-schur");
+    assert!(rows[0]["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|m| m["class"] == "free-rotation"));
 }

@@ -586,3 +586,21 @@ fn consistent_formulation_and_torque_balance_run() {
         .iter()
         .all(|(_, c)| c.result.formulation == "consistent"));
 }
+
+#[test]
+fn non_finite_hub_torque_slope() {
+    let m = parse_err(&edit(
+        "bearing_radius = 0.2",
+        "bearing_radius = 0.2\nhub_torque = { slope = nan }",
+    ));
+    assert_names(&m, "model.hub_torque.slope", "must be finite");
+}
+
+#[test]
+fn unknown_field_of_the_hub_torque() {
+    let m = parse_err(&edit(
+        "bearing_radius = 0.2",
+        "bearing_radius = 0.2\nhub_torque = { slop = -2000.0 }",
+    ));
+    assert_names(&m, "slop", "unknown field");
+}

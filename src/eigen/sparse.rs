@@ -215,6 +215,8 @@ pub struct KrylovResult {
     /// All `nev` computed Ritz values (sorted by |λ|) and their residuals.
     pub computed: Vec<c64>,
     pub computed_residuals: Vec<f64>,
+    /// Structural parts of all `nev` computed eigenvectors (as `computed`).
+    pub computed_vectors: Vec<Vec<c64>>,
     /// Shift σ [1/s] finally used.
     pub shift: f64,
     /// Certificate: every eigenvalue not in `computed` has `|λ| ≥ separation` [1/s]
@@ -244,19 +246,20 @@ impl KrylovResult {
     /// A [`Spectrum`] holding only the computed eigenvalues (the `nev` nearest σ,
     /// sorted by |λ|, the `count` selected values first), so that code written for
     /// the dense spectrum (free rotation = the `2d` first values, counts, norms)
-    /// works unchanged. `vectors` holds the structural parts of the selected values
-    /// followed by empty vectors.
+    /// works unchanged, with their structural eigenvectors and residuals.
     pub fn spectrum(&self, n: usize, m: usize) -> Spectrum {
         let r = self.constraint_rank;
         let k = self.eigenvalues.len();
         let mut eigenvalues = self.eigenvalues.clone();
         eigenvalues.extend_from_slice(&self.computed[k..]);
         let mut vectors = self.vectors.clone();
-        vectors.resize(self.computed.len(), vec![]);
+        vectors.extend_from_slice(&self.computed_vectors[k..]);
+        let mut residuals = self.residuals.clone();
+        residuals.extend_from_slice(&self.computed_residuals[k..]);
         Spectrum {
             eigenvalues,
             vectors,
-            residuals: self.computed_residuals.clone(),
+            residuals,
             finite_count: 2 * (n - r.min(n)),
             infinite_count: m + 2 * r,
             constraint_rank: r,
@@ -496,6 +499,11 @@ pub fn free_rotation_krylov_with(
             .collect(),
         computed: pre(full.computed),
         computed_residuals: pre_f(full.computed_residuals),
+        computed_vectors: sorted
+            .iter()
+            .map(|&c| unit(c))
+            .chain(full.computed_vectors)
+            .collect(),
         ..full
     })
 }
@@ -818,7 +826,6 @@ fn krylov_core(
         ord.sort_by(|&i, &j| by_magnitude(&final_values[i], &final_values[j]));
         let pick = |v: &[c64]| ord.iter().map(|&i| v[i]).collect::<Vec<_>>();
         let pick_f = |v: &[f64]| ord.iter().map(|&i| v[i]).collect::<Vec<_>>();
-        vectors.truncate(count);
         return Ok(KrylovResult {
             eigenvalues: pick(&final_values),
             attainable_accuracy: pick_f(&attainable),
@@ -830,6 +837,7 @@ fn krylov_core(
             vectors: ord.iter().map(|&i| vectors[i].clone()).collect(),
             computed: values,
             computed_residuals: residuals,
+            computed_vectors: vectors,
             shift: sigma,
             separation,
             jordan_accuracy: jordan_bound(norm_a, norm_e),

@@ -230,9 +230,26 @@ pub struct RotorSpec {
     pub speed_rpm: Option<f64>,
     #[serde(default)]
     pub loads: LoadSpec,
+    /// Torque law on the hub about X (generator reaction, aerodynamic torque).
+    #[serde(default)]
+    pub hub_torque: HubTorqueSpec,
     /// Additional joints.
     #[serde(default)]
     pub joints: Vec<JointSpec>,
+}
+
+/// `Q(Ω) = torque + slope·(Ω − Ω₀)` on the hub about +X, Ω₀ the rotor speed of the
+/// case: its slope is the damping of the free rotation coordinate, the pole a speed
+/// controller is tuned on ([`crate::model::HubTorque`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct HubTorqueSpec {
+    /// Torque at the operating speed [N·m], about +X.
+    #[serde(default)]
+    pub torque: f64,
+    /// dQ/dΩ [N·m·s/rad]: aerodynamic minus generator slope.
+    #[serde(default)]
+    pub slope: f64,
 }
 
 /// The model of a study.
@@ -1203,6 +1220,14 @@ impl ModelSpec {
                     );
                 }
                 validate_loads(&r.loads, r.blade.as_ref(), speed)?;
+                for (name, v) in [
+                    ("hub_torque.torque", r.hub_torque.torque),
+                    ("hub_torque.slope", r.hub_torque.slope),
+                ] {
+                    if !v.is_finite() {
+                        return err(name, format!("must be finite, got {v}"));
+                    }
+                }
                 for (k, j) in r.joints.iter().enumerate() {
                     validate_joint(j, k, true, r.blade.is_some())?;
                 }

@@ -399,6 +399,12 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
             }
         },
     };
+    if let ModelSpec::Rotor(r) = spec {
+        model.hub_torque = crate::model::HubTorque {
+            torque: r.hub_torque.torque,
+            slope: r.hub_torque.slope,
+        };
+    }
     let extra = spec.extra_joints();
     if !extra.is_empty() {
         crate::model::extra_joint::attach(&mut model, &extra, "model.joints")?;
