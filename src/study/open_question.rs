@@ -119,9 +119,13 @@ struct Snapshot {
 /// (steps e = ±h, ±h/2): (dQ/de, dJ/de, dH/de) and the deformation rate per unit e of
 /// every body, `[dp/de (blade frame), dθ/de (local, at `center`)]`.
 struct FamilySlope {
+    /// dQ/de [N·m per unit e].
     torque: f64,
+    /// dJ/de [kg·m² per unit e].
     inertia: f64,
+    /// dH/de [kg·m²/s per unit e].
     momentum: f64,
+    /// Per body: [dp/de [m], dθ/de [rad]] per unit e.
     rate: Vec<[Vector3<f64>; 2]>,
 }
 
