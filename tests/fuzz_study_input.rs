@@ -316,6 +316,7 @@ fn exercise(text: &str) -> (bool, usize) {
     let outputs = PointOutputs {
         modes: true,
         pencil: true,
+        ..PointOutputs::default()
     };
     let points = spec.points();
     if points.len() > 4 {

@@ -330,6 +330,7 @@ fn speed_controller_study_gives_the_torque_law_pole() {
         "studies/examples/rotor_speed_controller.toml",
         "--out",
         out.to_str().unwrap(),
+        "--check-speed-mode",
     ]);
     assert_no_panic(&o);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -351,6 +352,29 @@ fn speed_controller_study_gives_the_torque_law_pole() {
         "{p:?} vs {expect}"
     );
     assert!(pair(&rows[1]).iter().all(|z| z.0.hypot(z.1) < 1e-9));
+    // --check-speed-mode: the closed form from quasi-static snapshots (measured
+    // 2.8e-16 on this small model)
+    let dev = rows[0]["speed_mode"]["relative_deviation"]
+        .as_f64()
+        .unwrap();
+    assert!(dev < 1e-9, "speed pole vs closed form: {dev:e}");
+    assert_eq!(rows[1]["speed_mode"]["closed_form"]["pole"], 0.0);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("Speed pole of row 0"));
+    // the check needs the consistent formulation: a clear error otherwise
+    let bad = study(&[
+        "studies/examples/rotor_4_blades.toml",
+        "--out",
+        tmp("speed_check_paper").to_str().unwrap(),
+        "--check-speed-mode",
+    ]);
+    assert_no_panic(&bad);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(
+        stderr(&bad).contains("formulation = \"consistent\""),
+        "{}",
+        stderr(&bad)
+    );
     assert_eq!(rows[0]["solver"], "krylov-schur");
     assert!(rows[0]["modes"]
         .as_array()

@@ -1,4 +1,4 @@
-//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR]`:
+//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode]`:
 //! runs one study file and writes its results and report.
 
 use rotorfrm::report::study::{run_file, write};
@@ -9,7 +9,7 @@ use std::process::ExitCode;
 const HELP: &str =
     "study — run one study file (the model, cases and optional sweep of studies/README.md)
 
-USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR]
+USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode]
 
   FILE.toml               the study file
   --out DIR               output directory (default: study-out/<file stem>); receives
@@ -18,6 +18,10 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
   --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,
                           <row>_E.mtx (MatrixMarket coordinate) and <row>_map.json
                           (which index is which body DOF or joint multiplier)
+  --check-speed-mode      rotors free about X with the consistent formulation: also
+                          compute the speed pole's closed form from quasi-static
+                          snapshots of the nonlinear model (13 operating points per
+                          row) and compare it with the computed pole
   --help                  this text
 
 Exit status: 0 on success, 1 on any error (bad arguments, bad study file, failed
@@ -27,6 +31,7 @@ struct Args {
     file: PathBuf,
     out: Option<PathBuf>,
     matrices: Option<PathBuf>,
+    speed_mode: bool,
 }
 
 fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
@@ -36,6 +41,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
     let mut file = None;
     let mut out = None;
     let mut matrices = None;
+    let mut speed_mode = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -45,6 +51,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
                     it.next().ok_or("--export-matrices needs a directory")?,
                 ))
             }
+            "--check-speed-mode" => speed_mode = true,
             s if s.starts_with('-') => return Err(format!("unknown option {s}")),
             s => {
                 if file.is_some() {
@@ -59,6 +66,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
         file,
         out,
         matrices,
+        speed_mode,
     }))
 }
 
@@ -87,6 +95,7 @@ fn main() -> ExitCode {
     let outputs = PointOutputs {
         modes: true,
         pencil: a.matrices.is_some(),
+        speed_mode: a.speed_mode,
     };
     let result = run_file(&a.file, &AnalysisOptions::default(), outputs)
         .and_then(|run| write(&run, &out, a.matrices.as_deref()).map(|w| (run, w)));

@@ -154,6 +154,8 @@ struct CaseContext {
     counts: String,
     residual: String,
     accuracy: String,
+    /// `--check-speed-mode`: the computed speed pole against its closed form.
+    speed_mode: String,
     modes: Vec<ModeRow>,
 }
 
@@ -236,9 +238,30 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
             ),
         })
         .collect();
+    let speed_mode = r
+        .speed_mode
+        .as_ref()
+        .map(|s| {
+            let m = &s.closed_form;
+            format!(
+                "computed {} 1/s; closed form {} 1/s (relative deviation {}): Q_Ω = {} N·m·s/rad (law slope {}), H_Ω = J + Ω dJ/dΩ = {} kg·m², Q_Ω̇ = {} kg·m², first order Q_Ω/(H_Ω − Q_Ω̇) = {} 1/s",
+                format::real(s.pole, 8),
+                format::real(m.pole, 8),
+                s.relative_deviation
+                    .map(|d| format::real(d, 2))
+                    .unwrap_or_else(|| "— (the closed form is 0)".into()),
+                format::real(m.slope + m.load_torque_slope, 6),
+                format::real(m.slope, 6),
+                format::real(m.momentum_slope, 8),
+                format::real(m.lag_torque_slope, 4),
+                format::real(m.first_order_pole, 8),
+            )
+        })
+        .unwrap_or_default();
     CaseContext {
         number: k,
         subcase: r.subcase.clone(),
+        speed_mode,
         sweep: r
             .sweep
             .as_ref()

@@ -204,6 +204,9 @@ pub struct CaseResult {
     /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hub_stiffness: Option<HubStiffness>,
+    /// `study --check-speed-mode`: the speed pole against its closed form.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_mode: Option<SpeedModeCheck>,
     /// Rotors free about X: how exactly the rigid rotation about X is a null vector
     /// of the linearization, and whether its zero was deflated.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -214,6 +217,18 @@ pub struct CaseResult {
     /// Every finite eigenvalue with its modal data (`study` binary only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modes: Option<Vec<ModeResult>>,
+}
+
+/// The computed speed pole of a row against its closed form from quasi-static
+/// snapshots of the nonlinear model.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpeedModeCheck {
+    /// The computed pole: the free rotation value of largest magnitude [1/s].
+    pub pole: f64,
+    /// The closed form and its ingredients.
+    pub closed_form: crate::study::open_question::SpeedMode,
+    /// |pole − closed form| / |closed form|; `None` where the closed form is 0.
+    pub relative_deviation: Option<f64>,
 }
 
 /// The swept parameter and its value at one row.

@@ -385,6 +385,43 @@ pub fn analyze_at(
     })
 }
 
+/// The speed pole of `a` against its closed form, for a rotor free about X with the
+/// consistent formulation; `None` where it does not apply (then the row says so by
+/// its absence). `model` is the case's model before any balancing torque.
+fn speed_mode_check(
+    model: &Model,
+    a: &Analysis,
+    opts: &AnalysisOptions,
+    index: usize,
+) -> Result<Option<super::results::SpeedModeCheck>, AnalysisError> {
+    let x_only = free_hub_dofs(model) == vec![6 * model.hub + 3];
+    if model.blade_count == 0
+        || !x_only
+        || opts.linearize.formulation != crate::linearize::Formulation::Consistent
+    {
+        return Err(AnalysisError::Study(StudyError::Invalid {
+            field: format!("case[{index}]"),
+            rule: "the speed-mode check needs a rotor free about X only (root = \"x-axis\") and `solver.formulation = \"consistent\"`".into(),
+        }));
+    }
+    let m = if opts.balance_hub_torque {
+        balance_hub_torque(model, opts)?.0
+    } else {
+        model.clone()
+    };
+    let sm = super::open_question::speed_mode(&m, opts)?;
+    let pole = super::open_question::speed_pole(a);
+    Ok(Some(super::results::SpeedModeCheck {
+        pole: pole.re,
+        relative_deviation: if sm.pole != 0.0 {
+            Some((pole.re - sm.pole).abs() / sm.pole.abs())
+        } else {
+            None
+        },
+        closed_form: sm,
+    }))
+}
+
 /// Builds the model of a spec.
 pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
     let mut model = match spec {
@@ -493,6 +530,9 @@ pub struct PointOutputs {
     pub modes: bool,
     /// The pencil (A, E) and its row map.
     pub pencil: bool,
+    /// Rotors free about X, consistent formulation: the speed pole against its closed
+    /// form from quasi-static snapshots ([`crate::study::open_question::speed_mode`]).
+    pub speed_mode: bool,
 }
 
 /// One analysed case (at one sweep value).
@@ -593,6 +633,11 @@ pub fn run_point(
     let pencil = outputs
         .pencil
         .then(|| super::export::pencil(&model, &a, &include));
+    let speed_mode = if outputs.speed_mode {
+        speed_mode_check(&model, &a, &o, index)?
+    } else {
+        None
+    };
     let result = CaseResult {
         table: study.table,
         subcase: case.subcase.clone(),
@@ -640,6 +685,7 @@ pub fn run_point(
         } else {
             None
         },
+        speed_mode,
         rotation_symmetry: if model.blade_count > 0 {
             a.symmetry.iter().find(|s| s.axis == 0).copied()
         } else {
