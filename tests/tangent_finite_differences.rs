@@ -267,3 +267,22 @@ fn consistent_inertial_tangents_with_rotation_kinematics() {
         .fold(0.0, f64::max);
     assert!(worst_row > 1e-3, "row-relative deviation {worst_row:.2e}");
 }
+
+/// The hub torque law Q(Ω) is part of the nonlinear residual; its linearization, the
+/// damping −dQ/dΩ of the hub rotation about X, is the derivative of the residual's
+/// load part with respect to the velocities (and the only one: no other load
+/// depends on them).
+#[test]
+fn hub_torque_law_damping_is_the_derivative_of_the_residual() {
+    use rotorfrm::model::beam_euler::BeamForce;
+    let (mut m, _) = follower_rotor(BeamForce::Paper);
+    m.hub_torque.slope = -2.0e4;
+    let op = solve(&m, &NewtonParams::default()).unwrap();
+    let opts = LinearizeOptions::default();
+    let t = linearize(&m, &op, &opts);
+    let fd = derivative(&m, &op, &opts, Part::Load, Wrt::Velocity, 1e-6);
+    // measured 2.2e-8: the central difference's round-off on the hub row, which also
+    // carries the follower loads' 4e6 N·m
+    check("R_Q", &t.rq.to_dense(), &fd, 1e-6);
+    assert!((fd[(6 * m.hub + 3, 6 * m.hub + 3)] - 2.0e4).abs() < 1e-6 * 2.0e4);
+}

@@ -32,8 +32,9 @@ pub fn external(model: &Model, state: &State) -> Vec<(Vector3<f64>, Vector3<f64>
             out[k].1 += b.mass.offset.cross(&(state.r[k].transpose() * w));
         }
     }
-    // hub torque about the hub's own X axis (follows the hub, which spins about X)
-    out[model.hub].1 += Vector3::new(model.hub_torque.torque, 0.0, 0.0);
+    // hub torque about the hub's own X axis (follows the hub, which spins about X),
+    // at the steady spin; its speed dependence enters through `residual`'s motion
+    out[model.hub].1 += Vector3::new(model.hub_torque.at(model.spin.x, model.spin.x), 0.0, 0.0);
     out
 }
 

@@ -79,6 +79,12 @@ pub fn residual(
     inertia::force(model, ff, state, motion, &mut r.inertial);
     beam::force(model, ff, state, &mut r.beam);
     load::force(model, ff, state, &mut r.load);
+    // the hub torque law's speed dependence (load::force applies Q at the spin):
+    // the hub's local angular velocity about X away from the steady spin
+    let h = model.hub;
+    let w = motion.vel[h][1].x;
+    let dq = model.hub_torque.at(w, model.spin.x) - model.hub_torque.at(model.spin.x, model.spin.x);
+    r.load[6 * h + 3] -= dq;
     cons.force(ff, state, gamma, &mut r.constraint);
     r
 }

@@ -54,14 +54,27 @@ pub struct Model {
     pub hub_torque: HubTorque,
 }
 
-/// A torque on the hub about the rotor axis X, linear in the rotor speed around the
-/// operating point: `Q(Ω) = torque + slope·(Ω − Ω₀)`.
+/// A torque on the hub about the rotor axis X, linear in the rotor speed:
+/// `Q(Ω) = torque + slope·(Ω − Ω₀)` with Ω the hub's angular velocity about its X
+/// axis and Ω₀ the law's reference speed. It is part of the nonlinear residual; its
+/// linearization is the damping `−slope` of the hub rotation about X.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HubTorque {
-    /// Torque at the operating speed [N·m], about +X, applied to the hub.
+    /// Torque at the reference speed [N·m], about +X, applied to the hub.
     pub torque: f64,
     /// dQ/dΩ [N·m·s/rad] (aerodynamic minus generator slope).
     pub slope: f64,
+    /// Reference speed Ω₀ [rad/s]; `None`: the model's spin (the law is centred on
+    /// the operating point, whatever its speed).
+    pub reference_speed: Option<f64>,
+}
+
+impl HubTorque {
+    /// `Q` [N·m] at hub angular velocity `omega_x` [rad/s] of a model spinning at
+    /// `spin_x` [rad/s].
+    pub fn at(&self, omega_x: f64, spin_x: f64) -> f64 {
+        self.torque + self.slope * (omega_x - self.reference_speed.unwrap_or(spin_x))
+    }
 }
 
 impl Model {

@@ -181,12 +181,16 @@ fn family_slope(
 /// The loads' torque about X is the generalized force of the applied loads along the
 /// rigid rotation φ, each snapshot in its own floating frame.
 pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, AnalysisError> {
-    let model = model_for(model, opts);
     let omega = model.spin.x;
+    // the torque law stays centred on this operating speed while the snapshots'
+    // speeds change, so that Q_Ω picks up its slope from the nonlinear model
+    let mut pinned = model_for(model, opts).into_owned();
+    pinned.hub_torque.reference_speed = Some(model.hub_torque.reference_speed.unwrap_or(omega));
+    let model = &pinned;
     let mut newton = opts.newton;
     newton.tolerance = newton.tolerance.min(1e-13);
     let snapshot = |w: f64, spin_up: &SpinUp| -> Result<Snapshot, AnalysisError> {
-        let mut m = model.as_ref().clone();
+        let mut m = model.clone();
         m.spin.x = w;
         let op = solve_spinning_up(&m, &newton, spin_up)?;
         let ff = FloatingFrame::new(&m, &op.state, opts.linearize.blade_frames);
@@ -214,10 +218,10 @@ pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, An
     };
     let steady = SpinUp::default();
     let center = snapshot(omega, &steady)?;
-    let ff = FloatingFrame::new(&model, &center.state, opts.linearize.blade_frames);
+    let ff = FloatingFrame::new(model, &center.state, opts.linearize.blade_frames);
     let scaled = |r: &[[Vector3<f64>; 2]], e: f64| r.iter().map(|x| [x[0] * e, x[1] * e]).collect();
     let fam = |h: f64, at: &dyn Fn(f64) -> Result<Snapshot, AnalysisError>| {
-        family_slope(&model, &ff, &center.state, h, at)
+        family_slope(model, &ff, &center.state, h, at)
     };
     let speed = fam(0.1, &|e| snapshot(omega + e, &steady))?;
     let lag = fam(0.1, &|e| {
@@ -241,7 +245,8 @@ pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, An
         )
     })?;
     let slope = model.hub_torque.slope;
-    let q_w = slope + speed.torque;
+    // the law's slope and the loads' torque change, both from the snapshots
+    let q_w = speed.torque;
     let b = speed.momentum - lag.torque;
     let first = q_w / b;
     // Newton on the cubic from the first-order root
@@ -260,7 +265,7 @@ pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, An
     Ok(SpeedMode {
         speed: omega,
         slope,
-        load_torque_slope: speed.torque,
+        load_torque_slope: speed.torque - slope,
         lag_torque_slope: lag.torque,
         jerk_torque_slope: jerk.torque,
         inertia: center.inertia,
