@@ -289,7 +289,10 @@ struct Setup<'a> {
 /// Newton iteration from `(state, gamma)` on `model` with the hub locked; on failure
 /// also returns the iteration at which it failed. With `abort_on_growth` (a fallback
 /// exists) the iteration gives up as diverging when, after the second step, the
-/// residual grows by more than [`DIVERGENCE_GROWTH`] in one step.
+/// residual grows by more than [`DIVERGENCE_GROWTH`] in one step. With `polish`
+/// (the final load step) it does not stop at the pessimistic round-off floor while
+/// it still converges quadratically ([`STALL_RATIO`]); intermediate load steps stop
+/// there.
 fn newton(
     model: &Model,
     setup: &Setup,
@@ -297,6 +300,7 @@ fn newton(
     mut gamma: Vec<f64>,
     scale: f64,
     abort_on_growth: bool,
+    polish: bool,
 ) -> Result<(State, Vec<f64>, NewtonReport), (OperatingPointError, usize)> {
     let Setup {
         locked,
@@ -305,8 +309,9 @@ fn newton(
     } = *setup;
     let mut previous = f64::INFINITY;
     let n = model.dof_count();
-    // Round-off floor of the residual evaluation: ε · (largest stiffness) · (size of
-    // the model), re-estimated from the tangent at each iteration.
+    // Round-off floor of the residual evaluation: ε · (largest stiffness) · (largest
+    // displacement or element length), re-estimated from the tangent at each
+    // iteration (an upper bound: the largest entries are bending terms 12EI/L³).
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
     for it in 0..=params.max_iterations {
@@ -323,7 +328,12 @@ fn newton(
                 it,
             ));
         }
-        if rn <= params.tolerance * scale + floor && cn <= 1e-12 * xscale {
+        // Converged: below the tolerance, or at the round-off floor once Newton no
+        // longer converges quadratically (the floor bound is pessimistic on fine
+        // meshes, where it would stop a still-converging iteration).
+        // Intermediate load steps (`polish = false`) stop at the floor right away.
+        let stalled = !polish || rn > STALL_RATIO * previous;
+        if (rn <= params.tolerance * scale || (rn <= floor && stalled)) && cn <= 1e-12 * xscale {
             let report = NewtonReport {
                 iterations: it,
                 residual: rn,
@@ -355,8 +365,17 @@ fn newton(
         k.add_scaled(&kw, 1.0);
         k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
         k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
+        // elastic forces see positions through chords accumulated from the
+        // displacements (`State::chord`), so they round at ε·max(|u|, |chord|), not
+        // at ε|x|
+        let uscale = state
+            .u
+            .iter()
+            .map(|u| u.norm())
+            .chain(model.beams.iter().map(|e| e.length))
+            .fold(1e-6 * xscale, f64::max);
         floor =
-            64.0 * f64::EPSILON * xscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
+            64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
         let (dq, dg) = solve_sparse(&k, &cq, &r, &c).map_err(|e| (e, it))?;
         state = ff.apply_increment(&state, &dq);
@@ -380,6 +399,10 @@ fn with_load_factor(model: &Model, f: f64) -> Model {
 
 /// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
 const DIVERGENCE_GROWTH: f64 = 100.0;
+
+/// A Newton step that leaves more than this fraction of the residual no longer
+/// converges quadratically: below the round-off floor, the iteration stops there.
+const STALL_RATIO: f64 = 0.25;
 
 /// Load increments tried, in order, when Newton from the reference state fails.
 const LOAD_STEPS: [usize; 2] = [4, 16];
@@ -419,55 +442,62 @@ pub fn solve_spinning_up(
         params,
         spin_up,
     };
-    let (state, gamma, newton) =
-        match newton(model, &setup, start.clone(), zero.clone(), scale, loaded) {
-            Ok(x) => x,
-            Err((e, it)) if it == 0 || !loaded => return Err(e),
-            Err((first, _)) => {
-                let mut out = Err(first);
-                for steps in LOAD_STEPS {
-                    let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
-                    let mut ok = true;
-                    for k in 1..=steps {
-                        let f = k as f64 / steps as f64;
-                        let mk = with_load_factor(model, f);
-                        let sk = if k == steps {
-                            scale
-                        } else {
-                            force_scale(&mk, &locked)
-                        };
-                        match newton(&mk, &setup, state, gamma, sk, false) {
-                            Ok((s, g, rep)) => {
-                                total += rep.iterations;
-                                if k == steps {
-                                    out = Ok((
-                                        s,
-                                        g,
-                                        NewtonReport {
-                                            iterations: total,
-                                            load_steps: steps,
-                                            ..rep
-                                        },
-                                    ));
-                                    break;
-                                }
-                                state = s;
-                                gamma = g;
-                            }
-                            Err((e, _)) => {
-                                out = Err(e);
-                                ok = false;
+    let (state, gamma, newton) = match newton(
+        model,
+        &setup,
+        start.clone(),
+        zero.clone(),
+        scale,
+        loaded,
+        true,
+    ) {
+        Ok(x) => x,
+        Err((e, it)) if it == 0 || !loaded => return Err(e),
+        Err((first, _)) => {
+            let mut out = Err(first);
+            for steps in LOAD_STEPS {
+                let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
+                let mut ok = true;
+                for k in 1..=steps {
+                    let f = k as f64 / steps as f64;
+                    let mk = with_load_factor(model, f);
+                    let sk = if k == steps {
+                        scale
+                    } else {
+                        force_scale(&mk, &locked)
+                    };
+                    match newton(&mk, &setup, state, gamma, sk, false, k == steps) {
+                        Ok((s, g, rep)) => {
+                            total += rep.iterations;
+                            if k == steps {
+                                out = Ok((
+                                    s,
+                                    g,
+                                    NewtonReport {
+                                        iterations: total,
+                                        load_steps: steps,
+                                        ..rep
+                                    },
+                                ));
                                 break;
                             }
+                            state = s;
+                            gamma = g;
+                        }
+                        Err((e, _)) => {
+                            out = Err(e);
+                            ok = false;
+                            break;
                         }
                     }
-                    if ok {
-                        break;
-                    }
                 }
-                out?
+                if ok {
+                    break;
+                }
             }
-        };
+            out?
+        }
+    };
     // Release the root joint: map the lock's multipliers onto the model's joints.
     let released_set = Constraints::of_model(model);
     let mut g = vec![0.0; released_set.count];
