@@ -604,3 +604,37 @@ fn unknown_field_of_the_hub_torque() {
     ));
     assert_names(&m, "slop", "unknown field");
 }
+
+#[test]
+fn non_finite_hub_torque_reference_speed() {
+    let m = parse_err(&edit(
+        "bearing_radius = 0.2",
+        "bearing_radius = 0.2\nhub_torque = { slope = -1000.0, reference_speed = inf }",
+    ));
+    assert_names(&m, "model.hub_torque.reference_speed", "must be finite");
+}
+
+/// Not an error: a torque law with a reference speed off the case's speed applies
+/// slope·(Ω − Ω₀) at the operating point, which the locked hub's reaction carries.
+#[test]
+fn hub_torque_law_with_a_reference_speed_loads_the_hub() {
+    use rotorfrm::study::runner::{analyze, build_model, driving_torque};
+    let text = edit(
+        "bearing_radius = 0.2",
+        "bearing_radius = 0.2\nhub_torque = { torque = 500.0, slope = -1000.0, reference_speed = 0.0 }",
+    );
+    let spec = StudySpec::parse(&text, "test.toml").unwrap();
+    // case 1 spins at 3 rad/s: Q = 500 − 1000·3 N·m
+    let model = build_model(&spec.case_model(1).unwrap()).unwrap();
+    let a = analyze(
+        &model,
+        &rotorfrm::linearize::Include::ALL_PAPER,
+        &AnalysisOptions::default(),
+    )
+    .unwrap();
+    let q = driving_torque(&a.op);
+    assert!(
+        (q.abs() - 2500.0).abs() < 1e-6 * 2500.0,
+        "released torque {q}"
+    );
+}

@@ -238,9 +238,9 @@ pub struct RotorSpec {
     pub joints: Vec<JointSpec>,
 }
 
-/// `Q(Ω) = torque + slope·(Ω − Ω₀)` on the hub about +X, Ω₀ the rotor speed of the
-/// case: its slope is the damping of the free rotation coordinate, the pole a speed
-/// controller is tuned on ([`crate::model::HubTorque`]).
+/// `Q(Ω) = torque + slope·(Ω − Ω₀)` on the hub about +X (Ω₀: `reference_speed`, by
+/// default the case's speed): its slope is the damping of the free rotation
+/// coordinate, the pole a speed controller is tuned on ([`crate::model::HubTorque`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct HubTorqueSpec {
@@ -250,6 +250,10 @@ pub struct HubTorqueSpec {
     /// dQ/dΩ [N·m·s/rad]: aerodynamic minus generator slope.
     #[serde(default)]
     pub slope: f64,
+    /// Reference speed Ω₀ [rad/s] of the law; absent: the case's speed (the law is
+    /// centred on every operating point, also along a speed sweep).
+    #[serde(default)]
+    pub reference_speed: Option<f64>,
 }
 
 /// The model of a study.
@@ -1223,6 +1227,10 @@ impl ModelSpec {
                 for (name, v) in [
                     ("hub_torque.torque", r.hub_torque.torque),
                     ("hub_torque.slope", r.hub_torque.slope),
+                    (
+                        "hub_torque.reference_speed",
+                        r.hub_torque.reference_speed.unwrap_or(0.0),
+                    ),
                 ] {
                     if !v.is_finite() {
                         return err(name, format!("must be finite, got {v}"));

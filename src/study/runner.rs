@@ -440,7 +440,7 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, AnalysisError> {
         model.hub_torque = crate::model::HubTorque {
             torque: r.hub_torque.torque,
             slope: r.hub_torque.slope,
-            reference_speed: None,
+            reference_speed: r.hub_torque.reference_speed,
         };
     }
     let extra = spec.extra_joints();
