@@ -65,7 +65,7 @@ fn consistent_free_rotation_about_x_is_zero_to_1e_6() {
         let pair = &a.free_rotation[..2];
         // The balanced follower case at speed is not a family of equilibria at one
         // torque: the loads' torque grows with Ω through the deformation, so its
-        // speed mode is the physical pole (dQ_loads/dΩ)/(dH/dΩ) ≠ 0.
+        // speed mode is the physical pole Q_Ω/(H_Ω − Q_Ω̇) ≠ 0.
         let expect = if balance {
             let (bm, _, _) = balance_hub_torque(&m, &consistent(false)).unwrap();
             speed_mode(&bm, &consistent(false)).unwrap().pole

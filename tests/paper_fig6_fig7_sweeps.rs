@@ -64,7 +64,7 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         g[at290].sqrt()
     );
     // the consistent, balanced curve: one zero (the deflated rotor angle) at every
-    // speed, and the physical speed-mode pole (dQ_loads/dΩ)/(dH/dΩ), checked against
+    // speed, and the physical speed-mode pole Q_Ω/(H_Ω − Q_Ω̇), checked against
     // that closed form at three speeds
     let consistent = r
         .iter()

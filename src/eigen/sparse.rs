@@ -473,11 +473,15 @@ pub fn free_rotation_krylov_with(
     let zero = c64::new(0.0, 0.0);
     let pre = |v: Vec<c64>| -> Vec<c64> { std::iter::repeat_n(zero, kc).chain(v).collect() };
     let pre_f = |v: Vec<f64>| -> Vec<f64> { std::iter::repeat_n(0.0, kc).chain(v).collect() };
-    let unit = |c: usize| {
-        let mut v = vec![zero; n];
-        v[c] = c64::new(1.0, 0.0);
-        v
-    };
+    // the eigenvector of each exact zero: its cyclic coordinate
+    let units: Vec<Vec<c64>> = sorted
+        .iter()
+        .map(|&c| {
+            let mut v = vec![zero; n];
+            v[c] = c64::new(1.0, 0.0);
+            v
+        })
+        .collect();
     Ok(KrylovResult {
         eigenvalues: pre(full.eigenvalues),
         attainable_accuracy: pre_f(full.attainable_accuracy),
@@ -492,18 +496,10 @@ pub fn free_rotation_krylov_with(
         componentwise_condition: std::iter::repeat_n(None, kc)
             .chain(full.componentwise_condition)
             .collect(),
-        vectors: sorted
-            .iter()
-            .map(|&c| unit(c))
-            .chain(full.vectors)
-            .collect(),
+        vectors: units.iter().cloned().chain(full.vectors).collect(),
         computed: pre(full.computed),
         computed_residuals: pre_f(full.computed_residuals),
-        computed_vectors: sorted
-            .iter()
-            .map(|&c| unit(c))
-            .chain(full.computed_vectors)
-            .collect(),
+        computed_vectors: units.into_iter().chain(full.computed_vectors).collect(),
         ..full
     })
 }

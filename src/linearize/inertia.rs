@@ -270,24 +270,27 @@ pub fn matrices(
 /// velocity-level M and Ri of [`matrices`] (any part of them); returns (K_w, R_w).
 /// Along a rigid rotation of the whole rotor about the spin axis, `S φ = 0`.
 pub fn rotation_kinematics(mo: &Motion, mass: &Triplets, ri: &Triplets) -> (Triplets, Triplets) {
-    let times_s = |x: &Triplets| {
-        let mut out = Triplets::new(x.nrows, x.ncols);
-        for &(r, c, v) in &x.entries {
-            if c % 6 < 3 {
-                continue;
-            }
-            let k = c / 6;
-            let s = skew(&mo.vel[k][1]);
-            let t = c % 6 - 3;
-            for j in 0..3 {
-                if s[(t, j)] != 0.0 {
-                    out.push(r, 6 * k + 3 + j, v * s[(t, j)]);
-                }
+    (times_spin(mo, ri), times_spin(mo, mass))
+}
+
+/// `X S` with `S = diag(0, ω̃₀)` per body ([`rotation_kinematics`]): the columns of
+/// each body's rotation turned by its local spin ω₀ (`mo.vel[k][1]`).
+pub fn times_spin(mo: &Motion, x: &Triplets) -> Triplets {
+    let mut out = Triplets::new(x.nrows, x.ncols);
+    for &(r, c, v) in &x.entries {
+        if c % 6 < 3 {
+            continue;
+        }
+        let k = c / 6;
+        let s = skew(&mo.vel[k][1]);
+        let t = c % 6 - 3;
+        for j in 0..3 {
+            if s[(t, j)] != 0.0 {
+                out.push(r, 6 * k + 3 + j, v * s[(t, j)]);
             }
         }
-        out
-    };
-    (times_s(ri), times_s(mass))
+    }
+    out
 }
 
 #[cfg(test)]

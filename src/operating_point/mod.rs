@@ -358,8 +358,8 @@ fn newton(
         }
         // the exact tangent of the steady residual: every body's local angular
         // velocity R_kᵀ(R_H Ω_H) turns with its rotation increment (K_w)
-        let (mass, ri, ki) = inertia::matrices(model, &ff, &state, &mo);
-        let (kw, _) = inertia::rotation_kinematics(&mo, &mass, &ri);
+        let (_, ri, ki) = inertia::matrices(model, &ff, &state, &mo);
+        let kw = inertia::times_spin(&mo, &ri);
         let mut k = beam::consistent_tangent(model, &ff, &state);
         k.add_scaled(&ki, 1.0);
         k.add_scaled(&kw, 1.0);

@@ -277,7 +277,7 @@ fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
                 crate::study::sweep::SweepParameter::RotorSpeedRpm => " rpm",
                 crate::study::sweep::SweepParameter::ForceFraction => " of the full load",
             };
-            findings.push(format!("{name}: one eigenvalue is zero to round-off (the rotor angle, deflated) and the other, the speed mode, stays at most {} 1/s (at {}{unit}). It is the physical pole (dQ_loads/dΩ)/(dH/dΩ): the follower loads' torque grows with speed through the blade deformation (see the open-question section).", format::real(big, 3), format::real(at, 4)));
+            findings.push(format!("{name}: one eigenvalue is zero to round-off (the rotor angle, deflated) and the other, the speed mode, stays at most {} 1/s (at {}{unit}). It is the physical pole Q_Ω/(H_Ω − Q_Ω̇): the follower loads' torque grows with speed through the blade deformation (see the open-question section).", format::real(big, 3), format::real(at, 4)));
         } else if s.spec.find_crossing {
             match r.crossing {
                 Some(x) => {

@@ -137,11 +137,15 @@ fn family_slope(
     at: &dyn Fn(f64) -> Result<Snapshot, AnalysisError>,
 ) -> Result<FamilySlope, AnalysisError> {
     let (p1, m1, p2, m2) = (at(h)?, at(-h)?, at(h / 2.0)?, at(-h / 2.0)?);
-    let d = |f: &dyn Fn(&Snapshot) -> f64| {
-        let d1 = (f(&p1) - f(&m1)) / (2.0 * h);
-        let d2 = (f(&p2) - f(&m2)) / h;
-        (4.0 * d2 - d1) / 3.0
-    };
+    // (4 D(h/2) − D(h))/3 of the central differences D of any quantity
+    fn richardson<T>(f: impl Fn(&Snapshot) -> T, s: [&Snapshot; 4], h: f64) -> T
+    where
+        T: std::ops::Sub<Output = T> + std::ops::Mul<f64, Output = T>,
+    {
+        let [p1, m1, p2, m2] = s;
+        (f(p2) - f(m2)) * (4.0 / (3.0 * h)) - (f(p1) - f(m1)) * (1.0 / (6.0 * h))
+    }
+    let s = [&p1, &m1, &p2, &m2];
     let rh = center.r[model.hub];
     let rate = (0..model.bodies.len())
         .map(|k| {
@@ -149,20 +153,15 @@ fn family_slope(
                 // locked
                 return [Vector3::zeros(); 2];
             }
-            let th = |s: &State| log_so3(&(center.r[k].transpose() * s.r[k]));
-            let dx = ((p2.state.x[k] - m2.state.x[k]) * 4.0 / h
-                - (p1.state.x[k] - m1.state.x[k]) / (2.0 * h))
-                / 3.0;
-            let dt = ((th(&p2.state) - th(&m2.state)) * 4.0 / h
-                - (th(&p1.state) - th(&m1.state)) / (2.0 * h))
-                / 3.0;
+            let dx = richardson(|q| q.state.x[k], s, h);
+            let dt = richardson(|q| log_so3(&(center.r[k].transpose() * q.state.r[k])), s, h);
             [ff.maps[k].blade_rot.transpose() * (rh.transpose() * dx), dt]
         })
         .collect();
     Ok(FamilySlope {
-        torque: d(&|s| s.torque),
-        inertia: d(&|s| s.inertia),
-        momentum: d(&|s| s.momentum),
+        torque: richardson(|q| q.torque, s, h),
+        inertia: richardson(|q| q.inertia, s, h),
+        momentum: richardson(|q| q.momentum, s, h),
         rate,
     })
 }
@@ -198,13 +197,12 @@ pub fn speed_mode(model: &Model, opts: &AnalysisOptions) -> Result<SpeedMode, An
         let (mass, _, _) = inertia::matrices(&m, &ff, &op.state, &mo);
         let phi = rigid_rotation_mode(&m, &op);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let mut v: Vec<f64> = phi.iter().map(|p| p * w).collect();
-        for (k, r) in spin_up.relative.iter().enumerate() {
-            for i in 0..3 {
-                v[6 * k + i] += r[0][i];
-                v[6 * k + 3 + i] += r[1][i];
-            }
-        }
+        // the system velocities of the snapshot: the spin Ω φ plus the relative ones
+        let v: Vec<f64> = mo
+            .vel
+            .iter()
+            .flat_map(|[p, w]| [p.x, p.y, p.z, w.x, w.y, w.z])
+            .collect();
         let mphi = mass.mul_vec(&phi);
         // the load part of the residual is −Bᵀ F_ext
         let mut f = vec![0.0; m.dof_count()];

@@ -147,6 +147,9 @@ pub struct Analysis {
     /// Rotors: how well the rigid rotation about each free hub axis (X first) is a
     /// null vector of the linearization, and whether its zero was deflated.
     pub symmetry: Vec<RotationSymmetry>,
+    /// The hub torque law of the analysed model, with the balancing torque when
+    /// [`AnalysisOptions::balance_hub_torque`] added one.
+    pub hub_torque: crate::model::HubTorque,
 }
 
 /// Rigid-body DOFs of the hub left free by its root joint.
@@ -382,18 +385,20 @@ pub fn analyze_at(
         harmonics,
         krylov,
         symmetry,
+        hub_torque: model.hub_torque,
     })
 }
 
 /// The speed pole of `a` against its closed form, for a rotor free about X with the
-/// consistent formulation; `None` where it does not apply (then the row says so by
-/// its absence). `model` is the case's model before any balancing torque.
+/// consistent formulation (else a typed error naming the case). `model` is the case's
+/// model; the closed form is taken on it with the torque law `a` was analysed with
+/// (balancing torque included).
 fn speed_mode_check(
     model: &Model,
     a: &Analysis,
     opts: &AnalysisOptions,
     index: usize,
-) -> Result<Option<super::results::SpeedModeCheck>, AnalysisError> {
+) -> Result<super::results::SpeedModeCheck, AnalysisError> {
     let x_only = free_hub_dofs(model) == vec![6 * model.hub + 3];
     if model.blade_count == 0
         || !x_only
@@ -404,22 +409,15 @@ fn speed_mode_check(
             rule: "the speed-mode check needs a rotor free about X only (root = \"x-axis\") and `solver.formulation = \"consistent\"`".into(),
         }));
     }
-    let m = if opts.balance_hub_torque {
-        balance_hub_torque(model, opts)?.0
-    } else {
-        model.clone()
-    };
+    let mut m = model.clone();
+    m.hub_torque = a.hub_torque;
     let sm = super::open_question::speed_mode(&m, opts)?;
     let pole = super::open_question::speed_pole(a);
-    Ok(Some(super::results::SpeedModeCheck {
+    Ok(super::results::SpeedModeCheck {
         pole: pole.re,
-        relative_deviation: if sm.pole != 0.0 {
-            Some((pole.re - sm.pole).abs() / sm.pole.abs())
-        } else {
-            None
-        },
+        relative_deviation: (sm.pole != 0.0).then(|| (pole.re - sm.pole).abs() / sm.pole.abs()),
         closed_form: sm,
-    }))
+    })
 }
 
 /// Builds the model of a spec.
@@ -635,7 +633,7 @@ pub fn run_point(
         .pencil
         .then(|| super::export::pencil(&model, &a, &include));
     let speed_mode = if outputs.speed_mode {
-        speed_mode_check(&model, &a, &o, index)?
+        Some(speed_mode_check(&model, &a, &o, index)?)
     } else {
         None
     };

@@ -53,6 +53,21 @@ impl State {
     }
 }
 
+/// Adds `BᵀKB` to `out` at the system columns `cols` of B.
+fn scatter_congruence(
+    cols: &[usize],
+    b: &Mat<f64>,
+    k: &Mat<f64>,
+    out: &mut crate::linalg::Triplets,
+) {
+    let p = b.transpose() * k * b;
+    for (i, &ci) in cols.iter().enumerate() {
+        for (j, &cj) in cols.iter().enumerate() {
+            out.push(ci, cj, p[(i, j)]);
+        }
+    }
+}
+
 /// How one body's original increments `[δx; δθ]` depend on system DOFs.
 #[derive(Clone, Debug)]
 pub struct BodyMap {
@@ -162,12 +177,7 @@ impl FloatingFrame {
         out: &mut crate::linalg::Triplets,
     ) {
         let (cols, b) = self.b_dense(bodies);
-        let p = b.transpose() * k * &b;
-        for (i, &ci) in cols.iter().enumerate() {
-            for (j, &cj) in cols.iter().enumerate() {
-                out.push(ci, cj, p[(i, j)]);
-            }
-        }
+        scatter_congruence(&cols, &b, k, out);
     }
 
     /// [`Self::project_matrix`] for a two-node element `(a, b)` whose forces depend on
@@ -202,14 +212,7 @@ impl FloatingFrame {
                 bm[(6 + i, cr)] = about_a[(i, j)];
             }
         }
-        let p = bm.transpose() * k * &bm;
-        for (i, &ci) in cols.iter().enumerate() {
-            for (j, &cj) in cols.iter().enumerate() {
-                if p[(i, j)] != 0.0 {
-                    out.push(ci, cj, p[(i, j)]);
-                }
-            }
-        }
+        scatter_congruence(&cols, &bm, k, out);
     }
 
     /// Adds `Bᵀ f` of an original-basis force over `bodies` to the generalized force `out`.
