@@ -7,6 +7,7 @@
 //! — see [`crate::transform::floating_frame`].
 
 pub mod beam_euler;
+pub mod blade_structure;
 pub mod extra_joint;
 pub mod joint;
 pub mod load;
