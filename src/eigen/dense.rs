@@ -30,6 +30,8 @@ pub enum EigenError {
     },
     #[error("the reduced mass matrix is singular (smallest/largest eigenvalue {ratio:.2e}): massless unconstrained DOFs")]
     SingularMass { ratio: f64 },
+    #[error("massless DOFs: {0}")]
+    Massless(#[from] super::massless::MasslessError),
 }
 
 /// Eigenpairs of the pencil.
@@ -41,7 +43,8 @@ pub struct Spectrum {
     pub vectors: Vec<Vec<c64>>,
     /// Residual on the full pencil of each pair.
     pub residuals: Vec<f64>,
-    /// Number of finite eigenvalues `2(n − r)` and infinite ones `m + 2r` of the full pencil.
+    /// Number of finite eigenvalues `2(n − r − n₀)` and infinite ones `m + 2r + 2n₀`
+    /// of the full pencil (n₀ massless directions, condensed by [`super::massless`]).
     pub finite_count: usize,
     pub infinite_count: usize,
     /// Rank r of C_q.
@@ -258,23 +261,51 @@ pub fn deflated_with(
     );
     let Reduced {
         ns,
-        nb,
-        mr,
-        kr,
-        rr: rrd,
+        mut nb,
+        mut mr,
+        mut kr,
+        rr: mut rrd,
     } = reduce(p, cyclic)?;
-    let nb = &nb;
-    let nr = nb.ncols();
-    // check M_r
-    let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+    // check M_r; condense exactly massless directions (super::massless)
+    let nr0 = nb.ncols();
+    let msym = Mat::<f64>::from_fn(nr0, nr0, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
     let ev = msym
         .self_adjoint_eigenvalues(faer::Side::Lower)
         .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
-    if nr > 0 {
-        let (lo, hi) = (ev[0], ev[nr - 1]);
-        if lo.is_nan() || lo <= 1e-13 * hi {
+    let mut massless = 0;
+    if nr0 > 0 {
+        let (lo, hi) = (ev[0], ev[nr0 - 1]);
+        if lo.is_nan() || !(hi >= 0.0) {
             return Err(EigenError::SingularMass { ratio: lo / hi });
         }
+        // (hi = 0: a block without any mass, e.g. torsion without rotary inertia)
+        if lo <= super::massless::MASSLESS_TOL * hi {
+            match super::massless::condense(&mr, &rrd, &kr, cyclic.len(), hi)? {
+                Some(c) => {
+                    nb = &nb * &c.basis;
+                    (mr, rrd, kr) = (c.mass, c.damping, c.stiffness);
+                    massless = c.massless;
+                }
+                None => return Err(EigenError::SingularMass { ratio: lo / hi }),
+            }
+        }
+    }
+    let nb = &nb;
+    let nr = nb.ncols();
+    let (a_desc, e_desc) = p.descriptor();
+    let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
+    if nr == 0 {
+        // nothing left with dynamics: no finite eigenvalues
+        return Ok(Spectrum {
+            eigenvalues: vec![],
+            vectors: vec![],
+            residuals: vec![],
+            finite_count: 0,
+            infinite_count: m + 2 * ns.rank + 2 * massless,
+            constraint_rank: ns.rank,
+            norm_a: na,
+            norm_e: ne,
+        });
     }
     let lu = mr.partial_piv_lu();
     use faer::linalg::solvers::Solve;
@@ -325,8 +356,6 @@ pub fn deflated_with(
             states.push((lam, (0..nr).map(|j| w[j]).collect()));
         }
     }
-    let (a_desc, e_desc) = p.descriptor();
-    let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
     for (lam, w) in states {
         // z = N y (position part of the state vector)
@@ -375,7 +404,7 @@ pub fn deflated_with(
         residuals: pairs.iter().map(|p| p.2).collect(),
         vectors: pairs.into_iter().map(|p| p.1).collect(),
         finite_count: 2 * nr,
-        infinite_count: m + 2 * ns.rank,
+        infinite_count: m + 2 * ns.rank + 2 * massless,
         constraint_rank: ns.rank,
         norm_a: na,
         norm_e: ne,

@@ -3,6 +3,7 @@
 //! are which.
 pub mod dense;
 pub mod krylov_schur;
+pub mod massless;
 pub mod modes;
 pub mod pencil;
 pub mod sparse;

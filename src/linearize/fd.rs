@@ -16,6 +16,7 @@ pub enum Part {
     Beam,
     Load,
     Constraint,
+    Spring,
 }
 
 fn pick(r: &ResidualParts, p: Part) -> Vec<f64> {
@@ -24,6 +25,7 @@ fn pick(r: &ResidualParts, p: Part) -> Vec<f64> {
         Part::Beam => r.beam.clone(),
         Part::Load => r.load.clone(),
         Part::Constraint => r.constraint.clone(),
+        Part::Spring => r.spring.clone(),
     }
 }
 

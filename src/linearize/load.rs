@@ -32,9 +32,11 @@ pub fn external(model: &Model, state: &State) -> Vec<(Vector3<f64>, Vector3<f64>
             out[k].1 += b.mass.offset.cross(&(state.r[k].transpose() * w));
         }
     }
-    // hub torque about the hub's own X axis (follows the hub, which spins about X),
-    // at the steady spin; its speed dependence enters through `residual`'s motion
-    out[model.hub].1 += Vector3::new(model.hub_torque.at(model.spin.x, model.spin.x), 0.0, 0.0);
+    // the torque law about its body's own X axis (the hub, or a drivetrain's
+    // generator; it follows the body, which spins about X), at the steady spin; its
+    // speed dependence enters through `residual`'s motion
+    out[model.torque_body()].1 +=
+        Vector3::new(model.hub_torque.at(model.spin.x, model.spin.x), 0.0, 0.0);
     out
 }
 

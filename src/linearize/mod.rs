@@ -11,6 +11,7 @@ pub mod constraint;
 pub mod fd;
 pub mod inertia;
 pub mod load;
+pub mod spring;
 pub mod terms;
 
 use crate::linalg::Triplets;
@@ -49,12 +50,22 @@ pub struct ResidualParts {
     pub beam: Vec<f64>,
     pub load: Vec<f64>,
     pub constraint: Vec<f64>,
+    /// Rotational spring–dampers ([`crate::model::spring_damper`]).
+    pub spring: Vec<f64>,
 }
 
 impl ResidualParts {
     pub fn total(&self) -> Vec<f64> {
         (0..self.inertial.len())
-            .map(|i| self.inertial[i] + self.beam[i] + self.load[i] + self.constraint[i])
+            .map(|i| {
+                let r = self.inertial[i] + self.beam[i] + self.load[i] + self.constraint[i];
+                // (a model without spring–dampers keeps its residual bit for bit)
+                if self.spring[i] != 0.0 {
+                    r + self.spring[i]
+                } else {
+                    r
+                }
+            })
             .collect()
     }
 }
@@ -75,16 +86,18 @@ pub fn residual(
         beam: vec![0.0; n],
         load: vec![0.0; n],
         constraint: vec![0.0; n],
+        spring: vec![0.0; n],
     };
     inertia::force(model, ff, state, motion, &mut r.inertial);
     beam::force(model, ff, state, &mut r.beam);
     load::force(model, ff, state, &mut r.load);
-    // the hub torque law's speed dependence (load::force applies Q at the spin):
-    // the hub's local angular velocity about X away from the steady spin
-    let h = model.hub;
+    // the torque law's speed dependence (load::force applies Q at the spin): its
+    // body's local angular velocity about X away from the steady spin
+    let h = model.torque_body();
     let w = motion.vel[h][1].x;
     let dq = model.hub_torque.at(w, model.spin.x) - model.hub_torque.at(model.spin.x, model.spin.x);
     r.load[6 * h + 3] -= dq;
+    spring::force(model, ff, state, motion, &mut r.spring);
     cons.force(ff, state, gamma, &mut r.constraint);
     r
 }
@@ -114,11 +127,13 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
         ksm = ksm.summed();
     }
     let mut rq = Triplets::new(n, n);
-    rq.push(
-        6 * model.hub + 3,
-        6 * model.hub + 3,
-        -model.hub_torque.slope,
-    );
+    let tb = model.torque_body();
+    rq.push(6 * tb + 3, 6 * tb + 3, -model.hub_torque.slope);
+    let (mut ks, rs) = spring::matrices(model, &ff, &op.state, &mo);
+    if opts.formulation == Formulation::Consistent {
+        // true rotation increments at the spinning reference, as for K_i above
+        ks.add_scaled(&inertia::times_spin(&mo, &rs), 1.0);
+    }
     let kc = op.constraints.kc(&ff, &op.state, &op.gamma, n);
     let kf = load::kf(model, &ff, &op.state, n);
     let cq = op.constraints.jacobian(&ff, &op.state, n);
@@ -134,6 +149,8 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
         kf,
         ksm,
         rq,
+        ks,
+        rs,
         formulation: opts.formulation,
         cq,
         axial_forces,

@@ -96,8 +96,15 @@ pub struct Terms {
     /// Consistent formulation only: exact beam tangent − K_m − K_g(current length),
     /// the rotation of shear forces and bending moments (zero in the paper's).
     pub ksm: Triplets,
-    /// Damping of the hub torque law Q(Ω): `−dQ/dΩ` on the hub rotation about X.
+    /// Damping of the hub torque law Q(Ω): `−dQ/dΩ` on the rotation about X of the
+    /// body it acts on ([`crate::model::Model::torque_body`]).
     pub rq: Triplets,
+    /// Stiffness of the rotational spring–dampers (hinge springs, drivetrain
+    /// shaft; [`crate::model::spring_damper`]); always included, like K_m. In the
+    /// consistent formulation including `R_s S`.
+    pub ks: Triplets,
+    /// Damping of the rotational spring–dampers; always included, like R_Q.
+    pub rs: Triplets,
     pub formulation: Formulation,
     /// Constraint Jacobian C_q (m × n).
     pub cq: Triplets,
@@ -106,11 +113,12 @@ pub struct Terms {
 }
 
 impl Terms {
-    /// `K_z = K_m + [K_g] + [K_i] + [K_c] + [K_f]`; in the consistent formulation
-    /// `[K_g]` also brings `K_sm` and `K_f` always enters.
+    /// `K_z = K_m + K_s + [K_g] + [K_i] + [K_c] + [K_f]`; in the consistent
+    /// formulation `[K_g]` also brings `K_sm` and `K_f` always enters.
     pub fn stiffness(&self, inc: &Include) -> Triplets {
         let consistent = self.formulation == Formulation::Consistent;
         let mut k = self.km.clone();
+        k.add_scaled(&self.ks, 1.0);
         for (on, t) in [
             (inc.kg, &self.kg),
             (inc.kg && consistent, &self.ksm),
@@ -124,9 +132,11 @@ impl Terms {
         }
         k
     }
-    /// `R_z = [R_i] + R_Q` (the hub torque law's damping always enters).
+    /// `R_z = [R_i] + R_Q + R_s` (the torque law's and the spring–dampers' damping
+    /// always enter).
     pub fn damping(&self, inc: &Include) -> Triplets {
         let mut r = self.rq.clone();
+        r.add_scaled(&self.rs, 1.0);
         if inc.ri {
             r.add_scaled(&self.ri, 1.0);
         }

@@ -7,19 +7,24 @@
 //! — see [`crate::transform::floating_frame`].
 
 pub mod beam_euler;
+pub mod blade_mesh;
 pub mod blade_structure;
+pub mod drivetrain;
 pub mod extra_joint;
+pub mod hinge;
 pub mod joint;
 pub mod load;
 pub mod rigid_body;
 pub mod rotor;
 pub mod samples;
+pub mod spring_damper;
 
 use beam_euler::BeamElement;
 use joint::Joint;
 use load::Load;
 use nalgebra::Vector3;
 use rigid_body::Body;
+use spring_damper::SpringDamper;
 
 /// Errors found while validating a model.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -39,6 +44,8 @@ pub struct Model {
     pub beams: Vec<BeamElement>,
     pub joints: Vec<Joint>,
     pub loads: Vec<Load>,
+    /// Rotational spring–dampers (hinge springs, drivetrain shaft).
+    pub springs: Vec<SpringDamper>,
     /// Index of the hub body (floating frame H, the rotating centre).
     pub hub: usize,
     /// Steady angular velocity of the hub Ω_H [rad/s], hub-local components.
@@ -53,6 +60,9 @@ pub struct Model {
     pub gravity: Vector3<f64>,
     /// Torque law on the hub about X (generator reaction, aerodynamic torque).
     pub hub_torque: HubTorque,
+    /// The body the torque law acts on, about its local X axis (the generator of a
+    /// drivetrain); `None`: the hub.
+    pub torque_body: Option<usize>,
 }
 
 /// A torque on the hub about the rotor axis X, linear in the rotor speed:
@@ -90,6 +100,12 @@ impl Model {
 
     pub fn dof_count(&self) -> usize {
         6 * self.bodies.len()
+    }
+
+    /// The body the torque law [`Model::hub_torque`] acts on (the hub unless a
+    /// drivetrain's generator carries it).
+    pub fn torque_body(&self) -> usize {
+        self.torque_body.unwrap_or(self.hub)
     }
 
     /// Checks the physical data; every message names the field and the rule.
@@ -156,6 +172,35 @@ impl Model {
                     }
                 }
             }
+        }
+        for (k, s) in self.springs.iter().enumerate() {
+            let b_ok = match s.b {
+                joint::Endpoint::Body(i) => i < self.bodies.len() && i != s.a,
+                joint::Endpoint::Ground => true,
+            };
+            if s.a >= self.bodies.len() || !b_ok {
+                return bad(
+                    format!("springs[{k}] ({})", s.name),
+                    "a spring–damper must connect an existing body to another body or ground",
+                    format!("({}, {:?})", s.a, s.b),
+                );
+            }
+            for (what, v) in [("stiffness", s.stiffness), ("damping", s.damping)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return bad(
+                        format!("springs[{k}] ({}).{what}", s.name),
+                        "must be finite and ≥ 0",
+                        format!("{v}"),
+                    );
+                }
+            }
+        }
+        if self.torque_body.is_some_and(|b| b >= self.bodies.len()) {
+            return bad(
+                "torque_body".into(),
+                "the torque law's body must exist",
+                format!("{:?}", self.torque_body),
+            );
         }
         if self.hub >= self.bodies.len() {
             return bad(

@@ -1,22 +1,39 @@
 //! Rotor builder: hub H at the rotating centre, N ≥ 3 bearings P_i at radius r₀ fixed
 //! to the hub (joints C_i), optional flexible blades (Euler–Bernoulli elements) fixed
-//! to the bearings, and the hub–ground joint C_R.
+//! or hinged ([`Hinge`]) to the bearings, an optional drivetrain ([`Drivetrain`]),
+//! and the hub–ground joint C_R.
 //!
 //! Frames: the rotor axis is the inertial/hub X axis. Blade i sits at azimuth
 //! `ψ_i = 2π i / N` (0-based i) in the rotor plane Y–Z; its frame H_i has local
 //! x = span (radial `e_r = R_X(ψ_i) e_Y`), local y = in-plane chord direction
 //! (`e_X × e_r`, the direction of positive rotor torque), local z = `e_X`
 //! (out of plane, along the rotor axis).
+//!
+//! Precone β turns the blade (bearing, pitch axis, nodes) about H_i's y axis so that
+//! the span leans towards +X: span `cos β e_r + sin β e_X` (the *coned* frame
+//! `H_i R_y(−β)`). Blade pitch θ_p turns the blade nodes (and so every section, its
+//! tip mass and its loads' local components) about the coned span axis: node frame
+//! `H_i R_y(−β) R_x(θ_p)`. The bearing and the hinge axes are coned, not pitched. The
+//! root sits at r₀ along the coned span axis (ElastoDyn's HubRad convention); r₀ = 0
+//! puts the blade roots on the rotor axis.
+//!
+//! Mass model: lumped (the paper's, and the only one implemented): each element end
+//! receives half the element's mass and rotary inertia ([`blade_mesh`]).
 
-use super::beam_euler::{BeamElement, BeamSection};
+use super::beam_euler::{BeamElement, BeamForce, BeamSection};
+use super::blade_mesh::{self, MeshedElement, SpanwiseBlade};
+use super::blade_structure::TipMass;
+use super::drivetrain::Drivetrain;
+use super::hinge::Hinge;
 use super::joint::{Endpoint, Joint, JointFrame};
 use super::load::{Load, LoadKind};
 use super::rigid_body::{Body, BodyRole, MassProperties};
+use super::spring_damper::SpringDamper;
 use super::{Model, ModelError};
 use crate::math::{frame_from_axes, rot_x};
 use nalgebra::{Matrix3, Vector3};
 
-/// Which hub rotations the root joint C_R leaves free.
+/// Which hub motions the root joint C_R leaves free.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RootFreedom {
@@ -24,6 +41,20 @@ pub enum RootFreedom {
     ThreeAxes,
     /// Revolute joint about the rotor axis X.
     XAxis,
+    /// Fixed joint: the hub turns at the prescribed speed and nothing else (the
+    /// clamped-blade spectrum, each blade mode N-fold); no free rotation mode.
+    Locked,
+}
+
+impl RootFreedom {
+    /// The study-file spelling.
+    pub fn label(&self) -> &'static str {
+        match self {
+            RootFreedom::ThreeAxes => "three-axes",
+            RootFreedom::XAxis => "x-axis",
+            RootFreedom::Locked => "locked",
+        }
+    }
 }
 
 /// External blade loads: per-blade totals split equally over all blade nodes (root
@@ -56,6 +87,25 @@ pub struct BladeParams {
     pub elements: usize,
 }
 
+/// A flexible blade: uniform, or given by spanwise stations and a mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Blade {
+    Uniform(BladeParams),
+    Spanwise(SpanwiseBlade),
+}
+
+impl From<BladeParams> for Blade {
+    fn from(b: BladeParams) -> Self {
+        Blade::Uniform(b)
+    }
+}
+
+impl From<SpanwiseBlade> for Blade {
+    fn from(b: SpanwiseBlade) -> Self {
+        Blade::Spanwise(b)
+    }
+}
+
 /// Rotor parameters; `Default` is the paper's rigid rotor (no blades).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RotorParams {
@@ -64,16 +114,25 @@ pub struct RotorParams {
     /// Hub mass [kg] and principal inertias (Jxx, Jyy, Jzz) [kg·m²], hub frame.
     pub hub_mass: f64,
     pub hub_inertia: [f64; 3],
-    /// Bearing mass [kg] and principal inertias in the blade frame [kg·m²].
+    /// Bearing mass [kg] and principal inertias in the (coned) bearing frame [kg·m²].
     pub bearing_mass: f64,
     pub bearing_inertia: [f64; 3],
-    /// Radius of the bearings r₀ [m] (= blade root radius).
+    /// Radius of the bearings r₀ [m] (= blade root radius, hinge offset), ≥ 0.
     pub bearing_radius: f64,
-    pub blade: Option<BladeParams>,
+    pub blade: Option<Blade>,
     pub root: RootFreedom,
     /// Rotor speed Ω [rad/s] about X.
     pub speed: f64,
     pub loads: BladeLoads,
+    /// Precone β [rad] (span towards +X), |β| < π/2.
+    pub precone: f64,
+    /// Blade pitch θ_p [rad] about the coned span axis.
+    pub pitch: f64,
+    /// A tip mass on every blade (in addition to none in the blade structure).
+    pub tip_mass: Option<TipMass>,
+    /// Blade-root hinge (articulated rotor); `None`: blades fixed to their bearings.
+    pub hinge: Option<Hinge>,
+    pub drivetrain: Option<Drivetrain>,
 }
 
 impl Default for RotorParams {
@@ -89,6 +148,11 @@ impl Default for RotorParams {
             root: RootFreedom::XAxis,
             speed: 0.0,
             loads: BladeLoads::None,
+            precone: 0.0,
+            pitch: 0.0,
+            tip_mass: None,
+            hinge: None,
+            drivetrain: None,
         }
     }
 }
@@ -97,6 +161,20 @@ impl Default for RotorParams {
 pub fn blade_frame(i: usize, n: usize) -> Matrix3<f64> {
     let psi = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
     rot_x(psi) * frame_from_axes(Vector3::y(), Vector3::z(), Vector3::x())
+}
+
+/// Rotation about the local y axis by `a` [rad].
+fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// `a · b`, exactly `a` when `b` is the identity (no rounding for the paper's cases).
+fn turned(a: &Matrix3<f64>, b: Option<Matrix3<f64>>) -> Matrix3<f64> {
+    match b {
+        Some(b) => a * b,
+        None => *a,
+    }
 }
 
 fn check(field: &str, ok: bool, rule: &str, value: f64) -> Result<(), ModelError> {
@@ -111,12 +189,12 @@ fn check(field: &str, ok: bool, rule: &str, value: f64) -> Result<(), ModelError
     }
 }
 
-/// Builds the rotor model.
-pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
+/// Checks the scalar parameters of `p`; each message names the field.
+fn validate(p: &RotorParams) -> Result<(), ModelError> {
     check(
         "rotor.blades",
         p.blades >= 3,
-        "number of blades must be ≥ 3 for the MBC transformation",
+        "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor is periodic and needs a Floquet analysis, which this crate does not do)",
         p.blades as f64,
     )?;
     check(
@@ -133,8 +211,8 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
     )?;
     check(
         "rotor.bearing.radius",
-        p.bearing_radius.is_finite() && p.bearing_radius > 0.0,
-        "bearing radius must be > 0 m",
+        p.bearing_radius.is_finite() && p.bearing_radius >= 0.0,
+        "bearing radius must be finite and ≥ 0 m",
         p.bearing_radius,
     )?;
     check(
@@ -142,6 +220,18 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
         p.speed.is_finite(),
         "speed must be finite",
         p.speed,
+    )?;
+    check(
+        "rotor.precone",
+        p.precone.is_finite() && p.precone.abs() < 0.5 * std::f64::consts::PI,
+        "precone must be finite and below 90° in magnitude",
+        p.precone,
+    )?;
+    check(
+        "rotor.pitch",
+        p.pitch.is_finite(),
+        "pitch must be finite",
+        p.pitch,
     )?;
     for (k, j) in p
         .hub_inertia
@@ -160,7 +250,7 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             *j,
         )?;
     }
-    if let Some(b) = &p.blade {
+    if let Some(Blade::Uniform(b)) = &p.blade {
         check(
             "rotor.blade.length",
             b.length.is_finite() && b.length > 0.0,
@@ -197,38 +287,152 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             )?;
         }
     }
+    let no_blade = |field: &str, what: &str| -> Result<(), ModelError> {
+        check(
+            field,
+            p.blade.is_some(),
+            &format!("{what} needs flexible blades (`rotor.blade`)"),
+            f64::NAN,
+        )
+    };
+    if p.hinge.is_some() {
+        no_blade("rotor.hinge", "a blade-root hinge")?;
+    }
+    if let Some(t) = &p.tip_mass {
+        no_blade("rotor.tip_mass", "a tip mass")?;
+        if let Some(Blade::Spanwise(b)) = &p.blade {
+            if b.structure.tip_mass.is_some() {
+                return Err(ModelError::Invalid {
+                    field: "rotor.tip_mass".into(),
+                    rule: "the blade structure already has a tip mass (`rotor.blade.tip_mass`); give it once".into(),
+                    value: format!("{t:?}"),
+                });
+            }
+        }
+    }
+    if let Some(h) = &p.hinge {
+        for (name, s) in [("flap", h.flap), ("lag", h.lag)] {
+            check(
+                &format!("rotor.hinge.{name}.stiffness"),
+                s.stiffness.is_finite() && s.stiffness >= 0.0,
+                "must be finite and ≥ 0 N·m/rad",
+                s.stiffness,
+            )?;
+            check(
+                &format!("rotor.hinge.{name}.damping"),
+                s.damping.is_finite() && s.damping >= 0.0,
+                "must be finite and ≥ 0 N·m·s/rad",
+                s.damping,
+            )?;
+        }
+    }
+    if let Some(d) = &p.drivetrain {
+        d.validate("rotor.drivetrain")?;
+    }
+    Ok(())
+}
+
+/// The elements of one blade, root to tip, and its tip mass.
+fn blade_elements(blade: &Blade) -> Result<(Vec<MeshedElement>, Option<TipMass>), ModelError> {
+    match blade {
+        // the uniform blade keeps the exact arithmetic of the paper's model
+        Blade::Uniform(b) => {
+            let h = b.length / b.elements as f64;
+            let elements = (0..b.elements)
+                .map(|k| MeshedElement {
+                    start: h * k as f64,
+                    length: h,
+                    section: b.section,
+                    twist: 0.0,
+                    mass_offset: Vector3::zeros(),
+                })
+                .collect();
+            Ok((elements, None))
+        }
+        Blade::Spanwise(s) => Ok((
+            blade_mesh::mesh_blade(s, "rotor.blade")?,
+            s.structure.tip_mass,
+        )),
+    }
+}
+
+/// A tip mass as the nodal mass properties of the tip node (node frame).
+fn tip_mass_properties(t: &TipMass, field: &str) -> Result<MassProperties, ModelError> {
+    if !(t.mass.is_finite() && t.mass >= 0.0)
+        || t.inertia.iter().any(|v| !(v.is_finite() && *v >= 0.0))
+        || t.offset.iter().any(|v| !v.is_finite())
+    {
+        return Err(ModelError::Invalid {
+            field: field.into(),
+            rule: "tip mass and inertias must be finite and ≥ 0, offsets finite".into(),
+            value: format!("{t:?}"),
+        });
+    }
+    let c = Vector3::from(t.offset);
+    Ok(MassProperties {
+        mass: t.mass,
+        offset: c,
+        inertia: Matrix3::from_diagonal(&Vector3::from(t.inertia))
+            + blade_mesh::parallel_axis(t.mass, &c),
+    })
+}
+
+/// Builds the rotor model.
+pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
+    validate(p)?;
     let n = p.blades;
+    let rigid_shaft_inertia = match &p.drivetrain {
+        Some(d) if d.shaft_stiffness.is_none() => d.reflected_inertia(),
+        _ => 0.0,
+    };
+    let mut hub_inertia = p.hub_inertia;
+    hub_inertia[0] += rigid_shaft_inertia;
     let mut bodies = vec![Body {
         name: "hub".into(),
         role: BodyRole::Hub,
-        mass: MassProperties::principal(p.hub_mass, p.hub_inertia),
+        mass: MassProperties::principal(p.hub_mass, hub_inertia),
         position: Vector3::zeros(),
         orientation: Matrix3::identity(),
         blade: None,
     }];
-    let mut joints = vec![];
-    let root = match p.root {
-        RootFreedom::ThreeAxes => Joint::spherical(
-            "C_R",
-            Endpoint::Body(0),
-            Endpoint::Ground,
-            JointFrame::identity(),
-            JointFrame::identity(),
-        ),
-        RootFreedom::XAxis => Joint::revolute(
-            "C_R",
-            Endpoint::Body(0),
-            Endpoint::Ground,
-            JointFrame::identity(),
-            JointFrame::identity(),
-        ),
+    let braked_rigid = matches!(&p.drivetrain, Some(d) if d.brake && d.shaft_stiffness.is_none());
+    let root_freedom = if braked_rigid {
+        RootFreedom::Locked
+    } else {
+        p.root
     };
-    joints.push(root);
+    let (id, id_frame) = (JointFrame::identity(), JointFrame::identity());
+    let root = match root_freedom {
+        RootFreedom::ThreeAxes => {
+            Joint::spherical("C_R", Endpoint::Body(0), Endpoint::Ground, id, id_frame)
+        }
+        RootFreedom::XAxis => {
+            Joint::revolute("C_R", Endpoint::Body(0), Endpoint::Ground, id, id_frame)
+        }
+        RootFreedom::Locked => {
+            Joint::fixed("C_R", Endpoint::Body(0), Endpoint::Ground, id, id_frame)
+        }
+    };
+    let mut joints = vec![root];
     let mut beams = vec![];
     let mut loads = vec![];
+    let mut springs = vec![];
+    let blade = match &p.blade {
+        Some(b) => Some(blade_elements(b)?),
+        None => None,
+    };
+    let tip = match (&blade, &p.tip_mass) {
+        (Some((_, Some(t))), _) => Some(tip_mass_properties(t, "rotor.blade.tip_mass")?),
+        (_, Some(t)) => Some(tip_mass_properties(t, "rotor.tip_mass")?),
+        _ => None,
+    };
+    let cone = (p.precone != 0.0).then(|| rot_y(-p.precone));
+    let pitch = (p.pitch != 0.0).then(|| rot_x(p.pitch));
+    let pitch_t = pitch.map(|r| r.transpose());
     for i in 0..n {
-        let frame = blade_frame(i, n);
-        let er = frame.column(0).into_owned();
+        let coned = turned(&blade_frame(i, n), cone);
+        let node_frame = turned(&coned, pitch);
+        let er = coned.column(0).into_owned();
         let root_pos = er * p.bearing_radius;
         let bearing = bodies.len();
         bodies.push(Body {
@@ -236,7 +440,7 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             role: BodyRole::Bearing,
             mass: MassProperties::principal(p.bearing_mass, p.bearing_inertia),
             position: root_pos,
-            orientation: frame,
+            orientation: coned,
             blade: Some(i),
         });
         joints.push(Joint::fixed(
@@ -246,91 +450,144 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
             JointFrame::identity(),
             JointFrame {
                 offset: root_pos,
-                orientation: frame,
+                orientation: coned,
             },
         ));
-        if let Some(b) = &p.blade {
+        let Some((elements, _)) = &blade else {
+            continue;
+        };
+        let first = bodies.len();
+        let mut distance: Vec<f64> = elements.iter().map(|e| e.start).collect();
+        distance.push(match &p.blade {
+            Some(Blade::Uniform(b)) => b.length,
+            Some(Blade::Spanwise(s)) => s.structure.length,
+            None => unreachable!("elements come from a blade"),
+        });
+        if let Some(Blade::Uniform(b)) = &p.blade {
+            // node k at h·k exactly as the paper's model
             let h = b.length / b.elements as f64;
-            let first = bodies.len();
-            for k in 0..=b.elements {
-                bodies.push(Body {
-                    name: format!("blade {} node {}", i + 1, k),
-                    role: BodyRole::BeamNode,
-                    mass: MassProperties::default(),
-                    position: root_pos + er * (h * k as f64),
-                    orientation: frame,
-                    blade: Some(i),
+            distance[b.elements] = h * b.elements as f64;
+        }
+        for (k, d) in distance.iter().enumerate() {
+            bodies.push(Body {
+                name: format!("blade {} node {}", i + 1, k),
+                role: BodyRole::BeamNode,
+                mass: MassProperties::default(),
+                position: root_pos + er * *d,
+                orientation: node_frame,
+                blade: Some(i),
+            });
+        }
+        for (k, me) in elements.iter().enumerate() {
+            let frame = me.section_frame();
+            let e = BeamElement {
+                a: first + k,
+                b: first + k + 1,
+                section: me.section,
+                length: me.length,
+                offset_a: frame,
+                offset_b: frame,
+                force: BeamForce::Paper,
+            };
+            let end = if matches!(&p.blade, Some(Blade::Uniform(_))) {
+                e.lumped_end_mass(&frame)
+            } else {
+                me.lumped_end_mass()
+            };
+            for node in [e.a, e.b] {
+                blade_mesh::combine(&mut bodies[node].mass, &end);
+            }
+            beams.push(e);
+        }
+        let tip_node = first + elements.len();
+        if let Some(t) = &tip {
+            blade_mesh::combine(&mut bodies[tip_node].mass, t);
+        }
+        let root_name = format!("blade {} root", i + 1);
+        let (hinge_frame, mask) = match &p.hinge {
+            Some(h) => h.joint_frame(),
+            None => (Matrix3::identity(), super::joint::DofMask::FIXED),
+        };
+        // the root node's frame is pitched: its joint frame undoes the pitch
+        let on_node = |f: Matrix3<f64>| match pitch_t {
+            Some(t) => t * f,
+            None => f,
+        };
+        joints.push(Joint {
+            name: match &p.hinge {
+                Some(_) => format!("blade {} hinge", i + 1),
+                None => root_name,
+            },
+            a: Endpoint::Body(first),
+            b: Endpoint::Body(bearing),
+            frame_a: JointFrame {
+                offset: Vector3::zeros(),
+                orientation: on_node(hinge_frame),
+            },
+            frame_b: JointFrame {
+                offset: Vector3::zeros(),
+                orientation: hinge_frame,
+            },
+            mask,
+        });
+        if let Some(h) = &p.hinge {
+            for (frame, s, label) in h.springs() {
+                // the Hooke joint's lag axis is on the blade: measure about it
+                let lag_on_blade = label == "lag" && h.kind == super::hinge::HingeKind::FlapLag;
+                let (a, b, fa, fb) = if lag_on_blade {
+                    (bearing, first, frame, on_node(frame))
+                } else {
+                    (first, bearing, on_node(frame), frame)
+                };
+                springs.push(SpringDamper {
+                    name: format!("blade {} {label} hinge spring", i + 1),
+                    a,
+                    b: Endpoint::Body(b),
+                    frame_a: fa,
+                    frame_b: fb,
+                    stiffness: s.stiffness,
+                    damping: s.damping,
+                    rest_angle: 0.0,
                 });
             }
-            for k in 0..b.elements {
-                let e = BeamElement {
-                    a: first + k,
-                    b: first + k + 1,
-                    section: b.section,
-                    length: h,
-                    offset_a: Matrix3::identity(),
-                    offset_b: Matrix3::identity(),
-                    force: crate::model::beam_euler::BeamForce::Paper,
-                };
-                for (node, off) in [(e.a, e.offset_a), (e.b, e.offset_b)] {
-                    let m = e.lumped_end_mass(&off);
-                    let body = &mut bodies[node];
-                    body.mass.mass += m.mass;
-                    body.mass.inertia += m.inertia;
-                }
-                beams.push(e);
-            }
-            joints.push(Joint::fixed(
-                &format!("blade {} root", i + 1),
-                Endpoint::Body(first),
-                Endpoint::Body(bearing),
+        }
+        push_loads(&p.loads, first, elements.len() + 1, &mut loads)?;
+    }
+    let mut torque_body = None;
+    if let Some(d) = &p.drivetrain {
+        if let Some(k) = d.shaft_stiffness {
+            let g = bodies.len();
+            bodies.push(Body {
+                name: "generator".into(),
+                role: BodyRole::Rigid,
+                mass: MassProperties::principal(0.0, [d.reflected_inertia(), 0.0, 0.0]),
+                position: Vector3::zeros(),
+                orientation: Matrix3::identity(),
+                blade: None,
+            });
+            let make = if d.brake {
+                Joint::fixed
+            } else {
+                Joint::revolute
+            };
+            joints.push(make(
+                "generator bearing",
+                Endpoint::Body(g),
+                Endpoint::Ground,
                 JointFrame::identity(),
                 JointFrame::identity(),
             ));
-            let nodes = b.elements + 1;
-            let share = 1.0 / nodes as f64;
-            if let BladeLoads::Nodal { forces, .. } = &p.loads {
-                if forces.len() != nodes {
-                    return Err(ModelError::Invalid {
-                        field: "rotor.loads.per_node".into(),
-                        rule: format!("needs one force per blade node (elements + 1 = {nodes})"),
-                        value: format!("{} values", forces.len()),
-                    });
-                }
-                if let Some(v) = forces.iter().flatten().find(|v| !v.is_finite()) {
-                    return Err(ModelError::Invalid {
-                        field: "rotor.loads.per_node".into(),
-                        rule: "node forces must be finite".into(),
-                        value: format!("{v}"),
-                    });
-                }
-            }
-            for k in 0..nodes {
-                match &p.loads {
-                    BladeLoads::None => {}
-                    BladeLoads::Follower {
-                        out_of_plane,
-                        in_plane,
-                    } => loads.push(Load {
-                        body: first + k,
-                        kind: LoadKind::Follower,
-                        force: Vector3::new(0.0, in_plane * share, out_of_plane * share),
-                        torque: Vector3::zeros(),
-                    }),
-                    BladeLoads::Nodal { kind, forces } => loads.push(Load {
-                        body: first + k,
-                        kind: *kind,
-                        force: Vector3::from(forces[k]),
-                        torque: Vector3::zeros(),
-                    }),
-                    BladeLoads::ConstantAxial { axial } => loads.push(Load {
-                        body: first + k,
-                        kind: LoadKind::ConstantDirection,
-                        force: Vector3::new(axial * share, 0.0, 0.0),
-                        torque: Vector3::zeros(),
-                    }),
-                }
-            }
+            springs.push(SpringDamper {
+                name: "low-speed shaft".into(),
+                a: 0,
+                b: Endpoint::Body(g),
+                frame_a: Matrix3::identity(),
+                frame_b: Matrix3::identity(),
+                stiffness: k,
+                damping: d.shaft_damping,
+                rest_angle: 0.0,
+            });
+            torque_body = Some(g);
         }
     }
     let model = Model {
@@ -338,15 +595,70 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
         beams,
         joints,
         loads,
+        springs,
         hub: 0,
         spin: Vector3::new(p.speed, 0.0, 0.0),
         root_joint: Some(0),
         blade_count: n,
         gravity: Vector3::zeros(),
         hub_torque: super::HubTorque::default(),
+        torque_body,
     };
     model.validate()?;
     Ok(model)
+}
+
+/// The external loads of one blade whose `nodes` nodes start at body `first`.
+fn push_loads(
+    blade_loads: &BladeLoads,
+    first: usize,
+    nodes: usize,
+    loads: &mut Vec<Load>,
+) -> Result<(), ModelError> {
+    let share = 1.0 / nodes as f64;
+    if let BladeLoads::Nodal { forces, .. } = blade_loads {
+        if forces.len() != nodes {
+            return Err(ModelError::Invalid {
+                field: "rotor.loads.per_node".into(),
+                rule: format!("needs one force per blade node (elements + 1 = {nodes})"),
+                value: format!("{} values", forces.len()),
+            });
+        }
+        if let Some(v) = forces.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(ModelError::Invalid {
+                field: "rotor.loads.per_node".into(),
+                rule: "node forces must be finite".into(),
+                value: format!("{v}"),
+            });
+        }
+    }
+    for k in 0..nodes {
+        match blade_loads {
+            BladeLoads::None => {}
+            BladeLoads::Follower {
+                out_of_plane,
+                in_plane,
+            } => loads.push(Load {
+                body: first + k,
+                kind: LoadKind::Follower,
+                force: Vector3::new(0.0, in_plane * share, out_of_plane * share),
+                torque: Vector3::zeros(),
+            }),
+            BladeLoads::Nodal { kind, forces } => loads.push(Load {
+                body: first + k,
+                kind: *kind,
+                force: Vector3::from(forces[k]),
+                torque: Vector3::zeros(),
+            }),
+            BladeLoads::ConstantAxial { axial } => loads.push(Load {
+                body: first + k,
+                kind: LoadKind::ConstantDirection,
+                force: Vector3::new(axial * share, 0.0, 0.0),
+                torque: Vector3::zeros(),
+            }),
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

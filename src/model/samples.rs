@@ -3,7 +3,7 @@
 use super::beam_euler::{BeamSection, Material};
 use super::joint::{Endpoint, Joint, JointFrame};
 use super::rigid_body::{Body, BodyRole, MassProperties};
-use super::rotor::{build_rotor, BladeLoads, BladeParams, RootFreedom, RotorParams};
+use super::rotor::{build_rotor, Blade, BladeLoads, BladeParams, RootFreedom, RotorParams};
 use super::{Model, ModelError};
 use nalgebra::{Matrix3, Vector3};
 
@@ -64,12 +64,14 @@ pub fn rigid_body(
         beams: vec![],
         joints,
         loads: vec![],
+        springs: vec![],
         hub: 0,
         spin,
         root_joint,
         blade_count: 0,
         gravity: Vector3::zeros(),
         hub_torque: super::HubTorque::default(),
+        torque_body: None,
     };
     m.validate()?;
     Ok(m)
@@ -101,22 +103,24 @@ pub fn pendulum(mass: f64, length: f64, g: f64, inverted: bool) -> Model {
             JointFrame::identity(),
         )],
         loads: vec![],
+        springs: vec![],
         hub: 0,
         spin: Vector3::zeros(),
         root_joint: Some(0),
         blade_count: 0,
         gravity: Vector3::new(0.0, 0.0, -g),
         hub_torque: super::HubTorque::default(),
+        torque_body: None,
     }
 }
 
 /// The paper's blade: 6 m steel, 0.6 m chord × 0.2 m thickness, `elements` elements.
-pub fn paper_blade(elements: usize) -> BladeParams {
-    BladeParams {
+pub fn paper_blade(elements: usize) -> Blade {
+    Blade::Uniform(BladeParams {
         length: 6.0,
         section: BeamSection::rectangle(0.6, 0.2, &Material::steel()),
         elements,
-    }
+    })
 }
 
 /// The paper's external loads on the flexible rotor.

@@ -8,7 +8,7 @@
 use crate::linalg::Triplets;
 use crate::linearize::constraint::Constraints;
 use crate::linearize::inertia::{Motion, SpinUp};
-use crate::linearize::{beam, inertia, load, residual};
+use crate::linearize::{beam, inertia, load, residual, spring};
 use crate::model::joint::DofMask;
 use crate::model::Model;
 use crate::sparse_lu::SparseLu;
@@ -365,6 +365,11 @@ fn newton(
         k.add_scaled(&kw, 1.0);
         k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
         k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
+        if !model.springs.is_empty() {
+            let (ks, rs) = spring::matrices(model, &ff, &state, &mo);
+            k.add_scaled(&ks, 1.0);
+            k.add_scaled(&inertia::times_spin(&mo, &rs), 1.0);
+        }
         // elastic forces see positions through chords accumulated from the
         // displacements (`State::chord`), so they round at ε·max(|u|, |chord|), not
         // at ε|x|

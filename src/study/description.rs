@@ -1296,10 +1296,13 @@ impl ModelSpec {
         let ModelSpec::Rotor(r) = self else {
             return Ok(None);
         };
-        let blade = r.blade.as_ref().map(|b| BladeParams {
-            length: b.length,
-            section: section_of(b),
-            elements: b.elements,
+        let blade = r.blade.as_ref().map(|b| {
+            BladeParams {
+                length: b.length,
+                section: section_of(b),
+                elements: b.elements,
+            }
+            .into()
         });
         let nodes = r.blade.as_ref().map_or(0, |b| b.elements + 1);
         Ok(Some(RotorParams {
@@ -1313,6 +1316,7 @@ impl ModelSpec {
             root: r.root,
             speed: self.speed_rad_s()?,
             loads: blade_loads(&r.loads, nodes),
+            ..RotorParams::default()
         }))
     }
 }

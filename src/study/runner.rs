@@ -609,10 +609,7 @@ pub fn run_point(
             } else {
                 "rigid-rotor"
             },
-            match r.root {
-                crate::model::rotor::RootFreedom::ThreeAxes => "three-axes",
-                crate::model::rotor::RootFreedom::XAxis => "x-axis",
-            },
+            r.root.label(),
             None,
             [spec.speed_rad_s()?, 0.0, 0.0],
         ),
