@@ -105,7 +105,10 @@ fn flap_and_lag_frequencies_match_the_discrete_closed_form() {
             };
             let got = lowest(&m);
             let rel = (got - w2.sqrt()).abs() / w2.sqrt();
-            println!("{kind:?} e = {e}: ours {got:.10} discrete closed form {:.10} rel {rel:.2e}", w2.sqrt());
+            println!(
+                "{kind:?} e = {e}: ours {got:.10} discrete closed form {:.10} rel {rel:.2e}",
+                w2.sqrt()
+            );
             // the flexibility of the blade under the inertial and centrifugal loads
             // of the mode (measured: flap ≤ 1.8e-7; lag 1.6e-6, in plane
             // ~(ω² + Ω²)/ω_e² ≈ 3e-6 with ω_e ≈ 1900 rad/s)
@@ -157,7 +160,12 @@ fn hinge_spring_and_damper_give_the_damped_closed_form() {
         if kind != HingeKind::Flap {
             want.push(i * OMEGA * OMEGA * r0 * s / i + k);
         }
-        let got = collective_eigenvalues(&m, &Include::ALL_PAPER, Formulation::Consistent, 2 * want.len());
+        let got = collective_eigenvalues(
+            &m,
+            &Include::ALL_PAPER,
+            Formulation::Consistent,
+            2 * want.len(),
+        );
         for stiff in want {
             // I λ² + d λ + K = 0
             let disc = c64::new(d * d - 4.0 * i * stiff, 0.0).sqrt();
@@ -172,5 +180,3 @@ fn hinge_spring_and_damper_give_the_damped_closed_form() {
         }
     }
 }
-
-

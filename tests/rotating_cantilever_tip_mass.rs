@@ -113,9 +113,30 @@ fn shooter_matches_the_characteristic_equation_at_rest() {
 fn tip_mass_flap_frequencies_match_the_reference() {
     let cases = [
         // (speed, hub radius, tip mass)
-        (0.0, 0.0, TipMass { mass: 0.5, ..TipMass::default() }),
-        (8.0, 0.0, TipMass { mass: 0.5, ..TipMass::default() }),
-        (8.0, 0.5, TipMass { mass: 0.25, ..TipMass::default() }),
+        (
+            0.0,
+            0.0,
+            TipMass {
+                mass: 0.5,
+                ..TipMass::default()
+            },
+        ),
+        (
+            8.0,
+            0.0,
+            TipMass {
+                mass: 0.5,
+                ..TipMass::default()
+            },
+        ),
+        (
+            8.0,
+            0.5,
+            TipMass {
+                mass: 0.25,
+                ..TipMass::default()
+            },
+        ),
         (
             6.0,
             0.0,

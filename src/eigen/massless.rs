@@ -133,8 +133,7 @@ pub fn condense(
         .singular_values()
         .map_err(|e| MasslessError::Decomposition(format!("{e:?}")))?;
     let rcond = sv.last().copied().unwrap_or(0.0) / sv.first().copied().unwrap_or(1.0);
-    if !(rcond > 1e-14) || (0..t.ncols()).any(|j| (0..t.nrows()).any(|i| !t[(i, j)].is_finite()))
-    {
+    if !(rcond > 1e-14) || (0..t.ncols()).any(|j| (0..t.nrows()).any(|i| !t[(i, j)].is_finite())) {
         return Err(MasslessError::Unrestrained { count: n0, rcond });
     }
     let stiffness = pick(&kt, &keep, &keep) + pick(&kt, &keep, &drop) * &t;

@@ -314,7 +314,11 @@ mod tests {
         let my_exact = 10.0
             * (0.37 / 6.0 * (100.0 * 0.1 + 4.0 * 80.0 * 0.075 + 60.0 * 0.05)
                 + 0.63 / 6.0 * (60.0 * 0.05 + 4.0 * 40.0 * 0.025));
-        for mesh in [Mesh::Elements(1), Mesh::Elements(7), Mesh::Nodes(vec![0.0, 0.5, 1.0])] {
+        for mesh in [
+            Mesh::Elements(1),
+            Mesh::Elements(7),
+            Mesh::Nodes(vec![0.0, 0.5, 1.0]),
+        ] {
             let e = mesh_blade(
                 &SpanwiseBlade {
                     structure: b.clone(),
@@ -387,7 +391,10 @@ mod tests {
         let mut b = SpanwiseBlade::new(tapered(), 4);
         b.mesh = Mesh::Nodes(vec![0.0, 0.6, 0.4, 1.0]);
         let e = mesh_blade(&b, "rotor.blade").unwrap_err().to_string();
-        assert!(e.contains("rotor.blade.nodes") && e.contains("ascending"), "{e}");
+        assert!(
+            e.contains("rotor.blade.nodes") && e.contains("ascending"),
+            "{e}"
+        );
         b.mesh = Mesh::Elements(0);
         let e = mesh_blade(&b, "rotor.blade").unwrap_err().to_string();
         assert!(e.contains("rotor.blade.elements"), "{e}");

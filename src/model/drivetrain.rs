@@ -69,7 +69,11 @@ impl Drivetrain {
             })
         };
         if !(self.gearbox_ratio.is_finite() && self.gearbox_ratio > 0.0) {
-            return bad("gearbox_ratio", "must be finite and > 0", self.gearbox_ratio);
+            return bad(
+                "gearbox_ratio",
+                "must be finite and > 0",
+                self.gearbox_ratio,
+            );
         }
         if !(self.generator_inertia.is_finite() && self.generator_inertia >= 0.0) {
             return bad(

@@ -65,11 +65,7 @@ pub type Gen6 = SVector<f64, 6>;
 impl SpringDamper {
     /// The angle φ [rad] and its gradients `R_kᵀ ∂φ/∂w_k` [1/rad·rad] (local
     /// components) for body orientations `ra`, `rb` (local → inertial).
-    pub fn angle<T: Real>(
-        &self,
-        ra: &Matrix3<T>,
-        rb: &Matrix3<T>,
-    ) -> (T, Vector3<T>, Vector3<T>) {
+    pub fn angle<T: Real>(&self, ra: &Matrix3<T>, rb: &Matrix3<T>) -> (T, Vector3<T>, Vector3<T>) {
         let fa = ra * self.frame_a.map(T::cst);
         let fb = rb * self.frame_b.map(T::cst);
         let n: Vector3<T> = fb.column(0).into_owned();
@@ -214,8 +210,14 @@ mod tests {
             let fr = |s: f64| e.force(&ra, &rb, &(wa + dv(0) * hr * s), &(wb + dv(3) * hr * s));
             let kfd = (fk(1.0) - fk(-1.0)) / (2.0 * h);
             let rfd = (fr(1.0) - fr(-1.0)) / (2.0 * h * hr);
-            assert!((kfd - k.column(col)).norm() < 1e-6 * k.norm(), "K col {col}");
-            assert!((rfd - r.column(col)).norm() < 1e-9 * r.norm(), "R col {col}");
+            assert!(
+                (kfd - k.column(col)).norm() < 1e-6 * k.norm(),
+                "K col {col}"
+            );
+            assert!(
+                (rfd - r.column(col)).norm() < 1e-9 * r.norm(),
+                "R col {col}"
+            );
         }
         // symmetric spring part where the damper is idle (equal inertial ω)
         let w = Vector3::new(0.0, 0.0, 2.0);

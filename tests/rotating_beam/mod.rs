@@ -44,7 +44,9 @@ pub fn collective_eigenvalues(
     // torsion may separate), solved together
     let (mut dofs, mut rows) = (vec![], vec![]);
     for (d, r) in z.components(1e-13) {
-        if d.iter().any(|&c| mbc.dofs.harmonic[c] == Harmonic::Collective) {
+        if d.iter()
+            .any(|&c| mbc.dofs.harmonic[c] == Harmonic::Collective)
+        {
             dofs.extend(d);
             rows.extend(r);
         }
@@ -125,7 +127,12 @@ impl RotatingBeam {
             for i in 0..steps {
                 let x = i as f64 * h;
                 let add = |a: [f64; 4], b: [f64; 4], s: f64| {
-                    [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2], a[3] + s * b[3]]
+                    [
+                        a[0] + s * b[0],
+                        a[1] + s * b[1],
+                        a[2] + s * b[2],
+                        a[3] + s * b[3],
+                    ]
                 };
                 let k1 = rhs(x, y);
                 let k2 = rhs(x + 0.5 * h, add(y, k1, 0.5 * h));
