@@ -7,11 +7,11 @@
 //! converge with refinement. Source: verified-facts; Blevins, Formulas for natural
 //! frequency and mode shape (1979), Table 8-1.
 
+use rotorfrm::analysis::{analyze, AnalysisOptions};
 use rotorfrm::linearize::Include;
 use rotorfrm::model::joint::DofMask;
 use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
 use rotorfrm::model::samples::paper_blade;
-use rotorfrm::study::runner::{analyze, AnalysisOptions};
 
 fn lowest(elements: usize) -> Vec<f64> {
     let mut m = build_rotor(&RotorParams {

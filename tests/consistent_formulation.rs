@@ -11,10 +11,10 @@
 //! torque Q(Ω) and the |λ| ≤ 1e-6 criteria are in `consistent_zero_free_rotation.rs`.
 //! Source: verified-facts, "What the free rotation mode physically is".
 
+use rotorfrm::analysis::{analyze, balance_hub_torque, hub_stiffness, AnalysisOptions};
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::rotor::RootFreedom;
 use rotorfrm::model::samples::{paper_flexible_rotor, PaperLoads};
-use rotorfrm::study::runner::{analyze, balance_hub_torque, hub_stiffness, AnalysisOptions};
 use std::f64::consts::PI;
 
 fn consistent() -> AnalysisOptions {

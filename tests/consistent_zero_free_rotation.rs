@@ -17,12 +17,12 @@
 //! come from Krylov–Schur, as in the report: the dense path resolves a value this
 //! small only to ~1e-8 absolute.
 
+use rotorfrm::analysis::{analyze, balance_hub_torque, hub_stiffness, AnalysisOptions};
+use rotorfrm::analysis::{speed_mode, speed_pole};
 use rotorfrm::eigen::sparse::Solver;
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::rotor::RootFreedom;
 use rotorfrm::model::samples::{paper_flexible_rotor, PaperLoads};
-use rotorfrm::study::open_question::{speed_mode, speed_pole};
-use rotorfrm::study::runner::{analyze, balance_hub_torque, hub_stiffness, AnalysisOptions};
 use std::f64::consts::PI;
 
 fn consistent(balance: bool) -> AnalysisOptions {

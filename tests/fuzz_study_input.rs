@@ -9,8 +9,9 @@
 //! fails with the offending input if any panics. Deterministic (fixed seeds) and
 //! bounded in time (a few seconds).
 
+use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::run::{run_point, PointOutputs};
 use rotorfrm::study::description::{ModelSpec, StudySpec};
-use rotorfrm::study::runner::{run_point, AnalysisOptions, PointOutputs};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};

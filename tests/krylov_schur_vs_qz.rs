@@ -32,9 +32,10 @@
 mod common;
 use common::*;
 use faer::c64;
+use rotorfrm::analysis::{analyze, Analysis, AnalysisOptions};
 use rotorfrm::eigen::sparse::Solver;
+use rotorfrm::study::build::build_model;
 use rotorfrm::study::description::{include_of, ModelSpec};
-use rotorfrm::study::runner::{analyze, build_model, Analysis, AnalysisOptions};
 
 struct Runs {
     dense: Analysis,

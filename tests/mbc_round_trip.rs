@@ -2,11 +2,11 @@
 //! and on an isotropic rotor the harmonics decouple (no coupling between different
 //! harmonics except through the hub). Source: paper Sec. 2.4; Skjoldan & Hansen (2009).
 
-use rotorfrm::eigen::pencil::SecondOrder;
 use rotorfrm::linearize::{linearize, Include, LinearizeOptions};
 use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
 use rotorfrm::model::samples::paper_blade;
 use rotorfrm::operating_point::{solve, NewtonParams};
+use rotorfrm::system::SecondOrder;
 use rotorfrm::transform::mbc::{Harmonic, Mbc};
 
 #[test]

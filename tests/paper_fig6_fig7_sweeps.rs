@@ -8,10 +8,10 @@
 //! Source: paper Sec. 3.3 "Parameter Sweeping Analysis"; verified-facts.
 
 mod common;
+use rotorfrm::analysis::speed_mode;
+use rotorfrm::analysis::{balance_hub_torque, AnalysisOptions};
 use rotorfrm::eigen::sparse::Solver;
-use rotorfrm::study::open_question::speed_mode;
-use rotorfrm::study::runner::{balance_hub_torque, AnalysisOptions};
-use rotorfrm::study::sweep::{lambda_squared, run_sweep, SweepSpec, SweepVariant};
+use rotorfrm::run::figure::{lambda_squared, run_sweep, SweepSpec, SweepVariant};
 
 fn spec(file: &str) -> SweepSpec {
     let p = common::root().join("studies").join(file);

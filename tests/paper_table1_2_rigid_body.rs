@@ -11,9 +11,9 @@ mod common;
 use common::*;
 use faer::c64;
 use nalgebra::Vector3;
+use rotorfrm::analysis::{analyze, euler_closed_form, AnalysisOptions};
 use rotorfrm::linearize::Include;
 use rotorfrm::model::samples::{rigid_body, BodyFreedom};
-use rotorfrm::study::runner::{analyze, euler_closed_form, AnalysisOptions};
 
 #[test]
 fn table1_matches_euler_closed_form() {

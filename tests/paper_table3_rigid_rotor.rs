@@ -12,13 +12,13 @@ mod common;
 use common::*;
 use faer::c64;
 use nalgebra::Vector3;
+use rotorfrm::analysis::{analyze, AnalysisOptions};
 use rotorfrm::linearize::{Include, LinearizeOptions};
 use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
 use rotorfrm::model::samples::{rigid_body, BodyFreedom};
-use rotorfrm::study::runner::{analyze, AnalysisOptions};
 use std::f64::consts::PI;
 
-fn exact(r: &rotorfrm::study::results::CaseResult) -> Vec<c64> {
+fn exact(r: &rotorfrm::results::CaseResult) -> Vec<c64> {
     let pi = c64::new(0.0, PI);
     let inc = r.include.join("+");
     let w = r.omega[0];

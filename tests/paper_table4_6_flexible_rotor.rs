@@ -10,7 +10,7 @@
 
 mod common;
 use common::*;
-use rotorfrm::study::results::Status;
+use rotorfrm::results::Status;
 
 fn check_table(file: &str) {
     let (_, rows) = run(file);

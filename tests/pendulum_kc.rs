@@ -3,9 +3,9 @@
 //! Goal: hanging with Kc ±i√(g/L) = ±3.1321i; without Kc 0, 0; inverted with Kc
 //! ±√(g/L) (unstable). Source: paper Sec. 3.3, "Tangent Stiffness Matrix of Constraints".
 
+use rotorfrm::analysis::{analyze, AnalysisOptions};
 use rotorfrm::linearize::Include;
 use rotorfrm::model::samples::pendulum;
-use rotorfrm::study::runner::{analyze, AnalysisOptions};
 
 fn pair(inverted: bool, kc: bool) -> Vec<faer::c64> {
     let inc = Include {

@@ -6,9 +6,10 @@
 //! study file, with one field broken per test; parse errors come from
 //! `StudySpec::parse`, pipeline errors (redundant joints, Newton) from running it.
 
-use rotorfrm::report::study::{parse, run, StudyRunError};
+use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::run::study::{parse, run, StudyRunError};
+use rotorfrm::run::PointOutputs;
 use rotorfrm::study::description::StudySpec;
-use rotorfrm::study::runner::{AnalysisOptions, PointOutputs};
 
 const BASE: &str = r#"
 title = "error test rotor"
@@ -584,7 +585,7 @@ fn consistent_formulation_and_torque_balance_run() {
     assert!(r
         .runs
         .iter()
-        .all(|(_, c)| c.result.formulation == "consistent"));
+        .all(|(_, c)| c.result.formulation == rotorfrm::linearize::Formulation::Consistent));
 }
 
 #[test]
@@ -618,7 +619,8 @@ fn non_finite_hub_torque_reference_speed() {
 /// slope·(Ω − Ω₀) at the operating point, which the locked hub's reaction carries.
 #[test]
 fn hub_torque_law_with_a_reference_speed_loads_the_hub() {
-    use rotorfrm::study::runner::{analyze, build_model, driving_torque};
+    use rotorfrm::analysis::{analyze, driving_torque};
+    use rotorfrm::study::build::build_model;
     let text = edit(
         "bearing_radius = 0.2",
         "bearing_radius = 0.2\nhub_torque = { torque = 500.0, slope = -1000.0, reference_speed = 0.0 }",

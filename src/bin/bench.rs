@@ -24,12 +24,12 @@
 use faer::c64;
 use rotorfrm::eigen::krylov_schur::ShiftInvertOperator;
 use rotorfrm::eigen::modes::solve_blocks;
-use rotorfrm::eigen::pencil::SecondOrder;
 use rotorfrm::eigen::sparse::{free_rotation_krylov, FreeRotationParams, KrylovResult};
 use rotorfrm::linearize::{linearize, Include, LinearizeOptions};
 use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
 use rotorfrm::model::samples::{paper_blade, PaperLoads};
 use rotorfrm::operating_point::{solve, NewtonParams};
+use rotorfrm::system::SecondOrder;
 use rotorfrm::transform::mbc::Mbc;
 use serde::Serialize;
 use std::time::Instant;

@@ -1,8 +1,10 @@
 //! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode]`:
 //! runs one study file and writes its results and report.
 
-use rotorfrm::report::study::{run_file, write};
-use rotorfrm::study::runner::{AnalysisOptions, PointOutputs};
+use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::report::study::write;
+use rotorfrm::run::study::run_file;
+use rotorfrm::run::PointOutputs;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -98,16 +100,22 @@ fn main() -> ExitCode {
         speed_mode: a.speed_mode,
     };
     let result = run_file(&a.file, &AnalysisOptions::default(), outputs)
-        .and_then(|run| write(&run, &out, a.matrices.as_deref()).map(|w| (run, w)));
+        .map_err(|e| e.to_string())
+        .and_then(|run| {
+            write(&run, &out, a.matrices.as_deref())
+                .map(|w| (run, w))
+                .map_err(|e| e.to_string())
+        });
     match result {
         Ok((run, written)) => {
             let deviations = run
                 .runs
                 .iter()
                 .filter(|(_, r)| {
-                    r.result.comparison.as_ref().is_some_and(|c| {
-                        c.row_status == rotorfrm::study::results::Status::Deviation
-                    })
+                    r.result
+                        .comparison
+                        .as_ref()
+                        .is_some_and(|c| c.row_status == rotorfrm::results::Status::Deviation)
                 })
                 .count();
             eprintln!(

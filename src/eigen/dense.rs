@@ -12,7 +12,7 @@
 //!   classified by `β == 0` (faer misreports part of them as huge finite values);
 //!   the caller keeps the finite ones below a magnitude threshold.
 
-use super::pencil::SecondOrder;
+use crate::system::SecondOrder;
 use faer::{c64, Mat};
 
 /// Errors of the dense eigensolvers.

@@ -90,7 +90,7 @@
 //! G. W. Stewart, *A Krylov–Schur algorithm for large eigenproblems*,
 //! SIAM J. Matrix Anal. Appl. 23(3), 601–614, 2001.
 
-use crate::sparse_lu::{SparseLu, SparseLuError};
+use crate::linalg::sparse_lu::{SparseLu, SparseLuError};
 use faer::linalg::matmul::matmul;
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
@@ -815,7 +815,7 @@ fn real_basis(q: &Mat<C>, nl: usize, p: usize) -> Mat<C> {
 
 /// Scalar of the Krylov basis: `f64` for a real shift (the operator is then
 /// real and so is the basis), `Complex64` otherwise.
-trait Field: crate::sparse_lu::Scalar {
+trait Field: crate::linalg::sparse_lu::Scalar {
     const REAL: bool;
     fn from_c(z: C) -> Self;
     fn to_c(self) -> C;

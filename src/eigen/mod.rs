@@ -4,7 +4,9 @@
 pub mod dense;
 pub mod krylov_schur;
 pub mod modes;
-pub mod pencil;
+/// The second-order system and its pencil live in [`crate::system`]; re-exported so
+/// `eigen::pencil::SecondOrder` keeps working.
+pub use crate::system as pencil;
 pub mod sparse;
 
 /// The order of every eigenvalue list: by |λ|, then Im λ, then Re λ (conjugate

@@ -6,7 +6,7 @@
 //! (the paper's "smallest magnitude" rule, Sec. 2.5).
 
 use super::dense::{deflated_with, EigenError, Spectrum, STALL_LIMIT_S};
-use super::pencil::SecondOrder;
+use crate::system::SecondOrder;
 use faer::c64;
 
 /// Solves each independent subsystem of `p` with the deflated dense path and merges

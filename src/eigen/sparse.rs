@@ -7,7 +7,7 @@
 //! magnitude of `E y' = A y` (d: rigid-body DOFs left free by the root joint, paper
 //! Sec. 2.5). [`free_rotation_krylov`] assembles `A`, `E` sparse from
 //! [`SecondOrder::descriptor`], optionally equilibrates them (see *Balancing*),
-//! factors `A − σE` once with a sparse LU ([`crate::sparse_lu::SparseLu`]: faer's,
+//! factors `A − σE` once with a sparse LU ([`crate::linalg::sparse_lu::SparseLu`]: faer's,
 //! bordered by the dense hub rows and columns) and runs
 //! [`krylov_schur`] on `OP = (A − σE)⁻¹E` for the `nev = count + extra` eigenvalues
 //! nearest a small **real** shift σ; it then keeps the `count` of smallest `|λ|`.
@@ -103,8 +103,8 @@
 use super::by_magnitude;
 use super::dense::Spectrum;
 use super::krylov_schur::{krylov_schur, KrylovSchurError, KrylovSchurParams};
-use super::pencil::SecondOrder;
 use crate::linalg::Triplets;
+use crate::system::SecondOrder;
 use faer::c64;
 use faer::sparse::SparseColMat;
 

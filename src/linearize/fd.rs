@@ -3,9 +3,9 @@
 
 use super::inertia::{Motion, SpinUp};
 use super::{residual, LinearizeOptions, ResidualParts};
+use crate::kinematics::floating_frame::FloatingFrame;
 use crate::model::Model;
 use crate::operating_point::OperatingPoint;
-use crate::transform::floating_frame::FloatingFrame;
 use faer::Mat;
 use nalgebra::Vector3;
 

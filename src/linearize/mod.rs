@@ -6,20 +6,21 @@
 //! which is the paper's textbook geometric stiffness (Eq. 3) rather than the full
 //! corotational tangent; [`fd`] holds the central-difference checks.
 
-pub mod beam;
-pub mod constraint;
 pub mod fd;
-pub mod inertia;
-pub mod load;
 pub mod terms;
 
+// The residual and the tangent parts live in `dynamics`, below the operating point;
+// re-exported here so that `linearize::{residual, inertia::Motion, constraint::…}`
+// keep working.
+pub use crate::dynamics::residual::{residual, ResidualParts};
+pub use crate::dynamics::{beam, constraint, inertia, load};
+
+use crate::kinematics::floating_frame::FloatingFrame;
+use crate::kinematics::motion::Motion;
 use crate::linalg::Triplets;
 use crate::model::beam_euler::KgLength;
 use crate::model::Model;
 use crate::operating_point::OperatingPoint;
-use crate::transform::floating_frame::{FloatingFrame, State};
-use constraint::Constraints;
-use inertia::Motion;
 pub use terms::{Formulation, Include, Terms};
 
 /// Options of the linearization.
@@ -40,53 +41,6 @@ impl Default for LinearizeOptions {
             formulation: Formulation::Paper,
         }
     }
-}
-
-/// The nonlinear residual `Bᵀ(F_I + f_int − F_ext) + B_ᵀC_qᵀγ`, by part.
-#[derive(Clone, Debug)]
-pub struct ResidualParts {
-    pub inertial: Vec<f64>,
-    pub beam: Vec<f64>,
-    pub load: Vec<f64>,
-    pub constraint: Vec<f64>,
-}
-
-impl ResidualParts {
-    pub fn total(&self) -> Vec<f64> {
-        (0..self.inertial.len())
-            .map(|i| self.inertial[i] + self.beam[i] + self.load[i] + self.constraint[i])
-            .collect()
-    }
-}
-
-/// Evaluates the residual parts at `state`, `motion`, multipliers `gamma`, with the
-/// floating frame `ff` (frozen).
-pub fn residual(
-    model: &Model,
-    ff: &FloatingFrame,
-    state: &State,
-    motion: &Motion,
-    cons: &Constraints,
-    gamma: &[f64],
-) -> ResidualParts {
-    let n = model.dof_count();
-    let mut r = ResidualParts {
-        inertial: vec![0.0; n],
-        beam: vec![0.0; n],
-        load: vec![0.0; n],
-        constraint: vec![0.0; n],
-    };
-    inertia::force(model, ff, state, motion, &mut r.inertial);
-    beam::force(model, ff, state, &mut r.beam);
-    load::force(model, ff, state, &mut r.load);
-    // the hub torque law's speed dependence (load::force applies Q at the spin):
-    // the hub's local angular velocity about X away from the steady spin
-    let h = model.hub;
-    let w = motion.vel[h][1].x;
-    let dq = model.hub_torque.at(w, model.spin.x) - model.hub_torque.at(model.spin.x, model.spin.x);
-    r.load[6 * h + 3] -= dq;
-    cons.force(ff, state, gamma, &mut r.constraint);
-    r
 }
 
 /// Linearizes the model at the operating point.

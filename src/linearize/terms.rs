@@ -72,7 +72,7 @@ pub enum Formulation {
     /// (K_g on the current length plus the rotation of shear forces and bending
     /// moments, `K_sm`), the follower-load stiffness K_f always, and K_i, R_i of true
     /// rotation increments at the spinning reference (with the kinematic terms of
-    /// [`crate::linearize::inertia::rotation_kinematics`]).
+    /// [`crate::dynamics::inertia::rotation_kinematics`]).
     Consistent,
 }
 
@@ -84,12 +84,12 @@ pub struct Terms {
     pub m: usize,
     pub mass: Triplets,
     /// Inertial damping; in the consistent formulation including `M S`
-    /// ([`crate::linearize::inertia::rotation_kinematics`]).
+    /// ([`crate::dynamics::inertia::rotation_kinematics`]).
     pub ri: Triplets,
     pub km: Triplets,
     pub kg: Triplets,
     /// Inertial stiffness; in the consistent formulation including `R_i S`
-    /// ([`crate::linearize::inertia::rotation_kinematics`]).
+    /// ([`crate::dynamics::inertia::rotation_kinematics`]).
     pub ki: Triplets,
     pub kc: Triplets,
     pub kf: Triplets,

@@ -4,7 +4,7 @@
 //! DOF numbering: body `k` owns system DOFs `6k..6k+6`. For the hub (the body whose
 //! frame is the floating frame H) these are `[δr_H (inertial), δθ_H (local)]`; for
 //! every other body they are `[δr_b (relative position, blade frame H_i), δθ (local)]`
-//! — see [`crate::transform::floating_frame`].
+//! — see [`crate::kinematics::floating_frame`].
 
 pub mod beam_euler;
 pub mod blade_structure;

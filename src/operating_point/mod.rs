@@ -5,14 +5,15 @@
 //! multipliers, the released components' reactions (e.g. the driving torque of
 //! in-plane loads) are reported, not used.
 
+use crate::dynamics::constraint::Constraints;
+use crate::dynamics::residual::residual;
+use crate::dynamics::{beam, inertia, load};
+use crate::kinematics::floating_frame::{FloatingFrame, State};
+use crate::kinematics::motion::{Motion, SpinUp};
+use crate::linalg::sparse_lu::SparseLu;
 use crate::linalg::Triplets;
-use crate::linearize::constraint::Constraints;
-use crate::linearize::inertia::{Motion, SpinUp};
-use crate::linearize::{beam, inertia, load, residual};
 use crate::model::joint::DofMask;
 use crate::model::Model;
-use crate::sparse_lu::SparseLu;
-use crate::transform::floating_frame::{FloatingFrame, State};
 
 /// Newton parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -103,7 +104,7 @@ pub struct OperatingPoint {
 ///
 /// (K: tangent stiffness [N/m, N·m/rad], C_q: constraint Jacobian, r: residual
 /// [N, N·m], c: constraint values [m, rad]) with the sparse LU of
-/// [`crate::sparse_lu::SparseLu`] (faer's sparse LU, bordered by the dense hub rows
+/// [`crate::linalg::sparse_lu::SparseLu`] (faer's sparse LU, bordered by the dense hub rows
 /// and columns of the floating-frame formulation); the cost grows about linearly
 /// with the number of blade elements, against the cubic cost of a dense LU.
 ///

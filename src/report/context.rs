@@ -2,17 +2,10 @@
 //! for the templates. No timestamps, no run-dependent values.
 
 use super::format;
-use crate::study::description::StudySpec;
-use crate::study::results::{CaseResult, Status};
+use crate::results::{CaseResult, Status};
+pub use crate::run::paper::{StudyOutcome, SweepOutcome};
 use faer::c64;
 use serde::Serialize;
-
-/// A study and its results.
-pub struct StudyOutcome {
-    pub file: String,
-    pub spec: StudySpec,
-    pub results: Vec<CaseResult>,
-}
 
 #[derive(Serialize)]
 pub struct RowContext {
@@ -54,13 +47,6 @@ pub struct Summary {
     pub within: usize,
     pub deviation: usize,
     pub values: usize,
-}
-
-/// A parameter sweep (Figs. 6–7).
-pub struct SweepOutcome {
-    pub file: String,
-    pub spec: crate::study::sweep::SweepSpec,
-    pub results: Vec<crate::study::sweep::SweepResult>,
 }
 
 #[derive(Serialize)]
@@ -123,7 +109,7 @@ pub fn open_question(
     paper: &[StudyOutcome],
     consistent: &[CaseResult],
     paper_all_terms: &[CaseResult],
-    poles: &[crate::study::open_question::TorquePole],
+    poles: &[crate::results::TorquePole],
 ) -> OpenQuestion {
     let zero = 1e-12;
     let rows = consistent
@@ -146,17 +132,15 @@ pub fn open_question(
                     zero,
                 )
             };
-            let h = r
-                .hub_stiffness
-                .unwrap_or(crate::study::results::HubStiffness {
-                    km: 0.0,
-                    kg: 0.0,
-                    ki: 0.0,
-                    kc: 0.0,
-                    kf: 0.0,
-                    shear_moment: 0.0,
-                    inertia: 0.0,
-                });
+            let h = r.hub_stiffness.unwrap_or(crate::results::HubStiffness {
+                km: 0.0,
+                kg: 0.0,
+                ki: 0.0,
+                kc: 0.0,
+                kf: 0.0,
+                shear_moment: 0.0,
+                inertia: 0.0,
+            });
             let balancing = r
                 .released
                 .iter()
@@ -256,7 +240,7 @@ fn omega_label(r: &CaseResult) -> String {
 }
 
 fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
-    use crate::study::sweep::SweepVariant;
+    use crate::run::figure::SweepVariant;
     let mut findings = vec![];
     for r in &s.results {
         let name = match r.variant {
@@ -274,8 +258,8 @@ fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
                 }
             }
             let unit = match s.spec.parameter {
-                crate::study::sweep::SweepParameter::RotorSpeedRpm => " rpm",
-                crate::study::sweep::SweepParameter::ForceFraction => " of the full load",
+                crate::run::figure::SweepParameter::RotorSpeedRpm => " rpm",
+                crate::run::figure::SweepParameter::ForceFraction => " of the full load",
             };
             findings.push(format!("{name}: one eigenvalue is zero to round-off (the rotor angle, deflated) and the other, the speed mode, stays at most {} 1/s (at {}{unit}). It is the physical pole Q_Ω/(H_Ω − Q_Ω̇): the follower loads' torque grows with speed through the blade deformation (see the open-question section).", format::real(big, 3), format::real(at, 4)));
         } else if s.spec.find_crossing {

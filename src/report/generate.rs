@@ -1,14 +1,15 @@
-//! Report generation: runs every paper study in `studies/` and writes
-//! `{index.html, report.md, results.json, figures/}` (pure functions of the code and
-//! the study files) plus `timing.json` (run-dependent).
+//! Report generation: runs every paper study in `studies/` ([`crate::run::paper`],
+//! [`crate::run::open_question`]) and writes `{index.html, report.md, results.json,
+//! figures/}` (pure functions of the code and the study files) plus `timing.json`
+//! (run-dependent).
 
-use super::context::{build, StudyOutcome, SweepOutcome};
+use super::context::build;
 use super::render::{render, table_figure, RenderError};
-use crate::study::description::{StudyError, StudySpec};
-use crate::study::runner::{run_case, AnalysisError, AnalysisOptions};
-use crate::study::sweep::{run_sweep, SweepSpec};
-use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use crate::analysis::AnalysisOptions;
+use crate::run::paper::{run_paper_studies, run_paper_sweeps, PaperRunError};
+use crate::run::RunError;
+use crate::study::description::StudySpec;
+use std::path::Path;
 use std::time::Instant;
 
 /// Errors of report generation.
@@ -20,12 +21,12 @@ pub enum GenerateError {
         source: std::io::Error,
     },
     #[error(transparent)]
-    Study(#[from] StudyError),
+    Run(#[from] PaperRunError),
     #[error("{file} case {case}: {source}")]
     Analysis {
         file: String,
         case: usize,
-        source: AnalysisError,
+        source: RunError,
     },
     #[error(transparent)]
     Render(#[from] RenderError),
@@ -73,105 +74,6 @@ pub fn source_digest(root: &Path, dirs: &[&str]) -> Result<String, GenerateError
     Ok(format!("{h:016x}"))
 }
 
-/// The files `studies/{prefix}*.toml`, sorted, with their display names.
-fn study_files(root: &Path, prefix: &str) -> Result<Vec<(String, PathBuf)>, GenerateError> {
-    let dir = root.join("studies");
-    let mut files: Vec<PathBuf> = io(std::fs::read_dir(&dir), &dir)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension().is_some_and(|e| e == "toml")
-                && p.file_name()
-                    .is_some_and(|n| n.to_string_lossy().starts_with(prefix))
-        })
-        .collect();
-    files.sort();
-    Ok(files
-        .into_iter()
-        .map(|f| {
-            (
-                format!(
-                    "studies/{}",
-                    f.file_name().unwrap_or_default().to_string_lossy()
-                ),
-                f,
-            )
-        })
-        .collect())
-}
-
-/// The paper studies (`studies/table*.toml`), parsed, in file order.
-pub fn paper_studies(root: &Path) -> Result<Vec<(String, StudySpec)>, GenerateError> {
-    study_files(root, "table")?
-        .into_iter()
-        .map(|(name, f)| {
-            let text = io(std::fs::read_to_string(&f), &f)?;
-            Ok((name.clone(), StudySpec::parse(&text, &name)?))
-        })
-        .collect()
-}
-
-/// Runs all paper studies (cases in parallel, results in file/case order).
-pub fn run_paper_studies(
-    root: &Path,
-    opts: &AnalysisOptions,
-) -> Result<(Vec<StudyOutcome>, Vec<f64>), GenerateError> {
-    let specs = paper_studies(root)?;
-    let jobs: Vec<(usize, usize)> = specs
-        .iter()
-        .enumerate()
-        .flat_map(|(s, (_, sp))| (0..sp.cases.len()).map(move |c| (s, c)))
-        .collect();
-    let results: Vec<_> = jobs
-        .par_iter()
-        .map(|&(s, c)| {
-            let t = Instant::now();
-            let r = run_case(&specs[s].1, c, opts).map_err(|source| GenerateError::Analysis {
-                file: specs[s].0.clone(),
-                case: c,
-                source,
-            });
-            (r, t.elapsed().as_secs_f64())
-        })
-        .collect();
-    let mut outcomes: Vec<StudyOutcome> = specs
-        .iter()
-        .map(|(f, s)| StudyOutcome {
-            file: f.clone(),
-            spec: s.clone(),
-            results: vec![],
-        })
-        .collect();
-    let mut times = vec![];
-    for (&(s, _), (r, t)) in jobs.iter().zip(results) {
-        outcomes[s].results.push(r?);
-        times.push(t);
-    }
-    Ok((outcomes, times))
-}
-
-/// The paper's sweeps (`studies/figure*.toml`), run in file order.
-pub fn run_paper_sweeps(
-    root: &Path,
-    opts: &AnalysisOptions,
-) -> Result<Vec<SweepOutcome>, GenerateError> {
-    study_files(root, "figure")?
-        .into_iter()
-        .map(|(name, f)| {
-            let spec = SweepSpec::parse(&io(std::fs::read_to_string(&f), &f)?, &name)?;
-            let results = run_sweep(&spec, opts).map_err(|source| GenerateError::Analysis {
-                file: name.clone(),
-                case: 0,
-                source,
-            })?;
-            Ok(SweepOutcome {
-                file: name,
-                spec,
-                results,
-            })
-        })
-        .collect()
-}
-
 /// Counts of the comparison with the paper.
 pub type Summary = super::context::Summary;
 
@@ -208,16 +110,14 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         .iter()
         .map(|o| (o.file.clone(), o.spec.clone()))
         .collect();
-    let (consistent, paper_all_terms) =
-        crate::study::open_question::consistent_rows(&studies, &opts).map_err(|source| {
-            GenerateError::Analysis {
-                file: "consistent reruns".into(),
-                case: 0,
-                source,
-            }
+    let (consistent, paper_all_terms) = crate::run::open_question::consistent_rows(&studies, &opts)
+        .map_err(|source| GenerateError::Analysis {
+            file: "consistent reruns".into(),
+            case: 0,
+            source,
         })?;
     let poles =
-        crate::study::open_question::torque_poles().map_err(|source| GenerateError::Analysis {
+        crate::run::open_question::torque_poles().map_err(|source| GenerateError::Analysis {
             file: "Q(Ω) poles".into(),
             case: 0,
             source,

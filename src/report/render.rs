@@ -3,7 +3,7 @@
 
 use super::context::{ReportContext, StudyOutcome};
 use super::plots::{complex_plane, root_locus, xy_plot, Axes, Marker, PlotStyle, Series};
-use crate::study::sweep::{SweepParameter, SweepResult, SweepSpec};
+use crate::run::figure::{SweepParameter, SweepResult, SweepSpec};
 use minijinja::{Environment, UndefinedBehavior};
 
 /// Rendering errors.
@@ -67,7 +67,7 @@ fn param_label(p: SweepParameter) -> &'static str {
 }
 
 fn variant_label(r: &SweepResult) -> &'static str {
-    use crate::study::sweep::SweepVariant;
+    use crate::run::figure::SweepVariant;
     match r.variant {
         SweepVariant::Reference => "Kg on unstretched length (paper)",
         SweepVariant::Current => "Kg on current length",

@@ -1,17 +1,15 @@
-//! The report of one user study (the `study` binary): runs every case (at every
-//! sweep value), writes `results.json` (the `report/` row contract plus a `modes`
-//! array per row), `report.md`, `index.html` and a figure, and optionally the
-//! pencils of every case.
+//! The report of one user study (the `study` binary) from its run
+//! ([`crate::run::study::StudyRun`]): `results.json` (the `report/` row contract plus
+//! a `modes` array per row), `report.md`, `index.html` and a figure, and optionally
+//! the pencils of every case.
 
 use super::format;
 use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
 use super::render::RenderError;
-use crate::study::description::{StudyError, StudySpec};
-use crate::study::results::{CaseResult, Status};
-use crate::study::runner::{run_point, AnalysisError, AnalysisOptions, CaseRun, PointOutputs};
+use crate::results::{CaseResult, Status};
+use crate::run::study::StudyRun;
 use faer::c64;
 use minijinja::{Environment, UndefinedBehavior};
-use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -19,32 +17,13 @@ const MD: &str = include_str!("../../templates/study.md.j2");
 const HTML: &str = include_str!("../../templates/study.html.j2");
 const CSS: &str = include_str!("../../templates/style.css");
 
-/// Errors of a study run.
+/// Errors writing a study's outputs.
 #[derive(Debug, thiserror::Error)]
-pub enum StudyRunError {
+pub enum WriteError {
     #[error("{path}: {source}")]
     Io {
         path: String,
         source: std::io::Error,
-    },
-    #[error("{}", match source.as_ref() {
-        StudyError::Parse { .. } => source.to_string(),
-        other => format!("{file}: {other}"),
-    })]
-    Study {
-        file: String,
-        source: Box<StudyError>,
-    },
-    #[error("{file}: case[{case}] (\"{subcase}\"){at}: {}{source}", field.map(|f| format!("{f}: ")).unwrap_or_default())]
-    Case {
-        file: String,
-        case: usize,
-        subcase: String,
-        /// " at sweep speed = 3" or empty.
-        at: String,
-        /// The study field that controls the failure, if known.
-        field: Option<&'static str>,
-        source: Box<AnalysisError>,
     },
     #[error(transparent)]
     Render(#[from] RenderError),
@@ -52,77 +31,11 @@ pub enum StudyRunError {
     Json(#[from] serde_json::Error),
 }
 
-fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, StudyRunError> {
-    r.map_err(|source| StudyRunError::Io {
+fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, WriteError> {
+    r.map_err(|source| WriteError::Io {
         path: p.display().to_string(),
         source,
     })
-}
-
-/// A study and the runs of its cases (case-major, then sweep order).
-#[derive(Clone, Debug)]
-pub struct StudyRun {
-    pub file: String,
-    pub spec: StudySpec,
-    /// `(case index, run)`.
-    pub runs: Vec<(usize, CaseRun)>,
-}
-
-/// Parses a study file's text (`file` names it in messages).
-pub fn parse(text: &str, file: &str) -> Result<StudySpec, StudyRunError> {
-    StudySpec::parse(text, file).map_err(|source| StudyRunError::Study {
-        file: file.into(),
-        source: Box::new(source),
-    })
-}
-
-/// Runs every case of a parsed study at every sweep value (in parallel).
-pub fn run(
-    spec: StudySpec,
-    file: &str,
-    opts: &AnalysisOptions,
-    outputs: PointOutputs,
-) -> Result<StudyRun, StudyRunError> {
-    let points = spec.points();
-    let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
-        .flat_map(|c| points.iter().map(move |p| (c, *p)))
-        .collect();
-    let results: Vec<Result<(usize, CaseRun), StudyRunError>> = jobs
-        .par_iter()
-        .map(|&(c, p)| {
-            run_point(&spec, c, p, opts, outputs)
-                .map(|r| (c, r))
-                .map_err(|source| StudyRunError::Case {
-                    file: file.into(),
-                    case: c,
-                    subcase: spec.cases[c].subcase.clone(),
-                    at: match (p, &spec.sweep) {
-                        (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
-                        _ => String::new(),
-                    },
-                    field: source.field(),
-                    source: Box::new(source),
-                })
-        })
-        .collect();
-    let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
-    Ok(StudyRun {
-        file: file.into(),
-        spec,
-        runs,
-    })
-}
-
-/// Reads, parses and runs a study file.
-pub fn run_file(
-    path: &Path,
-    opts: &AnalysisOptions,
-    outputs: PointOutputs,
-) -> Result<StudyRun, StudyRunError> {
-    let text = io(std::fs::read_to_string(path), path)?;
-    let file = path.display().to_string();
-    let spec = parse(&text, &file)?;
-    run(spec, &file, opts, outputs)
 }
 
 #[derive(Serialize)]
@@ -423,10 +336,10 @@ pub fn write(
     run: &StudyRun,
     out: &Path,
     matrices: Option<&Path>,
-) -> Result<Vec<PathBuf>, StudyRunError> {
+) -> Result<Vec<PathBuf>, WriteError> {
     let mut written = vec![];
     io(std::fs::create_dir_all(out.join("figures")), out)?;
-    let mut put = |p: PathBuf, text: String| -> Result<(), StudyRunError> {
+    let mut put = |p: PathBuf, text: String| -> Result<(), WriteError> {
         io(std::fs::write(&p, text), &p)?;
         written.push(p);
         Ok(())

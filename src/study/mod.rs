@@ -1,10 +1,7 @@
-//! Study descriptions (TOML files under `studies/`), the pipeline runner and the
-//! typed results.
+//! The study-file format (TOML files under `studies/`): parse and check a study
+//! ([`description`]), read printed reference values ([`paper_value`]), and build the
+//! model and the analysis options of a case ([`build`]). Running studies is
+//! [`crate::run`]; the rows they produce are [`crate::results`].
+pub mod build;
 pub mod description;
-pub mod export;
-pub mod modes;
-pub mod open_question;
 pub mod paper_value;
-pub mod results;
-pub mod runner;
-pub mod sweep;

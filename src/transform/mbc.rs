@@ -20,10 +20,10 @@
 //! (velocity-level rotations, Eq. 12). Cyclic modes seen from the ground would be
 //! shifted by ±kΩ; the free rotation mode (collective) is the same in both.
 
-use crate::eigen::pencil::SecondOrder;
+use crate::dynamics::constraint::Constraints;
 use crate::linalg::Triplets;
-use crate::linearize::constraint::Constraints;
 use crate::model::Model;
+use crate::system::SecondOrder;
 
 /// A multi-blade coordinate's harmonic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

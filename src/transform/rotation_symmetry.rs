@@ -15,10 +15,10 @@
 //! pair); the check below then declines to deflate and records by how much the
 //! symmetry is broken.
 
-use crate::eigen::pencil::SecondOrder;
 use crate::linalg::Triplets;
 use crate::model::Model;
 use crate::operating_point::OperatingPoint;
+use crate::system::SecondOrder;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -216,7 +216,7 @@ pub fn deflate(
 #[allow(clippy::needless_range_loop)] // index loops mirror the matrix formulas
 mod tests {
     use super::*;
-    use crate::eigen::pencil::SecondOrder;
+    use crate::system::SecondOrder;
     use faer::c64;
 
     fn dense(t: &Triplets) -> Vec<Vec<f64>> {

@@ -2,9 +2,10 @@
 #![allow(dead_code)]
 
 use faer::c64;
+use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::results::CaseResult;
+use rotorfrm::run::run_study;
 use rotorfrm::study::description::StudySpec;
-use rotorfrm::study::results::CaseResult;
-use rotorfrm::study::runner::{run_study, AnalysisOptions};
 use std::path::PathBuf;
 
 pub fn root() -> PathBuf {

@@ -7,12 +7,14 @@
 //! points that bracket the sign change), and the force sweep fits |Re λ| against the
 //! amplitude (least squares, R²).
 
-use super::description::{include_of, ModelSpec, StudyError, Term};
-use super::results::Complex2;
-use super::runner::{analyze, analyze_at, build_model, AnalysisError, AnalysisOptions};
+use super::RunError;
+use crate::analysis::{analyze, analyze_at, AnalysisOptions};
 use crate::linearize::Formulation;
 use crate::model::beam_euler::KgLength;
 use crate::operating_point::solve;
+use crate::results::Complex2;
+use crate::study::build::build_model;
+use crate::study::description::{include_of, ModelSpec, StudyError, Term};
 use faer::c64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -156,7 +158,7 @@ impl SweepSpec {
     }
 
     /// The model at parameter value `x`.
-    pub fn model_at(&self, x: f64) -> Result<crate::model::Model, AnalysisError> {
+    pub fn model_at(&self, x: f64) -> Result<crate::model::Model, RunError> {
         let mut spec = self.model.clone();
         if let ModelSpec::Rotor(r) = &mut spec {
             match self.parameter {
@@ -165,21 +167,21 @@ impl SweepSpec {
                     r.speed_rpm = Some(x);
                 }
                 SweepParameter::ForceFraction => match &mut r.loads {
-                    super::description::LoadSpec::Follower { fraction, .. }
-                    | super::description::LoadSpec::ConstantDirection { fraction, .. } => {
+                    crate::study::description::LoadSpec::Follower { fraction, .. }
+                    | crate::study::description::LoadSpec::ConstantDirection { fraction, .. } => {
                         *fraction = x
                     }
-                    super::description::LoadSpec::None => {}
+                    crate::study::description::LoadSpec::None => {}
                 },
             }
         }
-        build_model(&spec)
+        Ok(build_model(&spec)?)
     }
 
     /// The free-rotation pair at parameter `x` for each variant (one operating point).
-    pub fn point(&self, x: f64, opts: &AnalysisOptions) -> Result<Vec<[c64; 2]>, AnalysisError> {
+    pub fn point(&self, x: f64, opts: &AnalysisOptions) -> Result<Vec<[c64; 2]>, RunError> {
         let model = self.model_at(x)?;
-        let op = solve(&model, &opts.newton)?;
+        let op = solve(&model, &opts.newton).map_err(crate::analysis::AnalysisError::from)?;
         let inc = include_of(&self.include);
         self.variants
             .iter()
@@ -207,14 +209,11 @@ pub fn lambda_squared(pair: &[c64; 2]) -> f64 {
 }
 
 /// Runs a sweep (points in parallel, deterministic order), then crossing and fit.
-pub fn run_sweep(
-    spec: &SweepSpec,
-    opts: &AnalysisOptions,
-) -> Result<Vec<SweepResult>, AnalysisError> {
+pub fn run_sweep(spec: &SweepSpec, opts: &AnalysisOptions) -> Result<Vec<SweepResult>, RunError> {
     let xs = spec.values();
     let done = AtomicUsize::new(0);
     let t0 = Instant::now();
-    let pts: Vec<Result<Vec<[c64; 2]>, AnalysisError>> = xs
+    let pts: Vec<Result<Vec<[c64; 2]>, RunError>> = xs
         .par_iter()
         .map(|&x| {
             let r = spec.point(x, opts);
@@ -272,14 +271,13 @@ pub fn find_crossing(
     xs: &[f64],
     pairs: &[[c64; 2]],
     opts: &AnalysisOptions,
-) -> Result<Option<f64>, AnalysisError> {
+) -> Result<Option<f64>, RunError> {
     let f: Vec<f64> = pairs.iter().map(lambda_squared).collect();
     let Some(i) = (0..f.len() - 1).find(|&i| f[i] > 0.0 && f[i + 1] <= 0.0) else {
         return Ok(None);
     };
-    let eval = |x: f64| -> Result<f64, AnalysisError> {
-        Ok(lambda_squared(&spec.point(x, opts)?[variant]))
-    };
+    let eval =
+        |x: f64| -> Result<f64, RunError> { Ok(lambda_squared(&spec.point(x, opts)?[variant])) };
     let (mut a, mut b, mut fa, mut fb) = (xs[i], xs[i + 1], f[i], f[i + 1]);
     let mut side = 0;
     for _ in 0..60 {

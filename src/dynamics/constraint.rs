@@ -2,10 +2,10 @@
 //! `K_c = ∂(C_qᵀγ)/∂q` (Sec. 2.2), both mapped through the floating frame
 //! (`C_q B`, `Bᵀ K_c B`).
 
+use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::linalg::Triplets;
 use crate::model::joint::{DofMask, Endpoint, Joint, JointFrame, Pose};
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::Mat;
 
 /// A joint with the components it constrains in this analysis and its first

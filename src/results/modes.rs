@@ -13,8 +13,8 @@
 //! eigenvalues), `hub` (hub weight ≥ ½), else the largest of collective /
 //! cyclic / reactionless (`blade-local`).
 
-use super::results::{Complex2, ModeClass, ModeResult, Participation};
-use super::runner::Analysis;
+use super::{Complex2, ModeClass, ModeResult, Participation};
+use crate::analysis::Analysis;
 use crate::linalg::Triplets;
 use crate::model::Model;
 use crate::transform::mbc::{Harmonic, Mbc};

@@ -1,10 +1,10 @@
 //! Beam terms: internal forces and the paper's tangent `K_t⁰ = R◇(K_m + K_g)R◇ᵀ`
 //! (Eq. 3) mapped through the floating frame (`K_t¹ = B_fcᵀ K_t⁰ B_fc`, Eqs. 6–7).
 
+use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::linalg::Triplets;
 use crate::model::beam_euler::{KgLength, M12};
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::Mat;
 use nalgebra::Vector3;
 

@@ -1,5 +1,7 @@
 //! Triplet (COO) assembly shared by every term, with conversions to faer matrices.
 
+pub mod sparse_lu;
+
 use faer::Mat;
 
 /// A sparse matrix under assembly: duplicate entries are summed on conversion.

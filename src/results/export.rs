@@ -5,12 +5,12 @@
 //! MBC transformation, which is an orthogonal congruence and leaves the spectrum
 //! unchanged), with the analysis's included terms.
 
-use super::runner::Analysis;
-use crate::eigen::pencil::SecondOrder;
+use crate::analysis::Analysis;
 use crate::linalg::Triplets;
 use crate::linearize::Include;
 use crate::model::Model;
 use crate::operating_point::COMPONENT_LABELS;
+use crate::system::SecondOrder;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;

@@ -1,8 +1,18 @@
-//! Typed results of a study (serialized as `report/results.json`) and the comparison
-//! with the paper's printed values.
+//! The output types: one [`CaseResult`] row per analysed case (serialized as
+//! `results.json`, the contract described in the README), built from an
+//! [`crate::analysis::Analysis`] by [`row::case_result`]; the comparison with printed
+//! values ([`compare`]); per-mode tables ([`modes`]); the pencil export ([`export`]).
 
-use super::description::Tolerance;
-use super::paper_value::Printed;
+pub mod compare;
+pub mod export;
+pub mod modes;
+pub mod row;
+
+pub use crate::analysis::{HubStiffness, TipDeflection};
+pub use compare::{compare, Comparison, Status};
+
+use crate::eigen::sparse::Solver;
+use crate::linearize::Formulation;
 use crate::operating_point::ReleasedReaction;
 use faer::c64;
 use serde::Serialize;
@@ -15,141 +25,6 @@ impl From<&c64> for Complex2 {
     fn from(z: &c64) -> Self {
         Complex2([z.re, z.im])
     }
-}
-
-/// How one computed value compares with the paper's.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Status {
-    /// Equal to the paper's printed digits.
-    Exact,
-    /// Both below the zero/noise threshold.
-    Noise,
-    /// Within the relative tolerance.
-    Within,
-    /// Outside tolerance.
-    Deviation,
-}
-
-impl Status {
-    pub fn mark(&self) -> &'static str {
-        match self {
-            Status::Exact => "✓",
-            Status::Noise => "✓ (noise)",
-            Status::Within => "≈",
-            Status::Deviation => "✗",
-        }
-    }
-}
-
-/// Comparison of a row.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Comparison {
-    /// Our value matched to each paper value (same order as `paper`).
-    pub matched: Vec<Complex2>,
-    /// |ours − paper| per value.
-    pub deviation: Vec<f64>,
-    pub status: Vec<Status>,
-    /// Worst status of the row.
-    pub row_status: Status,
-}
-
-/// Compares computed values with printed ones (best one-to-one matching).
-pub fn compare(ours: &[c64], paper: &[Printed], tol: &Tolerance) -> Comparison {
-    let n = paper.len().min(ours.len());
-    let mut idx: Vec<usize> = (0..ours.len()).collect();
-    let mut best: Option<(f64, Vec<usize>)> = None;
-    // Injective assignments of the n paper values to ours: k!/(k−n)! of them.
-    let k = ours.len();
-    let assignments = (k - n + 1..=k).try_fold(1usize, |acc, f| acc.checked_mul(f));
-    let perm = if assignments.is_some_and(|a| a <= 200_000) {
-        permute(&mut idx, 0, n, &mut |perm| {
-            let cost: f64 = (0..n)
-                .map(|i| (ours[perm[i]] - paper[i].value).norm())
-                .sum();
-            if best.as_ref().is_none_or(|b| cost < b.0 - 1e-15) {
-                best = Some((cost, perm[..n].to_vec()));
-            }
-        });
-        best.map(|b| b.1).unwrap_or_default()
-    } else {
-        // too many: greedy nearest match, paper value by paper value
-        let mut free: Vec<usize> = (0..k).collect();
-        (0..n)
-            .map(|i| {
-                let (pos, _) = free
-                    .iter()
-                    .enumerate()
-                    .min_by(|a, b| {
-                        (ours[*a.1] - paper[i].value)
-                            .norm()
-                            .total_cmp(&(ours[*b.1] - paper[i].value).norm())
-                    })
-                    .unwrap_or((0, &0));
-                free.remove(pos)
-            })
-            .collect()
-    };
-    let mut matched = vec![];
-    let mut deviation = vec![];
-    let mut status = vec![];
-    for (i, p) in paper.iter().enumerate().take(n) {
-        let o = ours[perm[i]];
-        let d = (o - p.value).norm();
-        let s = if p.value.norm() < tol.zero {
-            if o.norm() < tol.zero {
-                if p.value.norm() == 0.0 && d <= p.half_ulp.max(1e-300) {
-                    Status::Exact
-                } else {
-                    Status::Noise
-                }
-            } else {
-                Status::Deviation
-            }
-        } else if d <= p.half_ulp + 1e-9 * p.value.norm() {
-            Status::Exact
-        } else if d <= tol.relative * p.value.norm() {
-            Status::Within
-        } else {
-            Status::Deviation
-        };
-        matched.push(Complex2::from(&o));
-        deviation.push(d);
-        status.push(s);
-    }
-    if paper.len() > ours.len() {
-        status.push(Status::Deviation);
-    }
-    let row_status = status.iter().copied().max().unwrap_or(Status::Deviation);
-    Comparison {
-        matched,
-        deviation,
-        status,
-        row_status,
-    }
-}
-
-/// Visits the arrangements of the first `depth` entries of `v` (swap recursion; the
-/// same first-visit order as the full permutation enumeration, whose deeper levels
-/// leave the prefix unchanged).
-fn permute(v: &mut Vec<usize>, k: usize, depth: usize, f: &mut dyn FnMut(&[usize])) {
-    if k >= depth || k == v.len() {
-        f(v);
-        return;
-    }
-    for i in k..v.len() {
-        v.swap(k, i);
-        permute(v, k + 1, depth, f);
-        v.swap(k, i);
-    }
-}
-
-/// Tip deflection of blade 1 [m], blade-frame components.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct TipDeflection {
-    pub out_of_plane: f64,
-    pub in_plane: f64,
-    pub radial: f64,
 }
 
 /// One row of the results contract (see the README).
@@ -197,9 +72,11 @@ pub struct CaseResult {
     pub tip_deflection: Option<TipDeflection>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub qz_deviation: Option<f64>,
-    pub formulation: String,
-    /// Eigensolver that produced the free rotation values: "krylov-schur" or "dense".
-    pub solver: String,
+    /// "paper" or "consistent".
+    pub formulation: Formulation,
+    /// Eigensolver that produced the free rotation values: "krylov-schur" or "dense"
+    /// (the dense solver where the pencil is too small for Krylov–Schur).
+    pub solver: Solver,
     /// Rotors: the stiffness of each term along the rigid rotation about X, φᵀKφ
     /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -226,7 +103,7 @@ pub struct SpeedModeCheck {
     /// The computed pole: the free rotation value of largest magnitude [1/s].
     pub pole: f64,
     /// The closed form and its ingredients.
-    pub closed_form: crate::study::open_question::SpeedMode,
+    pub closed_form: crate::analysis::SpeedMode,
     /// |pole − closed form| / |closed form|; `None` where the closed form is 0.
     pub relative_deviation: Option<f64>,
 }
@@ -303,21 +180,29 @@ pub struct ModeResult {
     pub residual: f64,
 }
 
-/// Stiffness of each named term along the rigid rotation about the rotor axis,
-/// `φᵀKφ` [N·m/rad], and the rotor inertia `φᵀMφ` [kg·m²]. For a mode that stays
-/// rigid, λ² ≈ −Σ(included terms)/J.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "PascalCase")]
-pub struct HubStiffness {
-    pub km: f64,
-    pub kg: f64,
-    pub ki: f64,
-    pub kc: f64,
-    pub kf: f64,
-    /// Consistent formulation: rotation of shear forces and bending moments.
-    #[serde(rename = "shear_moment")]
-    pub shear_moment: f64,
-    /// φᵀMφ [kg·m²].
-    #[serde(rename = "inertia")]
-    pub inertia: f64,
+/// One Q(Ω) experiment: the computed pole against its closed forms.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TorquePole {
+    /// dQ/dΩ [N·m·s/rad].
+    pub slope: f64,
+    /// Rotor speed [rad/s].
+    pub speed: f64,
+    pub loads: String,
+    /// Computed pole [1/s] (real part; imaginary part below).
+    pub pole: f64,
+    pub pole_imag: f64,
+    /// (dQ/dΩ)/J with J = φᵀMφ [1/s] (the hub torque law's slope only).
+    pub closed_form: f64,
+    /// Relative deviation from `closed_form`; `None` where that is zero (no slope).
+    pub relative_deviation: Option<f64>,
+    /// First-order quasi-static pole Q_Ω/(H_Ω − Q_Ω̇) ([`crate::analysis::SpeedMode`]) [1/s].
+    pub first_order: f64,
+    pub first_order_deviation: f64,
+    /// The cubic's root ([`crate::analysis::SpeedMode::pole`]) [1/s].
+    pub quasi_static: f64,
+    pub quasi_static_deviation: f64,
+    /// Ω dJ/dΩ / J: how much the deformation's growth with speed adds to the inertia.
+    pub inertia_growth: f64,
+    /// −Q_Ω̇/J: how much the loads' torque under the blades' lag adds to the inertia.
+    pub lag_inertia: f64,
 }

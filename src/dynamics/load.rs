@@ -5,11 +5,11 @@
 //! torque τ (inertial) acts as `Rᵀτ` on the local rotation: `K_f = −(Rᵀτ)~`. Gravity
 //! on an offset mass centre c: torque `c × Rᵀνg`, `K_f = −c̃ (Rᵀνg)~`.
 
+use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::linalg::Triplets;
 use crate::math::skew;
 use crate::model::load::LoadKind;
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 

@@ -1,0 +1,176 @@
+//! The analysis pipeline, one stage function per step, for any model:
+//!
+//! | stage | function | input → output | paper |
+//! |---|---|---|---|
+//! | 1 operating point | [`crate::operating_point::solve`] (via [`analyze`]) | [`Model`] → [`OperatingPoint`] | Sec. 2.2, hub locked |
+//! | 2 linearization | [`crate::linearize::linearize`] | [`OperatingPoint`] → [`Terms`] (M, R_i, K_m, K_g, K_i, K_c, K_f, K_sm, C_q) | Eqs. 3, 9; Sec. 2.3 |
+//! | 3 second-order system | [`second_order::second_order`] | [`Terms`] + [`Include`] → [`SecondOrder`] | Eq. 10 |
+//! | 4a rotation deflation | [`reduce::deflate_rotations`] | [`SecondOrder`] → [`Reduced`] | (consistent formulation) |
+//! | 4b coordinates | [`reduce::mbc_coordinates`] | [`Reduced`] → [`Reduced`] in MBC | Sec. 2.4 |
+//! | 5 spectrum | [`spectrum::solve`] | [`Reduced`] → [`Solved`] | Eq. 12, Sec. 2.5 |
+//! | 6 back-mapped modes | [`spectrum::restore`], [`free_rotation`] | eigenvectors → undeflated coordinates; the 2·d smallest values | Sec. 2.5 |
+//! | 7 checks | [`check::qz_deviation`] (residuals come with every pair) | → [`Analysis::qz_deviation`] | |
+//!
+//! [`analyze`] runs them all; [`analyze_at`] starts from a solved operating point.
+//! This module knows no study file and no output format: `study` builds the model
+//! and the options, `results` turns an [`Analysis`] into rows.
+
+pub mod check;
+pub mod derived;
+pub mod operating;
+pub mod options;
+pub mod reduce;
+pub mod second_order;
+pub mod spectrum;
+pub mod speed_mode;
+
+pub use derived::{euler_closed_form, hub_stiffness, tip_deflection, HubStiffness, TipDeflection};
+pub use operating::{balance_hub_torque, driving_torque, free_hub_dofs, model_for, rigid_dofs};
+pub use options::AnalysisOptions;
+pub use reduce::Reduced;
+pub use spectrum::Solved;
+pub use speed_mode::{speed_mode, speed_pole, SpeedMode};
+
+use crate::eigen::dense::{EigenError, Spectrum};
+use crate::eigen::modes::free_rotation;
+use crate::eigen::sparse::{KrylovResult, SparseEigenError};
+use crate::linearize::{linearize, Include, Terms};
+use crate::model::{HubTorque, Model, ModelError};
+use crate::operating_point::{solve, OperatingPoint, OperatingPointError};
+use crate::system::SecondOrder;
+use crate::transform::mbc::{Harmonic, MbcError};
+use crate::transform::rotation_symmetry::RotationSymmetry;
+use faer::c64;
+
+/// Errors of the pipeline, by stage.
+#[derive(Debug, thiserror::Error)]
+pub enum AnalysisError {
+    #[error("model: {0}")]
+    Model(#[from] ModelError),
+    #[error("operating point: {0}")]
+    OperatingPoint(#[from] OperatingPointError),
+    #[error("MBC: {0}")]
+    Mbc(#[from] MbcError),
+    #[error("eigen: {0}")]
+    Eigen(#[from] EigenError),
+    #[error("non-finite entries in the linearized matrices ({0}): the model data overflow")]
+    NonFinite(String),
+    #[error("sparse eigen: {0}")]
+    SparseEigen(#[from] SparseEigenError),
+}
+
+impl AnalysisError {
+    /// The study field that most likely controls this failure, for messages.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            AnalysisError::Model(_) => Some("model"),
+            AnalysisError::OperatingPoint(OperatingPointError::NotConverged { .. }) => {
+                Some("solver.newton_max_iterations")
+            }
+            AnalysisError::OperatingPoint(OperatingPointError::RedundantJoints { .. }) => {
+                Some("model.joints")
+            }
+            AnalysisError::OperatingPoint(OperatingPointError::UnsteadyLoad { .. }) => {
+                Some("model.loads")
+            }
+            AnalysisError::OperatingPoint(_) => Some("model"),
+            AnalysisError::Mbc(_) => Some("solver.mbc"),
+            AnalysisError::Eigen(EigenError::SingularMass { .. }) => Some("model"),
+            AnalysisError::Eigen(_) => Some("solver"),
+            AnalysisError::NonFinite(_) => Some("model"),
+            AnalysisError::SparseEigen(_) => Some("solver"),
+        }
+    }
+}
+
+/// Everything one analysis produced.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    pub op: OperatingPoint,
+    pub terms: Terms,
+    /// With [`crate::eigen::sparse::Solver::Dense`] every finite eigenvalue; with
+    /// [`crate::eigen::sparse::Solver::KrylovSchur`] only the computed ones nearest
+    /// the shift (sorted by |λ|, the free rotation values first; vectors in physical
+    /// floating-frame coordinates, no MBC), with the counts and norms of the full
+    /// pencil.
+    pub spectrum: Spectrum,
+    /// Number of independent blocks solved.
+    pub blocks: usize,
+    /// The free rotation eigenvalues (the `2·d` smallest).
+    pub free_rotation: Vec<c64>,
+    /// Rigid-body DOFs d left free by the root joint.
+    pub rigid_dofs: usize,
+    /// Largest distance of a free-rotation eigenvalue to the nearest QZ eigenvalue.
+    pub qz_deviation: Option<f64>,
+    /// The second-order system that was solved (MBC coordinates if `harmonics` is set).
+    pub solved: SecondOrder,
+    /// Harmonic of each coordinate of `solved` when MBC was applied.
+    pub harmonics: Option<Vec<Harmonic>>,
+    /// Diagnostics of the Krylov–Schur solve (attainable accuracy per value, shift,
+    /// certificate); `None` on the dense path, and when the pencil is too small for
+    /// Krylov–Schur, where the Krylov–Schur option falls back to the dense solver.
+    pub krylov: Option<KrylovResult>,
+    /// Rotors: how well the rigid rotation about each free hub axis (X first) is a
+    /// null vector of the linearization, and whether its zero was deflated.
+    pub symmetry: Vec<RotationSymmetry>,
+    /// The hub torque law of the analysed model, with the balancing torque when
+    /// [`AnalysisOptions::balance_hub_torque`] added one.
+    pub hub_torque: HubTorque,
+}
+
+/// Runs the pipeline on a model with the given included terms (stage 1, then
+/// [`analyze_at`]).
+pub fn analyze(
+    model: &Model,
+    include: &Include,
+    opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
+    model.validate()?;
+    let model = &model_for(model, opts);
+    if opts.balance_hub_torque {
+        let (balanced, op, _) = balance_hub_torque(model, opts)?;
+        return analyze_at(&balanced, op, include, opts);
+    }
+    let op = solve(model, &opts.newton)?;
+    analyze_at(model, op, include, opts)
+}
+
+/// The pipeline from a solved operating point on (stages 2–7). `op` must have been
+/// solved on [`model_for`]`(model, opts)`.
+pub fn analyze_at(
+    model: &Model,
+    op: OperatingPoint,
+    include: &Include,
+    opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
+    let model = &model_for(model, opts);
+    let terms = linearize(model, &op, &opts.linearize);
+    let so = second_order::second_order(&terms, include)?;
+    let reduced = reduce::deflate_rotations(model, &op, &terms, so, opts);
+    let reduced = reduce::mbc_coordinates(model, &op, reduced, opts)?;
+    let d = rigid_dofs(model);
+    let Solved {
+        mut spectrum,
+        blocks,
+        krylov,
+    } = spectrum::solve(&reduced, d, opts)?;
+    spectrum::restore(&reduced, &mut spectrum);
+    let fr = free_rotation(&spectrum, d);
+    let qz_deviation = check::qz_deviation(&reduced, &fr, opts)?;
+    let harmonics = reduced.harmonics.clone();
+    let symmetry = reduced.symmetry.clone();
+    Ok(Analysis {
+        op,
+        terms,
+        spectrum,
+        blocks,
+        free_rotation: fr,
+        rigid_dofs: d,
+        qz_deviation,
+        solved: reduced.solved(),
+        harmonics,
+        krylov,
+        symmetry,
+        hub_torque: model.hub_torque,
+    })
+}

@@ -1,0 +1,61 @@
+//! The options of one analysis (what each stage of [`super::analyze`] is told).
+
+use crate::eigen::sparse::{FreeRotationParams, Solver};
+use crate::linearize::LinearizeOptions;
+use crate::operating_point::NewtonParams;
+use crate::transform::rotation_symmetry::RotationDeflation;
+
+/// Options of one analysis, by stage.
+#[derive(Clone, Copy, Debug)]
+pub struct AnalysisOptions {
+    /// Linearization: K_g length, blade frames, formulation.
+    pub linearize: LinearizeOptions,
+    /// Operating point: Newton tolerance and iteration limit.
+    pub newton: NewtonParams,
+    /// Apply the MBC transformation (rotors with N ≥ 3) and solve harmonics separately
+    /// (dense solver only: [`Solver::KrylovSchur`] works on the physical pencil, whose
+    /// spectrum is the same and which has half the nonzeros).
+    pub mbc: bool,
+    /// Cross-check with QZ (on the reduced pencil) on every independent block with at
+    /// most this many structural DOFs (0: no cross-check).
+    pub qz_max_size: usize,
+    /// Couplings below this fraction of a matrix's largest entry separate blocks.
+    pub coupling_tol: f64,
+    /// Solve only the independent blocks that contain the hub's free DOFs (where the
+    /// free rotation mode lives); used by sweeps. The spectrum is then partial.
+    pub free_rotation_only: bool,
+    /// Balance the loads' driving torque with a hub torque before linearizing, so the
+    /// freed rotor is at a relative equilibrium (not the paper's procedure).
+    pub balance_hub_torque: bool,
+    /// Base time limit [s] of the dense eigensolver's guard against a stalled Schur
+    /// iteration (see [`crate::eigen::dense`]); the limit grows with the block size.
+    pub eigen_stall_limit_s: f64,
+    /// Eigensolver of the free rotation mode. [`Solver::Dense`] (default): all finite
+    /// eigenvalues, block by block. [`Solver::KrylovSchur`]: only the eigenvalues
+    /// nearest a small shift, sparse throughout (see [`super::Analysis::spectrum`]).
+    pub solver: Solver,
+    /// Parameters of the Krylov–Schur path.
+    pub krylov: FreeRotationParams,
+    /// Deflate the known zero of the rigid rotation about X when the linearization
+    /// has that symmetry (consistent formulation; see
+    /// [`crate::transform::rotation_symmetry`]).
+    pub rotation_deflation: RotationDeflation,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        Self {
+            linearize: LinearizeOptions::default(),
+            newton: NewtonParams::default(),
+            mbc: true,
+            qz_max_size: 0,
+            coupling_tol: 1e-13,
+            free_rotation_only: false,
+            balance_hub_torque: false,
+            eigen_stall_limit_s: crate::eigen::dense::STALL_LIMIT_S,
+            solver: Solver::Dense,
+            krylov: FreeRotationParams::default(),
+            rotation_deflation: RotationDeflation::default(),
+        }
+    }
+}

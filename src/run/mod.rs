@@ -1,0 +1,159 @@
+//! Running studies: every case of a study file at every sweep value (in parallel,
+//! results in a deterministic order), through [`crate::analysis`], into
+//! [`crate::results`] rows. The only layer that runs analyses for the binaries and
+//! the report; the report only lays out what this returns.
+//!
+//! - [`run_point`]: one case at one sweep value → one [`CaseRun`].
+//! - [`study`]: a whole study file (the `study` binary).
+//! - [`paper`]: the paper's study files and the open-question reruns (the `report`).
+
+pub mod figure;
+pub mod open_question;
+pub mod paper;
+pub mod study;
+
+use crate::analysis::{analyze, free_hub_dofs, speed_mode, speed_pole, Analysis};
+use crate::analysis::{AnalysisError, AnalysisOptions};
+use crate::linearize::Formulation;
+use crate::model::{Model, ModelError};
+use crate::results::export::PencilExport;
+use crate::results::row::{case_result, RowSource};
+use crate::results::{CaseResult, SpeedModeCheck};
+use crate::study::build::{build_model, options_for, BuildError};
+use crate::study::description::{include_of, StudyError, StudySpec};
+
+/// Errors of running a case: the study (a field), the model, or the analysis.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("study: {0}")]
+    Study(#[from] StudyError),
+    #[error("model: {0}")]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+}
+
+impl From<BuildError> for RunError {
+    fn from(e: BuildError) -> Self {
+        match e {
+            BuildError::Study(s) => RunError::Study(s),
+            BuildError::Model(m) => RunError::Model(m),
+        }
+    }
+}
+
+impl RunError {
+    /// The study field that most likely controls this failure, for messages.
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            RunError::Study(_) => None,
+            RunError::Model(_) => Some("model"),
+            RunError::Analysis(e) => e.field(),
+        }
+    }
+}
+
+/// What to produce besides the results row.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PointOutputs {
+    /// Per-mode table (λ, frequency, damping ratio, class) of every finite eigenvalue.
+    pub modes: bool,
+    /// The pencil (A, E) and its row map.
+    pub pencil: bool,
+    /// Rotors free about X, consistent formulation: the speed pole against its closed
+    /// form from quasi-static snapshots ([`crate::analysis::speed_mode`]).
+    pub speed_mode: bool,
+}
+
+/// One analysed case (at one sweep value).
+#[derive(Clone, Debug)]
+pub struct CaseRun {
+    pub result: CaseResult,
+    pub pencil: Option<PencilExport>,
+}
+
+/// The speed pole of `a` against its closed form, for a rotor free about X with the
+/// consistent formulation (else a typed error naming the case). `model` is the case's
+/// model; the closed form is taken on it with the torque law `a` was analysed with
+/// (balancing torque included).
+fn speed_mode_check(
+    model: &Model,
+    a: &Analysis,
+    opts: &AnalysisOptions,
+    index: usize,
+) -> Result<SpeedModeCheck, RunError> {
+    let x_only = free_hub_dofs(model) == vec![6 * model.hub + 3];
+    if model.blade_count == 0 || !x_only || opts.linearize.formulation != Formulation::Consistent {
+        return Err(RunError::Study(StudyError::Invalid {
+            field: format!("case[{index}]"),
+            rule: "the speed-mode check needs a rotor free about X only (root = \"x-axis\") and `solver.formulation = \"consistent\"`".into(),
+        }));
+    }
+    let mut m = model.clone();
+    m.hub_torque = a.hub_torque;
+    let sm = speed_mode(&m, opts)?;
+    let pole = speed_pole(a);
+    Ok(SpeedModeCheck {
+        pole: pole.re,
+        relative_deviation: (sm.pole != 0.0).then(|| (pole.re - sm.pole).abs() / sm.pole.abs()),
+        closed_form: sm,
+    })
+}
+
+/// Runs one case of a study.
+pub fn run_case(
+    study: &StudySpec,
+    index: usize,
+    opts: &AnalysisOptions,
+) -> Result<CaseResult, RunError> {
+    run_point(study, index, None, opts, PointOutputs::default()).map(|r| r.result)
+}
+
+/// Runs case `index` of a study at sweep value `sweep` (`None`: no sweep applied):
+/// the case's model and options from the study, [`analyze`], the results row.
+pub fn run_point(
+    study: &StudySpec,
+    index: usize,
+    sweep: Option<f64>,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+) -> Result<CaseRun, RunError> {
+    let case = study.cases.get(index).ok_or_else(|| StudyError::Invalid {
+        field: format!("case[{index}]"),
+        rule: format!("the study has {} cases", study.cases.len()),
+    })?;
+    let spec = study.case_model_at(index, sweep)?;
+    let model = build_model(&spec)?;
+    let include = include_of(&case.include);
+    let o = options_for(study, opts);
+    let a = analyze(&model, &include, &o)?;
+    let modes = outputs
+        .modes
+        .then(|| crate::results::modes::classify(&a, &model));
+    let pencil = outputs
+        .pencil
+        .then(|| crate::results::export::pencil(&model, &a, &include));
+    let speed_mode = if outputs.speed_mode {
+        Some(speed_mode_check(&model, &a, &o, index)?)
+    } else {
+        None
+    };
+    let src = RowSource {
+        study,
+        index,
+        sweep,
+        spec: &spec,
+        model: &model,
+        include: &include,
+        formulation: o.linearize.formulation,
+    };
+    let result = case_result(&src, &a, modes, speed_mode)?;
+    Ok(CaseRun { result, pencil })
+}
+
+/// Runs every case of a study, in order.
+pub fn run_study(study: &StudySpec, opts: &AnalysisOptions) -> Result<Vec<CaseResult>, RunError> {
+    (0..study.cases.len())
+        .map(|i| run_case(study, i, opts))
+        .collect()
+}
