@@ -157,3 +157,37 @@ fn bad_files_name_file_line_and_field() {
         "{msg}"
     );
 }
+
+#[test]
+fn deck_sources_resolve_relative_to_the_study_directory() {
+    use rotorfrm::import::{DeckSource, ElastoDynOptions, TorsionAxial};
+    let base = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+    let opts = ElastoDynOptions {
+        torsion_axial: TorsionAxial::PYBMODES,
+    };
+    let (b, _) = DeckSource::Bmodes("turbines/bmodes-uniform-blade/uniform_blade.bmi".into())
+        .read(&base, &opts)
+        .unwrap();
+    assert_eq!(b.length, 31.623);
+    let (b, d) = DeckSource::ElastoDynBlade {
+        path: "turbines/nrel-5mw/NRELOffshrBsline5MW_Blade.dat".into(),
+        length: 61.5,
+    }
+    .read(&base, &opts)
+    .unwrap();
+    assert_eq!((b.stations.len(), d.hub_radius), (49, 0.0));
+    let e = DeckSource::ElastoDynBlade {
+        path: "turbines/nrel-5mw/NRELOffshrBsline5MW_Blade.dat".into(),
+        length: 0.0,
+    }
+    .read(&base, &opts)
+    .unwrap_err();
+    assert!(e.to_string().contains("`length`"), "{e}");
+    let e = DeckSource::Windio("turbines/none.yaml".into())
+        .read(&base, &opts)
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("none.yaml") && e.to_string().contains("cannot read"),
+        "{e}"
+    );
+}

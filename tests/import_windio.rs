@@ -66,9 +66,15 @@ fn iea15_rotor_and_blade() {
         k[i][j] = v;
         k[j][i] = v;
     }
-    let alpha = rotorfrm::import::reduce_section(&k).unwrap().principal_angle;
+    let alpha = rotorfrm::import::reduce_section(&k)
+        .unwrap()
+        .principal_angle;
     let want = -15.594_553_019_711_718 * PI / 180.0 + alpha;
-    assert!((blade.stations[0].twist - want).abs() < 1e-12, "{} vs {want}", blade.stations[0].twist);
+    assert!(
+        (blade.stations[0].twist - want).abs() < 1e-12,
+        "{} vs {want}",
+        blade.stations[0].twist
+    );
     // Correlation coefficients of a positive definite matrix are below 1.
     let c = dropped.couplings;
     assert!(

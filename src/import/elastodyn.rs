@@ -121,6 +121,10 @@ pub fn read(
         shaft_flexible: kw.flag(&["DrTrDOF"])?,
     });
     for name in ["PBrIner", "BlPIner"] {
+        // Optional: newer ElastoDyn versions dropped them.
+        if kw.entry(&[&format!("{name}(1)")])?.is_none() {
+            continue;
+        }
         let v = same_for_blades(&kw, name, nb)?;
         if v != 0.0 {
             deck.notes.push(format!(

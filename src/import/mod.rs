@@ -202,6 +202,59 @@ pub fn read_windio(yaml: &Path) -> Result<(BladeStructure, RotorDeck), ImportErr
     windio::read(yaml).map(|(b, d, _)| (b, d))
 }
 
+/// The file a blade (and its rotor) comes from, as a study file names it. The study
+/// file's syntax maps onto it one to one: `blade = { elastodyn = "…_ElastoDyn.dat" }`,
+/// `{ windio = "….yaml" }`, `{ bmodes = "….bmi" }`; a bare ElastoDyn *blade* file
+/// needs the blade length, which only the main file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DeckSource {
+    /// An ElastoDyn main file (its blade file is named inside).
+    ElastoDyn(PathBuf),
+    /// An ElastoDyn blade file alone, with the blade length TipRad − HubRad [m].
+    ElastoDynBlade { path: PathBuf, length: f64 },
+    /// A BModes `.bmi` blade deck.
+    Bmodes(PathBuf),
+    /// A windIO v2 turbine file.
+    Windio(PathBuf),
+}
+
+impl DeckSource {
+    /// Reads the deck; relative paths are taken relative to `base` (the directory of
+    /// the study file). A bare blade file gives a [`RotorDeck`] with only the radii.
+    pub fn read(
+        &self,
+        base: &Path,
+        options: &ElastoDynOptions,
+    ) -> Result<(BladeStructure, RotorDeck), ImportError> {
+        match self {
+            DeckSource::ElastoDyn(p) => elastodyn::read(&base.join(p), options),
+            DeckSource::ElastoDynBlade { path, length } => {
+                let file = base.join(path);
+                if !(length.is_finite() && *length > 0.0) {
+                    return Err(ImportError::OutOfRange {
+                        file,
+                        line: 0,
+                        field: "length".into(),
+                        value: format!("{length}"),
+                        rule: "a bare ElastoDyn blade file needs the blade length > 0 m".into(),
+                    });
+                }
+                let (blade, notes) = elastodyn::read_blade(&file, *length, options)?;
+                let mut deck = RotorDeck::new(&file);
+                deck.tip_radius = *length;
+                deck.notes = notes;
+                deck.notes.push(
+                    "bare blade file: hub radius 0 and no rotor data (the main file holds them)"
+                        .into(),
+                );
+                Ok((blade, deck))
+            }
+            DeckSource::Bmodes(p) => bmodes::read(&base.join(p)),
+            DeckSource::Windio(p) => read_windio(&base.join(p)),
+        }
+    }
+}
+
 /// Resolves `name` (as written in `file`) relative to the directory of `file`.
 pub(crate) fn sibling(file: &Path, name: &str) -> PathBuf {
     let p = Path::new(name);

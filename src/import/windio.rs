@@ -494,44 +494,12 @@ fn rotor(doc: &Doc, root: &MarkedYaml, components: &MarkedYaml) -> Result<RotorD
             "hub: mass and inertia[0] (about the shaft) of {at}; its location is not read"
         ));
     }
-    if let Some(dt) = doc.opt(components, "drivetrain") {
-        let at = "components.drivetrain";
-        let gb = doc.get(dt, at, "gearbox")?;
-        let ratio = doc.number(
-            doc.get(gb, "gearbox", "gear_ratio")?,
-            &format!("{at}.gearbox.gear_ratio"),
-        )?;
-        let eff = match doc.opt(gb, "efficiency") {
-            Some(e) => doc.number(e, &format!("{at}.gearbox.efficiency"))?,
-            None => 1.0,
-        };
-        let gen = doc.get(dt, at, "generator")?;
-        let gep = doc.get(gen, &format!("{at}.generator"), "elastic_properties")?;
-        let gi = doc.numbers(
-            doc.get(
-                gep,
-                &format!("{at}.generator.elastic_properties"),
-                "inertia",
-            )?,
-            &format!("{at}.generator.elastic_properties.inertia"),
-        )?;
-        let dep = doc.get(dt, at, "elastic_properties")?;
-        let eat = format!("{at}.elastic_properties");
-        deck.drivetrain = Some(DrivetrainDeck {
-            gearbox_ratio: ratio,
-            gearbox_efficiency: eff,
-            generator_inertia: gi.first().copied().unwrap_or(0.0),
-            shaft_stiffness: doc.number(
-                doc.get(dep, &eat, "spring_constant")?,
-                &format!("{eat}.spring_constant"),
-            )?,
-            shaft_damping: doc.number(
-                doc.get(dep, &eat, "damping_coefficient")?,
-                &format!("{eat}.damping_coefficient"),
-            )?,
-            generator_free: None,
-            shaft_flexible: None,
-        });
+    match drivetrain(doc, components) {
+        Ok(dt) => deck.drivetrain = Some(dt),
+        Err(ImportError::Missing { field, .. }) => deck.notes.push(format!(
+            "no drivetrain: `{field}` is absent (give the drivetrain in the study file)"
+        )),
+        Err(e) => return Err(e),
     }
     if let Some(ctrl) = doc.opt(root, "control") {
         if let Some(r) = doc.opt(ctrl, "rated_rotor_speed") {
@@ -539,4 +507,54 @@ fn rotor(doc: &Doc, root: &MarkedYaml, components: &MarkedYaml) -> Result<RotorD
         }
     }
     Ok(deck)
+}
+
+/// Gearbox, generator inertia and shaft spring/damper of `components.drivetrain`.
+fn drivetrain(doc: &Doc, components: &MarkedYaml) -> Result<DrivetrainDeck, ImportError> {
+    let at = "components.drivetrain";
+    let dt = doc.get(components, "components", "drivetrain")?;
+    let gb = doc.get(dt, at, "gearbox")?;
+    let ratio = doc.number(
+        doc.get(gb, "gearbox", "gear_ratio")?,
+        &format!("{at}.gearbox.gear_ratio"),
+    )?;
+    let eff = match doc.opt(gb, "efficiency") {
+        Some(e) => doc.number(e, &format!("{at}.gearbox.efficiency"))?,
+        None => 1.0,
+    };
+    let gen = doc.get(dt, at, "generator")?;
+    let gat = format!("{at}.generator.elastic_properties");
+    let gep = doc.get(gen, &format!("{at}.generator"), "elastic_properties")?;
+    let gi = doc.numbers(doc.get(gep, &gat, "inertia")?, &format!("{gat}.inertia"))?;
+    let dep = doc.get(dt, at, "elastic_properties")?;
+    let eat = format!("{at}.elastic_properties");
+    let positive = |v: f64, n: &MarkedYaml, field: String| {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(ImportError::OutOfRange {
+                file: doc.file.clone(),
+                line: Doc::line(n),
+                field,
+                value: format!("{v}"),
+                rule: "must be > 0".into(),
+            })
+        }
+    };
+    let gr = doc.get(gb, "gearbox", "gear_ratio")?;
+    Ok(DrivetrainDeck {
+        gearbox_ratio: positive(ratio, gr, format!("{at}.gearbox.gear_ratio"))?,
+        gearbox_efficiency: eff,
+        generator_inertia: gi.first().copied().unwrap_or(0.0),
+        shaft_stiffness: doc.number(
+            doc.get(dep, &eat, "spring_constant")?,
+            &format!("{eat}.spring_constant"),
+        )?,
+        shaft_damping: doc.number(
+            doc.get(dep, &eat, "damping_coefficient")?,
+            &format!("{eat}.damping_coefficient"),
+        )?,
+        generator_free: None,
+        shaft_flexible: None,
+    })
 }
