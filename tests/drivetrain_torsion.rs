@@ -26,11 +26,11 @@
 //! deflated exactly); the paper's terms all included.
 
 use faer::c64;
+use rotorfrm::analysis::{analyze, AnalysisOptions};
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::drivetrain::Drivetrain;
 use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
 use rotorfrm::model::{HubTorque, Model};
-use rotorfrm::study::runner::{analyze, AnalysisOptions};
 
 const J_ROTOR: f64 = 266.64;
 const K: f64 = 5.0e4;

@@ -15,6 +15,7 @@
 //! vector of the whole linearization).
 
 use faer::Mat;
+use rotorfrm::analysis::{analyze, AnalysisOptions};
 use rotorfrm::eigen::sparse::Solver;
 use rotorfrm::linearize::fd::{constraint_jacobian, derivative, relative_deviation, Part, Wrt};
 use rotorfrm::linearize::{linearize, Formulation, Include, LinearizeOptions};
@@ -26,7 +27,6 @@ use rotorfrm::model::hinge::{Hinge, HingeKind, HingeSpring};
 use rotorfrm::model::rotor::{build_rotor, BladeLoads, RootFreedom, RotorParams};
 use rotorfrm::model::{HubTorque, Model};
 use rotorfrm::operating_point::{solve, NewtonParams, OperatingPoint};
-use rotorfrm::study::runner::{analyze, AnalysisOptions};
 
 fn check(name: &str, analytic: &Mat<f64>, fd: &Mat<f64>, tol: f64) {
     let d = relative_deviation(analytic, fd, 1e-12);

@@ -6,12 +6,12 @@
 //! (every body's rotation DOF is its own local increment), so the projection only
 //! places the 3×3 blocks.
 
-use super::inertia::Motion;
+use crate::kinematics::floating_frame::{FloatingFrame, State};
+use crate::kinematics::motion::Motion;
 use crate::linalg::Triplets;
 use crate::model::joint::Endpoint;
 use crate::model::spring_damper::SpringDamper;
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 
