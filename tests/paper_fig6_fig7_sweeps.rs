@@ -9,26 +9,36 @@
 
 mod common;
 use rotorfrm::analysis::speed_mode;
+use rotorfrm::analysis::sweep::lambda_squared;
 use rotorfrm::analysis::{balance_hub_torque, AnalysisOptions};
 use rotorfrm::eigen::sparse::Solver;
-use rotorfrm::run::figure::{lambda_squared, run_sweep, SweepSpec, SweepVariant};
+use rotorfrm::results::{SweepResult, SweepVariant};
+use rotorfrm::run::{study::run, PointOutputs};
+use rotorfrm::study::build::{build_model, options_for_case};
+use rotorfrm::study::description::StudySpec;
 
-fn spec(file: &str) -> SweepSpec {
-    let p = common::root().join("studies").join(file);
-    SweepSpec::parse(&std::fs::read_to_string(p).unwrap(), file).unwrap()
+fn spec(file: &str) -> StudySpec {
+    common::study(file)
+}
+
+/// The sweep's curves, one per case, as `study FILE` computes them.
+fn run_sweep(s: &StudySpec, base: &AnalysisOptions) -> Vec<SweepResult> {
+    run(s.clone(), "sweep", base, PointOutputs::default())
+        .unwrap()
+        .curves
 }
 
 #[test]
 fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
     let s = spec("figure6_speed_sweep.toml");
-    assert!(s.count >= 121);
+    assert!(s.sweep.as_ref().unwrap().count >= 121);
     // Krylov–Schur, as the report: the dense path resolves the small consistent
     // speed-mode pole only to ~5e-10 absolute
     let base = AnalysisOptions {
         solver: Solver::KrylovSchur,
         ..AnalysisOptions::default()
     };
-    let r = run_sweep(&s, &base).unwrap();
+    let r = run_sweep(&s, &base);
     let paper = r
         .iter()
         .find(|x| x.variant == SweepVariant::Reference)
@@ -75,7 +85,11 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         let m: Vec<f64> = p.iter().map(|z| z.0[0].hypot(z.0[1])).collect();
         assert!(m[0].min(m[1]) <= 1e-9, "{v} rpm: {p:?}");
     }
-    let o = SweepVariant::Consistent.options(&base);
+    let ci = r
+        .iter()
+        .position(|x| x.variant == SweepVariant::Consistent)
+        .unwrap();
+    let o = options_for_case(&s, ci, &base);
     for rpm in [150.0, 300.0, 600.0] {
         let i = consistent
             .values
@@ -88,7 +102,11 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
         } else {
             p[1].0[0]
         };
-        let (balanced, _, _) = balance_hub_torque(&s.model_at(rpm).unwrap(), &o).unwrap();
+        let (balanced, _, _) = balance_hub_torque(
+            &build_model(&s.case_model_at(ci, Some(rpm)).unwrap()).unwrap(),
+            &o,
+        )
+        .unwrap();
         let sm = speed_mode(&balanced, &o).unwrap();
         println!(
             "{rpm} rpm: pole {pole:.9e}, closed form {:.9e} (rel {:.1e})",
@@ -108,8 +126,8 @@ fn speed_sweep_crossing_exists_only_with_the_unstretched_length() {
 #[test]
 fn force_sweep_real_part_is_linear_in_the_amplitude() {
     let s = spec("figure7_force_sweep.toml");
-    assert!(s.count >= 51);
-    let r = run_sweep(&s, &AnalysisOptions::default()).unwrap();
+    assert!(s.sweep.as_ref().unwrap().count >= 51);
+    let r = run_sweep(&s, &AnalysisOptions::default());
     let (slope, r2) = (r[0].slope.unwrap(), r[0].r_squared.unwrap());
     assert!((slope - 0.7598).abs() < 0.01 * 0.7598, "slope {slope}");
     assert!(r2 > 0.9999, "R² {r2}");

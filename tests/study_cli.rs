@@ -241,6 +241,37 @@ fn paper_study_runs_from_its_file_with_the_report_values() {
     check_outputs(&out3, 12);
 }
 
+/// The paper's Fig. 7 is an ordinary sweep study: `study` runs it and writes the
+/// curve with the line fit of |Re λ| (the report's slope, 0.7603 1/s per unit
+/// fraction; paper Table 5 at full load: 0.7598).
+#[test]
+fn figure7_study_file_runs_and_fits_the_slope() {
+    let out = tmp("figure7");
+    let o = study(&[
+        "studies/figure7_force_sweep.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = results(&out);
+    assert_eq!(r["cases"].as_array().unwrap().len(), 51);
+    let curves = r["sweeps"].as_array().expect("sweeps array");
+    assert_eq!(curves.len(), 1);
+    let c = &curves[0];
+    assert_eq!(c["case"], 0);
+    assert_eq!(c["parameter"], "force_fraction");
+    assert_eq!(c["variant"], "reference");
+    assert_eq!(c["values"].as_array().unwrap().len(), 51);
+    let slope = c["slope"].as_f64().unwrap();
+    assert!((slope - 0.7598).abs() < 0.01 * 0.7598, "slope {slope}");
+    assert!(c["r_squared"].as_f64().unwrap() > 0.9999);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("## Along the sweep") && md.contains("slope"),
+        "{md}"
+    );
+}
+
 #[test]
 fn bad_file_exits_non_zero_naming_the_field() {
     let dir = tmp("bad");

@@ -640,3 +640,42 @@ fn hub_torque_law_with_a_reference_speed_loads_the_hub() {
         "released torque {q}"
     );
 }
+
+#[test]
+fn sweep_analyses_need_a_sweep_with_two_values_and_a_continuous_parameter() {
+    // a case's crossing search without a [sweep]
+    let m = parse_err(&edit(
+        "subcase = \"rest\"\n",
+        "subcase = \"rest\"\nfind_crossing = true\n",
+    ));
+    assert_names(&m, "case[0].find_crossing", "the study has no [sweep]");
+    // one sweep value cannot bracket a crossing or fit a line
+    let m = parse_err(&with_table(
+        "[sweep]\nparameter = \"speed\"\nfrom = 1.0\nto = 1.0\ncount = 1\nfit_real_part = true",
+    ));
+    assert_names(&m, "sweep.fit_real_part", "at least 2 sweep values");
+    // whole-number parameters have no crossing between grid values
+    let m = parse_err(&with_table(
+        "[sweep]\nparameter = \"elements\"\nfrom = 2.0\nto = 4.0\ncount = 3\nfind_crossing = true",
+    ));
+    assert_names(&m, "sweep.find_crossing", "continuous parameter");
+}
+
+#[test]
+fn case_solver_overrides_are_checked_like_the_study_solver() {
+    let m = parse_err(&edit(
+        "subcase = \"spinning\"\n",
+        "subcase = \"spinning\"\nsolver = { newton_tolerance = 2.0 }\n",
+    ));
+    assert_names(&m, "case[1].solver.newton_tolerance", "must be in (0, 1)");
+    let m = parse_err(&edit(
+        "subcase = \"spinning\"\n",
+        "subcase = \"spinning\"\nsolver = { eigensolve = \"dense\" }\n",
+    ));
+    assert_names(&m, "case[1].solver.eigensolve", "unknown field");
+    let m = parse_err(&edit(
+        "subcase = \"spinning\"\n",
+        "subcase = \"spinning\"\nkg_length = \"stretched\"\n",
+    ));
+    assert_names(&m, "case[1].kg_length", "unknown variant");
+}

@@ -23,6 +23,7 @@ pub mod reduce;
 pub mod second_order;
 pub mod spectrum;
 pub mod speed_mode;
+pub mod sweep;
 
 pub use derived::{euler_closed_form, hub_stiffness, tip_deflection, HubStiffness, TipDeflection};
 pub use operating::{balance_hub_torque, driving_torque, free_hub_dofs, model_for, rigid_dofs};

@@ -2,8 +2,9 @@
 //! for the templates. No timestamps, no run-dependent values.
 
 use super::format;
-use crate::results::{CaseResult, Status};
+use crate::results::{CaseResult, Status, SweepVariant};
 pub use crate::run::paper::{StudyOutcome, SweepOutcome};
+use crate::study::sweep::SweepParameter;
 use faer::c64;
 use serde::Serialize;
 
@@ -239,9 +240,22 @@ fn omega_label(r: &CaseResult) -> String {
     }
 }
 
+/// The unit suffix of a swept parameter in the findings (" rpm", " of the full load").
+fn unit_suffix(p: SweepParameter) -> String {
+    match p {
+        SweepParameter::SpeedRpm => " rpm".into(),
+        SweepParameter::LoadFraction => " of the full load".into(),
+        other if other.unit().is_empty() => String::new(),
+        other => format!(" {}", other.unit()),
+    }
+}
+
 fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
-    use crate::run::figure::SweepVariant;
     let mut findings = vec![];
+    let Some(sweep) = &s.spec.sweep else {
+        unreachable!("sweep outcomes come from studies with a [sweep]")
+    };
+    let unit = unit_suffix(sweep.parameter);
     for r in &s.results {
         let name = match r.variant {
             SweepVariant::Reference => "K_g on the unstretched length (the paper's choice)",
@@ -257,17 +271,13 @@ fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
                     at = *x;
                 }
             }
-            let unit = match s.spec.parameter {
-                crate::run::figure::SweepParameter::RotorSpeedRpm => " rpm",
-                crate::run::figure::SweepParameter::ForceFraction => " of the full load",
-            };
             findings.push(format!("{name}: one eigenvalue is zero to round-off (the rotor angle, deflated) and the other, the speed mode, stays at most {} 1/s (at {}{unit}). It is the physical pole Q_Ω/(H_Ω − Q_Ω̇): the follower loads' torque grows with speed through the blade deformation (see the open-question section).", format::real(big, 3), format::real(at, 4)));
-        } else if s.spec.find_crossing {
+        } else if r.find_crossing {
             match r.crossing {
                 Some(x) => {
-                    let line = format!("{name}: the free-rotation pair crosses zero (real → imaginary) at {} rpm (root finding on λ²; the paper: approx. 290 rpm).", format::real(x, 4));
+                    let line = format!("{name}: the free-rotation pair crosses zero (real → imaginary) at {}{unit} (root finding on λ²; the paper: approx. 290 rpm).", format::real(x, 4));
                     if r.variant == SweepVariant::Reference {
-                        *crossing = format!("Speed sweep (Fig. 6): zero crossing of the free-rotation pair at {} rpm with K_g on the unstretched length (paper: approx. 290 rpm).", format::real(x, 4));
+                        *crossing = format!("Speed sweep (Fig. 6): zero crossing of the free-rotation pair at {}{unit} with K_g on the unstretched length (paper: approx. 290 rpm).", format::real(x, 4));
                     }
                     findings.push(line);
                 }
@@ -277,7 +287,7 @@ fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
                         .last()
                         .map(|p| format::values(&[c(&p[0].0), c(&p[1].0)], 4, 1e-6))
                         .unwrap_or_default();
-                    findings.push(format!("{name}: no zero crossing between {} and {} rpm; the pair stays real (at {} rpm: {last}).", s.spec.range[0], s.spec.range[1], s.spec.range[1]));
+                    findings.push(format!("{name}: no zero crossing between {} and {}{unit}; the pair stays real (at {}{unit}: {last}).", sweep.from, sweep.to, sweep.to));
                 }
             }
         }
@@ -285,14 +295,15 @@ fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
             findings.push(format!("{name}: |Re λ| grows linearly with the follower-force amplitude, slope {} 1/s per unit fraction, R² = {} (1 − R² = {}).", format::real(sl, 5), format::real(r2, 9), format::real(1.0 - r2, 2)));
         }
     }
+    let figure = s.spec.figure.unwrap_or(0);
     SweepContext {
-        figure: s.spec.figure,
+        figure,
         title: s.spec.title.clone(),
         description: s.spec.description.clone(),
         file: s.file.clone(),
-        locus: format!("figures/figure{}_root_locus.svg", s.spec.figure),
-        parts: format!("figures/figure{}_parts.svg", s.spec.figure),
-        points: s.spec.count,
+        locus: format!("figures/figure{figure}_root_locus.svg"),
+        parts: format!("figures/figure{figure}_parts.svg"),
+        points: sweep.count,
         findings,
     }
 }

@@ -147,11 +147,9 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     }
     for s in &sweeps {
         let (locus, parts) = super::render::sweep_figures(&s.spec, &s.results)?;
-        write(
-            &format!("figures/figure{}_root_locus.svg", s.spec.figure),
-            locus,
-        )?;
-        write(&format!("figures/figure{}_parts.svg", s.spec.figure), parts)?;
+        let figure = s.spec.figure.unwrap_or(0);
+        write(&format!("figures/figure{figure}_root_locus.svg"), locus)?;
+        write(&format!("figures/figure{figure}_parts.svg"), parts)?;
     }
     for (name, svg) in super::benchmarks::figures(bench.as_ref())? {
         write(&name, svg)?;

@@ -3,7 +3,9 @@
 
 use super::context::{ReportContext, StudyOutcome};
 use super::plots::{complex_plane, root_locus, xy_plot, Axes, Marker, PlotStyle, Series};
-use crate::run::figure::{SweepParameter, SweepResult, SweepSpec};
+use crate::results::{SweepResult, SweepVariant};
+use crate::study::description::{ModelSpec, StudySpec};
+use crate::study::sweep::SweepParameter;
 use minijinja::{Environment, UndefinedBehavior};
 
 /// Rendering errors.
@@ -59,15 +61,28 @@ pub fn table_figure(o: &StudyOutcome) -> Result<String, RenderError> {
     Ok(complex_plane(&PlotStyle::default(), &title, &series)?)
 }
 
-fn param_label(p: SweepParameter) -> &'static str {
+/// The axis label of a sweep's parameter, "quantity (unit)".
+fn param_label(spec: &StudySpec, p: SweepParameter) -> String {
     match p {
-        SweepParameter::RotorSpeedRpm => "rotor speed (rpm)",
-        SweepParameter::ForceFraction => "follower-force amplitude (fraction of full load)",
+        SweepParameter::SpeedRpm => "rotor speed (rpm)".into(),
+        SweepParameter::LoadFraction => {
+            let loads = match spec.case_model(0) {
+                Ok(ModelSpec::Rotor(r)) => r.loads.label(),
+                _ => "none",
+            };
+            let what = if loads == "follower" {
+                "follower-force"
+            } else {
+                "load"
+            };
+            format!("{what} amplitude (fraction of full load)")
+        }
+        other if other.unit().is_empty() => other.label().into(),
+        other => format!("{} ({})", other.label(), other.unit()),
     }
 }
 
 fn variant_label(r: &SweepResult) -> &'static str {
-    use crate::run::figure::SweepVariant;
     match r.variant {
         SweepVariant::Reference => "Kg on unstretched length (paper)",
         SweepVariant::Current => "Kg on current length",
@@ -79,10 +94,15 @@ fn variant_label(r: &SweepResult) -> &'static str {
 /// with the paper's points; and Re λ, Im λ of every variant against the parameter.
 /// Returns `(root locus SVG, parts SVG)`.
 pub fn sweep_figures(
-    spec: &SweepSpec,
+    spec: &StudySpec,
     results: &[SweepResult],
 ) -> Result<(String, String), RenderError> {
     let style = PlotStyle::default();
+    let Some(sweep) = &spec.sweep else {
+        unreachable!("sweep figures come from studies with a [sweep]")
+    };
+    let figure = spec.figure.unwrap_or(0);
+    let label = param_label(spec, sweep.parameter);
     let first = &results[0];
     let pts: Vec<(f64, f64, f64)> = first
         .values
@@ -90,7 +110,7 @@ pub fn sweep_figures(
         .zip(&first.eigenvalues)
         .flat_map(|(x, p)| p.iter().map(move |z| (z.0[0], z.0[1], *x)))
         .collect();
-    let paper: Vec<(f64, f64)> = spec
+    let paper: Vec<(f64, f64)> = sweep
         .paper
         .iter()
         .flat_map(|p| [(p.re, p.im), (-p.re, -p.im)])
@@ -98,12 +118,8 @@ pub fn sweep_figures(
     let overlays = vec![Series::new("paper", paper)
         .with_marker(Some(Marker::Cross))
         .with_color(1)];
-    let title = format!(
-        "Figure {} — root locus, {}",
-        spec.figure,
-        variant_label(first)
-    );
-    let locus = root_locus(&style, &title, &pts, param_label(spec.parameter), &overlays)?;
+    let title = format!("Figure {figure} — root locus, {}", variant_label(first));
+    let locus = root_locus(&style, &title, &pts, &label, &overlays)?;
     let mut series = vec![];
     for (k, r) in results.iter().enumerate() {
         let re: Vec<(f64, f64)> = r
@@ -125,10 +141,10 @@ pub fn sweep_figures(
                 .with_marker(Some(Marker::Circle)),
         );
     }
-    let pp: Vec<(f64, f64)> = spec
+    let pp: Vec<(f64, f64)> = sweep
         .paper
         .iter()
-        .map(|p| (p.parameter, p.re.abs().max(p.im.abs())))
+        .map(|p| (p.value, p.re.abs().max(p.im.abs())))
         .collect();
     series.push(
         Series::new("paper |λ|", pp)
@@ -136,8 +152,8 @@ pub fn sweep_figures(
             .with_color(6),
     );
     let axes = Axes::new(
-        format!("Figure {} — free rotation pair", spec.figure),
-        param_label(spec.parameter),
+        format!("Figure {figure} — free rotation pair"),
+        label,
         "|Re λ|, |Im λ| (1/s)",
     );
     let parts = xy_plot(

@@ -83,6 +83,8 @@ struct StudyContext {
     compared: usize,
     deviations: usize,
     figure: String,
+    /// What the sweep's crossing searches and line fits found, one line per case.
+    curves: Vec<String>,
     cases: Vec<CaseContext>,
 }
 
@@ -258,6 +260,56 @@ pub fn figure(run: &StudyRun) -> Result<String, RenderError> {
     }
 }
 
+/// One line per sweep curve with a crossing search or a line fit.
+fn curve_lines(run: &StudyRun) -> Vec<String> {
+    let Some(sw) = &run.spec.sweep else {
+        return vec![];
+    };
+    let unit = sw.parameter.unit();
+    let with_unit = |x: f64, digits: usize| {
+        let v = format::real(x, digits);
+        if unit.is_empty() {
+            v
+        } else {
+            format!("{v} {unit}")
+        }
+    };
+    let mut out = vec![];
+    for c in &run.curves {
+        let name = format!("case {} ({})", c.case, c.subcase);
+        if c.find_crossing {
+            out.push(match c.crossing {
+                Some(x) => format!(
+                    "{name}: λ² of the free rotation pair changes sign (real → imaginary) at {} = {} (root finding between the bracketing sweep values).",
+                    sw.parameter.label(),
+                    with_unit(x, 6)
+                ),
+                None => format!(
+                    "{name}: no sign change of λ² from + to − between {} = {} and {}{}.",
+                    sw.parameter.label(),
+                    sw.from,
+                    sw.to,
+                    if unit.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {unit}")
+                    }
+                ),
+            });
+        }
+        if let (Some(sl), Some(r2)) = (c.slope, c.r_squared) {
+            out.push(format!(
+                "{name}: |Re λ| against {}: slope {} 1/s per {}, R² = {}.",
+                sw.parameter.label(),
+                format::real(sl, 6),
+                if unit.is_empty() { "unit" } else { unit },
+                format::real(r2, 9)
+            ));
+        }
+    }
+    out
+}
+
 /// Escapes a string for a Markdown table cell.
 fn md_cell(s: String) -> String {
     s.replace('|', "\\|").replace(['\n', '\r'], " ")
@@ -297,6 +349,7 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
         compared,
         deviations,
         figure: figure.into(),
+        curves: curve_lines(run),
         cases,
     };
     let mut env = Environment::new();
@@ -345,9 +398,15 @@ pub fn write(
         Ok(())
     };
     let cases: Vec<&CaseResult> = run.runs.iter().map(|(_, r)| &r.result).collect();
+    let json = if run.spec.sweep.is_some() {
+        let curves: Vec<_> = run.curves.iter().map(|c| c.with_case()).collect();
+        serde_json::json!({ "cases": cases, "sweeps": curves })
+    } else {
+        serde_json::json!({ "cases": cases })
+    };
     put(
         out.join("results.json"),
-        serde_json::to_string_pretty(&serde_json::json!({ "cases": cases }))? + "\n",
+        serde_json::to_string_pretty(&json)? + "\n",
     )?;
     let fig = "figures/free_rotation.svg";
     put(out.join(fig), figure(run)?)?;

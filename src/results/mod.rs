@@ -7,9 +7,11 @@ pub mod compare;
 pub mod export;
 pub mod modes;
 pub mod row;
+pub mod sweep;
 
 pub use crate::analysis::{HubStiffness, TipDeflection};
 pub use compare::{compare, Comparison, Status};
+pub use sweep::{SweepResult, SweepVariant};
 
 use crate::eigen::sparse::Solver;
 use crate::linearize::Formulation;

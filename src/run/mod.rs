@@ -4,13 +4,14 @@
 //! the report; the report only lays out what this returns.
 //!
 //! - [`run_point`]: one case at one sweep value → one [`CaseRun`].
-//! - [`study`]: a whole study file (the `study` binary).
+//! - [`study`]: a whole study file (the `study` binary, and every paper study file).
+//! - [`sweep`]: the curves of a sweep study (crossing search, line fit).
 //! - [`paper`]: the paper's study files and the open-question reruns (the `report`).
 
-pub mod figure;
 pub mod open_question;
 pub mod paper;
 pub mod study;
+pub mod sweep;
 
 use crate::analysis::{analyze, free_hub_dofs, speed_mode, speed_pole, Analysis};
 use crate::analysis::{AnalysisError, AnalysisOptions};
@@ -19,7 +20,7 @@ use crate::model::{Model, ModelError};
 use crate::results::export::PencilExport;
 use crate::results::row::{case_result, RowSource};
 use crate::results::{CaseResult, SpeedModeCheck};
-use crate::study::build::{build_model, options_for, BuildError};
+use crate::study::build::{build_model, options_for_case, BuildError};
 use crate::study::description::{include_of, StudyError, StudySpec};
 
 /// Errors of running a case: the study (a field), the model, or the analysis.
@@ -125,7 +126,7 @@ pub fn run_point(
     let spec = study.case_model_at(index, sweep)?;
     let model = build_model(&spec)?;
     let include = include_of(&case.include);
-    let o = options_for(study, opts);
+    let o = options_for_case(study, index, opts);
     let a = analyze(&model, &include, &o)?;
     let modes = outputs
         .modes

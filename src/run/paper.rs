@@ -1,10 +1,11 @@
 //! The paper's study files (`studies/table*.toml`, `studies/figure*.toml`) run for
-//! the report: every case in parallel, results in file/case order.
+//! the report through the same functions as any study file: every case in parallel,
+//! results in file/case order.
 
-use super::figure::{run_sweep, SweepResult, SweepSpec};
-use super::{run_case, RunError};
+use super::study::{run, StudyRunError};
+use super::{run_case, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
-use crate::results::CaseResult;
+use crate::results::{CaseResult, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -20,6 +21,8 @@ pub enum PaperRunError {
     },
     #[error(transparent)]
     Study(#[from] StudyError),
+    #[error(transparent)]
+    StudyRun(#[from] StudyRunError),
     #[error("{file} case {case}: {source}")]
     Run {
         file: String,
@@ -42,10 +45,10 @@ pub struct StudyOutcome {
     pub results: Vec<CaseResult>,
 }
 
-/// A parameter sweep (Figs. 6–7).
+/// A sweep study (Figs. 6–7) and its curves, one per case.
 pub struct SweepOutcome {
     pub file: String,
-    pub spec: SweepSpec,
+    pub spec: StudySpec,
     pub results: Vec<SweepResult>,
 }
 
@@ -126,7 +129,8 @@ pub fn run_paper_studies(
     Ok((outcomes, times))
 }
 
-/// The paper's sweeps (`studies/figure*.toml`), run in file order.
+/// The paper's sweeps (`studies/figure*.toml`), run in file order, each as any study
+/// file is ([`super::study::run`]); the report keeps their curves.
 pub fn run_paper_sweeps(
     root: &Path,
     opts: &AnalysisOptions,
@@ -134,16 +138,12 @@ pub fn run_paper_sweeps(
     study_files(root, "figure")?
         .into_iter()
         .map(|(name, f)| {
-            let spec = SweepSpec::parse(&io(std::fs::read_to_string(&f), &f)?, &name)?;
-            let results = run_sweep(&spec, opts).map_err(|source| PaperRunError::Run {
-                file: name.clone(),
-                case: 0,
-                source,
-            })?;
+            let spec = StudySpec::parse(&io(std::fs::read_to_string(&f), &f)?, &name)?;
+            let r = run(spec, &name, opts, PointOutputs::default())?;
             Ok(SweepOutcome {
                 file: name,
-                spec,
-                results,
+                spec: r.spec,
+                results: r.curves,
             })
         })
         .collect()

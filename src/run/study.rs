@@ -1,11 +1,15 @@
 //! One study file run (the `study` binary): every case at every sweep value, in
 //! parallel, results in case-major then sweep order.
 
+use super::sweep::curves;
 use super::{run_point, CaseRun, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
+use crate::results::SweepResult;
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
 
 /// Errors of a study run.
 #[derive(Debug, thiserror::Error)]
@@ -50,6 +54,8 @@ pub struct StudyRun {
     pub spec: StudySpec,
     /// `(case index, run)`.
     pub runs: Vec<(usize, CaseRun)>,
+    /// With a `[sweep]`: one curve per case (case order); else empty.
+    pub curves: Vec<SweepResult>,
 }
 
 /// Parses a study file's text (`file` names it in messages).
@@ -60,7 +66,8 @@ pub fn parse(text: &str, file: &str) -> Result<StudySpec, StudyRunError> {
     })
 }
 
-/// Runs every case of a parsed study at every sweep value (in parallel).
+/// Runs every case of a parsed study at every sweep value (in parallel), then the
+/// curves of a sweep study ([`super::sweep::curves`]).
 pub fn run(
     spec: StudySpec,
     file: &str,
@@ -71,30 +78,50 @@ pub fn run(
     let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
         .collect();
+    let case_error = |c: usize, at: String, source: RunError| StudyRunError::Case {
+        file: file.into(),
+        case: c,
+        subcase: spec.cases[c].subcase.clone(),
+        at,
+        field: source.field(),
+        source: Box::new(source),
+    };
+    let done = AtomicUsize::new(0);
+    let t0 = Instant::now();
     let results: Vec<Result<(usize, CaseRun), StudyRunError>> = jobs
         .par_iter()
         .map(|&(c, p)| {
-            run_point(&spec, c, p, opts, outputs)
-                .map(|r| (c, r))
-                .map_err(|source| StudyRunError::Case {
-                    file: file.into(),
-                    case: c,
-                    subcase: spec.cases[c].subcase.clone(),
-                    at: match (p, &spec.sweep) {
-                        (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
-                        _ => String::new(),
-                    },
-                    field: source.field(),
-                    source: Box::new(source),
-                })
+            let r = run_point(&spec, c, p, opts, outputs).map(|r| (c, r));
+            progress(file, &done, jobs.len(), &t0);
+            r.map_err(|source| {
+                let at = match (p, &spec.sweep) {
+                    (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
+                    _ => String::new(),
+                };
+                case_error(c, at, source)
+            })
         })
         .collect();
     let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let curves = curves(&spec, &runs, opts)
+        .map_err(|(c, source)| case_error(c, " along the sweep".into(), source))?;
     Ok(StudyRun {
         file: file.into(),
         spec,
         runs,
+        curves,
     })
+}
+
+/// Reports the progress of long runs on standard error (after 1 s, every tenth run).
+fn progress(file: &str, done: &AtomicUsize, total: usize, t0: &Instant) {
+    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+    if t0.elapsed().as_secs_f64() > 1.0 && (k.is_multiple_of(10) || k == total) {
+        eprint!("\r{file}: {k}/{total} runs");
+        if k == total {
+            eprintln!();
+        }
+    }
 }
 
 /// Reads, parses and runs a study file.

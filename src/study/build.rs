@@ -47,35 +47,20 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, BuildError> {
 /// The analysis options of a study: `base` with the study's `[solver]` overrides and
 /// its `kg_length`.
 pub fn options_for(study: &StudySpec, base: &AnalysisOptions) -> AnalysisOptions {
-    let mut o = *base;
-    let s = &study.solver;
-    if let Some(x) = s.newton_tolerance {
-        o.newton.tolerance = x;
-    }
-    if let Some(x) = s.newton_max_iterations {
-        o.newton.max_iterations = x;
-    }
-    if let Some(x) = s.mbc {
-        o.mbc = x;
-    }
-    if let Some(x) = s.eigensolver {
-        o.solver = x;
-    }
-    if let Some(x) = s.rotation_deflation {
-        o.rotation_deflation = x;
-    }
-    if let Some(x) = s.qz_check_max_size {
-        o.qz_max_size = x;
-    }
-    if let Some(x) = s.coupling_tolerance {
-        o.coupling_tol = x;
-    }
-    if let Some(x) = s.formulation {
-        o.linearize.formulation = x;
-    }
-    if let Some(x) = s.balance_hub_torque {
-        o.balance_hub_torque = x;
-    }
+    let mut o = study.solver.apply(base);
     o.linearize.kg_length = study.kg_length;
+    o
+}
+
+/// The analysis options of case `index`: `base` with the study's `[solver]`, then the
+/// case's `solver` overrides, and the case's `kg_length` (else the study's).
+pub fn options_for_case(
+    study: &StudySpec,
+    index: usize,
+    base: &AnalysisOptions,
+) -> AnalysisOptions {
+    let case = &study.cases[index];
+    let mut o = case.solver_over(&study.solver).apply(base);
+    o.linearize.kg_length = case.kg_length.unwrap_or(study.kg_length);
     o
 }

@@ -1,0 +1,219 @@
+//! Path-aware errors and the merging of TOML tables: every error of a study file
+//! names the field where the user wrote the value (`case[2].model.blade.length`, or
+//! `model.blade.length` when it comes from the shared `[model]` table).
+
+use super::sweep::SweepParameter;
+use super::StudyError;
+use toml::Value;
+
+/// A rule broken at a path relative to some table.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct FieldError {
+    pub(super) rel: String,
+    pub(super) rule: String,
+}
+
+pub(super) fn join(a: &str, b: &str) -> String {
+    match (a.is_empty(), b.is_empty()) {
+        (true, _) => b.to_string(),
+        (_, true) => a.to_string(),
+        _ => format!("{a}.{b}"),
+    }
+}
+
+/// Turns a serde/TOML error into a path and a rule (relative to the table it was
+/// deserialized from).
+pub(super) fn serde_error(e: &toml::de::Error) -> FieldError {
+    let shown = e.to_string();
+    let keys = shown
+        .lines()
+        .rev()
+        .find_map(|l| {
+            l.trim()
+                .strip_prefix("in `")
+                .and_then(|r| r.strip_suffix('`'))
+        })
+        .unwrap_or("")
+        .to_string();
+    let msg = e.message().trim().to_string();
+    if let Some(rest) = msg.strip_prefix("missing field `") {
+        if let Some((name, _)) = rest.split_once('`') {
+            return FieldError {
+                rel: join(&keys, name),
+                rule: "required field is missing".into(),
+            };
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        if let Some((name, tail)) = rest.split_once('`') {
+            let tail = tail.trim_start_matches(',').trim();
+            return FieldError {
+                rel: join(&keys, name),
+                rule: if tail.is_empty() {
+                    "unknown field".into()
+                } else {
+                    format!("unknown field; {tail}")
+                },
+            };
+        }
+    }
+    FieldError {
+        rel: keys,
+        rule: msg,
+    }
+}
+
+pub(super) fn type_name(v: &Value) -> &'static str {
+    v.type_str()
+}
+
+/// Rejects NaN and ±inf anywhere in the document (TOML allows `nan` and `inf`).
+pub(super) fn check_finite(v: &Value, path: &str) -> Result<(), StudyError> {
+    match v {
+        Value::Float(x) if !x.is_finite() => Err(StudyError::Invalid {
+            field: path.into(),
+            rule: format!("numbers must be finite, got {x}"),
+        }),
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                check_finite(x, &format!("{path}[{i}]"))?;
+            }
+            Ok(())
+        }
+        Value::Table(t) => {
+            for (k, x) in t {
+                check_finite(x, &join(path, k))?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+pub(super) fn merge(base: &toml::Table, over: &toml::Table) -> toml::Table {
+    let mut out = base.clone();
+    for (k, v) in over {
+        match (out.get(k), v) {
+            // a tagged table (`kind = ...`) whose kind changes is replaced, not merged
+            (Some(Value::Table(b)), Value::Table(o))
+                if o.get("kind").is_none() || o.get("kind") == b.get("kind") =>
+            {
+                let m = merge(b, o);
+                out.insert(k.clone(), Value::Table(m));
+            }
+            _ => {
+                out.insert(k.clone(), v.clone());
+            }
+        }
+    }
+    out
+}
+
+/// How far a dotted path (`blade.section.chord`, `joints[1].kind`) exists in a table:
+/// `true` if the value, or a non-table value on the way (which replaces the
+/// subtree on merge), is present.
+pub(super) fn has_path(t: &toml::Table, rel: &str) -> bool {
+    let mut cur = t;
+    let parts: Vec<&str> = rel.split('.').collect();
+    for (i, p) in parts.iter().enumerate() {
+        let key = p.split('[').next().unwrap_or(p);
+        match cur.get(key) {
+            None => return false,
+            Some(Value::Table(next)) if i + 1 < parts.len() => cur = next,
+            Some(_) => return true,
+        }
+    }
+    true
+}
+
+pub(super) fn parent(rel: &str) -> &str {
+    rel.rsplit_once('.').map(|(p, _)| p).unwrap_or("")
+}
+
+/// Where a case's merged model came from, to name fields where they are written.
+pub(super) struct Origin<'a> {
+    pub(super) index: usize,
+    pub(super) over: Option<&'a toml::Table>,
+    pub(super) shared: &'a toml::Table,
+    pub(super) sweep: Option<(SweepParameter, f64)>,
+}
+
+impl Origin<'_> {
+    pub(super) fn field(&self, rel: &str) -> String {
+        let case = format!("case[{}].model", self.index);
+        if let Some((p, _)) = self.sweep {
+            if rel == p.target() {
+                return "sweep".into();
+            }
+        }
+        if rel.is_empty() {
+            return match self.over {
+                Some(_) => case,
+                None => "model".into(),
+            };
+        }
+        match self.over {
+            Some(o) if has_path(o, rel) => join(&case, rel),
+            Some(o)
+                if !has_path(self.shared, rel)
+                    && !parent(rel).is_empty()
+                    && has_path(o, parent(rel))
+                    && !has_path(self.shared, parent(rel)) =>
+            {
+                join(&case, rel)
+            }
+            _ => join("model", rel),
+        }
+    }
+    pub(super) fn error(&self, e: FieldError) -> StudyError {
+        let rule = match self.sweep {
+            Some((p, v)) => format!("{} (at sweep {} = {v})", e.rule, p.label()),
+            None => e.rule,
+        };
+        StudyError::Invalid {
+            field: self.field(&e.rel),
+            rule,
+        }
+    }
+}
+
+pub(super) fn finite_vec(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(s: &str) -> toml::Table {
+        toml::from_str(s).unwrap()
+    }
+
+    #[test]
+    fn merge_replaces_a_tagged_table_whose_kind_changes() {
+        let base = table("loads = { kind = \"follower\", out_of_plane = 1.0 }\nblade = { length = 6.0, elements = 2 }");
+        let over = table(
+            "loads = { kind = \"constant-direction\", axial = 2.0 }\nblade = { elements = 4 }",
+        );
+        let m = merge(&base, &over);
+        let loads = m["loads"].as_table().unwrap();
+        assert!(loads.get("out_of_plane").is_none());
+        assert_eq!(loads["axial"].as_float(), Some(2.0));
+        let blade = m["blade"].as_table().unwrap();
+        assert_eq!(blade["length"].as_float(), Some(6.0));
+        assert_eq!(blade["elements"].as_integer(), Some(4));
+    }
+
+    #[test]
+    fn paths_are_found_through_tables_and_arrays() {
+        let t = table("blade = { section = { chord = 1.0 } }\ninertia = [1.0, 2.0]\nhub = 3");
+        assert!(has_path(&t, "blade.section.chord"));
+        assert!(!has_path(&t, "blade.section.thickness"));
+        assert!(has_path(&t, "inertia[1]"));
+        assert!(
+            has_path(&t, "hub.mass"),
+            "a non-table value replaces the subtree"
+        );
+        assert!(!has_path(&t, "bearing.mass"));
+    }
+}
