@@ -92,7 +92,73 @@ fn site_body(model: &Model, site: JointSite, blade: usize) -> Option<usize> {
     }
 }
 
+/// Why a joint between `body` and `to` duplicates a connection the model already
+/// has (its root joint, the bearing joints C_i, the blade-root joints), if it does.
+fn built_in(model: &Model, body: JointSite, to: JointSite) -> Option<String> {
+    use JointSite::*;
+    let pair = |a: JointSite, b: JointSite| (body, to) == (a, b) || (body, to) == (b, a);
+    if pair(Hub, Ground) && model.root_joint.is_some() {
+        return Some(if model.blade_count > 0 {
+            "the hub is already joined to ground by its root joint C_R (`root`): to lock the hub (clamped blades) write `root = \"locked\"`; for three free rotations `root = \"three-axes\"`".into()
+        } else {
+            "the body is already joined to ground by its root joint (`freedom = \"x-axis\"`): use `freedom = \"free\"` with this joint, or drop the joint".into()
+        });
+    }
+    if pair(Bearing, Hub) {
+        return Some("each bearing is already fixed to the hub (joints C_i)".into());
+    }
+    if pair(BladeRoot, Bearing) {
+        return Some("each blade root is already joined to its bearing (fixed, or by the rotor's `hinge`): for an articulated rotor write `hinge = { kind = \"flap\" }` (or \"lag\", \"flap-lag\")".into());
+    }
+    None
+}
+
+/// A joint from body `a` to ground at `origin` [m, inertial] must let the steady spin
+/// go on: every body turns with the hub about the spin axis through the hub's
+/// reference point, so the joint's point must lie on that axis and the joint must
+/// leave the rotation about it free.
+fn steady_on_ground(
+    model: &Model,
+    a: usize,
+    origin: &Vector3<f64>,
+    kind: JointKind,
+) -> Result<(), String> {
+    let hub = &model.bodies[model.hub];
+    let w = hub.orientation * model.spin;
+    let speed = w.norm();
+    if speed == 0.0 {
+        return Ok(());
+    }
+    let axis = w / speed;
+    let arm = origin - hub.position;
+    let off = axis.cross(&arm).norm();
+    if off > 1e-9 * (1.0 + arm.norm()) {
+        return Err(format!(
+            "the body turns at {speed} rad/s about the spin axis and this joint holds it to ground at a point {off:.3e} m off that axis: the point moves, so there is no steady state to linearize about (place the joint on the axis, or set the speed to 0)"
+        ));
+    }
+    match kind {
+        JointKind::Fixed => Err(format!(
+            "a fixed joint to ground stops the spin ({speed} rad/s): use `spherical`, or `revolute-x` along the spin axis"
+        )),
+        JointKind::RevoluteX => {
+            let hinge = model.bodies[a].orientation * Vector3::x();
+            if axis.cross(&hinge).norm() > 1e-9 {
+                Err(format!(
+                    "the revolute joint's axis (the body's local x, inertial {:?}) is not the spin axis {:?}: it would stop the spin",
+                    hinge.as_slice(),
+                    axis.as_slice()
+                ))
+            } else {
+                Ok(())
+            }
+        }
+        JointKind::Spherical => Ok(()),
+    }
+}
+
 /// Adds the joints to the model (after its own joints); `field` names the list in errors.
+/// A joint of a free rigid body (no root joint) to ground becomes its root joint.
 pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(), ModelError> {
     for (k, j) in joints.iter().enumerate() {
         let bad = |rule: String, value: String| ModelError::Invalid {
@@ -117,6 +183,9 @@ pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(
                 "offset must be finite".into(),
                 format!("{:?}", j.offset),
             ));
+        }
+        if let Some(rule) = built_in(model, j.body, j.to) {
+            return Err(bad(rule, format!("{} to {}", j.body.label(), j.to.label())));
         }
         let per_blade = j.body.per_blade() || j.to.per_blade();
         let copies = if per_blade { model.blade_count } else { 1 };
@@ -177,6 +246,9 @@ pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(
             } else {
                 j.name.clone()
             };
+            if end_b == Endpoint::Ground {
+                steady_on_ground(model, a, &origin, j.kind).map_err(|r| bad(r, name.clone()))?;
+            }
             let make = match j.kind {
                 JointKind::Fixed => Joint::fixed,
                 JointKind::Spherical => Joint::spherical,
@@ -185,6 +257,11 @@ pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(
             model
                 .joints
                 .push(make(&name, Endpoint::Body(a), end_b, frame_a, frame_b));
+            // a body without a root joint (a free rigid body): its joint to ground is
+            // the root joint, locked while the operating point is solved
+            if model.root_joint.is_none() && a == model.hub && end_b == Endpoint::Ground {
+                model.root_joint = Some(model.joints.len() - 1);
+            }
         }
     }
     model.validate()

@@ -1,8 +1,13 @@
-//! The `model.blade` table: a straight, uniform blade (length, elements, cross-section,
-//! material) and its rules.
+//! The `model.blade` table: a straight blade, uniform (one cross-section and
+//! material) or given by spanwise `stations`, meshed by a number of equal `elements`
+//! or by node span fractions (`nodes`), and its rules.
 
 use super::fields::FieldError;
 use crate::model::beam_euler::{BeamSection, Material};
+use crate::model::blade_mesh::{self, CentreOffsets, Mesh, SpanwiseBlade};
+use crate::model::blade_structure::{BladeStructure, Station};
+use crate::model::rotor::{Blade, BladeParams};
+use crate::model::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// Cross-section of a blade.
@@ -24,22 +29,124 @@ pub enum SectionSpec {
     },
 }
 
-/// A blade: straight, uniform.
+/// A blade: straight; uniform (`section`) or spanwise (`stations`), meshed by
+/// `elements` equal elements or by node span fractions `nodes`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BladeSpec {
-    /// Length from root to tip [m].
+    /// Length from root to tip along the pitch axis [m].
     pub length: f64,
-    /// Beam elements per blade.
-    pub elements: usize,
-    pub section: SectionSpec,
+    /// Beam elements per blade (equal lengths); or give `nodes`.
+    #[serde(default)]
+    pub elements: Option<usize>,
+    /// Node span fractions, strictly ascending from 0 (root) to 1 (tip); or give
+    /// `elements`.
+    #[serde(default)]
+    pub nodes: Option<Vec<f64>>,
+    /// A uniform cross-section; or give `stations`.
+    #[serde(default)]
+    pub section: Option<SectionSpec>,
+    /// Spanwise structural properties ([`Station`], SI units, angles in rad), linear
+    /// between stations; the first at span 0, the last at span 1.
+    #[serde(default)]
+    pub stations: Option<Vec<Station>>,
     /// Material (used by `rectangle` sections).
     #[serde(default = "Material::steel")]
     pub material: Material,
+    /// `reject` (default) or `neglect` the stations' shear- and tension-centre
+    /// offsets, which the Euler–Bernoulli element does not model.
+    #[serde(default)]
+    pub centre_offsets: CentreOffsets,
+}
+
+impl BladeSpec {
+    /// Number of elements per blade (0 if neither `elements` nor `nodes` is given).
+    pub fn element_count(&self) -> usize {
+        match (&self.nodes, self.elements) {
+            (Some(n), _) => n.len().saturating_sub(1),
+            (None, Some(e)) => e,
+            (None, None) => 0,
+        }
+    }
+
+    /// The model's blade: uniform (the paper's exact arithmetic) when a section is
+    /// meshed by equal elements, else spanwise ([`crate::model::blade_mesh`]).
+    pub fn blade(&self) -> Blade {
+        let mesh = match (&self.nodes, self.elements) {
+            (Some(n), _) => Mesh::Nodes(n.clone()),
+            (None, e) => Mesh::Elements(e.unwrap_or(0)),
+        };
+        match (&self.stations, &self.section, &mesh) {
+            (None, Some(_), Mesh::Elements(e)) => Blade::Uniform(BladeParams {
+                length: self.length,
+                section: section_of(self),
+                elements: *e,
+            }),
+            _ => Blade::Spanwise(SpanwiseBlade {
+                structure: self.structure(),
+                mesh,
+                centre_offsets: self.centre_offsets,
+            }),
+        }
+    }
+
+    /// The spanwise structure: the stations, or the uniform section at both ends.
+    fn structure(&self) -> BladeStructure {
+        match &self.stations {
+            Some(st) => BladeStructure {
+                length: self.length,
+                stations: st.clone(),
+                tip_mass: None,
+            },
+            None => {
+                let s = section_of(self);
+                BladeStructure::uniform(
+                    self.length,
+                    Station {
+                        span: 0.0,
+                        mass_per_length: s.rho_a,
+                        flap_inertia: s.rho_iy,
+                        edge_inertia: s.rho_iz,
+                        ei_flap: s.ei_y,
+                        ei_edge: s.ei_z,
+                        gj: s.gj,
+                        ea: s.ea,
+                        twist: 0.0,
+                        mass_offset: [0.0; 2],
+                        shear_centre_offset: [0.0; 2],
+                        tension_centre_offset: [0.0; 2],
+                    },
+                )
+            }
+        }
+    }
+}
+
+/// A model error of the blade as a study-file error: `blade.…` paths stay, the
+/// value joins the rule.
+fn from_model(e: ModelError) -> FieldError {
+    let ModelError::Invalid { field, rule, value } = e;
+    FieldError {
+        rel: field,
+        rule: format!("{rule}, got {value}"),
+    }
 }
 
 pub(super) fn section_of(b: &BladeSpec) -> BeamSection {
-    match &b.section {
+    let Some(section) = &b.section else {
+        // spanwise blades have no single section (never asked for one)
+        return BeamSection {
+            ea: 0.0,
+            gj: 0.0,
+            ei_y: 0.0,
+            ei_z: 0.0,
+            rho_a: 0.0,
+            rho_iy: 0.0,
+            rho_iz: 0.0,
+            polar_gyration2: 0.0,
+        };
+    };
+    match section {
         SectionSpec::Rectangle { chord, thickness } => {
             BeamSection::rectangle(*chord, *thickness, &b.material)
         }
@@ -81,13 +188,50 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
             format!("blade length must be > 0 m, got {}", b.length),
         );
     }
-    if b.elements < 1 {
-        return err(
-            "elements",
-            format!("elements per blade must be ≥ 1, got {}", b.elements),
-        );
+    match (&b.nodes, b.elements) {
+        (Some(_), Some(_)) => {
+            return err(
+                "nodes",
+                "give either `elements` (equal elements) or `nodes` (span fractions), not both"
+                    .into(),
+            )
+        }
+        (None, None) => {
+            return err(
+                "elements",
+                "required field is missing: give the number of `elements` per blade, or the node span fractions `nodes`".into(),
+            )
+        }
+        (None, Some(e)) if e < 1 => {
+            return err("elements", format!("elements per blade must be ≥ 1, got {e}"))
+        }
+        (Some(n), None) => {
+            blade_mesh::node_fractions(&Mesh::Nodes(n.clone()), "blade").map_err(from_model)?;
+        }
+        _ => {}
     }
-    match &b.section {
+    let section = match (&b.section, &b.stations) {
+        (Some(s), None) => s,
+        (None, Some(_)) => {
+            if let Blade::Spanwise(sb) = b.blade() {
+                blade_mesh::mesh_blade(&sb, "blade").map_err(from_model)?;
+            }
+            return Ok(());
+        }
+        (Some(_), Some(_)) => {
+            return err(
+                "stations",
+                "give either a uniform `section` or spanwise `stations`, not both".into(),
+            )
+        }
+        (None, None) => {
+            return err(
+                "section",
+                "required field is missing: give a uniform `section` or spanwise `stations`".into(),
+            )
+        }
+    };
+    match section {
         SectionSpec::Rectangle { chord, thickness } => {
             for (name, v) in [("chord", chord), ("thickness", thickness)] {
                 if !(v.is_finite() && *v > 0.0) {

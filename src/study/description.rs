@@ -10,6 +10,7 @@ pub use super::file::{
 pub use super::joints::JointSpec;
 pub use super::loads::LoadSpec;
 pub use super::model::{BodySpec, HubTorqueSpec, ModelSpec, RigidBodySpec, RotorSpec};
+pub use super::rotor_parts::{DrivetrainSpec, HingeSpec, TipMassSpec};
 pub use super::solver::SolverSpec;
 pub use super::sweep::{SweepParameter, SweepSpec};
 pub use super::StudyError;

@@ -262,7 +262,7 @@ pub(super) fn validate_loads(
         );
     }
     if let Some(v) = per_node {
-        let nodes = b.elements + 1;
+        let nodes = b.element_count() + 1;
         if v.len() != nodes {
             return err(
                 "per_node",

@@ -13,7 +13,8 @@
 //! the shared `[model]` table) and the rule it breaks.
 //!
 //! One module per schema section: [`file`] (top level, `[tolerance]`, `[[case]]`),
-//! [`model`] (`[model]`), [`blade`], [`loads`], [`joints`] (its sub-tables),
+//! [`model`] (`[model]`), [`blade`], [`loads`], [`joints`], [`rotor_parts`] (tip
+//! mass, hinge, drivetrain, precone and pitch; its sub-tables),
 //! [`solver`] (`[solver]`), [`sweep`] (`[sweep]`); [`fields`] holds the path-aware
 //! errors and the table merging, [`paper_value`] reads printed values, and
 //! [`build`] turns a checked case into a model and analysis options. Running
@@ -28,6 +29,7 @@ pub mod joints;
 pub mod loads;
 pub mod model;
 pub mod paper_value;
+pub mod rotor_parts;
 pub mod solver;
 pub mod sweep;
 

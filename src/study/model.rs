@@ -2,14 +2,15 @@
 //! blades, loads, hub torque law, additional joints), its physical rules, and the
 //! model parameters it describes.
 
-use super::blade::{section_of, validate_blade, BladeSpec};
+use super::blade::{validate_blade, BladeSpec};
 use super::fields::{finite_vec, join, serde_error, type_name, FieldError};
 use super::file::{MAX_DOFS, MAX_DOFS_KRYLOV};
 use super::joints::{validate_joint, JointSpec};
 use super::loads::{blade_loads, validate_loads, LoadSpec};
+use super::rotor_parts::{self, DrivetrainSpec, HingeSpec, TipMassSpec};
 use super::StudyError;
 use crate::model::extra_joint::ExtraJoint;
-use crate::model::rotor::{BladeParams, RootFreedom, RotorParams};
+use crate::model::rotor::{RootFreedom, RotorParams};
 use crate::model::samples::BodyFreedom;
 use serde::{Deserialize, Serialize};
 use toml::Value;
@@ -50,12 +51,32 @@ pub struct RotorSpec {
     pub blades: usize,
     pub hub: BodySpec,
     pub bearing: BodySpec,
-    /// Radius of the bearings (blade root) [m].
+    /// Radius of the bearings (blade root, hinge offset) [m], ≥ 0, along the coned
+    /// pitch axis.
     pub bearing_radius: f64,
     #[serde(default)]
     pub blade: Option<BladeSpec>,
-    /// `three-axes` or `x-axis`.
+    /// `three-axes`, `x-axis` or `locked` (hub fixed: the clamped-blade spectrum).
     pub root: RootFreedom,
+    /// Precone [rad] (blade span towards +X); or `precone_deg` [deg].
+    #[serde(default)]
+    pub precone: Option<f64>,
+    #[serde(default)]
+    pub precone_deg: Option<f64>,
+    /// Blade pitch [rad] about the coned span axis; or `pitch_deg` [deg].
+    #[serde(default)]
+    pub pitch: Option<f64>,
+    #[serde(default)]
+    pub pitch_deg: Option<f64>,
+    /// A tip mass on every blade ([`TipMassSpec`]).
+    #[serde(default)]
+    pub tip_mass: Option<TipMassSpec>,
+    /// Blade-root hinges (articulated rotor).
+    #[serde(default)]
+    pub hinge: Option<HingeSpec>,
+    /// Low-speed shaft, gearbox, generator, brake.
+    #[serde(default)]
+    pub drivetrain: Option<DrivetrainSpec>,
     /// Rotor speed about X [rad/s]; give either `speed` or `speed_rpm`.
     #[serde(default)]
     pub speed: Option<f64>,
@@ -226,18 +247,33 @@ impl ModelSpec {
                         }
                     }
                 }
-                if !(r.bearing_radius.is_finite() && r.bearing_radius > 0.0) {
+                if !(r.bearing_radius.is_finite() && r.bearing_radius >= 0.0) {
                     return err(
                         "bearing_radius",
-                        format!("bearing radius must be > 0 m, got {}", r.bearing_radius),
+                        format!("bearing radius must be ≥ 0 m, got {}", r.bearing_radius),
                     );
                 }
                 let speed = self.speed()?;
-                let dofs =
-                    6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.elements + 1)));
                 if let Some(b) = &r.blade {
                     validate_blade(b)?;
                 }
+                rotor_parts::validate(
+                    r.tip_mass.as_ref(),
+                    r.hinge.as_ref(),
+                    r.drivetrain.as_ref(),
+                    [
+                        (r.precone, r.precone_deg, "precone"),
+                        (r.pitch, r.pitch_deg, "pitch"),
+                    ],
+                    r.blade.is_some(),
+                )?;
+                let generator = r
+                    .drivetrain
+                    .as_ref()
+                    .is_some_and(|d| d.shaft_stiffness.is_some());
+                let dofs = 6
+                    * (1 + usize::from(generator)
+                        + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.element_count() + 1)));
                 if dofs > max_dofs {
                     return err(
                         if r.blade.is_some() {
@@ -329,15 +365,12 @@ impl ModelSpec {
         let ModelSpec::Rotor(r) = self else {
             return Ok(None);
         };
-        let blade = r.blade.as_ref().map(|b| {
-            BladeParams {
-                length: b.length,
-                section: section_of(b),
-                elements: b.elements,
-            }
-            .into()
-        });
-        let nodes = r.blade.as_ref().map_or(0, |b| b.elements + 1);
+        let blade = r.blade.as_ref().map(|b| b.blade());
+        let nodes = r.blade.as_ref().map_or(0, |b| b.element_count() + 1);
+        let field = |e: FieldError| StudyError::Invalid {
+            field: join("model", &e.rel),
+            rule: e.rule,
+        };
         Ok(Some(RotorParams {
             blades: r.blades,
             hub_mass: r.hub.mass,
@@ -349,7 +382,11 @@ impl ModelSpec {
             root: r.root,
             speed: self.speed_rad_s()?,
             loads: blade_loads(&r.loads, nodes),
-            ..RotorParams::default()
+            precone: rotor_parts::angle(r.precone, r.precone_deg, "precone").map_err(field)?,
+            pitch: rotor_parts::angle(r.pitch, r.pitch_deg, "pitch").map_err(field)?,
+            tip_mass: r.tip_mass.map(|t| t.0),
+            hinge: r.hinge.as_ref().map(Into::into),
+            drivetrain: r.drivetrain.as_ref().map(Into::into),
         }))
     }
 }
