@@ -38,7 +38,14 @@ const OMEGA: f64 = 3.0;
 const RADIUS: f64 = 1.0;
 
 fn rotor(elements: usize, e: f64, hinge: Hinge) -> Model {
+    coned(elements, e, hinge, 0.0, 0.0)
+}
+
+/// [`rotor`] with precone and pitch [rad].
+fn coned(elements: usize, e: f64, hinge: Hinge, precone: f64, pitch: f64) -> Model {
     build_rotor(&RotorParams {
+        precone,
+        pitch,
         blades: 3,
         hub_mass: 1.0,
         bearing_mass: 1.0,
@@ -69,7 +76,7 @@ fn rotor(elements: usize, e: f64, hinge: Hinge) -> Model {
 }
 
 /// `(I, S)` of blade 1's nodal masses about its hinge, Σ m s² and Σ m s, and the
-/// hinge radius, at the operating point (the blade stretched by the centrifugal
+/// hinge's distance from the rotor axis, at the operating point (the blade stretched by the centrifugal
 /// force: ~1e-6 of the lag frequency with EA = 10⁷).
 fn hinge_sums(m: &Model) -> (f64, f64, f64) {
     let op = solve(m, &NewtonParams::default()).unwrap();
@@ -83,7 +90,8 @@ fn hinge_sums(m: &Model) -> (f64, f64, f64) {
         i += m.bodies[k].mass.mass * d * d;
         s += m.bodies[k].mass.mass * d;
     }
-    (i, s, x0.norm())
+    // the hinge's distance from the rotor axis (in the plane: precone lifts it)
+    (i, s, x0.y.hypot(x0.z))
 }
 
 fn lowest(m: &Model) -> f64 {
@@ -179,4 +187,67 @@ fn hinge_spring_and_damper_give_the_damped_closed_form() {
             assert!(near < 1e-5 * lam.norm(), "{kind:?}: {lam} not in {got:?}");
         }
     }
+}
+
+/// With precone the free flap hinge lets the blade swing back into the rotor plane
+/// (the centrifugal moment of the coned blade). At the reference state the hinge
+/// mode has no centrifugal stiffness in the tangent (the blade's axial force is not
+/// there yet), so Newton needs a fallback (increments of Ω², or the state with the
+/// joints fixed); at the operating point the blade lies in the plane and the closed
+/// form holds as before.
+#[test]
+fn coned_pitched_flap_hinge_swings_back_into_the_plane() {
+    let m = coned(20, 0.1, Hinge::new(HingeKind::Flap), 3f64.to_radians(), 0.2);
+    let op = solve(&m, &NewtonParams::default()).unwrap();
+    println!("Newton {:?}", op.newton);
+    assert!(op.newton.load_steps > 1 || op.newton.from_fixed_joints);
+    // the blade parallel to the plane again: its tip at the height of the hinge
+    // (which the precone puts at r₀ sin β out of the plane)
+    let tip = m.bodies.iter().rposition(|b| b.blade == Some(0)).unwrap();
+    let root = m
+        .bodies
+        .iter()
+        .position(|b| b.blade == Some(0) && b.name.contains("node 0"))
+        .unwrap();
+    let x = op.state.x[tip].x - op.state.x[root].x;
+    assert!(
+        x.abs() < 1e-6 * RADIUS,
+        "tip out of the hinge's plane by {x}"
+    );
+    let (i, s, r0) = hinge_sums(&m);
+    let want = OMEGA * (1.0 + r0 * s / i).sqrt();
+    let got = lowest(&m);
+    let rel = (got - want).abs() / want;
+    println!("coned, pitched: ours {got:.10} closed form {want:.10} rel {rel:.2e}");
+    assert!(rel < 1e-6, "{got} vs {want}");
+}
+
+/// The articulated example (flexible blades on flap–lag hinges, precone, pitch): Ω²
+/// increments alone do not converge (the hinge mode's first step overshoots at any
+/// increment); Newton reaches the point from the state with every joint fixed.
+#[test]
+fn articulated_example_is_reached_from_the_fixed_joints() {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("studies/examples/articulated_rotor.toml");
+    let spec =
+        rotorfrm::run::study::parse(&std::fs::read_to_string(p).unwrap(), "articulated").unwrap();
+    let m = rotorfrm::study::build::build_model(&spec.case_model(0).unwrap()).unwrap();
+    let op = solve(&m, &NewtonParams::default()).unwrap();
+    println!("Newton {:?}", op.newton);
+    assert!(op.newton.from_fixed_joints);
+    assert!(op.newton.relative_residual < 1e-10);
+    // the coned blade (2° precone) swung back: its tip near the hinge's height
+    // (r₀ sin 2° = 12 mm out of the plane), 0.26 m below where the precone put it
+    let tip = m.bodies.iter().rposition(|b| b.blade == Some(0)).unwrap();
+    let root = m
+        .bodies
+        .iter()
+        .position(|b| b.blade == Some(0) && b.name.contains("node 0"))
+        .unwrap();
+    let (x, x0) = (
+        op.state.x[tip].x - op.state.x[root].x,
+        m.bodies[tip].position.x - m.bodies[root].position.x,
+    );
+    println!("tip above the hinge: {x:.4} m (precone: {x0:.4} m)");
+    assert!(x.abs() < 0.02 * x0, "{x} vs {x0}");
 }

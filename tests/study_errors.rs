@@ -207,7 +207,7 @@ fn non_positive_length_in_the_shared_model() {
 #[test]
 fn non_positive_bearing_radius() {
     let m = parse_err(&edit("bearing_radius = 0.2", "bearing_radius = -0.2"));
-    assert_names(&m, "model.bearing_radius", "bearing radius must be > 0 m");
+    assert_names(&m, "model.bearing_radius", "bearing radius must be ≥ 0 m");
 }
 
 #[test]
@@ -493,37 +493,50 @@ fn joint_to_itself() {
 
 #[test]
 fn redundant_joint_is_a_clear_error_not_a_panic() {
-    // A second hub–ground joint duplicates the translations of the root joint C_R:
-    // C_q loses rank, the multipliers are not unique, the pencil is singular.
+    // A second hub–ground joint duplicates the root joint C_R: refused up front,
+    // saying how to lock the hub instead.
     let m = run_err(&edit(
         "speed = 0.0\n",
         "speed = 0.0\njoints = [{ name = \"extra pivot\", body = \"hub\", kind = \"spherical\" }]\n",
     ));
-    assert_names(&m, "model.joints", "extra pivot");
+    assert_names(&m, "model.joints[0]", "root = \"locked\"");
+    // Two pins at each blade tip: the second duplicates the first's translations,
+    // C_q loses rank, the multipliers are not unique, the pencil is singular.
+    let m = run_err(&edit(
+        "speed = 0.0\n",
+        "speed = 0.0\njoints = [{ name = \"pin\", body = \"blade-tip\", kind = \"spherical\" }, { name = \"extra pin\", body = \"blade-tip\", kind = \"spherical\" }]\n",
+    ));
+    assert_names(&m, "model.joints", "extra pin");
     assert_names(&m, "redundant", "singular");
 }
 
 #[test]
 fn conflicting_joints_are_a_clear_error() {
     // Root free about three axes and a revolute about X on the same hub: the two
-    // joints prescribe the same translations twice.
+    // joints prescribe the same translations twice; refused up front (the hub's
+    // connection to ground is the root joint).
     let m = run_err(&edit(
         "root = \"x-axis\"",
         "root = \"three-axes\"\njoints = [{ name = \"hinge\", body = \"hub\", kind = \"revolute-x\" }]",
     ));
-    assert_names(&m, "model.joints", "hinge");
+    assert_names(&m, "model.joints[0]", "root joint C_R");
+    // a blade tip pinned to ground and hinged to the bearing: the rank check
+    let m = run_err(&edit(
+        "speed = 0.0\n",
+        "speed = 0.0\njoints = [{ name = \"pin\", body = \"blade-tip\", kind = \"fixed\" }, { name = \"tip to root\", body = \"blade-tip\", to = \"blade-root\", kind = \"fixed\" }]\n",
+    ));
+    assert_names(&m, "model.joints", "tip to root");
     assert!(m.contains("rank"), "{m}");
 }
 
 #[test]
 fn redundant_bearing_joint_is_a_clear_error() {
-    // Each bearing is already fixed to the hub (C_i); a second fixed joint per blade
-    // is redundant.
+    // Each bearing is already fixed to the hub (C_i); a second joint is refused.
     let m = run_err(&edit(
         "speed = 0.0\n",
         "speed = 0.0\njoints = [{ name = \"double\", body = \"bearing\", to = \"hub\", kind = \"fixed\" }]\n",
     ));
-    assert_names(&m, "model.joints", "double 1");
+    assert_names(&m, "model.joints[0]", "already fixed to the hub");
 }
 
 #[test]

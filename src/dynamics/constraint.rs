@@ -89,6 +89,20 @@ impl Constraints {
         Self::from(list)
     }
 
+    /// [`Constraints::locked`] with every joint fixed (hinges and bearings too): the
+    /// first stage of releasing an operating point ([`crate::operating_point`]).
+    pub fn all_fixed(model: &Model) -> Self {
+        let mut c = Self::locked(model);
+        let mut off = 0;
+        for aj in &mut c.list {
+            aj.mask = DofMask::FIXED;
+            aj.offset = off;
+            off += 6;
+        }
+        c.count = off;
+        c
+    }
+
     /// Bodies of a joint (ground excluded).
     pub fn bodies(j: &Joint) -> Vec<usize> {
         [j.a, j.b]

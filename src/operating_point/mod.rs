@@ -73,6 +73,9 @@ pub struct NewtonReport {
     /// Load increments used (1: Newton from the reference with the full loads; see
     /// [`solve`]).
     pub load_steps: usize,
+    /// The point was reached from the state with every joint fixed
+    /// ([`solve`]'s first fallback).
+    pub from_fixed_joints: bool,
 }
 
 /// A reaction of a released root-joint component at the operating point.
@@ -278,6 +281,94 @@ fn force_scale(model: &Model, locked: &Constraints) -> f64 {
     1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
 }
 
+/// Newton on `setup` with the loads, gravity and centrifugal field applied in `steps`
+/// equal increments from `(start, gamma)`, each solved by Newton from the previous
+/// one; the last increment uses the force scale of the full model.
+fn stepped(
+    model: &Model,
+    setup: &Setup,
+    start: &State,
+    gamma: &[f64],
+    scale: f64,
+    steps: usize,
+) -> Result<(State, Vec<f64>, NewtonReport), OperatingPointError> {
+    let (mut state, mut gamma, mut total) = (start.clone(), gamma.to_vec(), 0);
+    for k in 1..=steps {
+        let f = k as f64 / steps as f64;
+        let mk = with_load_factor(model, f);
+        let sk = if k == steps {
+            scale
+        } else {
+            force_scale(&mk, setup.locked)
+        };
+        let (s, g, rep) =
+            newton(&mk, setup, state, gamma, sk, false, k == steps).map_err(|(e, _)| e)?;
+        total += rep.iterations;
+        if k == steps {
+            return Ok((
+                s,
+                g,
+                NewtonReport {
+                    iterations: total,
+                    load_steps: steps,
+                    ..rep
+                },
+            ));
+        }
+        state = s;
+        gamma = g;
+    }
+    unreachable!("the loop returns at k == steps ≥ 1")
+}
+
+/// The first path of [`solve`] for models with joints that free rotations (hinges,
+/// bearings): the operating point with every joint fixed (directly, else by
+/// increments), then, from that state — the blades stretched, so that their
+/// centrifugal stiffening is in the tangent — and its reactions, Newton with the
+/// joints as they are. At the reference state a hinged blade's tangent lacks the
+/// geometric stiffness of its not yet present axial force (and the joints' reactions),
+/// so a Newton step about the hinge overshoots at any load increment (moment and
+/// stiffness both scale with Ω²) and may run to another equilibrium (a coned blade
+/// swinging to the rotor axis instead of back into the plane). `None` if the model
+/// has no such joints or either stage fails (then [`solve`] tries the direct Newton
+/// and the increments).
+fn released_from_fixed(
+    model: &Model,
+    setup: &Setup,
+    start: &State,
+    scale: f64,
+) -> Option<(State, Vec<f64>, NewtonReport)> {
+    let fixed = Constraints::all_fixed(model);
+    if fixed.count == setup.locked.count {
+        return None;
+    }
+    let stage1 = Setup {
+        locked: &fixed,
+        ..*setup
+    };
+    let zero = vec![0.0; fixed.count];
+    let (s1, g1, r1) = [1, LOAD_STEPS[0], LOAD_STEPS[1]]
+        .into_iter()
+        .find_map(|steps| stepped(model, &stage1, start, &zero, scale, steps).ok())?;
+    // the reactions of the components that stay constrained
+    let mut g = vec![0.0; setup.locked.count];
+    for (af, al) in fixed.list.iter().zip(&setup.locked.list) {
+        for (i, comp) in al.mask.components().iter().enumerate() {
+            g[al.offset + i] = g1[af.offset + comp];
+        }
+    }
+    let (s, g, r) = newton(model, setup, s1, g, scale, true, true).ok()?;
+    Some((
+        s,
+        g,
+        NewtonReport {
+            iterations: r1.iterations + r.iterations,
+            from_fixed_joints: true,
+            ..r
+        },
+    ))
+}
+
 /// What stays fixed over the Newton iterations (and load steps) of one solve.
 #[derive(Clone, Copy)]
 struct Setup<'a> {
@@ -341,6 +432,7 @@ fn newton(
                 relative_residual: rn / scale,
                 constraint_violation: cn,
                 load_steps: 1,
+                from_fixed_joints: false,
             };
             return Ok((state, gamma, report));
         }
@@ -392,7 +484,8 @@ fn newton(
     unreachable!("the loop returns at it == max_iterations")
 }
 
-/// The model with its external loads and gravity scaled by `f`.
+/// The model with its external loads and gravity scaled by `f`, and its spin by
+/// `√f` (the centrifugal loads by `f`).
 fn with_load_factor(model: &Model, f: f64) -> Model {
     let mut m = model.clone();
     for l in &mut m.loads {
@@ -400,6 +493,7 @@ fn with_load_factor(model: &Model, f: f64) -> Model {
         l.torque *= f;
     }
     m.gravity *= f;
+    m.spin *= f.sqrt();
     m
 }
 
@@ -415,10 +509,15 @@ const LOAD_STEPS: [usize; 2] = [4, 16];
 
 /// Solves the quasi-static operating point (hub locked) and releases the root joint.
 ///
-/// Newton's method from the reference configuration with the full loads. If that
+/// A model whose joints free rotations (hinges, a generator bearing) is solved first
+/// with every joint fixed and then released ([`released_from_fixed`]). Otherwise, or
+/// if that fails: Newton's method from the reference configuration with the full
+/// loads. If that
 /// diverges after a first successful step (large follower loads on finely meshed
-/// blades: the first full step overshoots), the loads and gravity are applied in
-/// `k` equal increments (k = 4, then 16), each solved by Newton from the previous
+/// blades, or flexible blades whose centrifugal stiffening is absent from the first
+/// tangent: the first full step overshoots), the loads, gravity and the centrifugal
+/// field (Ω²) are applied in `k` equal increments (k = 4, then 16), each solved by
+/// Newton from the previous
 /// one with the same tolerance; the last increment uses the force scale of the full
 /// model, so the converged point satisfies the same test as a direct solve.
 /// [`NewtonReport::load_steps`] records which was used, `iterations` the total.
@@ -442,62 +541,41 @@ pub fn solve_spinning_up(
     check_independent(model, &locked, &start)?;
     let scale = force_scale(model, &locked);
     let zero = vec![0.0; locked.count];
-    let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0;
+    // loads, gravity or the centrifugal field: a fallback by increments exists
+    let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0 || model.spin.norm() > 0.0;
     let setup = Setup {
         locked: &locked,
         params,
         spin_up,
     };
-    let (state, gamma, newton) = match newton(
-        model,
-        &setup,
-        start.clone(),
-        zero.clone(),
-        scale,
-        loaded,
-        true,
-    ) {
+    // Joints that free rotations (hinges, bearings): from the state with every joint
+    // fixed first (see `released_from_fixed`: the direct Newton's first step about a
+    // hinge may run to another equilibrium, e.g. a coned blade swinging to the axis).
+    let from_fixed = if loaded {
+        released_from_fixed(model, &setup, &start, scale)
+    } else {
+        None
+    };
+    let direct = match from_fixed {
+        Some(x) => Ok(x),
+        None => newton(
+            model,
+            &setup,
+            start.clone(),
+            zero.clone(),
+            scale,
+            loaded,
+            true,
+        ),
+    };
+    let (state, gamma, newton) = match direct {
         Ok(x) => x,
         Err((e, it)) if it == 0 || !loaded => return Err(e),
         Err((first, _)) => {
             let mut out = Err(first);
             for steps in LOAD_STEPS {
-                let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
-                let mut ok = true;
-                for k in 1..=steps {
-                    let f = k as f64 / steps as f64;
-                    let mk = with_load_factor(model, f);
-                    let sk = if k == steps {
-                        scale
-                    } else {
-                        force_scale(&mk, &locked)
-                    };
-                    match newton(&mk, &setup, state, gamma, sk, false, k == steps) {
-                        Ok((s, g, rep)) => {
-                            total += rep.iterations;
-                            if k == steps {
-                                out = Ok((
-                                    s,
-                                    g,
-                                    NewtonReport {
-                                        iterations: total,
-                                        load_steps: steps,
-                                        ..rep
-                                    },
-                                ));
-                                break;
-                            }
-                            state = s;
-                            gamma = g;
-                        }
-                        Err((e, _)) => {
-                            out = Err(e);
-                            ok = false;
-                            break;
-                        }
-                    }
-                }
-                if ok {
+                out = stepped(model, &setup, &start, &zero, scale, steps);
+                if out.is_ok() {
                     break;
                 }
             }

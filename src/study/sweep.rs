@@ -104,7 +104,9 @@ impl SweepParameter {
         match self {
             SweepParameter::Speed | SweepParameter::SpeedRpm | SweepParameter::LoadFraction => None,
             SweepParameter::BladeLength => positive("blade length", "m"),
-            SweepParameter::BearingRadius => positive("bearing radius", "m"),
+            SweepParameter::BearingRadius => {
+                (!(v >= 0.0)).then(|| format!("bearing radius must be ≥ 0 m, got {v}"))
+            }
             SweepParameter::HubMass | SweepParameter::BearingMass => positive("mass", "kg"),
             SweepParameter::Young => positive("Young's modulus", "Pa"),
             SweepParameter::Elements => {
