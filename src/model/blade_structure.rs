@@ -27,10 +27,14 @@ pub struct Station {
     pub span: f64,
     /// Mass per unit length [kg/m].
     pub mass_per_length: f64,
-    /// Flap rotary inertia per unit length, about the principal edgewise axis y [kg·m].
+    /// Flap rotary inertia per unit length, about the principal edgewise axis y
+    /// through the section's mass centre [kg·m] (the mesher adds the parallel-axis
+    /// part of `mass_offset`, [`crate::model::blade_mesh`]).
     #[serde(default)]
     pub flap_inertia: f64,
-    /// Edge rotary inertia per unit length, about the principal flapwise axis z [kg·m].
+    /// Edge rotary inertia per unit length, about the principal flapwise axis z
+    /// through the mass centre [kg·m]. Their sum is the polar (torsional) inertia
+    /// about the mass centre.
     #[serde(default)]
     pub edge_inertia: f64,
     /// Flapwise bending stiffness EI about y [N·m²].
