@@ -350,6 +350,97 @@ fn modules_use_only_their_allowed_layers() {
     assert!(bad.is_empty(), "layering broken:\n{}", bad.join("\n"));
 }
 
+/// Longest file under `src/` [lines].
+const MAX_FILE_LINES: usize = 800;
+/// Longest function [lines], unless its doc comment has a line starting
+/// `/// Length:` that says why.
+const MAX_FN_LINES: usize = 120;
+/// Files over the limit that another issue is splitting (an entry may go once done).
+const PENDING_FILES: &[&str] = &[
+    "report/benchmarks.rs", // issue 18 (peer benchmarks) splits it
+];
+/// Functions over the limit that another issue is rewriting: (file, function).
+const PENDING_FUNCTIONS: &[(&str, &str)] = &[
+    ("model/rotor.rs", "build_rotor"), // issue 16 (spanwise blades, hinges)
+    ("import/elastodyn.rs", "read_blade"), // issue 16 (importers)
+    ("import/windio.rs", "blade_stations"), // issue 16 (importers)
+    ("bin/bench.rs", "main"),          // issue 18 (peer benchmarks)
+];
+
+/// `(name, first line, lines, has a "Length:" reason)` of every function of a file:
+/// from its `fn` line to the closing brace at the same indentation.
+fn functions(text: &str) -> Vec<(String, usize, usize, bool)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = vec![];
+    for (i, l) in lines.iter().enumerate() {
+        let t = l.trim_start();
+        let indent = &l[..l.len() - t.len()];
+        let rest = ["pub fn ", "pub(crate) fn ", "pub(super) fn ", "fn "]
+            .iter()
+            .find_map(|p| t.strip_prefix(p));
+        let Some(rest) = rest else { continue };
+        if l.trim_end().ends_with(';') {
+            continue; // a trait method without a body
+        }
+        let close = format!("{indent}}}");
+        let Some(end) = (i + 1..lines.len()).find(|&j| lines[j] == close) else {
+            continue;
+        };
+        let reason = lines[..i]
+            .iter()
+            .rev()
+            .take_while(|d| d.trim_start().starts_with("///") || d.trim_start().starts_with("#["))
+            .any(|d| d.trim_start().starts_with("/// Length:"));
+        out.push((ident(rest).to_string(), i + 1, end - i + 1, reason));
+    }
+    out
+}
+
+#[test]
+fn files_and_functions_fit_in_a_head() {
+    let root = src();
+    let mut files = vec![];
+    rs_files(&root, &mut files);
+    files.sort();
+    let mut bad = vec![];
+    for f in &files {
+        let rel = f
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        let text = std::fs::read_to_string(f).unwrap();
+        let n = text.lines().count();
+        if n > MAX_FILE_LINES && !PENDING_FILES.contains(&rel.as_str()) {
+            bad.push(format!("{rel}: {n} lines (limit {MAX_FILE_LINES})"));
+        }
+        for (name, line, len, reason) in functions(&text) {
+            if len > MAX_FN_LINES
+                && !reason
+                && !PENDING_FUNCTIONS.contains(&(rel.as_str(), name.as_str()))
+            {
+                bad.push(format!(
+                    "{rel}:{line}: fn {name} has {len} lines (limit {MAX_FN_LINES}; or say why in a `/// Length:` doc line)"
+                ));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "too long:\n{}", bad.join("\n"));
+}
+
+#[test]
+fn the_length_scanner_measures_functions() {
+    let text = "/// Length: a table.\nfn a() {\n    x\n}\n\nimpl T {\n    pub fn b(&self) {\n    }\n}\ntrait U {\n    fn c(&self);\n}\n";
+    let f = functions(text);
+    assert_eq!(
+        f,
+        vec![
+            ("a".to_string(), 2, 3, true),
+            ("b".to_string(), 7, 2, false)
+        ]
+    );
+}
+
 #[test]
 fn the_scanner_sees_crate_paths_groups_and_super_chains() {
     let c = code("use crate::{eigen::dense, model::Model};\n// crate::report\nlet s = \"crate::run\";\nuse super::super::x::Y;\n");

@@ -265,66 +265,8 @@ pub fn deflated_with(
     } = reduce(p, cyclic)?;
     let nb = &nb;
     let nr = nb.ncols();
-    // check M_r
-    let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
-    let ev = msym
-        .self_adjoint_eigenvalues(faer::Side::Lower)
-        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
-    if nr > 0 {
-        let (lo, hi) = (ev[0], ev[nr - 1]);
-        if lo.is_nan() || lo <= 1e-13 * hi {
-            return Err(EigenError::SingularMass { ratio: lo / hi });
-        }
-    }
-    let lu = mr.partial_piv_lu();
-    use faer::linalg::solvers::Solve;
-    let mk = lu.solve(&kr);
-    let mrd = lu.solve(&rrd);
-    let mut s = Mat::<f64>::zeros(2 * nr, 2 * nr);
-    for i in 0..nr {
-        s[(i, nr + i)] = 1.0;
-        for j in 0..nr {
-            s[(nr + i, j)] = -mk[(i, j)];
-            s[(nr + i, nr + j)] = -mrd[(i, j)];
-        }
-    }
-    // faer's real Schur iteration was measured to stall (minutes) on some of these
-    // state matrices; its complex Schur path does not, so the real matrix is solved
-    // in complex arithmetic (under the stall guard all the same).
-    let mut states: Vec<(c64, Vec<c64>)> = vec![];
-    let kc = cyclic.len();
-    if kc > 0 {
-        // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
-        let (vals, vecs) = guarded_eigen(&delete_leading(&s, kc), stall_limit_s)?;
-        for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
-            let w = vecs.col(k);
-            let mut y = vec![c64::new(0.0, 0.0); nr];
-            // λ = 0 exactly (a decoupled cyclic speed, e.g. at rest): the velocity
-            // ẏ_c is the mode shape (a Jordan chain of the full pencil)
-            for (i, yi) in y.iter_mut().enumerate().take(kc) {
-                *yi = if lam.norm() > 0.0 {
-                    w[nr - kc + i] / lam
-                } else {
-                    w[nr - kc + i]
-                };
-            }
-            for j in kc..nr {
-                y[j] = w[j - kc];
-            }
-            states.push((lam, y));
-        }
-        for i in 0..kc {
-            let mut y = vec![c64::new(0.0, 0.0); nr];
-            y[i] = c64::new(1.0, 0.0);
-            states.push((c64::new(0.0, 0.0), y));
-        }
-    } else {
-        let (vals, vecs) = guarded_eigen(&s, stall_limit_s)?;
-        for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
-            let w = vecs.col(k);
-            states.push((lam, (0..nr).map(|j| w[j]).collect()));
-        }
-    }
+    let s = state_matrix(&mr, &kr, &rrd)?;
+    let states = state_eigenpairs(&s, nr, cyclic.len(), stall_limit_s)?;
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
     let mut pairs = vec![];
@@ -380,6 +322,86 @@ pub fn deflated_with(
         norm_a: na,
         norm_e: ne,
     })
+}
+
+/// The first-order state matrix `S = [0 I; −M_r⁻¹K_r −M_r⁻¹R_r]` of the reduced
+/// system, after checking that `M_r` is positive definite (relative to its largest
+/// eigenvalue, 1e-13).
+fn state_matrix(mr: &Mat<f64>, kr: &Mat<f64>, rrd: &Mat<f64>) -> Result<Mat<f64>, EigenError> {
+    use faer::linalg::solvers::Solve;
+    let nr = mr.nrows();
+    let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+    let ev = msym
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    if nr > 0 {
+        let (lo, hi) = (ev[0], ev[nr - 1]);
+        if lo.is_nan() || lo <= 1e-13 * hi {
+            return Err(EigenError::SingularMass { ratio: lo / hi });
+        }
+    }
+    let lu = mr.partial_piv_lu();
+    let mk = lu.solve(kr);
+    let mrd = lu.solve(rrd);
+    let mut s = Mat::<f64>::zeros(2 * nr, 2 * nr);
+    for i in 0..nr {
+        s[(i, nr + i)] = 1.0;
+        for j in 0..nr {
+            s[(nr + i, j)] = -mk[(i, j)];
+            s[(nr + i, nr + j)] = -mrd[(i, j)];
+        }
+    }
+    Ok(s)
+}
+
+/// The eigenvalues of the state matrix `s` (order 2·nr) with the position part `y`
+/// (length nr) of each eigenvector; the first `kc` reduced coordinates are cyclic:
+/// their zero columns are deleted first (`y_c = ẏ_c/λ` afterwards) and their exact
+/// zeros appended with unit vectors.
+///
+/// faer's real Schur iteration was measured to stall (minutes) on some of these
+/// state matrices; its complex Schur path does not, so the real matrix is solved in
+/// complex arithmetic (under the stall guard all the same).
+fn state_eigenpairs(
+    s: &Mat<f64>,
+    nr: usize,
+    kc: usize,
+    stall_limit_s: f64,
+) -> Result<Vec<(c64, Vec<c64>)>, EigenError> {
+    let mut states: Vec<(c64, Vec<c64>)> = vec![];
+    if kc > 0 {
+        // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
+        let (vals, vecs) = guarded_eigen(&delete_leading(s, kc), stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
+            let w = vecs.col(k);
+            let mut y = vec![c64::new(0.0, 0.0); nr];
+            // λ = 0 exactly (a decoupled cyclic speed, e.g. at rest): the velocity
+            // ẏ_c is the mode shape (a Jordan chain of the full pencil)
+            for (i, yi) in y.iter_mut().enumerate().take(kc) {
+                *yi = if lam.norm() > 0.0 {
+                    w[nr - kc + i] / lam
+                } else {
+                    w[nr - kc + i]
+                };
+            }
+            for j in kc..nr {
+                y[j] = w[j - kc];
+            }
+            states.push((lam, y));
+        }
+        for i in 0..kc {
+            let mut y = vec![c64::new(0.0, 0.0); nr];
+            y[i] = c64::new(1.0, 0.0);
+            states.push((c64::new(0.0, 0.0), y));
+        }
+    } else {
+        let (vals, vecs) = guarded_eigen(s, stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
+            let w = vecs.col(k);
+            states.push((lam, (0..nr).map(|j| w[j]).collect()));
+        }
+    }
+    Ok(states)
 }
 
 /// Eigenvalues and eigenvectors (columns) of a real matrix.

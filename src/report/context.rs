@@ -308,6 +308,164 @@ fn sweep_context(s: &SweepOutcome, crossing: &mut String) -> SweepContext {
     }
 }
 
+/// One paper table: a row per case and the notes.
+fn table_context(o: &StudyOutcome, summary: &mut Summary, tip: &mut String) -> TableContext {
+    let number = o.spec.table.unwrap_or(0);
+    let mut rows = vec![];
+    let mut notes = vec![];
+    for (i, r) in o.results.iter().enumerate() {
+        rows.push(row_context(o, i, r, summary));
+        row_notes(r, &mut notes, tip);
+    }
+    TableContext {
+        number,
+        title: o.spec.title.clone(),
+        description: o.spec.description.clone(),
+        file: o.file.clone(),
+        figure: format!("figures/table{number}.svg"),
+        has_closed_form: o.results.iter().any(|r| r.closed_form.is_some()),
+        rows,
+        notes,
+    }
+}
+
+/// The row of case `i` (result `r`) of a paper table, counting its comparison in
+/// `summary`.
+fn row_context(o: &StudyOutcome, i: usize, r: &CaseResult, summary: &mut Summary) -> RowContext {
+    let zero = 1e-12;
+    let ours: Vec<c64> = r
+        .comparison
+        .as_ref()
+        .map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect())
+        .unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
+    let (status, class, dev) = match &r.comparison {
+        Some(cm) => {
+            summary.rows += 1;
+            summary.values += cm.status.len();
+            for s in &cm.status {
+                match s {
+                    Status::Exact => summary.exact += 1,
+                    Status::Noise => summary.noise += 1,
+                    Status::Within => summary.within += 1,
+                    Status::Deviation => summary.deviation += 1,
+                }
+            }
+            let class = match cm.row_status {
+                Status::Exact | Status::Noise => "ok",
+                Status::Within => "near",
+                Status::Deviation => "bad",
+            };
+            (
+                cm.row_status.mark(),
+                class,
+                format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2),
+            )
+        }
+        None => ("", "", String::new()),
+    };
+    let has = |t: &str| {
+        if r.include.iter().any(|x| x == t) {
+            "×"
+        } else {
+            ""
+        }
+    };
+    let inputs = match r.inertia {
+        Some(j) => format!("m = 1.3 kg, J = ({}, {}, {}) kg·m²", j[0], j[1], j[2]),
+        None => r.loads.clone(),
+    };
+    RowContext {
+        subcase: r.subcase.clone(),
+        kg: has("Kg"),
+        ki: has("Ki"),
+        ri: has("Ri"),
+        kc: has("Kc"),
+        omega: omega_label(r),
+        inputs,
+        ours: format::values(&ours, 5, zero),
+        // the paper's cell exactly as printed
+        paper: o
+            .spec
+            .cases
+            .get(i)
+            .and_then(|c| c.paper.clone())
+            .unwrap_or_default(),
+        closed_form: r
+            .closed_form
+            .as_ref()
+            .map(|v| format::values(&v.iter().map(|x| c(&x.0)).collect::<Vec<_>>(), 5, zero))
+            .unwrap_or_default(),
+        deviation: dev,
+        status,
+        status_class: class,
+        residual: format::real(r.max_residual, 2),
+        accuracy: format::real(r.attainable_accuracy, 2),
+        counts: format!("{} / {}", r.finite_eigenvalues, r.infinite_eigenvalues),
+    }
+}
+
+/// The notes of a paper table that result `r` adds (tip deflection at rest, the
+/// rigid-rotation stiffness of each term, released reactions), each once; the
+/// follower-load tip deflection also becomes the summary's `tip`.
+fn row_notes(r: &CaseResult, notes: &mut Vec<String>, tip: &mut String) {
+    if let (Some(t), true) = (&r.tip_deflection, r.omega[0] == 0.0 && r.loads != "none") {
+        let line = format!(
+            "Tip deflection of blade 1 at ω = 0 ({} loads): {} m out of plane, {} m in plane (paper: 0.24 m and 0.016 m).",
+            r.loads,
+            format::real(t.out_of_plane, 4),
+            format::real(t.in_plane, 4)
+        );
+        if !notes.contains(&line) {
+            if r.loads == "follower" {
+                *tip = line.clone();
+            }
+            notes.push(line);
+        }
+    }
+    if let Some(h) = &r.hub_stiffness {
+        let line = format!(
+            "Rigid-rotation stiffness φᵀKφ at ω = {} rad/s ({}), N·m/rad: K_g {}, K_i {}, K_c {}, K_m {}, K_f {} (K_f is not in the paper's formulation); rotor inertia φᵀMφ = {} kg·m². For a rigid mode λ² ≈ −ΣK/J: K_g + K_i + K_c = {}.",
+            omega_label(r),
+            if r.loads == "none" { "no external loads".to_string() } else { format!("{} loads", r.loads) },
+            format::real(h.kg, 6),
+            format::real(h.ki, 6),
+            format::real(h.kc, 6),
+            format::real(h.km, 2),
+            format::real(h.kf, 6),
+            format::real(h.inertia, 7),
+            format::real(h.kg + h.ki + h.kc, 4)
+        );
+        if r.omega[0] != 0.0 && !notes.contains(&line) {
+            notes.push(line);
+        }
+    }
+    for rel in &r.released {
+        if rel.value.abs() > 1e-6 && rel.component == "rx" && r.include.len() == 1 {
+            // the freed rotor accelerates at Q/J (J = φᵀMφ about X)
+            let accel = r
+                .hub_stiffness
+                .filter(|h| h.inertia > 0.0)
+                .map(|h| {
+                    format!(
+                        "; freed, the rotor accelerates at Q/J = {} rad/s² (J = {} kg·m²)",
+                        format::real(rel.value / h.inertia, 4),
+                        format::real(h.inertia, 6)
+                    )
+                })
+                .unwrap_or_default();
+            let line = format!(
+                "Released reaction of {} about X at ω = {}: {} N·m — the driving torque of the in-plane loads that the freed rotor no longer balances{accel} (the paper's operating point is then not an equilibrium).",
+                rel.joint,
+                omega_label(r),
+                format::real(rel.value, 5)
+            );
+            if !notes.contains(&line) {
+                notes.push(line);
+            }
+        }
+    }
+}
+
 /// Builds the context. `source_digest` identifies the code and study files.
 pub fn build(
     outcomes: &[StudyOutcome],
@@ -319,7 +477,6 @@ pub fn build(
         .iter()
         .map(|s| sweep_context(s, &mut crossing))
         .collect();
-    let mut tables = vec![];
     let mut summary = Summary {
         rows: 0,
         exact: 0,
@@ -329,151 +486,10 @@ pub fn build(
         values: 0,
     };
     let mut tip = String::new();
-    for o in outcomes {
-        let number = o.spec.table.unwrap_or(0);
-        let zero = 1e-12;
-        let mut rows = vec![];
-        let mut notes = vec![];
-        for (i, r) in o.results.iter().enumerate() {
-            let ours: Vec<c64> = r
-                .comparison
-                .as_ref()
-                .map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect())
-                .unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
-            let (status, class, dev) = match &r.comparison {
-                Some(cm) => {
-                    summary.rows += 1;
-                    summary.values += cm.status.len();
-                    for s in &cm.status {
-                        match s {
-                            Status::Exact => summary.exact += 1,
-                            Status::Noise => summary.noise += 1,
-                            Status::Within => summary.within += 1,
-                            Status::Deviation => summary.deviation += 1,
-                        }
-                    }
-                    let class = match cm.row_status {
-                        Status::Exact | Status::Noise => "ok",
-                        Status::Within => "near",
-                        Status::Deviation => "bad",
-                    };
-                    (
-                        cm.row_status.mark(),
-                        class,
-                        format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2),
-                    )
-                }
-                None => ("", "", String::new()),
-            };
-            let has = |t: &str| {
-                if r.include.iter().any(|x| x == t) {
-                    "×"
-                } else {
-                    ""
-                }
-            };
-            let inputs = match r.inertia {
-                Some(j) => format!("m = 1.3 kg, J = ({}, {}, {}) kg·m²", j[0], j[1], j[2]),
-                None => r.loads.clone(),
-            };
-            rows.push(RowContext {
-                subcase: r.subcase.clone(),
-                kg: has("Kg"),
-                ki: has("Ki"),
-                ri: has("Ri"),
-                kc: has("Kc"),
-                omega: omega_label(r),
-                inputs,
-                ours: format::values(&ours, 5, zero),
-                // the paper's cell exactly as printed
-                paper: o
-                    .spec
-                    .cases
-                    .get(i)
-                    .and_then(|c| c.paper.clone())
-                    .unwrap_or_default(),
-                closed_form: r
-                    .closed_form
-                    .as_ref()
-                    .map(|v| {
-                        format::values(&v.iter().map(|x| c(&x.0)).collect::<Vec<_>>(), 5, zero)
-                    })
-                    .unwrap_or_default(),
-                deviation: dev,
-                status,
-                status_class: class,
-                residual: format::real(r.max_residual, 2),
-                accuracy: format::real(r.attainable_accuracy, 2),
-                counts: format!("{} / {}", r.finite_eigenvalues, r.infinite_eigenvalues),
-            });
-            if let (Some(t), true) = (&r.tip_deflection, r.omega[0] == 0.0 && r.loads != "none") {
-                let line = format!(
-                    "Tip deflection of blade 1 at ω = 0 ({} loads): {} m out of plane, {} m in plane (paper: 0.24 m and 0.016 m).",
-                    r.loads,
-                    format::real(t.out_of_plane, 4),
-                    format::real(t.in_plane, 4)
-                );
-                if !notes.contains(&line) {
-                    if r.loads == "follower" {
-                        tip = line.clone();
-                    }
-                    notes.push(line);
-                }
-            }
-            if let Some(h) = &r.hub_stiffness {
-                let line = format!(
-                    "Rigid-rotation stiffness φᵀKφ at ω = {} rad/s ({}), N·m/rad: K_g {}, K_i {}, K_c {}, K_m {}, K_f {} (K_f is not in the paper's formulation); rotor inertia φᵀMφ = {} kg·m². For a rigid mode λ² ≈ −ΣK/J: K_g + K_i + K_c = {}.",
-                    omega_label(r),
-                    if r.loads == "none" { "no external loads".to_string() } else { format!("{} loads", r.loads) },
-                    format::real(h.kg, 6),
-                    format::real(h.ki, 6),
-                    format::real(h.kc, 6),
-                    format::real(h.km, 2),
-                    format::real(h.kf, 6),
-                    format::real(h.inertia, 7),
-                    format::real(h.kg + h.ki + h.kc, 4)
-                );
-                if r.omega[0] != 0.0 && !notes.contains(&line) {
-                    notes.push(line);
-                }
-            }
-            for rel in &r.released {
-                if rel.value.abs() > 1e-6 && rel.component == "rx" && r.include.len() == 1 {
-                    // the freed rotor accelerates at Q/J (J = φᵀMφ about X)
-                    let accel = r
-                        .hub_stiffness
-                        .filter(|h| h.inertia > 0.0)
-                        .map(|h| {
-                            format!(
-                                "; freed, the rotor accelerates at Q/J = {} rad/s² (J = {} kg·m²)",
-                                format::real(rel.value / h.inertia, 4),
-                                format::real(h.inertia, 6)
-                            )
-                        })
-                        .unwrap_or_default();
-                    let line = format!(
-                        "Released reaction of {} about X at ω = {}: {} N·m — the driving torque of the in-plane loads that the freed rotor no longer balances{accel} (the paper's operating point is then not an equilibrium).",
-                        rel.joint,
-                        omega_label(r),
-                        format::real(rel.value, 5)
-                    );
-                    if !notes.contains(&line) {
-                        notes.push(line);
-                    }
-                }
-            }
-        }
-        tables.push(TableContext {
-            number,
-            title: o.spec.title.clone(),
-            description: o.spec.description.clone(),
-            file: o.file.clone(),
-            figure: format!("figures/table{number}.svg"),
-            has_closed_form: o.results.iter().any(|r| r.closed_form.is_some()),
-            rows,
-            notes,
-        });
-    }
+    let tables = outcomes
+        .iter()
+        .map(|o| table_context(o, &mut summary, &mut tip))
+        .collect();
     ReportContext {
         version: env!("CARGO_PKG_VERSION"),
         source_digest,

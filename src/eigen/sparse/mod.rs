@@ -100,13 +100,21 @@
 //! with balancing (errors ~5e-10 instead of ~1e-8); after the two-sided refinement
 //! both reach the componentwise limit.
 
+mod ops;
+mod prepare;
+mod refine;
+#[cfg(test)]
+mod tests;
+
+pub use ops::constraint_rank;
+
 use super::by_magnitude;
 use super::dense::Spectrum;
 use super::krylov_schur::{krylov_schur, KrylovSchurError, KrylovSchurParams};
-use crate::linalg::Triplets;
 use crate::system::SecondOrder;
 use faer::c64;
-use faer::sparse::SparseColMat;
+use prepare::prepare;
+use refine::{accuracy, back_map, left_refinement, pair_conjugates};
 
 /// Which eigensolver computes the free rotation mode in the pipeline.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -295,108 +303,6 @@ pub enum SparseEigenError {
     Rank(String),
 }
 
-fn spmv_c(a: &SparseColMat<usize, f64>, x: &[c64]) -> Vec<c64> {
-    let mut y = vec![c64::new(0.0, 0.0); a.nrows()];
-    for (j, &xj) in x.iter().enumerate() {
-        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
-            y[i] += xj * v;
-        }
-    }
-    y
-}
-
-/// Rank of the constraint Jacobian (m × n, m ≪ n) from the singular values of the
-/// dense m × n matrix (cost O(m²n); no n × n matrix), with the tolerance of the
-/// dense path: `σ_i > 1e-10 · σ_max · max(m, n)`.
-pub fn constraint_rank(cq: &Triplets) -> Result<usize, SparseEigenError> {
-    let (m, n) = (cq.nrows, cq.ncols);
-    if m == 0 || n == 0 {
-        return Ok(0);
-    }
-    let d = cq.to_dense();
-    let tol = |smax: f64| 1e-10 * smax.max(1e-300) * (m.max(n) as f64);
-    match d.singular_values() {
-        Ok(s) => {
-            let t = tol(s.iter().copied().fold(0.0, f64::max));
-            Ok(s.iter().filter(|&&x| x > t).count())
-        }
-        // faer's SVD was measured to fail to converge on some constraint Jacobians
-        // of the speed sweep; QR with column pivoting of C_qᵀ reveals the rank too
-        // (|R_kk| non-increasing).
-        Err(_) => {
-            let qr = d.transpose().to_owned().col_piv_qr();
-            let r = qr.thin_R();
-            let k = r.nrows().min(r.ncols());
-            let diag: Vec<f64> = (0..k).map(|i| r[(i, i)].abs()).collect();
-            let t = tol(diag.first().copied().unwrap_or(0.0));
-            let rank = diag.iter().filter(|&&x| x > t).count();
-            if diag.iter().any(|x| !x.is_finite()) {
-                return Err(SparseEigenError::Rank(
-                    "non-finite entries in the QR of C_qᵀ".into(),
-                ));
-            }
-            Ok(rank)
-        }
-    }
-}
-
-/// `t` (square, of a descriptor pencil) without the rows and columns `del` (sorted).
-fn without_states(t: &Triplets, del: &[usize]) -> Triplets {
-    let shift = |i: usize| -> Option<usize> {
-        match del.binary_search(&i) {
-            Ok(_) => None,
-            Err(k) => Some(i - k),
-        }
-    };
-    let mut o = Triplets::new(t.nrows - del.len(), t.ncols - del.len());
-    for &(r, c, v) in &t.entries {
-        if let (Some(r), Some(c)) = (shift(r), shift(c)) {
-            o.push(r, c, v);
-        }
-    }
-    o
-}
-
-fn norm2(x: &[c64]) -> f64 {
-    x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt()
-}
-
-/// `|M| x` for a non-negative matrix `|M|` and vector `x`.
-fn spmv_abs(m: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
-    let mut y = vec![0.0; m.nrows()];
-    for (j, &xj) in x.iter().enumerate() {
-        for (&i, &v) in m.row_idx_of_col_raw(j).iter().zip(m.val_of_col(j)) {
-            y[i] += v * xj;
-        }
-    }
-    y
-}
-
-/// `wᵀ x` (no conjugation).
-fn dot_t(w: &[c64], x: &[c64]) -> c64 {
-    w.iter().zip(x).map(|(a, b)| a * b).sum()
-}
-
-/// `‖(A − λE)x‖₂ / ((‖A‖∞ + |λ|‖E‖∞)‖x‖₂)`.
-fn pencil_residual(
-    a: &SparseColMat<usize, f64>,
-    e: &SparseColMat<usize, f64>,
-    norm_a: f64,
-    norm_e: f64,
-    l: c64,
-    x: &[c64],
-) -> f64 {
-    let ax = spmv_c(a, x);
-    let ex = spmv_c(e, x);
-    let r = norm2(
-        &ax.iter()
-            .zip(&ex)
-            .map(|(p, q)| p - l * q)
-            .collect::<Vec<_>>(),
-    );
-    r / ((norm_a + l.norm() * norm_e) * norm2(x).max(f64::MIN_POSITIVE))
-}
-
 /// The `count` smallest-magnitude finite eigenvalues of the descriptor pencil of
 /// `p` (Eq. 12) by sparse Krylov–Schur shift-and-invert, with residuals,
 /// attainable accuracies and the separation certificate (see the module docs).
@@ -505,117 +411,18 @@ pub fn free_rotation_krylov_with(
 }
 
 /// The Krylov–Schur solve of [`free_rotation_krylov_with`] on the pencil without the
-/// position states `cyclic` (sorted; their columns of K and C_q are zero).
+/// position states `cyclic` (sorted; their columns of K and C_q are zero): up to
+/// `params.attempts` right solves, growing the shift (singular `A − σE`), the
+/// subspace (no convergence) or the guard values (no certificate), then the
+/// refinement of the first certified one.
 fn krylov_core(
     p: &SecondOrder,
     count: usize,
     params: &FreeRotationParams,
     cyclic: &[usize],
 ) -> Result<KrylovResult, SparseEigenError> {
-    if count == 0 {
-        return Err(SparseEigenError::Invalid {
-            field: "count",
-            rule: "at least one eigenvalue must be wanted".into(),
-        });
-    }
-    if !(params.shift.is_finite() && params.shift != 0.0) {
-        return Err(SparseEigenError::Invalid {
-            field: "shift",
-            rule: format!(
-                "must be finite and non-zero (A is singular at a relative equilibrium), got {}",
-                params.shift
-            ),
-        });
-    }
-    let n = p.n();
-    let kc = cyclic.len();
-    let (a, e) = p.descriptor();
-    let full_order = a.nrows;
-    let (a, e) = if kc > 0 {
-        (without_states(&a, cyclic), without_states(&e, cyclic))
-    } else {
-        (a, e)
-    };
-    let order = a.nrows;
-    let constraint_rank = constraint_rank(&p.cq)?;
-    let finite = 2 * (n - constraint_rank.min(n)) - kc;
-    // structural part (coordinates of `p`) of a reduced state x of eigenvalue l:
-    // positions without the cyclic ones, then all n velocities
-    let structural = |x: &[c64], l: c64| -> Vec<c64> {
-        let mut z = Vec::with_capacity(n);
-        let mut skipped = 0;
-        for j in 0..n {
-            if cyclic.get(skipped) == Some(&j) {
-                skipped += 1;
-                let v = x[n - kc + j];
-                z.push(if l.norm() > 0.0 { v / l } else { v });
-            } else {
-                z.push(x[j - skipped]);
-            }
-        }
-        z
-    };
-    if count > finite {
-        return Err(SparseEigenError::Invalid {
-            field: "count",
-            rule: format!(
-                "{count} values wanted but the pencil has only {finite} finite eigenvalues"
-            ),
-        });
-    }
-    let nev0 = (count + params.extra).min(finite);
-    if nev0 + 1 >= order {
-        return Err(SparseEigenError::TooSmall {
-            order,
-            count,
-            extra: params.extra,
-            nev: nev0,
-        });
-    }
-    let (a_sp, e_sp) = (a.to_sparse(), e.to_sparse());
-    let (norm_a, norm_e) = (a.norm_inf(), e.norm_inf());
-    let (dr, dc) = if params.balance {
-        a.ruiz(&e, 8)
-    } else {
-        (vec![1.0; order], vec![1.0; order])
-    };
-    let (ab_sp, eb_sp) = if params.balance {
-        (
-            a.scaled(&dr, &dc).to_sparse(),
-            e.scaled(&dr, &dc).to_sparse(),
-        )
-    } else {
-        (a_sp.clone(), e_sp.clone())
-    };
-    // for the left eigenvectors: the transposed (balanced) pencil and |A|, |E|
-    let left_data = if params.condition {
-        let transposed = |t: &SparseColMat<usize, f64>| {
-            let mut c = Triplets::new(t.nrows(), t.ncols());
-            for j in 0..t.ncols() {
-                for (&i, &v) in t.row_idx_of_col_raw(j).iter().zip(t.val_of_col(j)) {
-                    c.push(j, i, v);
-                }
-            }
-            c
-        };
-        let (abt, ebt) = (transposed(&ab_sp), transposed(&eb_sp));
-        // |A|, |E| over the stored summands (duplicates not yet summed): the rounding
-        // of assembly is relative to every summand, so cancellation (the hub rows)
-        // shows up in κ_c
-        let mut a_abs = a.clone();
-        let mut e_abs = e.clone();
-        a_abs.entries.iter_mut().for_each(|t| t.2 = t.2.abs());
-        e_abs.entries.iter_mut().for_each(|t| t.2 = t.2.abs());
-        Some((
-            abt.to_sparse(),
-            ebt.to_sparse(),
-            a_abs.to_sparse(),
-            e_abs.to_sparse(),
-        ))
-    } else {
-        None
-    };
-
+    let prep = prepare(p, count, params, cyclic)?;
+    let (order, finite) = (prep.order, prep.finite);
     let mut sigma = params.shift;
     let mut extra = params.extra;
     let mut ncv = params.ncv;
@@ -631,7 +438,7 @@ fn krylov_core(
             max_restarts: params.max_restarts,
             seed: params.seed,
         };
-        let res = match krylov_schur(&ab_sp, &eb_sp, &ks) {
+        let res = match krylov_schur(&prep.ab_sp, &prep.eb_sp, &ks) {
             Ok(r) => r,
             Err(KrylovSchurError::SingularShift { detail, .. }) => {
                 last = format!("shift {sigma:e}: {detail}");
@@ -668,184 +475,40 @@ fn krylov_core(
             continue;
         }
         // back to the original coordinates, residuals on the original pencil
-        let mut values = vec![];
-        let mut residuals = vec![];
-        let mut vectors = vec![];
-        let mut full = vec![];
-        for &k in &idx {
-            let l = res.eigenvalues[k];
-            let x: Vec<c64> = res.vectors[k]
-                .iter()
-                .zip(&dc)
-                .map(|(v, d)| v * *d)
-                .collect();
-            values.push(l);
-            residuals.push(pencil_residual(&a_sp, &e_sp, norm_a, norm_e, l, &x));
-            let mut z = structural(&x, l);
-            let zn = norm2(&z);
-            if zn > 0.0 {
-                z.iter_mut().for_each(|v| *v /= zn);
-            }
-            vectors.push(z);
-            full.push(x);
-        }
+        let b = back_map(&prep, cyclic, &res, &idx);
         // left eigenvectors: Krylov–Schur on the transposed pencil, same shift
-        let mut condition = vec![None; count];
-        let mut componentwise = vec![None; count];
-        let mut refined = values[..count].to_vec();
-        let mut left_ops = 0;
-        if let Some((ab_t, eb_t, a_abs, e_abs)) = &left_data {
-            let ks_t = KrylovSchurParams {
-                nev: res.eigenvalues.len(),
-                ..ks.clone()
-            };
-            if let Ok(left) = krylov_schur(ab_t, eb_t, &ks_t) {
-                left_ops = left.operator_applications;
-                let mut used = vec![false; left.eigenvalues.len()];
-                for k in 0..count {
-                    let l = values[k];
-                    let best =
-                        (0..left.eigenvalues.len())
-                            .filter(|&j| !used[j])
-                            .min_by(|&i, &j| {
-                                (left.eigenvalues[i] - l)
-                                    .norm()
-                                    .total_cmp(&(left.eigenvalues[j] - l).norm())
-                            });
-                    let Some(j) = best else { continue };
-                    used[j] = true;
-                    // w = D_r ŵ is a left eigenvector of (A, E): wᵀA = λ wᵀE
-                    let w: Vec<c64> = left.vectors[j]
-                        .iter()
-                        .zip(&dr)
-                        .map(|(v, d)| v * *d)
-                        .collect();
-                    let x = &full[k];
-                    let (ax, ex) = (spmv_c(&a_sp, x), spmv_c(&e_sp, x));
-                    let (wax, wex) = (dot_t(&w, &ax), dot_t(&w, &ex));
-                    if wex.norm() > 0.0 {
-                        condition[k] = Some(norm2(&w) * norm2(x) / wex.norm());
-                        let xa: Vec<f64> = x.iter().map(|v| v.norm()).collect();
-                        let wa: Vec<f64> = w.iter().map(|v| v.norm()).collect();
-                        let (axa, exa) = (spmv_abs(a_abs, &xa), spmv_abs(e_abs, &xa));
-                        let num: f64 = wa
-                            .iter()
-                            .zip(axa.iter().zip(&exa))
-                            .map(|(wi, (p, q))| wi * (p + l.norm() * q))
-                            .sum();
-                        componentwise[k] = Some(num / wex.norm());
-                        let rq = wax / wex;
-                        if rq.re.is_finite() && rq.im.is_finite() {
-                            refined[k] = rq;
-                        }
-                    }
-                }
-            }
-        }
-        let mut final_values = values[..count].to_vec();
-        let mut attainable = vec![0.0; count];
-        let mut jordan_limited = vec![false; count];
-        let jb = jordan_bound(norm_a, norm_e);
-        for k in 0..count {
-            let l = values[k].norm();
-            let scale = norm_a + l * norm_e;
-            match componentwise[k] {
-                Some(kc) => {
-                    // first-order error under relative perturbations ε of the entries
-                    let data = f64::EPSILON * kc;
-                    // a refinement that moves the value by more than 1% means that
-                    // first-order theory does not hold: a (near-)defective value
-                    let moved = (refined[k] - values[k]).norm();
-                    // With cyclic states removed, the partners of their zeros are
-                    // simple even at |λ| ≈ 0: first-order theory is then judged against
-                    // the Jordan bound instead of |λ| itself.
-                    let scale_l = if cyclic.is_empty() { l } else { l.max(jb) };
-                    let beyond_jordan = !cyclic.is_empty() || l > JORDAN_FACTOR * jb;
-                    if beyond_jordan && moved <= 0.01 * scale_l && data < 0.25 * scale_l {
-                        final_values[k] = refined[k];
-                        // data error, or the solver's: the refinement step is an
-                        // estimate of the Ritz value's error, which bounds the
-                        // refined value's in practice (fine meshes: it dominates)
-                        attainable[k] = data.max(moved);
-                    } else {
-                        jordan_limited[k] = true;
-                        attainable[k] = jb.max((2.0 * l * data).sqrt()).max(moved);
-                    }
-                }
-                None => {
-                    let eta = residuals[k].max(f64::EPSILON);
-                    let dmu = eta * scale / norm_e.max(f64::MIN_POSITIVE);
-                    jordan_limited[k] = l <= JORDAN_FACTOR * jb;
-                    attainable[k] =
-                        (dmu / (l + dmu.sqrt())).max(if jordan_limited[k] { jb } else { 0.0 });
-                }
-            }
-        }
-        // complex-conjugate partners (the pencil is real) are treated alike: the
-        // worse classification and accuracy, and exactly conjugate values
-        let mut partner = vec![None; count];
-        for k in 0..count {
-            if values[k].im == 0.0 || partner[k].is_some() {
-                continue;
-            }
-            let tol = 1e-6 * values[k].norm();
-            let j = (0..count)
-                .filter(|&j| j != k && partner[j].is_none() && values[j].im * values[k].im < 0.0)
-                .min_by(|&i, &j| {
-                    (values[i] - values[k].conj())
-                        .norm()
-                        .total_cmp(&(values[j] - values[k].conj()).norm())
-                });
-            let Some(j) = j else { continue };
-            if (values[j] - values[k].conj()).norm() > tol {
-                continue;
-            }
-            partner[k] = Some(j);
-            partner[j] = Some(k);
-            let limited = jordan_limited[k] || jordan_limited[j];
-            let acc = attainable[k].max(attainable[j]);
-            let (vk, vj) = if limited {
-                (values[k], values[j])
-            } else {
-                (final_values[k], final_values[j])
-            };
-            let mean = 0.5 * (vk + vj.conj());
-            final_values[k] = mean;
-            final_values[j] = mean.conj();
-            jordan_limited[k] = limited;
-            jordan_limited[j] = limited;
-            attainable[k] = acc;
-            attainable[j] = acc;
-        }
+        let left = left_refinement(&prep, &ks, res.eigenvalues.len(), &b, count);
+        let mut acc = accuracy(&prep, cyclic, &b, &left, count);
+        pair_conjugates(&b.values, &mut acc, count);
         // final order by (|λ|, Im, Re)
         let mut ord: Vec<usize> = (0..count).collect();
-        ord.sort_by(|&i, &j| by_magnitude(&final_values[i], &final_values[j]));
+        ord.sort_by(|&i, &j| by_magnitude(&acc.values[i], &acc.values[j]));
         let pick = |v: &[c64]| ord.iter().map(|&i| v[i]).collect::<Vec<_>>();
         let pick_f = |v: &[f64]| ord.iter().map(|&i| v[i]).collect::<Vec<_>>();
         return Ok(KrylovResult {
-            eigenvalues: pick(&final_values),
-            attainable_accuracy: pick_f(&attainable),
-            jordan_limited: ord.iter().map(|&i| jordan_limited[i]).collect(),
-            ritz_values: pick(&values[..count]),
-            residuals: pick_f(&residuals[..count]),
-            condition: ord.iter().map(|&i| condition[i]).collect(),
-            componentwise_condition: ord.iter().map(|&i| componentwise[i]).collect(),
-            vectors: ord.iter().map(|&i| vectors[i].clone()).collect(),
-            computed: values,
-            computed_residuals: residuals,
-            computed_vectors: vectors,
+            eigenvalues: pick(&acc.values),
+            attainable_accuracy: pick_f(&acc.attainable),
+            jordan_limited: ord.iter().map(|&i| acc.jordan_limited[i]).collect(),
+            ritz_values: pick(&b.values[..count]),
+            residuals: pick_f(&b.residuals[..count]),
+            condition: ord.iter().map(|&i| left.condition[i]).collect(),
+            componentwise_condition: ord.iter().map(|&i| left.componentwise[i]).collect(),
+            vectors: ord.iter().map(|&i| b.vectors[i].clone()).collect(),
+            computed: b.values,
+            computed_residuals: b.residuals,
+            computed_vectors: b.vectors,
             shift: sigma,
             separation,
-            jordan_accuracy: jordan_bound(norm_a, norm_e),
-            norm_a,
-            norm_e,
-            order: full_order,
-            nnz_a: a_sp.compute_nnz(),
-            nnz_e: e_sp.compute_nnz(),
-            constraint_rank,
+            jordan_accuracy: jordan_bound(prep.norm_a, prep.norm_e),
+            norm_a: prep.norm_a,
+            norm_e: prep.norm_e,
+            order: prep.full_order,
+            nnz_a: prep.a_sp.compute_nnz(),
+            nnz_e: prep.e_sp.compute_nnz(),
+            constraint_rank: prep.constraint_rank,
             restarts: res.restarts,
             operator_applications: res.operator_applications,
-            left_operator_applications: left_ops,
+            left_operator_applications: left.operator_applications,
             solves: attempt,
         });
     }
@@ -856,107 +519,5 @@ fn krylov_core(
             attempts: params.attempts.max(1),
             detail: last,
         }),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Two decoupled oscillators `λ² = −k/m` plus a free mass (double zero).
-    fn oscillators() -> SecondOrder {
-        let n = 3;
-        let mut mass = Triplets::new(n, n);
-        let mut stiffness = Triplets::new(n, n);
-        for (i, (m, k)) in [(2.0, 8.0), (1.0, 9.0), (3.0, 0.0)].iter().enumerate() {
-            mass.push(i, i, *m);
-            stiffness.push(i, i, *k);
-        }
-        SecondOrder {
-            mass,
-            damping: Triplets::new(n, n),
-            stiffness,
-            cq: Triplets::new(0, n),
-        }
-    }
-
-    #[test]
-    fn bad_input_is_a_typed_error() {
-        let p = oscillators();
-        let zero = FreeRotationParams {
-            shift: 0.0,
-            ..Default::default()
-        };
-        assert!(matches!(
-            free_rotation_krylov(&p, 2, &zero),
-            Err(SparseEigenError::Invalid { field: "shift", .. })
-        ));
-        assert!(matches!(
-            free_rotation_krylov(&p, 0, &FreeRotationParams::default()),
-            Err(SparseEigenError::Invalid { field: "count", .. })
-        ));
-        // order 6, 2 + 4 values: too small
-        assert!(matches!(
-            free_rotation_krylov(&p, 2, &FreeRotationParams::default()),
-            Err(SparseEigenError::TooSmall { order: 6, .. })
-        ));
-    }
-
-    /// The free mass (coordinate 2) is cyclic: its zero is exact and its partner (the
-    /// mass's speed) a simple zero, no longer half of a Jordan pair.
-    #[test]
-    fn cyclic_coordinate_gives_an_exact_zero_and_a_simple_partner() {
-        let p = oscillators();
-        let params = FreeRotationParams {
-            extra: 1,
-            ..Default::default()
-        };
-        let r = free_rotation_krylov_with(&p, 2, &params, &[2]).unwrap();
-        assert_eq!(r.eigenvalues[0], c64::new(0.0, 0.0));
-        assert_eq!(r.attainable_accuracy[0], 0.0);
-        // the eigenvector of the exact zero is the cyclic coordinate
-        assert_eq!(r.vectors[0][2], c64::new(1.0, 0.0));
-        // the partner: simple, far better than the Jordan pair's √ε
-        assert!(!r.jordan_limited[1]);
-        assert!(r.eigenvalues[1].norm() <= 1e-14, "{}", r.eigenvalues[1]);
-        assert!(r.attainable_accuracy[1] <= 1e-14);
-        assert_eq!(r.order, 6);
-        // a coordinate with stiffness is not cyclic; indices are checked
-        for bad in [vec![0], vec![3], vec![2, 2]] {
-            assert!(matches!(
-                free_rotation_krylov_with(&p, 2, &params, &bad),
-                Err(SparseEigenError::Invalid {
-                    field: "cyclic",
-                    ..
-                })
-            ));
-        }
-        assert!(matches!(
-            free_rotation_krylov_with(&p, 1, &params, &[2]),
-            Err(SparseEigenError::Invalid {
-                field: "cyclic",
-                ..
-            })
-        ));
-    }
-
-    #[test]
-    fn smallest_values_of_a_small_pencil() {
-        let p = oscillators();
-        let params = FreeRotationParams {
-            extra: 1,
-            ..Default::default()
-        };
-        let r = free_rotation_krylov(&p, 2, &params).unwrap();
-        // the double zero of the free mass
-        assert_eq!(r.eigenvalues.len(), 2);
-        for (l, a) in r.eigenvalues.iter().zip(&r.attainable_accuracy) {
-            assert!(l.norm() <= *a && *a < 1e-6, "{l} {a}");
-        }
-        assert!(r.jordan_limited.iter().all(|&j| j));
-        // the next values (±2i) bound the rest
-        assert!(r.separation > 1.5 && r.separation < 2.0);
-        let s = r.spectrum(3, 0);
-        assert_eq!((s.finite_count, s.infinite_count), (6, 0));
     }
 }

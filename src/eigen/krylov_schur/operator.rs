@@ -1,0 +1,197 @@
+//! The shift-and-invert operator `OP = (A − σE)⁻¹ E`, `A − σE` factored once by
+//! the bordered sparse LU ([`crate::linalg::sparse_lu`]), and the sparse products.
+
+use super::scalar::{Complex64, Field, C};
+use super::KrylovSchurError;
+use crate::linalg::sparse_lu::{SparseLu, SparseLuError};
+use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::{Mat, MatMut};
+
+pub(super) enum Factor {
+    Real(SparseLu<f64>),
+    Complex(SparseLu<C>),
+}
+
+/// The shift-and-invert operator `OP = (A − σE)⁻¹ E` with `A − σE` factored
+/// once by faer's sparse LU.
+///
+/// For real σ a real LU is used and complex right-hand sides are solved as
+/// two real columns; for complex σ the shifted matrix is assembled and
+/// factored in complex arithmetic.
+pub struct ShiftInvertOperator<'a> {
+    e: SparseColMatRef<'a, usize, f64>,
+    sigma: C,
+    factor: Factor,
+    rhs_real: Mat<f64>,
+}
+
+impl<'a> ShiftInvertOperator<'a> {
+    /// Assembles `A − σE` and computes its sparse LU factorisation.
+    pub fn new(
+        a: SparseColMatRef<'a, usize, f64>,
+        e: SparseColMatRef<'a, usize, f64>,
+        sigma: Complex64,
+    ) -> Result<Self, KrylovSchurError> {
+        let n = a.nrows();
+        if a.ncols() != n || e.nrows() != n || e.ncols() != n {
+            return Err(KrylovSchurError::InvalidInput {
+                what: format!(
+                    "A is {}x{}, E is {}x{}: both must be square of the same order",
+                    a.nrows(),
+                    a.ncols(),
+                    e.nrows(),
+                    e.ncols()
+                ),
+            });
+        }
+        let map_err = |err: SparseLuError| match err {
+            SparseLuError::StructurallySingular(index) => KrylovSchurError::SingularShift {
+                shift: sigma,
+                detail: format!("structurally singular at pivot {index}"),
+            },
+            other => KrylovSchurError::Factorization {
+                detail: other.to_string(),
+            },
+        };
+        // SparseLu: faer's sparse LU, bordered by dense rows/columns (the hub of a
+        // floating-frame rotor), which would otherwise make the factor dense
+        let factor = if sigma.im == 0.0 {
+            let s = sigma.re;
+            let k = assemble_shifted(a, e, |v| v, |v| -s * v, s != 0.0)?;
+            Factor::Real(SparseLu::new(k.as_ref()).map_err(map_err)?)
+        } else {
+            let k = assemble_shifted(a, e, |v| C::new(v, 0.0), |v| -sigma * v, true)?;
+            Factor::Complex(SparseLu::new(k.as_ref()).map_err(map_err)?)
+        };
+        let rhs_real = match factor {
+            Factor::Real(_) => Mat::zeros(n, 2),
+            Factor::Complex(_) => Mat::zeros(0, 0),
+        };
+        Ok(Self {
+            e,
+            sigma,
+            factor,
+            rhs_real,
+        })
+    }
+
+    /// Order `n` of the operator.
+    pub fn dim(&self) -> usize {
+        self.e.nrows()
+    }
+
+    /// The shift σ.
+    pub fn shift(&self) -> Complex64 {
+        self.sigma
+    }
+
+    /// `true` if a real LU factorisation is used (σ real).
+    pub fn is_real(&self) -> bool {
+        matches!(self.factor, Factor::Real(_))
+    }
+
+    /// `y ← (A − σE)⁻¹ y` in place.
+    pub fn solve_in_place(&mut self, y: &mut [Complex64]) {
+        let n = self.dim();
+        assert_eq!(y.len(), n);
+        match &self.factor {
+            Factor::Real(lu) => {
+                for (i, yi) in y.iter().enumerate() {
+                    self.rhs_real[(i, 0)] = yi.re;
+                    self.rhs_real[(i, 1)] = yi.im;
+                }
+                if y.iter().all(|v| v.im == 0.0) {
+                    lu.solve_in_place(self.rhs_real.as_mut().subcols_mut(0, 1));
+                } else {
+                    lu.solve_in_place(self.rhs_real.as_mut());
+                }
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi = C::new(self.rhs_real[(i, 0)], self.rhs_real[(i, 1)]);
+                }
+            }
+            Factor::Complex(lu) => {
+                lu.solve_in_place(MatMut::from_column_major_slice_mut(y, n, 1));
+            }
+        }
+    }
+
+    /// `y ← OP x = (A − σE)⁻¹ E x`.
+    pub fn apply(&mut self, x: &[Complex64], y: &mut [Complex64]) {
+        spmv(self.e, x, y);
+        self.solve_in_place(y);
+    }
+
+    /// `y ← (A − σE)⁻¹ y` in place for a real `y`.
+    ///
+    /// # Panics
+    /// If σ is not real.
+    pub fn solve_in_place_real(&mut self, y: &mut [f64]) {
+        let n = self.dim();
+        assert_eq!(y.len(), n);
+        match &self.factor {
+            Factor::Real(lu) => lu.solve_in_place(MatMut::from_column_major_slice_mut(y, n, 1)),
+            Factor::Complex(_) => panic!("solve_in_place_real requires a real shift"),
+        }
+    }
+
+    /// `y ← OP x` for a real `x` (real σ only, see
+    /// [`Self::solve_in_place_real`]).
+    pub fn apply_real(&mut self, x: &[f64], y: &mut [f64]) {
+        spmv(self.e, x, y);
+        self.solve_in_place_real(y);
+    }
+}
+
+/// Builds `A + f(E)` entrywise (duplicates are summed by faer).
+pub(super) fn assemble_shifted<T, FA, FE>(
+    a: SparseColMatRef<'_, usize, f64>,
+    e: SparseColMatRef<'_, usize, f64>,
+    fa: FA,
+    fe: FE,
+    with_e: bool,
+) -> Result<SparseColMat<usize, T>, KrylovSchurError>
+where
+    T: faer::traits::ComplexField,
+    FA: Fn(f64) -> T,
+    FE: Fn(f64) -> T,
+{
+    let n = a.nrows();
+    let cap = a.compute_nnz() + if with_e { e.compute_nnz() } else { 0 };
+    let mut trip = Vec::with_capacity(cap);
+    for j in 0..n {
+        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            trip.push(Triplet::new(i, j, fa(v)));
+        }
+        if with_e {
+            for (&i, &v) in e.row_idx_of_col_raw(j).iter().zip(e.val_of_col(j)) {
+                trip.push(Triplet::new(i, j, fe(v)));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n, n, &trip).map_err(|err| {
+        KrylovSchurError::Factorization {
+            detail: format!("assembling A - sigma*E: {err:?}"),
+        }
+    })
+}
+
+/// `y = A x` for a real sparse `A`.
+pub(super) fn spmv<T: Field>(a: SparseColMatRef<'_, usize, f64>, x: &[T], y: &mut [T]) {
+    let zero = T::from_f64(0.0);
+    y.fill(zero);
+    for (j, &xj) in x.iter().enumerate().take(a.ncols()) {
+        if xj == zero {
+            continue;
+        }
+        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            y[i] += xj.scale(v);
+        }
+    }
+}
+
+/// `‖A‖₁ = max_j Σ_i |a_ij|`.
+pub(super) fn norm1(a: SparseColMatRef<'_, usize, f64>) -> f64 {
+    (0..a.ncols())
+        .map(|j| a.val_of_col(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
