@@ -340,8 +340,7 @@ fn every_binary_has_help() {
     for exe in [
         env!("CARGO_BIN_EXE_study"),
         env!("CARGO_BIN_EXE_report"),
-        env!("CARGO_BIN_EXE_plots_demo"),
-        env!("CARGO_BIN_EXE_ks_bench"),
+        env!("CARGO_BIN_EXE_bench"),
     ] {
         let o = Command::new(exe).arg("--help").output().unwrap();
         assert!(o.status.success(), "{exe} --help failed");

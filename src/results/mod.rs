@@ -1,7 +1,7 @@
 //! The output types: one [`CaseResult`] row per analysed case (serialized as
 //! `results.json`, the contract described in the README), built from an
 //! [`crate::analysis::Analysis`] by [`row::case_result`]; the comparison with printed
-//! values ([`compare`]); per-mode tables ([`modes`]); the pencil export ([`export`]).
+//! values ([`compare()`]); per-mode tables ([`modes`]); the pencil export ([`export`]).
 
 pub mod compare;
 pub mod export;

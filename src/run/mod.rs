@@ -62,7 +62,7 @@ pub struct PointOutputs {
     /// The pencil (A, E) and its row map.
     pub pencil: bool,
     /// Rotors free about X, consistent formulation: the speed pole against its closed
-    /// form from quasi-static snapshots ([`crate::analysis::speed_mode`]).
+    /// form from quasi-static snapshots ([`crate::analysis::speed_mode()`]).
     pub speed_mode: bool,
 }
 

@@ -12,7 +12,7 @@
 //! (`case[2].model.blade.length`, or `model.blade.length` when the value comes from
 //! the shared `[model]` table) and the rule it breaks.
 //!
-//! One module per schema section: [`file`] (top level, `[tolerance]`, `[[case]]`),
+//! One module per schema section: [`file`](mod@file) (top level, `[tolerance]`, `[[case]]`),
 //! [`model`] (`[model]`), [`blade`], [`loads`], [`joints`] (its sub-tables),
 //! [`solver`] (`[solver]`), [`sweep`] (`[sweep]`); [`fields`] holds the path-aware
 //! errors and the table merging, [`paper_value`] reads printed values, and

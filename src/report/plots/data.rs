@@ -30,7 +30,7 @@ pub struct Series {
     pub line: bool,
     /// Whether that line is dashed (dashes and gaps of a few line widths, in pixels).
     pub dashed: bool,
-    /// Index into [`PlotStyle::palette`] (taken modulo its length).
+    /// Index into [`PlotStyle::palette`](super::PlotStyle::palette) (taken modulo its length).
     pub color: usize,
 }
 
@@ -89,7 +89,7 @@ impl Series {
     }
 }
 
-/// Title, labels and scales of an [`xy_plot`].
+/// Title, labels and scales of an [`xy_plot`](super::xy_plot).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Axes {
     /// Figure title (may be empty).

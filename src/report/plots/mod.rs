@@ -14,9 +14,9 @@
 //! All output is deterministic: identical inputs give byte-identical SVG. Non-finite points are
 //! skipped, empty inputs still give a valid (empty) figure.
 //!
-//! One module per figure kind ([`xy`], [`complex`], [`locus`]) on shared helpers:
-//! [`style`] (colours, [`PlotStyle`]), [`data`] (series, axes), [`axis`] (ticks, ranges), [`frame`] (layout,
-//! chart, title), [`draw`] (markers, lines, legend), [`text`] and [`render`].
+//! One module per figure kind (`xy`, `complex`, `locus`) on shared helpers: `style`
+//! (colours, [`PlotStyle`]), `data` (series, axes), `axis` (ticks, ranges), `frame`
+//! (layout, chart, title), `draw` (markers, lines, legend), `text` and `render`.
 
 mod axis;
 mod complex;

@@ -131,7 +131,7 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
 const HELP: &str =
     "ks_bench — Krylov–Schur shift-and-invert benchmark on synthetic descriptor pencils
 
-USAGE: cargo run --release --bin ks_bench -- [N ...]
+USAGE: cargo run --release --example ks_bench -- [N ...]
 
   N        number of 6-DOF nodes of a synthetic chain (default: 10000 100000)
   --help   this text

@@ -9,7 +9,7 @@ use rotorfrm::report::plots::{
 
 const HELP: &str = "plots_demo — write sample figures of every plot kind
 
-USAGE: cargo run --release --bin plots_demo -- [DIR]
+USAGE: cargo run --release --example plots_demo -- [DIR]
 
   DIR      output directory (default: target/plots_demo in the crate root)
   --help   this text";
