@@ -11,6 +11,7 @@ next to its numbers.
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import sys
@@ -26,20 +27,21 @@ from pybmodes.campbell import campbell_sweep  # noqa: E402
 from pybmodes.models import RotatingBlade  # noqa: E402
 
 N_MODES = 6
-REPEATS_RUN = 5
-REPEATS_SWEEP = 3
+REPEATS_RUN = 7
+REPEATS_SWEEP = 5
 SWEEP_STEPS = 5
 
 
 def median_time(fn, repeats):
-    """Median wall time [s] of `repeats` calls of fn (after one warm-up call)."""
+    """Median and minimum wall time [s] of `repeats` calls of fn (after one warm-up
+    call); the machine is shared, so the minimum is the better estimate of the cost."""
     fn()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), times
+    return statistics.median(times), min(times), times
 
 
 def spectrum(blade, rpm):
@@ -55,10 +57,10 @@ def case(name, build, build_desc, config, rated_rpm, deck):
     for rpm in (0.0, rated_rpm):
         f, labels = spectrum(blade, rpm)
         speeds[f"{rpm:g}"] = {"rotor_speed_rpm": rpm, "frequencies_hz": f, "labels": labels}
-    t_build, _ = median_time(build, REPEATS_RUN)
-    t_run, runs = median_time(lambda: blade.run(n_modes=N_MODES), REPEATS_RUN)
+    t_build, _, _ = median_time(build, REPEATS_RUN)
+    t_run, t_run_min, runs = median_time(lambda: blade.run(n_modes=N_MODES), REPEATS_RUN)
     omega = np.linspace(0.0, rated_rpm, SWEEP_STEPS)
-    t_sweep, sweeps = median_time(
+    t_sweep, t_sweep_min, sweeps = median_time(
         lambda: campbell_sweep(blade, omega, n_blade_modes=N_MODES), REPEATS_SWEEP
     )
     print(f"{name}: {speeds}", file=sys.stderr)
@@ -70,10 +72,12 @@ def case(name, build, build_desc, config, rated_rpm, deck):
         "timing": {
             "model_build_s": t_build,
             "modal_analysis_s": t_run,
+            "modal_analysis_min_s": t_run_min,
             "modal_analysis_runs_s": runs,
             "modal_analysis_note": f"RotatingBlade.run(n_modes={N_MODES}) at the model's own speed "
             f"(median of {REPEATS_RUN} after one warm-up)",
             "campbell_sweep_s": t_sweep,
+            "campbell_sweep_min_s": t_sweep_min,
             "campbell_sweep_runs_s": sweeps,
             "campbell_sweep_note": f"campbell_sweep(blade, linspace(0, {rated_rpm:g} rpm, "
             f"{SWEEP_STEPS}), n_blade_modes={N_MODES}, MAC tracking on) "
@@ -87,6 +91,7 @@ def main():
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
 
+    load_before = os.getloadavg()
     nrel_main = "studies/turbines/nrel-5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
     iea15 = "studies/turbines/iea-15-240-rwt/IEA-15-240-RWT.yaml"
     iea22 = "studies/turbines/iea-22-280-rwt/IEA-22-280-RWT.yaml"
@@ -172,6 +177,36 @@ def main():
             rated,
             path,
         )
+    # Diagnostic, not a configuration of pyBModes' API: pyBModes' windIO path files the
+    # stiffness about the section's out-of-plane axis (windIO K44, the edgewise one in
+    # the vendored data) as flp_stff. Swapping flp/edge stiffness and rotary inertia in
+    # the model it built (its section-property object, a private attribute) shows what
+    # that costs: nothing at 0 rpm, the centrifugal stiffening of the wrong direction at
+    # rated speed.
+    def swapped(path, rated, n_span):
+        b = RotatingBlade.from_windio(path, n_span=n_span, rot_rpm=rated, elastic="auto")
+        sp = b._sp
+        sp.flp_stff, sp.edge_stff = sp.edge_stff.copy(), sp.flp_stff.copy()
+        sp.flp_iner, sp.edge_iner = sp.edge_iner.copy(), sp.flp_iner.copy()
+        return b
+
+    for key, path, rated in (("iea15", iea15, 7.56), ("iea22", iea22, 7.061131867192266)):
+        cases[f"{key}_diagnostic_flap_edge_swapped"] = case(
+            f"{key}_diagnostic_flap_edge_swapped",
+            lambda path=path, rated=rated: swapped(path, rated, 60),
+            "from_windio(...) then flp_stff <-> edge_stff and flp_iner <-> edge_iner",
+            {
+                "diagnostic": True,
+                "why": "pyBModes reads windIO K44 (about the out-of-plane axis, the edgewise "
+                "stiffness in these files) as flap; this case swaps them back",
+                "n_span": 60,
+                "hub_radius_m": 0.0,
+                "precone_deg": 0.0,
+                "note": windio_note,
+            },
+            rated,
+            path,
+        )
     cases["bmodes_uniform"] = case(
         "bmodes_uniform",
         lambda: RotatingBlade(uniform),
@@ -189,6 +224,9 @@ def main():
         "python_version": platform.python_version(),
         "machine": f"{platform.machine()}, {platform.system()}",
         "n_modes": N_MODES,
+        "load_average_1_5_15min_before": list(load_before),
+        "load_average_1_5_15min_after": list(os.getloadavg()),
+        "cpu_count": os.cpu_count(),
         "boundary_condition": "clamped root (hub_conn = 1)",
         "cases": cases,
     }
