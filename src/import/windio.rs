@@ -84,9 +84,14 @@ impl Doc {
         at: &str,
         key: &str,
     ) -> Result<&'n MarkedYaml<'i>, ImportError> {
+        let path = if at.is_empty() {
+            key.to_string()
+        } else {
+            format!("{at}.{key}")
+        };
         node.data
             .as_mapping_get(key)
-            .ok_or_else(|| self.missing(&format!("{at}.{key}"), node))
+            .ok_or_else(|| self.missing(&path, node))
     }
 
     fn opt<'n, 'i>(&self, node: &'n MarkedYaml<'i>, key: &str) -> Option<&'n MarkedYaml<'i>> {
