@@ -36,7 +36,9 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
     let krylov = match opts.solver {
         Solver::Dense => None,
         Solver::KrylovSchur => {
-            match free_rotation_krylov_with(so, 2 * d, &opts.krylov, &r.cyclic) {
+            // a locked hub (d = 0) has no free rotation mode: the lowest pair (and
+            // the guard values) nearest the shift
+            match free_rotation_krylov_with(so, (2 * d).max(2), &opts.krylov, &r.cyclic) {
                 Ok(k) => Some(k),
                 Err(SparseEigenError::TooSmall { .. }) => None,
                 Err(e) => return Err(e.into()),

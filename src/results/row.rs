@@ -6,7 +6,6 @@ use crate::analysis::{euler_closed_form, hub_stiffness, tip_deflection, Analysis
 use crate::eigen::modes::listed;
 use crate::eigen::sparse::Solver;
 use crate::linearize::{Formulation, Include};
-use crate::model::rotor::RootFreedom;
 use crate::model::samples::BodyFreedom;
 use crate::model::Model;
 use crate::study::description::{CaseSpec, ModelSpec, StudyError, StudySpec};
@@ -69,10 +68,7 @@ fn labels(spec: &ModelSpec) -> Result<Labels, StudyError> {
             } else {
                 "rigid-rotor"
             },
-            match r.root {
-                RootFreedom::ThreeAxes => "three-axes",
-                RootFreedom::XAxis => "x-axis",
-            },
+            r.root.label(),
             None,
             [spec.speed_rad_s()?, 0.0, 0.0],
         ),
