@@ -297,7 +297,7 @@ fn dofs(spec: &ModelSpec) -> usize {
     match spec {
         ModelSpec::RigidBody(_) => 6,
         ModelSpec::Rotor(r) => {
-            6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.elements + 1)))
+            6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.element_count() + 1)))
         }
     }
 }
