@@ -85,7 +85,7 @@ pub fn deflate_rotations(
         return r;
     }
     let t = terms;
-    let parts = [&t.km, &t.kg, &t.ksm, &t.ki, &t.kc, &t.kf];
+    let parts = [&t.km, &t.kg, &t.ksm, &t.ki, &t.kc, &t.kf, &t.ks];
     let d = deflate(
         model,
         op,

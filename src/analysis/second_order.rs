@@ -7,7 +7,7 @@ use crate::linearize::{Include, Terms};
 use crate::system::SecondOrder;
 
 /// Input: the named terms and the switches. Output: `(M, R, K, C_q)` with
-/// `R = R_Q + [R_i]` and `K = K_m + [K_g (+ K_sm)] + [K_i] + [K_c] + [K_f]`
+/// `R = R_Q + R_s + [R_i]` and `K = K_m + K_s + [K_g (+ K_sm)] + [K_i] + [K_c] + [K_f]`
 /// ([`Terms::damping`], [`Terms::stiffness`]); a non-finite entry is an error naming
 /// the matrix (the model data overflow).
 pub fn second_order(terms: &Terms, include: &Include) -> Result<SecondOrder, AnalysisError> {

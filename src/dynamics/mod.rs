@@ -9,6 +9,7 @@
 //! | beams (Eq. 3) | [`beam::force`] | K_m, K_g ([`beam::matrices`]); exact tangent ([`beam::consistent_tangent`]) |
 //! | loads | [`load::force`] | K_f ([`load::kf`]) |
 //! | joints | [`constraint::Constraints::force`] | K_c, C_q ([`constraint::Constraints::kc`], [`constraint::Constraints::jacobian`]) |
+//! | spring–dampers | [`spring::force`] | K_s, R_s ([`spring::matrices`]) |
 //!
 //! [`residual::residual`] sums the parts.
 pub mod beam;
@@ -16,3 +17,4 @@ pub mod constraint;
 pub mod inertia;
 pub mod load;
 pub mod residual;
+pub mod spring;

@@ -30,6 +30,8 @@ pub enum EigenError {
     },
     #[error("the reduced mass matrix is singular (smallest/largest eigenvalue {ratio:.2e}): massless unconstrained DOFs")]
     SingularMass { ratio: f64 },
+    #[error("massless DOFs: {0}")]
+    Massless(#[from] super::massless::MasslessError),
 }
 
 /// Eigenpairs of the pencil.
@@ -41,7 +43,8 @@ pub struct Spectrum {
     pub vectors: Vec<Vec<c64>>,
     /// Residual on the full pencil of each pair.
     pub residuals: Vec<f64>,
-    /// Number of finite eigenvalues `2(n − r)` and infinite ones `m + 2r` of the full pencil.
+    /// Number of finite eigenvalues `2(n − r − n₀)` and infinite ones `m + 2r + 2n₀`
+    /// of the full pencil (n₀ massless directions, condensed by [`super::massless`]).
     pub finite_count: usize,
     pub infinite_count: usize,
     /// Rank r of C_q.
@@ -256,19 +259,34 @@ pub fn deflated_with(
         p.stiffness.to_dense(),
         p.cq.to_dense(),
     );
+    let mut red = reduce(p, cyclic)?;
+    let massless = condense_massless(&mut red, cyclic.len())?;
     let Reduced {
         ns,
         nb,
         mr,
         kr,
         rr: rrd,
-    } = reduce(p, cyclic)?;
+    } = red;
     let nb = &nb;
     let nr = nb.ncols();
-    let s = state_matrix(&mr, &kr, &rrd)?;
-    let states = state_eigenpairs(&s, nr, cyclic.len(), stall_limit_s)?;
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
+    if nr == 0 {
+        // nothing left with dynamics: no finite eigenvalues
+        return Ok(Spectrum {
+            eigenvalues: vec![],
+            vectors: vec![],
+            residuals: vec![],
+            finite_count: 0,
+            infinite_count: m + 2 * ns.rank + 2 * massless,
+            constraint_rank: ns.rank,
+            norm_a: na,
+            norm_e: ne,
+        });
+    }
+    let s = state_matrix(&mr, &kr, &rrd);
+    let states = state_eigenpairs(&s, nr, cyclic.len(), stall_limit_s)?;
     let mut pairs = vec![];
     for (lam, w) in states {
         // z = N y (position part of the state vector)
@@ -317,29 +335,49 @@ pub fn deflated_with(
         residuals: pairs.iter().map(|p| p.2).collect(),
         vectors: pairs.into_iter().map(|p| p.1).collect(),
         finite_count: 2 * nr,
-        infinite_count: m + 2 * ns.rank,
+        infinite_count: m + 2 * ns.rank + 2 * massless,
         constraint_rank: ns.rank,
         norm_a: na,
         norm_e: ne,
     })
 }
 
-/// The first-order state matrix `S = [0 I; −M_r⁻¹K_r −M_r⁻¹R_r]` of the reduced
-/// system, after checking that `M_r` is positive definite (relative to its largest
-/// eigenvalue, 1e-13).
-fn state_matrix(mr: &Mat<f64>, kr: &Mat<f64>, rrd: &Mat<f64>) -> Result<Mat<f64>, EigenError> {
-    use faer::linalg::solvers::Solve;
-    let nr = mr.nrows();
-    let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+/// Checks `M_r` of the reduced system (positive semi-definite, not all NaN) and
+/// condenses exactly massless directions ([`super::massless`]) in place; returns how
+/// many were condensed.
+fn condense_massless(red: &mut Reduced, kc: usize) -> Result<usize, EigenError> {
+    let mr = &red.mr;
+    let nr0 = red.nb.ncols();
+    let msym = Mat::<f64>::from_fn(nr0, nr0, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
     let ev = msym
         .self_adjoint_eigenvalues(faer::Side::Lower)
         .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
-    if nr > 0 {
-        let (lo, hi) = (ev[0], ev[nr - 1]);
-        if lo.is_nan() || lo <= 1e-13 * hi {
-            return Err(EigenError::SingularMass { ratio: lo / hi });
-        }
+    if nr0 == 0 {
+        return Ok(0);
     }
+    let (lo, hi) = (ev[0], ev[nr0 - 1]);
+    if lo.is_nan() || !(hi >= 0.0) {
+        return Err(EigenError::SingularMass { ratio: lo / hi });
+    }
+    // (hi = 0: a block without any mass, e.g. torsion without rotary inertia)
+    if !(lo <= super::massless::MASSLESS_TOL * hi) {
+        return Ok(0);
+    }
+    match super::massless::condense(&red.mr, &red.rr, &red.kr, kc, hi)? {
+        Some(c) => {
+            red.nb = &red.nb * &c.basis;
+            (red.mr, red.rr, red.kr) = (c.mass, c.damping, c.stiffness);
+            Ok(c.massless)
+        }
+        None => Err(EigenError::SingularMass { ratio: lo / hi }),
+    }
+}
+
+/// The first-order state matrix `S = [0 I; −M_r⁻¹K_r −M_r⁻¹R_r]` of the reduced
+/// system (`M_r` regular: checked and condensed by [`condense_massless`]).
+fn state_matrix(mr: &Mat<f64>, kr: &Mat<f64>, rrd: &Mat<f64>) -> Mat<f64> {
+    use faer::linalg::solvers::Solve;
+    let nr = mr.nrows();
     let lu = mr.partial_piv_lu();
     let mk = lu.solve(kr);
     let mrd = lu.solve(rrd);
@@ -351,7 +389,7 @@ fn state_matrix(mr: &Mat<f64>, kr: &Mat<f64>, rrd: &Mat<f64>) -> Result<Mat<f64>
             s[(nr + i, nr + j)] = -mrd[(i, j)];
         }
     }
-    Ok(s)
+    s
 }
 
 /// The eigenvalues of the state matrix `s` (order 2·nr) with the position part `y`

@@ -7,7 +7,7 @@
 
 use crate::dynamics::constraint::Constraints;
 use crate::dynamics::residual::residual;
-use crate::dynamics::{beam, inertia, load};
+use crate::dynamics::{beam, inertia, load, spring};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::sparse_lu::SparseLu;
@@ -366,6 +366,11 @@ fn newton(
         k.add_scaled(&kw, 1.0);
         k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
         k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
+        if !model.springs.is_empty() {
+            let (ks, rs) = spring::matrices(model, &ff, &state, &mo);
+            k.add_scaled(&ks, 1.0);
+            k.add_scaled(&inertia::times_spin(&mo, &rs), 1.0);
+        }
         // elastic forces see positions through chords accumulated from the
         // displacements (`State::chord`), so they round at ε·max(|u|, |chord|), not
         // at ε|x|
