@@ -400,14 +400,16 @@ fn solve_pencil(dir: &str, repeats: usize) -> anyhow::Result<()> {
         sol.push(t.elapsed().as_secs_f64());
     }
     let r = last.expect("repeats ≥ 1");
-    let (f, s) = (median(fac), median(sol));
+    let (f, s) = (median(fac.clone()), median(sol));
     let out = serde_json::json!({
         "krylov_schur": median(ks.clone()),
         "krylov_schur_runs": ks,
         "factorization": f,
+        "factorization_runs": fac,
         "solve": s,
         "lower_bound": f + 2.0 * nev as f64 * s,
         "operator_applications": r.operator_applications,
+        "restarts": r.restarts,
         "eigenvalues": r.eigenvalues.iter().map(|v| [v.re, v.im]).collect::<Vec<_>>(),
     });
     println!("{out}");
