@@ -6,9 +6,10 @@
 //! study file, with one field broken per test; parse errors come from
 //! `StudySpec::parse`, pipeline errors (redundant joints, Newton) from running it.
 
-use rotorfrm::report::study::{parse, run, StudyRunError};
+use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::run::study::{parse, run, StudyRunError};
+use rotorfrm::run::PointOutputs;
 use rotorfrm::study::description::StudySpec;
-use rotorfrm::study::runner::{AnalysisOptions, PointOutputs};
 
 const BASE: &str = r#"
 title = "error test rotor"
@@ -584,7 +585,7 @@ fn consistent_formulation_and_torque_balance_run() {
     assert!(r
         .runs
         .iter()
-        .all(|(_, c)| c.result.formulation == "consistent"));
+        .all(|(_, c)| c.result.formulation == rotorfrm::linearize::Formulation::Consistent));
 }
 
 #[test]
@@ -618,7 +619,8 @@ fn non_finite_hub_torque_reference_speed() {
 /// slope·(Ω − Ω₀) at the operating point, which the locked hub's reaction carries.
 #[test]
 fn hub_torque_law_with_a_reference_speed_loads_the_hub() {
-    use rotorfrm::study::runner::{analyze, build_model, driving_torque};
+    use rotorfrm::analysis::{analyze, driving_torque};
+    use rotorfrm::study::build::build_model;
     let text = edit(
         "bearing_radius = 0.2",
         "bearing_radius = 0.2\nhub_torque = { torque = 500.0, slope = -1000.0, reference_speed = 0.0 }",
@@ -637,4 +639,43 @@ fn hub_torque_law_with_a_reference_speed_loads_the_hub() {
         (q.abs() - 2500.0).abs() < 1e-6 * 2500.0,
         "released torque {q}"
     );
+}
+
+#[test]
+fn sweep_analyses_need_a_sweep_with_two_values_and_a_continuous_parameter() {
+    // a case's crossing search without a [sweep]
+    let m = parse_err(&edit(
+        "subcase = \"rest\"\n",
+        "subcase = \"rest\"\nfind_crossing = true\n",
+    ));
+    assert_names(&m, "case[0].find_crossing", "the study has no [sweep]");
+    // one sweep value cannot bracket a crossing or fit a line
+    let m = parse_err(&with_table(
+        "[sweep]\nparameter = \"speed\"\nfrom = 1.0\nto = 1.0\ncount = 1\nfit_real_part = true",
+    ));
+    assert_names(&m, "sweep.fit_real_part", "at least 2 sweep values");
+    // whole-number parameters have no crossing between grid values
+    let m = parse_err(&with_table(
+        "[sweep]\nparameter = \"elements\"\nfrom = 2.0\nto = 4.0\ncount = 3\nfind_crossing = true",
+    ));
+    assert_names(&m, "sweep.find_crossing", "continuous parameter");
+}
+
+#[test]
+fn case_solver_overrides_are_checked_like_the_study_solver() {
+    let m = parse_err(&edit(
+        "subcase = \"spinning\"\n",
+        "subcase = \"spinning\"\nsolver = { newton_tolerance = 2.0 }\n",
+    ));
+    assert_names(&m, "case[1].solver.newton_tolerance", "must be in (0, 1)");
+    let m = parse_err(&edit(
+        "subcase = \"spinning\"\n",
+        "subcase = \"spinning\"\nsolver = { eigensolve = \"dense\" }\n",
+    ));
+    assert_names(&m, "case[1].solver.eigensolve", "unknown field");
+    let m = parse_err(&edit(
+        "subcase = \"spinning\"\n",
+        "subcase = \"spinning\"\nkg_length = \"stretched\"\n",
+    ));
+    assert_names(&m, "case[1].kg_length", "unknown variant");
 }

@@ -1,17 +1,15 @@
-//! The report of one user study (the `study` binary): runs every case (at every
-//! sweep value), writes `results.json` (the `report/` row contract plus a `modes`
-//! array per row), `report.md`, `index.html` and a figure, and optionally the
-//! pencils of every case.
+//! The report of one user study (the `study` binary) from its run
+//! ([`crate::run::study::StudyRun`]): `results.json` (the `report/` row contract plus
+//! a `modes` array per row), `report.md`, `index.html` and a figure, and optionally
+//! the pencils of every case.
 
 use super::format;
 use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
 use super::render::RenderError;
-use crate::study::description::{StudyError, StudySpec};
-use crate::study::results::{CaseResult, Status};
-use crate::study::runner::{run_point, AnalysisError, AnalysisOptions, CaseRun, PointOutputs};
+use crate::results::{CaseResult, Status};
+use crate::run::study::StudyRun;
 use faer::c64;
 use minijinja::{Environment, UndefinedBehavior};
-use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -19,32 +17,13 @@ const MD: &str = include_str!("../../templates/study.md.j2");
 const HTML: &str = include_str!("../../templates/study.html.j2");
 const CSS: &str = include_str!("../../templates/style.css");
 
-/// Errors of a study run.
+/// Errors writing a study's outputs.
 #[derive(Debug, thiserror::Error)]
-pub enum StudyRunError {
+pub enum WriteError {
     #[error("{path}: {source}")]
     Io {
         path: String,
         source: std::io::Error,
-    },
-    #[error("{}", match source.as_ref() {
-        StudyError::Parse { .. } => source.to_string(),
-        other => format!("{file}: {other}"),
-    })]
-    Study {
-        file: String,
-        source: Box<StudyError>,
-    },
-    #[error("{file}: case[{case}] (\"{subcase}\"){at}: {}{source}", field.map(|f| format!("{f}: ")).unwrap_or_default())]
-    Case {
-        file: String,
-        case: usize,
-        subcase: String,
-        /// " at sweep speed = 3" or empty.
-        at: String,
-        /// The study field that controls the failure, if known.
-        field: Option<&'static str>,
-        source: Box<AnalysisError>,
     },
     #[error(transparent)]
     Render(#[from] RenderError),
@@ -52,77 +31,11 @@ pub enum StudyRunError {
     Json(#[from] serde_json::Error),
 }
 
-fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, StudyRunError> {
-    r.map_err(|source| StudyRunError::Io {
+fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, WriteError> {
+    r.map_err(|source| WriteError::Io {
         path: p.display().to_string(),
         source,
     })
-}
-
-/// A study and the runs of its cases (case-major, then sweep order).
-#[derive(Clone, Debug)]
-pub struct StudyRun {
-    pub file: String,
-    pub spec: StudySpec,
-    /// `(case index, run)`.
-    pub runs: Vec<(usize, CaseRun)>,
-}
-
-/// Parses a study file's text (`file` names it in messages).
-pub fn parse(text: &str, file: &str) -> Result<StudySpec, StudyRunError> {
-    StudySpec::parse(text, file).map_err(|source| StudyRunError::Study {
-        file: file.into(),
-        source: Box::new(source),
-    })
-}
-
-/// Runs every case of a parsed study at every sweep value (in parallel).
-pub fn run(
-    spec: StudySpec,
-    file: &str,
-    opts: &AnalysisOptions,
-    outputs: PointOutputs,
-) -> Result<StudyRun, StudyRunError> {
-    let points = spec.points();
-    let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
-        .flat_map(|c| points.iter().map(move |p| (c, *p)))
-        .collect();
-    let results: Vec<Result<(usize, CaseRun), StudyRunError>> = jobs
-        .par_iter()
-        .map(|&(c, p)| {
-            run_point(&spec, c, p, opts, outputs)
-                .map(|r| (c, r))
-                .map_err(|source| StudyRunError::Case {
-                    file: file.into(),
-                    case: c,
-                    subcase: spec.cases[c].subcase.clone(),
-                    at: match (p, &spec.sweep) {
-                        (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
-                        _ => String::new(),
-                    },
-                    field: source.field(),
-                    source: Box::new(source),
-                })
-        })
-        .collect();
-    let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
-    Ok(StudyRun {
-        file: file.into(),
-        spec,
-        runs,
-    })
-}
-
-/// Reads, parses and runs a study file.
-pub fn run_file(
-    path: &Path,
-    opts: &AnalysisOptions,
-    outputs: PointOutputs,
-) -> Result<StudyRun, StudyRunError> {
-    let text = io(std::fs::read_to_string(path), path)?;
-    let file = path.display().to_string();
-    let spec = parse(&text, &file)?;
-    run(spec, &file, opts, outputs)
 }
 
 #[derive(Serialize)]
@@ -170,6 +83,8 @@ struct StudyContext {
     compared: usize,
     deviations: usize,
     figure: String,
+    /// What the sweep's crossing searches and line fits found, one line per case.
+    curves: Vec<String>,
     cases: Vec<CaseContext>,
 }
 
@@ -345,6 +260,56 @@ pub fn figure(run: &StudyRun) -> Result<String, RenderError> {
     }
 }
 
+/// One line per sweep curve with a crossing search or a line fit.
+fn curve_lines(run: &StudyRun) -> Vec<String> {
+    let Some(sw) = &run.spec.sweep else {
+        return vec![];
+    };
+    let unit = sw.parameter.unit();
+    let with_unit = |x: f64, digits: usize| {
+        let v = format::real(x, digits);
+        if unit.is_empty() {
+            v
+        } else {
+            format!("{v} {unit}")
+        }
+    };
+    let mut out = vec![];
+    for c in &run.curves {
+        let name = format!("case {} ({})", c.case, c.subcase);
+        if c.find_crossing {
+            out.push(match c.crossing {
+                Some(x) => format!(
+                    "{name}: λ² of the free rotation pair changes sign (real → imaginary) at {} = {} (root finding between the bracketing sweep values).",
+                    sw.parameter.label(),
+                    with_unit(x, 6)
+                ),
+                None => format!(
+                    "{name}: no sign change of λ² from + to − between {} = {} and {}{}.",
+                    sw.parameter.label(),
+                    sw.from,
+                    sw.to,
+                    if unit.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {unit}")
+                    }
+                ),
+            });
+        }
+        if let (Some(sl), Some(r2)) = (c.slope, c.r_squared) {
+            out.push(format!(
+                "{name}: |Re λ| against {}: slope {} 1/s per {}, R² = {}.",
+                sw.parameter.label(),
+                format::real(sl, 6),
+                if unit.is_empty() { "unit" } else { unit },
+                format::real(r2, 9)
+            ));
+        }
+    }
+    out
+}
+
 /// Escapes a string for a Markdown table cell.
 fn md_cell(s: String) -> String {
     s.replace('|', "\\|").replace(['\n', '\r'], " ")
@@ -384,6 +349,7 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
         compared,
         deviations,
         figure: figure.into(),
+        curves: curve_lines(run),
         cases,
     };
     let mut env = Environment::new();
@@ -423,18 +389,24 @@ pub fn write(
     run: &StudyRun,
     out: &Path,
     matrices: Option<&Path>,
-) -> Result<Vec<PathBuf>, StudyRunError> {
+) -> Result<Vec<PathBuf>, WriteError> {
     let mut written = vec![];
     io(std::fs::create_dir_all(out.join("figures")), out)?;
-    let mut put = |p: PathBuf, text: String| -> Result<(), StudyRunError> {
+    let mut put = |p: PathBuf, text: String| -> Result<(), WriteError> {
         io(std::fs::write(&p, text), &p)?;
         written.push(p);
         Ok(())
     };
     let cases: Vec<&CaseResult> = run.runs.iter().map(|(_, r)| &r.result).collect();
+    let json = if run.spec.sweep.is_some() {
+        let curves: Vec<_> = run.curves.iter().map(|c| c.with_case()).collect();
+        serde_json::json!({ "cases": cases, "sweeps": curves })
+    } else {
+        serde_json::json!({ "cases": cases })
+    };
     put(
         out.join("results.json"),
-        serde_json::to_string_pretty(&serde_json::json!({ "cases": cases }))? + "\n",
+        serde_json::to_string_pretty(&json)? + "\n",
     )?;
     let fig = "figures/free_rotation.svg";
     put(out.join(fig), figure(run)?)?;
