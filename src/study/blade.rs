@@ -231,6 +231,18 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
             )
         }
     };
+    validate_section(section, &b.material)
+}
+
+/// The rules of a uniform section (and of the material a `rectangle` uses); errors
+/// relative to the model table (`blade.section.chord`, `blade.material.young`).
+fn validate_section(section: &SectionSpec, m: &Material) -> Result<(), FieldError> {
+    let err = |rel: &str, rule: String| {
+        Err(FieldError {
+            rel: format!("blade.{rel}"),
+            rule,
+        })
+    };
     match section {
         SectionSpec::Rectangle { chord, thickness } => {
             for (name, v) in [("chord", chord), ("thickness", thickness)] {
@@ -241,7 +253,6 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
                     );
                 }
             }
-            let m = &b.material;
             if !(m.young.is_finite() && m.young > 0.0) {
                 return err(
                     "material.young",
