@@ -361,11 +361,9 @@ const PENDING_FILES: &[&str] = &[
 ];
 /// Functions over the limit that another issue is rewriting: (file, function).
 const PENDING_FUNCTIONS: &[(&str, &str)] = &[
-    ("model/rotor.rs", "build_rotor"), // issue 16 (spanwise blades, hinges)
-    ("model/rotor.rs", "validate"),    // issue 16 (spanwise blades, hinges)
-    ("import/elastodyn.rs", "read_blade"), // issue 16 (importers)
+    ("import/elastodyn.rs", "read_blade"),  // issue 16 (importers)
     ("import/windio.rs", "blade_stations"), // issue 16 (importers)
-    ("bin/bench.rs", "main"),          // issue 18 (peer benchmarks)
+    ("bin/bench.rs", "main"),               // issue 18 (peer benchmarks)
 ];
 
 /// `(name, first line, lines, has a "Length:" reason)` of every function of a file:

@@ -189,8 +189,17 @@ fn check(field: &str, ok: bool, rule: &str, value: f64) -> Result<(), ModelError
     }
 }
 
-/// Checks the scalar parameters of `p`; each message names the field.
+/// Checks the parameters of `p`; each message names the field.
 fn validate(p: &RotorParams) -> Result<(), ModelError> {
+    validate_scalars(p)?;
+    if let Some(Blade::Uniform(b)) = &p.blade {
+        validate_uniform(b)?;
+    }
+    validate_parts(p)
+}
+
+/// The rotor's scalar parameters.
+fn validate_scalars(p: &RotorParams) -> Result<(), ModelError> {
     check(
         "rotor.blades",
         p.blades >= 3,
@@ -250,43 +259,51 @@ fn validate(p: &RotorParams) -> Result<(), ModelError> {
             *j,
         )?;
     }
-    if let Some(Blade::Uniform(b)) = &p.blade {
+    Ok(())
+}
+
+/// A uniform blade's length, element count and section.
+fn validate_uniform(b: &BladeParams) -> Result<(), ModelError> {
+    check(
+        "rotor.blade.length",
+        b.length.is_finite() && b.length > 0.0,
+        "blade length must be > 0 m",
+        b.length,
+    )?;
+    check(
+        "rotor.blade.elements",
+        b.elements >= 1,
+        "elements per blade must be ≥ 1",
+        b.elements as f64,
+    )?;
+    let s = &b.section;
+    for (name, v) in [
+        ("ea", s.ea),
+        ("gj", s.gj),
+        ("ei_flap", s.ei_y),
+        ("ei_edge", s.ei_z),
+        ("rho_a", s.rho_a),
+    ] {
         check(
-            "rotor.blade.length",
-            b.length.is_finite() && b.length > 0.0,
-            "blade length must be > 0 m",
-            b.length,
+            &format!("rotor.blade.section.{name}"),
+            v.is_finite() && v > 0.0,
+            "section property must be finite and > 0",
+            v,
         )?;
-        check(
-            "rotor.blade.elements",
-            b.elements >= 1,
-            "elements per blade must be ≥ 1",
-            b.elements as f64,
-        )?;
-        let s = &b.section;
-        for (name, v) in [
-            ("ea", s.ea),
-            ("gj", s.gj),
-            ("ei_flap", s.ei_y),
-            ("ei_edge", s.ei_z),
-            ("rho_a", s.rho_a),
-        ] {
-            check(
-                &format!("rotor.blade.section.{name}"),
-                v.is_finite() && v > 0.0,
-                "section property must be finite and > 0",
-                v,
-            )?;
-        }
-        for (name, v) in [("rho_iy", s.rho_iy), ("rho_iz", s.rho_iz)] {
-            check(
-                &format!("rotor.blade.section.{name}"),
-                v.is_finite() && v >= 0.0,
-                "rotary inertia must be finite and ≥ 0",
-                v,
-            )?;
-        }
     }
+    for (name, v) in [("rho_iy", s.rho_iy), ("rho_iz", s.rho_iz)] {
+        check(
+            &format!("rotor.blade.section.{name}"),
+            v.is_finite() && v >= 0.0,
+            "rotary inertia must be finite and ≥ 0",
+            v,
+        )?;
+    }
+    Ok(())
+}
+
+/// The tip mass, hinge and drivetrain.
+fn validate_parts(p: &RotorParams) -> Result<(), ModelError> {
     let no_blade = |field: &str, what: &str| -> Result<(), ModelError> {
         check(
             field,
@@ -377,46 +394,52 @@ fn tip_mass_properties(t: &TipMass, field: &str) -> Result<MassProperties, Model
     })
 }
 
+/// The parts of a model under construction.
+#[derive(Default)]
+struct Parts {
+    bodies: Vec<Body>,
+    beams: Vec<BeamElement>,
+    joints: Vec<Joint>,
+    loads: Vec<Load>,
+    springs: Vec<SpringDamper>,
+}
+
+/// The frames of blade `i`: coned (bearing, hinge axes) and pitched (nodes), and the
+/// pitch's inverse that the root node's joint frames undo.
+struct BladeFrames {
+    coned: Matrix3<f64>,
+    nodes: Matrix3<f64>,
+    unpitch: Option<Matrix3<f64>>,
+}
+
+impl BladeFrames {
+    fn new(p: &RotorParams, i: usize) -> Self {
+        let cone = (p.precone != 0.0).then(|| rot_y(-p.precone));
+        let pitch = (p.pitch != 0.0).then(|| rot_x(p.pitch));
+        let coned = turned(&blade_frame(i, p.blades), cone);
+        Self {
+            coned,
+            nodes: turned(&coned, pitch),
+            unpitch: pitch.map(|r| r.transpose()),
+        }
+    }
+    /// A frame given in the bearing frame, expressed in the (pitched) node frame.
+    fn on_node(&self, f: Matrix3<f64>) -> Matrix3<f64> {
+        match self.unpitch {
+            Some(t) => t * f,
+            None => f,
+        }
+    }
+}
+
 /// Builds the rotor model.
 pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
     validate(p)?;
-    let n = p.blades;
-    let rigid_shaft_inertia = match &p.drivetrain {
-        Some(d) if d.shaft_stiffness.is_none() => d.reflected_inertia(),
-        _ => 0.0,
+    let mut parts = Parts {
+        bodies: vec![hub_body(p)],
+        joints: vec![root_joint(p)],
+        ..Parts::default()
     };
-    let mut hub_inertia = p.hub_inertia;
-    hub_inertia[0] += rigid_shaft_inertia;
-    let mut bodies = vec![Body {
-        name: "hub".into(),
-        role: BodyRole::Hub,
-        mass: MassProperties::principal(p.hub_mass, hub_inertia),
-        position: Vector3::zeros(),
-        orientation: Matrix3::identity(),
-        blade: None,
-    }];
-    let braked_rigid = matches!(&p.drivetrain, Some(d) if d.brake && d.shaft_stiffness.is_none());
-    let root_freedom = if braked_rigid {
-        RootFreedom::Locked
-    } else {
-        p.root
-    };
-    let (id, id_frame) = (JointFrame::identity(), JointFrame::identity());
-    let root = match root_freedom {
-        RootFreedom::ThreeAxes => {
-            Joint::spherical("C_R", Endpoint::Body(0), Endpoint::Ground, id, id_frame)
-        }
-        RootFreedom::XAxis => {
-            Joint::revolute("C_R", Endpoint::Body(0), Endpoint::Ground, id, id_frame)
-        }
-        RootFreedom::Locked => {
-            Joint::fixed("C_R", Endpoint::Body(0), Endpoint::Ground, id, id_frame)
-        }
-    };
-    let mut joints = vec![root];
-    let mut beams = vec![];
-    let mut loads = vec![];
-    let mut springs = vec![];
     let blade = match &p.blade {
         Some(b) => Some(blade_elements(b)?),
         None => None,
@@ -426,186 +449,250 @@ pub fn build_rotor(p: &RotorParams) -> Result<Model, ModelError> {
         (_, Some(t)) => Some(tip_mass_properties(t, "rotor.tip_mass")?),
         _ => None,
     };
-    let cone = (p.precone != 0.0).then(|| rot_y(-p.precone));
-    let pitch = (p.pitch != 0.0).then(|| rot_x(p.pitch));
-    let pitch_t = pitch.map(|r| r.transpose());
-    for i in 0..n {
-        let coned = turned(&blade_frame(i, n), cone);
-        let node_frame = turned(&coned, pitch);
-        let er = coned.column(0).into_owned();
-        let root_pos = er * p.bearing_radius;
-        let bearing = bodies.len();
-        bodies.push(Body {
-            name: format!("bearing {}", i + 1),
-            role: BodyRole::Bearing,
-            mass: MassProperties::principal(p.bearing_mass, p.bearing_inertia),
-            position: root_pos,
-            orientation: coned,
-            blade: Some(i),
-        });
-        joints.push(Joint::fixed(
-            &format!("C_{}", i + 1),
-            Endpoint::Body(bearing),
-            Endpoint::Body(0),
-            JointFrame::identity(),
-            JointFrame {
-                offset: root_pos,
-                orientation: coned,
-            },
-        ));
-        let Some((elements, _)) = &blade else {
-            continue;
-        };
-        let first = bodies.len();
-        let mut distance: Vec<f64> = elements.iter().map(|e| e.start).collect();
-        distance.push(match &p.blade {
-            Some(Blade::Uniform(b)) => b.length,
-            Some(Blade::Spanwise(s)) => s.structure.length,
-            None => unreachable!("elements come from a blade"),
-        });
-        if let Some(Blade::Uniform(b)) = &p.blade {
-            // node k at h·k exactly as the paper's model
-            let h = b.length / b.elements as f64;
-            distance[b.elements] = h * b.elements as f64;
-        }
-        for (k, d) in distance.iter().enumerate() {
-            bodies.push(Body {
-                name: format!("blade {} node {}", i + 1, k),
-                role: BodyRole::BeamNode,
-                mass: MassProperties::default(),
-                position: root_pos + er * *d,
-                orientation: node_frame,
-                blade: Some(i),
-            });
-        }
-        for (k, me) in elements.iter().enumerate() {
-            let frame = me.section_frame();
-            let e = BeamElement {
-                a: first + k,
-                b: first + k + 1,
-                section: me.section,
-                length: me.length,
-                offset_a: frame,
-                offset_b: frame,
-                force: BeamForce::Paper,
-            };
-            let end = if matches!(&p.blade, Some(Blade::Uniform(_))) {
-                e.lumped_end_mass(&frame)
-            } else {
-                me.lumped_end_mass()
-            };
-            for node in [e.a, e.b] {
-                blade_mesh::combine(&mut bodies[node].mass, &end);
-            }
-            beams.push(e);
-        }
-        let tip_node = first + elements.len();
-        if let Some(t) = &tip {
-            blade_mesh::combine(&mut bodies[tip_node].mass, t);
-        }
-        let root_name = format!("blade {} root", i + 1);
-        let (hinge_frame, mask) = match &p.hinge {
-            Some(h) => h.joint_frame(),
-            None => (Matrix3::identity(), super::joint::DofMask::FIXED),
-        };
-        // the root node's frame is pitched: its joint frame undoes the pitch
-        let on_node = |f: Matrix3<f64>| match pitch_t {
-            Some(t) => t * f,
-            None => f,
-        };
-        joints.push(Joint {
-            name: match &p.hinge {
-                Some(_) => format!("blade {} hinge", i + 1),
-                None => root_name,
-            },
-            a: Endpoint::Body(first),
-            b: Endpoint::Body(bearing),
-            frame_a: JointFrame {
-                offset: Vector3::zeros(),
-                orientation: on_node(hinge_frame),
-            },
-            frame_b: JointFrame {
-                offset: Vector3::zeros(),
-                orientation: hinge_frame,
-            },
-            mask,
-        });
-        if let Some(h) = &p.hinge {
-            for (frame, s, label) in h.springs() {
-                // the Hooke joint's lag axis is on the blade: measure about it
-                let lag_on_blade = label == "lag" && h.kind == super::hinge::HingeKind::FlapLag;
-                let (a, b, fa, fb) = if lag_on_blade {
-                    (bearing, first, frame, on_node(frame))
-                } else {
-                    (first, bearing, on_node(frame), frame)
-                };
-                springs.push(SpringDamper {
-                    name: format!("blade {} {label} hinge spring", i + 1),
-                    a,
-                    b: Endpoint::Body(b),
-                    frame_a: fa,
-                    frame_b: fb,
-                    stiffness: s.stiffness,
-                    damping: s.damping,
-                    rest_angle: 0.0,
-                });
-            }
-        }
-        push_loads(&p.loads, first, elements.len() + 1, &mut loads)?;
-    }
-    let mut torque_body = None;
-    if let Some(d) = &p.drivetrain {
-        if let Some(k) = d.shaft_stiffness {
-            let g = bodies.len();
-            bodies.push(Body {
-                name: "generator".into(),
-                role: BodyRole::Rigid,
-                mass: MassProperties::principal(0.0, [d.reflected_inertia(), 0.0, 0.0]),
-                position: Vector3::zeros(),
-                orientation: Matrix3::identity(),
-                blade: None,
-            });
-            let make = if d.brake {
-                Joint::fixed
-            } else {
-                Joint::revolute
-            };
-            joints.push(make(
-                "generator bearing",
-                Endpoint::Body(g),
-                Endpoint::Ground,
-                JointFrame::identity(),
-                JointFrame::identity(),
-            ));
-            springs.push(SpringDamper {
-                name: "low-speed shaft".into(),
-                a: 0,
-                b: Endpoint::Body(g),
-                frame_a: Matrix3::identity(),
-                frame_b: Matrix3::identity(),
-                stiffness: k,
-                damping: d.shaft_damping,
-                rest_angle: 0.0,
-            });
-            torque_body = Some(g);
+    for i in 0..p.blades {
+        let frames = BladeFrames::new(p, i);
+        let bearing = add_bearing(p, i, &frames, &mut parts);
+        if let Some((elements, _)) = &blade {
+            let first = add_blade(p, i, &frames, elements, tip.as_ref(), &mut parts);
+            add_root_joint(p, i, &frames, (first, bearing), &mut parts);
+            push_loads(&p.loads, first, elements.len() + 1, &mut parts.loads)?;
         }
     }
+    let torque_body = add_drivetrain(p, &mut parts);
     let model = Model {
-        bodies,
-        beams,
-        joints,
-        loads,
-        springs,
+        bodies: parts.bodies,
+        beams: parts.beams,
+        joints: parts.joints,
+        loads: parts.loads,
+        springs: parts.springs,
         hub: 0,
         spin: Vector3::new(p.speed, 0.0, 0.0),
         root_joint: Some(0),
-        blade_count: n,
+        blade_count: p.blades,
         gravity: Vector3::zeros(),
         hub_torque: super::HubTorque::default(),
         torque_body,
     };
     model.validate()?;
     Ok(model)
+}
+
+/// The hub body (a rigid drivetrain's generator inertia added about X).
+fn hub_body(p: &RotorParams) -> Body {
+    let mut j = p.hub_inertia;
+    if let Some(d) = p
+        .drivetrain
+        .as_ref()
+        .filter(|d| d.shaft_stiffness.is_none())
+    {
+        j[0] += d.reflected_inertia();
+    }
+    Body {
+        name: "hub".into(),
+        role: BodyRole::Hub,
+        mass: MassProperties::principal(p.hub_mass, j),
+        position: Vector3::zeros(),
+        orientation: Matrix3::identity(),
+        blade: None,
+    }
+}
+
+/// The root joint C_R (a braked rigid drivetrain locks it).
+fn root_joint(p: &RotorParams) -> Joint {
+    let braked_rigid = matches!(&p.drivetrain, Some(d) if d.brake && d.shaft_stiffness.is_none());
+    let freedom = if braked_rigid {
+        RootFreedom::Locked
+    } else {
+        p.root
+    };
+    let make = match freedom {
+        RootFreedom::ThreeAxes => Joint::spherical,
+        RootFreedom::XAxis => Joint::revolute,
+        RootFreedom::Locked => Joint::fixed,
+    };
+    make(
+        "C_R",
+        Endpoint::Body(0),
+        Endpoint::Ground,
+        JointFrame::identity(),
+        JointFrame::identity(),
+    )
+}
+
+/// Bearing i at the root radius on the coned span axis, fixed to the hub (C_i);
+/// returns its body index.
+fn add_bearing(p: &RotorParams, i: usize, f: &BladeFrames, parts: &mut Parts) -> usize {
+    let root_pos = f.coned.column(0) * p.bearing_radius;
+    let bearing = parts.bodies.len();
+    parts.bodies.push(Body {
+        name: format!("bearing {}", i + 1),
+        role: BodyRole::Bearing,
+        mass: MassProperties::principal(p.bearing_mass, p.bearing_inertia),
+        position: root_pos,
+        orientation: f.coned,
+        blade: Some(i),
+    });
+    parts.joints.push(Joint::fixed(
+        &format!("C_{}", i + 1),
+        Endpoint::Body(bearing),
+        Endpoint::Body(0),
+        JointFrame::identity(),
+        JointFrame {
+            offset: root_pos,
+            orientation: f.coned,
+        },
+    ));
+    bearing
+}
+
+/// The nodes, elements and lumped masses of blade i; returns its root node's index.
+fn add_blade(
+    p: &RotorParams,
+    i: usize,
+    f: &BladeFrames,
+    elements: &[MeshedElement],
+    tip: Option<&MassProperties>,
+    parts: &mut Parts,
+) -> usize {
+    let er = f.coned.column(0).into_owned();
+    let root_pos = er * p.bearing_radius;
+    let first = parts.bodies.len();
+    let mut distance: Vec<f64> = elements.iter().map(|e| e.start).collect();
+    let uniform = match &p.blade {
+        Some(Blade::Uniform(b)) => Some(b),
+        _ => None,
+    };
+    distance.push(match (uniform, &p.blade) {
+        // node k at h·k exactly as the paper's model
+        (Some(b), _) => b.length / b.elements as f64 * b.elements as f64,
+        (None, Some(Blade::Spanwise(s))) => s.structure.length,
+        _ => unreachable!("elements come from a blade"),
+    });
+    for (k, d) in distance.iter().enumerate() {
+        parts.bodies.push(Body {
+            name: format!("blade {} node {}", i + 1, k),
+            role: BodyRole::BeamNode,
+            mass: MassProperties::default(),
+            position: root_pos + er * *d,
+            orientation: f.nodes,
+            blade: Some(i),
+        });
+    }
+    for (k, me) in elements.iter().enumerate() {
+        let frame = me.section_frame();
+        let e = BeamElement {
+            a: first + k,
+            b: first + k + 1,
+            section: me.section,
+            length: me.length,
+            offset_a: frame,
+            offset_b: frame,
+            force: BeamForce::Paper,
+        };
+        let end = match uniform {
+            Some(_) => e.lumped_end_mass(&frame),
+            None => me.lumped_end_mass(),
+        };
+        for node in [e.a, e.b] {
+            blade_mesh::combine(&mut parts.bodies[node].mass, &end);
+        }
+        parts.beams.push(e);
+    }
+    if let Some(t) = tip {
+        blade_mesh::combine(&mut parts.bodies[first + elements.len()].mass, t);
+    }
+    first
+}
+
+/// The joint of blade i's root node to its bearing — fixed, or the hinge with its
+/// springs and dampers.
+fn add_root_joint(
+    p: &RotorParams,
+    i: usize,
+    f: &BladeFrames,
+    (root, bearing): (usize, usize),
+    parts: &mut Parts,
+) {
+    let (hinge_frame, mask) = match &p.hinge {
+        Some(h) => h.joint_frame(),
+        None => (Matrix3::identity(), super::joint::DofMask::FIXED),
+    };
+    parts.joints.push(Joint {
+        name: match &p.hinge {
+            Some(_) => format!("blade {} hinge", i + 1),
+            None => format!("blade {} root", i + 1),
+        },
+        a: Endpoint::Body(root),
+        b: Endpoint::Body(bearing),
+        frame_a: JointFrame {
+            offset: Vector3::zeros(),
+            orientation: f.on_node(hinge_frame),
+        },
+        frame_b: JointFrame {
+            offset: Vector3::zeros(),
+            orientation: hinge_frame,
+        },
+        mask,
+    });
+    let Some(h) = &p.hinge else { return };
+    for (frame, s, label) in h.springs() {
+        // the Hooke joint's lag axis is on the blade: measure about it
+        let lag_on_blade = label == "lag" && h.kind == super::hinge::HingeKind::FlapLag;
+        let (a, b, fa, fb) = if lag_on_blade {
+            (bearing, root, frame, f.on_node(frame))
+        } else {
+            (root, bearing, f.on_node(frame), frame)
+        };
+        parts.springs.push(SpringDamper {
+            name: format!("blade {} {label} hinge spring", i + 1),
+            a,
+            b: Endpoint::Body(b),
+            frame_a: fa,
+            frame_b: fb,
+            stiffness: s.stiffness,
+            damping: s.damping,
+            rest_angle: 0.0,
+        });
+    }
+}
+
+/// The generator, its bearing and the low-speed shaft of a drivetrain with a
+/// flexible shaft; returns the generator (the torque law's body).
+fn add_drivetrain(p: &RotorParams, parts: &mut Parts) -> Option<usize> {
+    let d = p.drivetrain.as_ref()?;
+    let k = d.shaft_stiffness?;
+    let g = parts.bodies.len();
+    parts.bodies.push(Body {
+        name: "generator".into(),
+        role: BodyRole::Rigid,
+        mass: MassProperties::principal(0.0, [d.reflected_inertia(), 0.0, 0.0]),
+        position: Vector3::zeros(),
+        orientation: Matrix3::identity(),
+        blade: None,
+    });
+    let make = if d.brake {
+        Joint::fixed
+    } else {
+        Joint::revolute
+    };
+    parts.joints.push(make(
+        "generator bearing",
+        Endpoint::Body(g),
+        Endpoint::Ground,
+        JointFrame::identity(),
+        JointFrame::identity(),
+    ));
+    parts.springs.push(SpringDamper {
+        name: "low-speed shaft".into(),
+        a: 0,
+        b: Endpoint::Body(g),
+        frame_a: Matrix3::identity(),
+        frame_b: Matrix3::identity(),
+        stiffness: k,
+        damping: d.shaft_damping,
+        rest_angle: 0.0,
+    });
+    Some(g)
 }
 
 /// The external loads of one blade whose `nodes` nodes start at body `first`.
