@@ -54,6 +54,10 @@ pub struct WindioDropped {
     /// Arc length and straight (z) length of the reference axis [m].
     pub arc_length: f64,
     pub z_length: f64,
+    /// Principal bending-axis angle α of each station [rad] (station order), included
+    /// in the station's `twist`; a reader that orients the principal stiffnesses at the
+    /// aerodynamic twist alone (pyBModes' windIO path) drops it.
+    pub principal_angles: Vec<f64>,
 }
 
 /// A YAML document with its file, for errors that name the file and line.
@@ -417,6 +421,7 @@ fn blade_stations(
         if jx + jy > 0.0 {
             dropped.inertia_product = dropped.inertia_product.max(jp.abs() / (jx + jy));
         }
+        dropped.principal_angles.push(alpha);
         stations.push(Station {
             span: s,
             mass_per_length: interp(&ig, &mass, s),

@@ -2,6 +2,7 @@
 //! (every error names the field path) and the checks that need no model built.
 
 use super::fields::{check_finite, join, merge, serde_error, type_name, Origin};
+use super::imports::{self, DeckCache};
 use super::model::{model_from_table, ModelSpec};
 use super::solver::SolverSpec;
 use super::sweep::SweepSpec;
@@ -9,6 +10,7 @@ use super::StudyError;
 use crate::linearize::Include;
 use crate::model::beam_euler::KgLength;
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 use toml::Value;
 
 /// Largest model the dense eigensolver path accepts [structural DOFs].
@@ -171,10 +173,18 @@ pub struct StudySpec {
     pub model: toml::Table,
     #[serde(rename = "case")]
     pub cases: Vec<CaseSpec>,
+    /// The directory imported decks are relative to (the study file's; set by
+    /// [`StudySpec::parse`] from its `path`).
+    #[serde(skip)]
+    pub base: PathBuf,
+    /// The decks read so far ([`super::imports`]).
+    #[serde(skip)]
+    pub decks: DeckCache,
 }
 
 impl StudySpec {
-    /// Parses and checks a study file's text; `path` names it in syntax errors.
+    /// Parses and checks a study file's text; `path` names it in syntax errors, and
+    /// the decks it imports are relative to `path`'s directory.
     pub fn parse(text: &str, path: &str) -> Result<Self, StudyError> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| StudyError::Parse {
             path: path.into(),
@@ -212,6 +222,10 @@ impl StudySpec {
             }
         };
         let mut s: StudySpec = Value::Table(doc).try_into().map_err(top)?;
+        s.base = Path::new(path)
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         for (i, c) in raw_cases.into_iter().enumerate() {
             let c: CaseSpec = c.try_into().map_err(|e| {
                 let f = serde_error(&e);
@@ -387,6 +401,9 @@ impl StudySpec {
             shared: &self.model,
             sweep: sw,
         };
+        if t.get("kind").and_then(Value::as_str) == Some("rotor") {
+            imports::expand(&mut t, &self.base, &self.decks).map_err(|e| origin.error(e))?;
+        }
         let spec = model_from_table(&t).map_err(|e| origin.error(e))?;
         let max_dofs = match case.solver_over(&self.solver).eigensolver {
             Some(crate::eigen::sparse::Solver::KrylovSchur) => MAX_DOFS_KRYLOV,

@@ -13,7 +13,7 @@
 //! the shared `[model]` table) and the rule it breaks.
 //!
 //! One module per schema section: [`file`](mod@file) (top level, `[tolerance]`, `[[case]]`),
-//! [`model`] (`[model]`), [`blade`], [`loads`], [`joints`], [`rotor_parts`] (tip
+//! [`model`] (`[model]`), [`blade`], [`imports`] (blades and rotors from decks), [`loads`], [`joints`], [`rotor_parts`] (tip
 //! mass, hinge, drivetrain, precone and pitch; its sub-tables),
 //! [`solver`] (`[solver]`), [`sweep`] (`[sweep]`); [`fields`] holds the path-aware
 //! errors and the table merging, [`paper_value`] reads printed values, and
@@ -25,6 +25,7 @@ pub mod build;
 pub mod description;
 pub mod fields;
 pub mod file;
+pub mod imports;
 pub mod joints;
 pub mod loads;
 pub mod model;

@@ -191,6 +191,34 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
     }
 }
 
+/// The hub and bearing bodies of a rotor (a massless bearing is fine when a blade
+/// root carries mass).
+fn validate_bodies(r: &RotorSpec) -> Result<(), FieldError> {
+    for (name, b) in [("hub", &r.hub), ("bearing", &r.bearing)] {
+        let massless_ok = name == "bearing" && r.blade.is_some();
+        if !(b.mass.is_finite() && (b.mass > 0.0 || massless_ok && b.mass == 0.0)) {
+            let with_blade = if name == "bearing" {
+                " (≥ 0 with a blade)"
+            } else {
+                ""
+            };
+            return Err(FieldError {
+                rel: format!("{name}.mass"),
+                rule: format!("mass must be > 0 kg{with_blade}, got {}", b.mass),
+            });
+        }
+        for (k, j) in b.inertia.iter().enumerate() {
+            if !(j.is_finite() && *j >= 0.0) {
+                return Err(FieldError {
+                    rel: format!("{name}.inertia[{k}]"),
+                    rule: format!("principal inertias must be ≥ 0 kg·m², got {j}"),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 impl ModelSpec {
     /// Checks the physical rules of the model; errors are relative to the model table.
     pub(super) fn validate(&self, max_dofs: usize) -> Result<(), FieldError> {
@@ -231,22 +259,7 @@ impl ModelSpec {
                         ),
                     );
                 }
-                for (name, b) in [("hub", &r.hub), ("bearing", &r.bearing)] {
-                    if !(b.mass.is_finite() && b.mass > 0.0) {
-                        return err(
-                            &format!("{name}.mass"),
-                            format!("mass must be > 0 kg, got {}", b.mass),
-                        );
-                    }
-                    for (k, j) in b.inertia.iter().enumerate() {
-                        if !(j.is_finite() && *j >= 0.0) {
-                            return err(
-                                &format!("{name}.inertia[{k}]"),
-                                format!("principal inertias must be ≥ 0 kg·m², got {j}"),
-                            );
-                        }
-                    }
-                }
+                validate_bodies(r)?;
                 if !(r.bearing_radius.is_finite() && r.bearing_radius >= 0.0) {
                     return err(
                         "bearing_radius",
