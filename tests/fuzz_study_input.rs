@@ -114,7 +114,9 @@ fn corpus() -> Vec<String> {
                 .replace(
                     "per_node = [0.0, 100.0, 200.0, 400.0, 500.0, 700.0, 900.0]",
                     "per_node = [0.0, 100.0, 200.0]",
-                );
+                )
+                // imported decks: relative to the example's directory
+                .replace("\"../turbines/", &format!("\"{}/turbines/", root.display()));
             files.push(t);
         }
     }

@@ -257,3 +257,45 @@ fn a_bad_deck_names_the_study_field_and_the_decks_line() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn example_studies_run_coarse() {
+    use rotorfrm::analysis::AnalysisOptions;
+    use rotorfrm::run::study::{parse, run};
+    use rotorfrm::run::PointOutputs;
+    for (file, fine, count) in [
+        ("nrel5mw_campbell.toml", "elements = 20", "count = 16"),
+        ("iea15_campbell.toml", "elements = 30", "count = 8"),
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("studies/examples")
+            .join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains(fine) && text.contains(count), "{file}");
+        let coarse = text
+            .replace(fine, "elements = 4")
+            .replace(count, "count = 2");
+        let name = path.display().to_string();
+        let spec = parse(&coarse, &name).unwrap_or_else(|e| panic!("{e}"));
+        let r = run(
+            spec,
+            &name,
+            &AnalysisOptions::default(),
+            PointOutputs::default(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        // two cases × two speeds; free generator: the free rotation pair is zero;
+        // braked: it is the drivetrain torsion mode, an oscillation
+        assert_eq!(r.runs.len(), 4);
+        for (case, run) in &r.runs {
+            let fr = &run.result.free_rotation;
+            assert_eq!(fr.len(), 2, "{file} case {case}");
+            let im = fr.iter().map(|z| z.0[1].abs()).fold(0.0, f64::max);
+            if *case == 0 {
+                assert!(im < 1e-6, "{file}: free generator {fr:?}");
+            } else {
+                assert!(im > 1.0, "{file}: braked {fr:?}");
+            }
+        }
+    }
+}
