@@ -10,6 +10,7 @@
 pub mod analysis;
 pub mod dynamics;
 pub mod eigen;
+pub mod host;
 pub mod import;
 pub mod kinematics;
 pub mod linalg;

@@ -13,6 +13,8 @@ use std::path::{Path, PathBuf};
 /// Top-level modules in layer order, each with the modules it may use. A module may
 /// only use modules listed before it.
 const LAYERS: &[(&str, &[&str])] = &[
+    // what the machine and the process allow (limits, cache sizes, capped reads)
+    ("host", &[]),
     ("math", &[]),
     ("linalg", &[]),
     ("model", &["math", "linalg"]),
@@ -112,6 +114,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     (
         "results",
         &[
+            "host",
             "math",
             "linalg",
             "model",
@@ -128,6 +131,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     (
         "run",
         &[
+            "host",
             "math",
             "model",
             "operating_point",

@@ -309,11 +309,7 @@ fn exercise(text: &str) -> (bool, usize) {
         return (false, 0);
     };
     let mut ran = 0;
-    // a short stall guard: a stalled Schur iteration costs ≤ 2 × 0.5 s here
-    let opts = AnalysisOptions {
-        eigen_stall_limit_s: 0.5,
-        ..AnalysisOptions::default()
-    };
+    let opts = AnalysisOptions::default();
     let outputs = PointOutputs {
         modes: true,
         pencil: true,

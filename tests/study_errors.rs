@@ -67,8 +67,12 @@ fn run_err(text: &str) -> String {
         &AnalysisOptions::default(),
         PointOutputs::default(),
     ) {
-        Ok(_) => panic!("ran a bad study:\n{text}"),
-        Err(e @ StudyRunError::Case { .. }) => e.to_string(),
+        // a failed row is recorded (the other rows still run)
+        Ok(r) => match r.failed.first() {
+            Some(f) => f.error.clone(),
+            None => panic!("ran a bad study:\n{text}"),
+        },
+        Err(e @ StudyRunError::AllFailed { .. }) => e.to_string(),
         Err(e) => e.to_string(),
     }
 }

@@ -58,6 +58,10 @@ pub enum AnalysisError {
     NonFinite(String),
     #[error("sparse eigen: {0}")]
     SparseEigen(#[from] SparseEigenError),
+    #[error("eigen: the reduced mass matrix is singular (smallest/largest eigenvalue {}): {detail}", crate::math::short(*ratio))]
+    Mass { ratio: f64, detail: String },
+    #[error("{stage}: non-finite value ({what}); a physical input of extreme magnitude overflows")]
+    NotFinite { stage: &'static str, what: String },
 }
 
 impl AnalysisError {
@@ -65,9 +69,10 @@ impl AnalysisError {
     pub fn field(&self) -> Option<&'static str> {
         match self {
             AnalysisError::Model(_) => Some("model"),
-            AnalysisError::OperatingPoint(OperatingPointError::NotConverged { .. }) => {
-                Some("solver.newton_max_iterations")
-            }
+            AnalysisError::OperatingPoint(OperatingPointError::NotConverged {
+                diverged: false,
+                ..
+            }) => Some("solver.newton_max_iterations"),
             AnalysisError::OperatingPoint(OperatingPointError::RedundantJoints { .. }) => {
                 Some("model.joints")
             }
@@ -80,6 +85,7 @@ impl AnalysisError {
             AnalysisError::Eigen(_) => Some("solver"),
             AnalysisError::NonFinite(_) => Some("model"),
             AnalysisError::SparseEigen(_) => Some("solver"),
+            AnalysisError::Mass { .. } | AnalysisError::NotFinite { .. } => Some("model"),
         }
     }
 }
@@ -119,6 +125,97 @@ pub struct Analysis {
     pub hub_torque: HubTorque,
 }
 
+/// Why the reduced mass matrix is singular: DOFs without mass that no joint
+/// removes (named by body), or else a mass matrix badly scaled (the ratio of its
+/// largest to its smallest diagonal entry).
+fn mass_diagnosis(model: &Model, terms: &Terms) -> String {
+    let n = terms.n;
+    let mut diag = vec![0.0_f64; n];
+    for &(i, j, v) in &terms.mass.entries {
+        if i == j {
+            diag[i] += v;
+        }
+    }
+    let mut constrained = vec![false; n];
+    for &(_, j, v) in &terms.cq.entries {
+        if v != 0.0 {
+            constrained[j] = true;
+        }
+    }
+    let label = |i: usize| {
+        format!(
+            "`{}` {}",
+            model.bodies.get(i / 6).map_or("?", |b| b.name.as_str()),
+            crate::operating_point::COMPONENT_LABELS[i % 6]
+        )
+    };
+    let massless: Vec<usize> = (0..n)
+        .filter(|&i| diag[i] == 0.0 && !constrained[i])
+        .collect();
+    if !massless.is_empty() {
+        return format!(
+            "massless unconstrained DOFs: {}{} have no mass or rotary inertia and no joint (e.g. zero rotary inertias leave a blade node's rotations massless)",
+            massless.iter().take(3).map(|&i| label(i)).collect::<Vec<_>>().join(", "),
+            if massless.len() > 3 {
+                format!(" and {} more", massless.len() - 3)
+            } else {
+                String::new()
+            }
+        );
+    }
+    let (mut hi, mut lo) = ((0usize, 0.0_f64), (0usize, f64::INFINITY));
+    for (i, &d) in diag.iter().enumerate() {
+        if d > hi.1 {
+            hi = (i, d);
+        }
+        if d > 0.0 && d < lo.1 {
+            lo = (i, d);
+        }
+    }
+    format!(
+        "nothing is massless, the mass matrix is badly scaled: its largest diagonal entry ({} kg or kg·m² at {}) is {} times its smallest ({} at {}); the dense eigensolver needs inertias within about 1e13 of each other",
+        crate::math::short(hi.1),
+        label(hi.0),
+        crate::math::short(hi.1 / lo.1),
+        crate::math::short(lo.1),
+        label(lo.0)
+    )
+}
+
+/// Every computed eigenvalue, eigenvector entry and residual must be finite, and so
+/// must the pencil norms.
+fn check_spectrum(s: &Spectrum) -> Result<(), AnalysisError> {
+    let bad = |what: String| {
+        Err(AnalysisError::NotFinite {
+            stage: "eigen",
+            what,
+        })
+    };
+    if !(s.norm_a.is_finite() && s.norm_e.is_finite()) {
+        return bad(format!(
+            "pencil norms ‖A‖ = {}, ‖E‖ = {}",
+            crate::math::short(s.norm_a),
+            crate::math::short(s.norm_e)
+        ));
+    }
+    for (k, (l, r)) in s.eigenvalues.iter().zip(&s.residuals).enumerate() {
+        if !(l.re.is_finite() && l.im.is_finite()) {
+            return bad(format!("eigenvalue {k}"));
+        }
+        if !r.is_finite() {
+            return bad(format!("residual of eigenpair {k}"));
+        }
+    }
+    if let Some(k) = s
+        .vectors
+        .iter()
+        .position(|v| v.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())))
+    {
+        return bad(format!("eigenvector {k}"));
+    }
+    Ok(())
+}
+
 /// Runs the pipeline on a model with the given included terms (stage 1, then
 /// [`analyze_at`]).
 pub fn analyze(
@@ -154,7 +251,14 @@ pub fn analyze_at(
         mut spectrum,
         blocks,
         krylov,
-    } = spectrum::solve(&reduced, d, opts)?;
+    } = spectrum::solve(&reduced, d, opts).map_err(|e| match e {
+        AnalysisError::Eigen(EigenError::SingularMass { ratio }) => AnalysisError::Mass {
+            ratio,
+            detail: mass_diagnosis(model, &terms),
+        },
+        other => other,
+    })?;
+    check_spectrum(&spectrum)?;
     spectrum::restore(&reduced, &mut spectrum);
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = check::qz_deviation(&reduced, &fr, opts)?;

@@ -27,9 +27,6 @@ pub struct AnalysisOptions {
     /// Balance the loads' driving torque with a hub torque before linearizing, so the
     /// freed rotor is at a relative equilibrium (not the paper's procedure).
     pub balance_hub_torque: bool,
-    /// Base time limit [s] of the dense eigensolver's guard against a stalled Schur
-    /// iteration (see [`crate::eigen::dense`]); the limit grows with the block size.
-    pub eigen_stall_limit_s: f64,
     /// Eigensolver of the free rotation mode. [`Solver::Dense`] (default): all finite
     /// eigenvalues, block by block. [`Solver::KrylovSchur`]: only the eigenvalues
     /// nearest a small shift, sparse throughout (see [`super::Analysis::spectrum`]).
@@ -52,7 +49,6 @@ impl Default for AnalysisOptions {
             coupling_tol: 1e-13,
             free_rotation_only: false,
             balance_hub_torque: false,
-            eigen_stall_limit_s: crate::eigen::dense::STALL_LIMIT_S,
             solver: Solver::Dense,
             krylov: FreeRotationParams::default(),
             rotation_deflation: RotationDeflation::default(),

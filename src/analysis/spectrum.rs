@@ -45,13 +45,7 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
     };
     let (spectrum, blocks) = match &krylov {
         Some(k) => (k.spectrum(so.n(), so.m()), 1),
-        None => solve_blocks_with(
-            so,
-            opts.coupling_tol,
-            keep,
-            opts.eigen_stall_limit_s,
-            &r.cyclic,
-        )?,
+        None => solve_blocks_with(so, opts.coupling_tol, keep, &r.cyclic)?,
     };
     Ok(Solved {
         spectrum,

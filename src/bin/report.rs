@@ -1,16 +1,35 @@
-//! `cargo run --release --bin report [-- --out DIR]`: regenerates every table and
-//! figure of the paper into `report/`.
+//! `cargo run --release --bin report [-- --root DIR] [--out DIR]`: regenerates every
+//! table and figure of the paper into `report/` of the checkout it is run in.
 
 use anyhow::{Context, Result};
-use std::path::PathBuf;
+use rotorfrm::run::pool::Pool;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const HELP: &str = "report — regenerate every table and figure of the paper into report/
 
-USAGE: cargo run --release --bin report [-- --out DIR]
+USAGE: cargo run --release --bin report [-- --root DIR] [--out DIR] [--threads N]
 
-  --out DIR   output directory (default: report/ in the crate root)
-  --help      this text";
+  --root DIR   the checkout to read (its studies/, src/ and templates/); default:
+               the current directory (`cargo run` keeps the directory it is
+               called from: run it at the top of the checkout). Never the
+               directory the binary was compiled in.
+  --out DIR    output directory (default: DIR/report, DIR the root)
+  --threads N  analysis threads (default: RAYON_NUM_THREADS, else the number of
+               CPUs; fewer under a tight `ulimit -v`); the outputs do not depend on it
+  --help       this text";
+
+/// The checkout must hold the paper's study files.
+fn check_root(root: &Path) -> Result<()> {
+    let studies = root.join("studies");
+    if !studies.join("table1_rigid_body.toml").is_file() {
+        anyhow::bail!(
+            "{} is not a rotorfrm checkout (no studies/table1_rigid_body.toml): run the report from the checkout's directory or give --root DIR",
+            root.display()
+        );
+    }
+    Ok(())
+}
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -18,17 +37,44 @@ fn main() -> Result<()> {
         println!("{HELP}");
         return Ok(());
     }
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut out = root.join("report");
+    let mut root = None;
+    let mut out = None;
+    let mut threads = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--out" => out = PathBuf::from(it.next().context("--out needs a directory")?),
+            "--root" => {
+                root = Some(PathBuf::from(
+                    it.next().context("--root needs a directory")?,
+                ))
+            }
+            "--out" => out = Some(PathBuf::from(it.next().context("--out needs a directory")?)),
+            "--threads" => {
+                let v = it.next().context("--threads needs a number")?;
+                threads = Some(
+                    v.parse::<usize>()
+                        .ok()
+                        .filter(|&n| (1..=1024).contains(&n))
+                        .with_context(|| {
+                            format!("--threads must be a whole number from 1 to 1024, got {v}")
+                        })?,
+                );
+            }
             other => anyhow::bail!("unknown argument {other}\n\n{HELP}"),
         }
     }
+    let root = match root {
+        Some(r) => r,
+        None => std::env::current_dir().context("the current directory")?,
+    };
+    check_root(&root)?;
+    let out = out.unwrap_or_else(|| root.join("report"));
+    let pool = Pool::new(threads)?;
+    if let Some(note) = &pool.capped {
+        eprintln!("report: {note}");
+    }
     let t0 = Instant::now();
-    let s = rotorfrm::report::generate::generate(&root, &out)?;
+    let s = pool.install(|| rotorfrm::report::generate::generate(&root, &out))?;
     eprintln!(
         "report: {} rows in {:.2} s ({} values exact to the printed digits, {} noise, {} within tolerance, {} deviations) → {}",
         s.rows,

@@ -89,6 +89,23 @@ impl Constraints {
         Self::from(list)
     }
 
+    /// The same set with the mask of joint `k` replaced (multiplier rows renumbered).
+    pub fn with_mask(&self, k: usize, mask: DofMask) -> Self {
+        Self::from(
+            self.list
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    (
+                        a.joint.clone(),
+                        if i == k { mask } else { a.mask },
+                        a.temporary,
+                    )
+                })
+                .collect(),
+        )
+    }
+
     /// Bodies of a joint (ground excluded).
     pub fn bodies(j: &Joint) -> Vec<usize> {
         [j.a, j.b]

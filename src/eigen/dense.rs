@@ -20,8 +20,10 @@ use faer::{c64, Mat};
 pub enum EigenError {
     #[error("eigen decomposition failed: {0}")]
     Decomposition(String),
-    #[error("the dense eigensolver stalled on a {size}×{size} state matrix (also after balancing); the model is too badly scaled (e.g. stiffnesses many orders of magnitude apart)")]
+    #[error("the dense eigensolver did not converge on a {size}×{size} state matrix (faer's Schur iteration reached its iteration limit, also after balancing); the model is too badly scaled (e.g. stiffnesses or inertias many orders of magnitude apart)")]
     Stalled { size: usize },
+    #[error("non-finite value in the dense eigensolve: {what}")]
+    NonFinite { what: String },
     #[error("coordinate {coordinate} is not cyclic: its stiffness column has 1-norm {stiffness:.3e} and its constraint column {constraint:.3e} (both must be exactly zero to deflate it)")]
     NotCyclic {
         coordinate: usize,
@@ -226,16 +228,12 @@ pub fn qz_reduced(p: &SecondOrder, cyclic: &[usize]) -> Result<Vec<c64>, EigenEr
     Ok(out)
 }
 
-/// Default base time limit [s] of the guard against a stalled Schur iteration.
-pub const STALL_LIMIT_S: f64 = 10.0;
-
 /// The main dense path (see the module docs).
 pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
-    deflated_with(p, STALL_LIMIT_S, &[])
+    deflated_with(p, &[])
 }
 
-/// [`deflated`] with the base time limit `stall_limit_s` [s] of the stall guard and
-/// optional `cyclic` coordinates c: ones whose stiffness and constraint columns are
+/// [`deflated`] with optional `cyclic` coordinates c: ones whose stiffness and constraint columns are
 /// exactly zero (`K e_c = 0`, `C_q e_c = 0`; see
 /// [`SecondOrder::with_mode_coordinate`]). Its displacement state then has a zero
 /// column in the state matrix: λ = 0 with eigenvector `e_c` is known exactly and is
@@ -243,11 +241,7 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
 /// the spectrum — including the second eigenvalue of the free rotation pair, now
 /// simple — is computed to the accuracy of a simple eigenvalue instead of the
 /// `√(ε‖A‖)` of a defective one.
-pub fn deflated_with(
-    p: &SecondOrder,
-    stall_limit_s: f64,
-    cyclic: &[usize],
-) -> Result<Spectrum, EigenError> {
+pub fn deflated_with(p: &SecondOrder, cyclic: &[usize]) -> Result<Spectrum, EigenError> {
     let n = p.n();
     let m = p.m();
     let (mm, rr, kk, cq) = (
@@ -290,12 +284,12 @@ pub fn deflated_with(
     }
     // faer's real Schur iteration was measured to stall (minutes) on some of these
     // state matrices; its complex Schur path does not, so the real matrix is solved
-    // in complex arithmetic (under the stall guard all the same).
+    // in complex arithmetic (see `guarded_eigen`).
     let mut states: Vec<(c64, Vec<c64>)> = vec![];
     let kc = cyclic.len();
     if kc > 0 {
         // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
-        let (vals, vecs) = guarded_eigen(&delete_leading(&s, kc), stall_limit_s)?;
+        let (vals, vecs) = guarded_eigen(&delete_leading(&s, kc))?;
         for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
             let w = vecs.col(k);
             let mut y = vec![c64::new(0.0, 0.0); nr];
@@ -319,7 +313,7 @@ pub fn deflated_with(
             states.push((c64::new(0.0, 0.0), y));
         }
     } else {
-        let (vals, vecs) = guarded_eigen(&s, stall_limit_s)?;
+        let (vals, vecs) = guarded_eigen(&s)?;
         for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
             let w = vecs.col(k);
             states.push((lam, (0..nr).map(|j| w[j]).collect()));
@@ -385,58 +379,15 @@ pub fn deflated_with(
 /// Eigenvalues and eigenvectors (columns) of a real matrix.
 type Eig = (Vec<c64>, Mat<c64>);
 
-/// The complex eigen decomposition of `s` on a helper thread, waiting at most
-/// `limit`; `None` on a stall.
-///
-/// faer parallelizes through rayon: a rayon worker that waits here keeps executing
-/// pending rayon jobs (`rayon::yield_now`), so the helper's parallel parts never wait
-/// for a blocked pool.
-fn eigen_within(s: Mat<f64>, limit: std::time::Duration) -> Option<Result<Eig, EigenError>> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    let spawned = std::thread::Builder::new()
-        .name("rotorfrm-eigen".into())
-        .spawn(move || {
-            let r = to_complex(&s)
-                .eigen()
-                .map(|e| {
-                    let n = e.S().dim();
-                    ((0..n).map(|k| e.S()[k]).collect(), e.U().to_owned())
-                })
-                .map_err(|e| EigenError::Decomposition(format!("{e:?}")));
-            let _ = tx.send(r);
-        });
-    if let Err(e) = spawned {
-        return Some(Err(EigenError::Decomposition(format!(
-            "cannot start the eigensolver thread: {e}"
-        ))));
-    }
-    let t0 = std::time::Instant::now();
-    loop {
-        match rx.try_recv() {
-            Ok(r) => return Some(r),
-            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                return Some(Err(EigenError::Decomposition(
-                    "the eigensolver thread failed".into(),
-                )))
-            }
-            Err(std::sync::mpsc::TryRecvError::Empty) => {}
-        }
-        if t0.elapsed() > limit {
-            return None;
-        }
-        match rayon::yield_now() {
-            Some(rayon::Yield::Executed) => {}
-            _ => match rx.recv_timeout(std::time::Duration::from_micros(200)) {
-                Ok(r) => return Some(r),
-                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
-                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
-                    return Some(Err(EigenError::Decomposition(
-                        "the eigensolver thread failed".into(),
-                    )))
-                }
-            },
-        }
-    }
+/// faer's complex eigen decomposition of `s`, on the calling thread.
+fn complex_eigen(s: &Mat<f64>) -> Result<Eig, String> {
+    to_complex(s)
+        .eigen()
+        .map(|e| {
+            let n = e.S().dim();
+            ((0..n).map(|k| e.S()[k]).collect(), e.U().to_owned())
+        })
+        .map_err(|e| format!("{e:?}"))
 }
 
 /// Diagonal balancing `B = D⁻¹ S D` (Parlett–Reinsch, powers of two, so exact):
@@ -480,35 +431,35 @@ fn balance(s: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
     (b, d)
 }
 
-/// The eigen decomposition of the state matrix (faer's complex Schur path), guarded
-/// against a stall of the Schur iteration (faer's real Schur iteration was seen to
-/// loop endlessly in the eigenvalue sorting of its aggressive early deflation on some
-/// badly scaled matrices): the decomposition runs on a helper
-/// thread under the time limit `base_s + 5e−8·n³` seconds (far above its normal
-/// cost); on a stall it is repeated on the balanced matrix D⁻¹SD (same eigenvalues,
-/// eigenvectors D·u), and a second stall is an error. A stalled helper thread cannot
-/// be stopped and spins until the process exits. Matrices that do not stall get
-/// exactly the unguarded result. With `base_s = ∞` the guard is off and the
-/// decomposition runs on the calling thread (no helper thread, no waiting rayon
-/// worker), which keeps parallel sweeps parallel.
-fn guarded_eigen(s: &Mat<f64>, base_s: f64) -> Result<Eig, EigenError> {
-    if base_s.is_infinite() {
-        return to_complex(s)
-            .eigen()
-            .map(|e| {
-                let n = e.S().dim();
-                ((0..n).map(|k| e.S()[k]).collect(), e.U().to_owned())
-            })
-            .map_err(|e| EigenError::Decomposition(format!("{e:?}")));
-    }
+/// The eigen decomposition of the state matrix by faer's complex Schur path, on the
+/// calling thread (no helper thread, no waiting: the stack and the memory of a row
+/// stay its own). Its QR sweeps and the eigenvalue reordering of its aggressive early
+/// deflation are bounded by faer's iteration limits (faer 0.24
+/// `linalg::evd::schur::complex_schur`: at most 30·max(10, n) sweeps), and
+/// non-convergence is reported as an error — the endless loop once measured was in
+/// faer's *real* Schur path, which is not used. On non-convergence the decomposition
+/// is repeated on the balanced matrix D⁻¹SD (same eigenvalues, eigenvectors D·u); a
+/// second failure is [`EigenError::Stalled`]. A non-finite state matrix is
+/// [`EigenError::NonFinite`].
+fn guarded_eigen(s: &Mat<f64>) -> Result<Eig, EigenError> {
     let n = s.nrows();
-    let limit = std::time::Duration::from_secs_f64(base_s.max(0.0) + 5e-8 * (n as f64).powi(3));
-    if let Some(r) = eigen_within(s.clone(), limit) {
-        return r;
+    if let Some((i, j)) = (0..n)
+        .flat_map(|j| (0..n).map(move |i| (i, j)))
+        .find(|&(i, j)| !s[(i, j)].is_finite())
+    {
+        return Err(EigenError::NonFinite {
+            what: format!(
+                "state matrix entry ({i}, {j}) = {} (M_r⁻¹K_r or M_r⁻¹R_r overflows)",
+                s[(i, j)]
+            ),
+        });
+    }
+    if let Ok(r) = complex_eigen(s) {
+        return Ok(r);
     }
     let (b, d) = balance(s);
-    match eigen_within(b, limit) {
-        Some(Ok((values, mut vectors))) => {
+    match complex_eigen(&b) {
+        Ok((values, mut vectors)) => {
             for (i, di) in d.iter().enumerate() {
                 for j in 0..vectors.ncols() {
                     vectors[(i, j)] *= *di;
@@ -516,8 +467,7 @@ fn guarded_eigen(s: &Mat<f64>, base_s: f64) -> Result<Eig, EigenError> {
             }
             Ok((values, vectors))
         }
-        Some(Err(e)) => Err(e),
-        None => Err(EigenError::Stalled { size: n }),
+        Err(_) => Err(EigenError::Stalled { size: n }),
     }
 }
 
@@ -633,7 +583,7 @@ mod deflation_tests {
             c64::new(0.0, -2.0),
             c64::new(0.0, 2.0),
         ];
-        let d = deflated_with(&p, STALL_LIMIT_S, &[0]).unwrap();
+        let d = deflated_with(&p, &[0]).unwrap();
         assert_eq!(d.eigenvalues[0], c64::new(0.0, 0.0));
         let q = qz_reduced(&p, &[0]).unwrap();
         let plain = deflated(&p).unwrap();
@@ -651,7 +601,7 @@ mod deflation_tests {
         let mut p2 = p.clone();
         p2.stiffness.push(0, 1, 1.0);
         assert!(matches!(
-            deflated_with(&p2, STALL_LIMIT_S, &[1]),
+            deflated_with(&p2, &[1]),
             Err(EigenError::NotCyclic { coordinate: 1, .. })
         ));
     }

@@ -5,7 +5,7 @@
 //! eigenvalues, with `d` the number of rigid-body DOFs the root joint leaves free
 //! (the paper's "smallest magnitude" rule, Sec. 2.5).
 
-use super::dense::{deflated_with, EigenError, Spectrum, STALL_LIMIT_S};
+use super::dense::{deflated_with, EigenError, Spectrum};
 use crate::system::SecondOrder;
 use faer::c64;
 
@@ -17,18 +17,16 @@ pub fn solve_blocks(
     coupling_tol: f64,
     keep: Option<&[usize]>,
 ) -> Result<(Spectrum, usize), EigenError> {
-    solve_blocks_with(p, coupling_tol, keep, STALL_LIMIT_S, &[])
+    solve_blocks_with(p, coupling_tol, keep, &[])
 }
 
-/// [`solve_blocks`] with the base time limit `stall_limit_s` [s] of the dense
-/// solver's stall guard, and the `cyclic` coordinates of `p` whose known zero
+/// [`solve_blocks`] with the `cyclic` coordinates of `p` whose known zero
 /// eigenvalues are deflated in the blocks that hold them (see
 /// [`super::dense::deflated_with`]).
 pub fn solve_blocks_with(
     p: &SecondOrder,
     coupling_tol: f64,
     keep: Option<&[usize]>,
-    stall_limit_s: f64,
     cyclic: &[usize],
 ) -> Result<(Spectrum, usize), EigenError> {
     let mut comps = p.components(coupling_tol);
@@ -45,7 +43,7 @@ pub fn solve_blocks_with(
             .iter()
             .filter_map(|c| dofs.iter().position(|d| d == c))
             .collect();
-        let s = deflated_with(&sub, stall_limit_s, &local)?;
+        let s = deflated_with(&sub, &local)?;
         finite += s.finite_count;
         infinite += s.infinite_count;
         rank += s.constraint_rank;

@@ -1,5 +1,6 @@
 //! Triplet (COO) assembly shared by every term, with conversions to faer matrices.
 
+pub mod row_basis;
 pub mod sparse_lu;
 
 use faer::Mat;

@@ -7,7 +7,9 @@
 use nalgebra::{Matrix3, Vector3};
 
 pub mod dual;
+pub mod number;
 pub use dual::{Dual, Real};
+pub use number::{short, Short, ShortList};
 
 /// The skew-symmetric cross-product matrix `ã` with `ã b = a × b`.
 pub fn skew<T: Real>(a: &Vector3<T>) -> Matrix3<T> {

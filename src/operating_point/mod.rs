@@ -5,14 +5,16 @@
 //! multipliers, the released components' reactions (e.g. the driving torque of
 //! in-plane loads) are reported, not used.
 
+use crate::dynamics::constraint::ActiveJoint;
 use crate::dynamics::constraint::Constraints;
 use crate::dynamics::residual::residual;
 use crate::dynamics::{beam, inertia, load};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
+use crate::linalg::row_basis::{Added, RowBasis};
 use crate::linalg::sparse_lu::SparseLu;
 use crate::linalg::Triplets;
-use crate::model::joint::DofMask;
+use crate::model::joint::{DofMask, Endpoint};
 use crate::model::Model;
 
 /// Newton parameters.
@@ -36,19 +38,39 @@ impl Default for NewtonParams {
 /// Errors of the operating-point solve.
 #[derive(Debug, thiserror::Error)]
 pub enum OperatingPointError {
-    #[error("Newton did not converge in {iterations} iterations: residual {residual:.3e} (relative {relative:.3e}, tolerance {tolerance:.1e})")]
+    #[error("Newton {} in {iterations} iterations: residual {residual:.3e} (relative {relative:.3e}, tolerance {tolerance:.1e}); relative residual by iteration: {history}", if *diverged { "diverged" } else { "did not converge" })]
     NotConverged {
         iterations: usize,
         residual: f64,
         relative: f64,
         tolerance: f64,
+        /// The relative residual of the first and last iterations, as text.
+        history: String,
+        /// The residual grew (≥ 10× its smallest value): the iteration diverges, a
+        /// larger iteration limit would not help.
+        diverged: bool,
     },
     #[error("singular operating-point Jacobian: {0}")]
     Singular(String),
     #[error("{field}: a steady rotating operating point needs constant-direction loads and gravity parallel to the spin axis (perpendicular part {value:.3e})")]
     UnsteadyLoad { field: String, value: f64 },
-    #[error("non-finite value in the operating point ({0})")]
+    #[error("non-finite value in the operating point ({0}): a force or stiffness of the model overflows")]
     NonFinite(String),
+    #[error("joint `{joint}` (component {component}) cannot follow the steady spin: its {what} would have to move at {speed} {unit} relative to ground. A joint to ground must let the body turn about the spin axis (origin on the axis; a revolute hinge along it; no fixed joint on a spinning body); the linearization would be about a state that is not steady")]
+    NotSteady {
+        joint: String,
+        component: String,
+        what: &'static str,
+        speed: String,
+        unit: &'static str,
+    },
+    #[error("the operating point stretches beam element {element} (between {bodies}) by {strain} (axial strain), more than the small-strain beam allows ({limit}): the speed or the loads are too large for the blade's axial stiffness")]
+    LargeStrain {
+        element: usize,
+        bodies: String,
+        strain: String,
+        limit: f64,
+    },
     #[error("joint `{joint}` (component {component}) is redundant with or conflicts with the joints before it{context}: the first {rows} rows of the constraint Jacobian C_q have rank {rank}, so the multipliers are not unique and the descriptor pencil is singular")]
     RedundantJoints {
         joint: String,
@@ -131,7 +153,7 @@ fn solve_sparse(
     let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
     let singular = |detail: String| {
         OperatingPointError::Singular(format!(
-            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail}); a body is neither constrained nor elastically connected, or joints are redundant"
+            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail})"
         ))
     };
     if !a.entries.iter().all(|e| e.2.is_finite()) {
@@ -194,6 +216,86 @@ fn solve_sparse(
     Ok((x, g))
 }
 
+/// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
+/// nor constraint, named by body), a badly scaled model (the ratio of the largest
+/// to the smallest stiffness on the diagonal), or else redundant joints or a
+/// stiffness that cancels at this state.
+fn diagnose(
+    model: &Model,
+    k: &Triplets,
+    cq: &Triplets,
+    e: OperatingPointError,
+) -> OperatingPointError {
+    let OperatingPointError::Singular(what) = e else {
+        return e;
+    };
+    let n = k.nrows;
+    let mut row_abs = vec![0.0_f64; n];
+    let mut diag = vec![0.0_f64; n];
+    for &(i, j, v) in &k.entries {
+        row_abs[i] += v.abs();
+        if i == j {
+            diag[i] += v;
+        }
+    }
+    let mut constrained = vec![false; n];
+    for &(_, j, v) in &cq.entries {
+        if v != 0.0 {
+            constrained[j] = true;
+        }
+    }
+    let label = |i: usize| {
+        let b = i / 6;
+        format!(
+            "`{}` {}",
+            model.bodies.get(b).map_or("?", |x| x.name.as_str()),
+            COMPONENT_LABELS[i % 6]
+        )
+    };
+    let free: Vec<usize> = (0..n)
+        .filter(|&i| row_abs[i] == 0.0 && !constrained[i])
+        .collect();
+    let cause = if !free.is_empty() {
+        format!(
+            "a mechanism: {} has neither stiffness nor a joint (an unconstrained body or DOF){}",
+            free.iter()
+                .take(3)
+                .map(|&i| label(i))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if free.len() > 3 {
+                format!(" and {} more", free.len() - 3)
+            } else {
+                String::new()
+            }
+        )
+    } else {
+        let (mut hi, mut lo) = ((0usize, 0.0_f64), (0usize, f64::INFINITY));
+        for (i, d) in diag.iter().map(|d| d.abs()).enumerate() {
+            if d > hi.1 {
+                hi = (i, d);
+            }
+            if d > 0.0 && d < lo.1 {
+                lo = (i, d);
+            }
+        }
+        let ratio = hi.1 / lo.1;
+        if ratio > 1e12 {
+            format!(
+                "a badly scaled model: the largest stiffness on the diagonal ({} N/m or N·m/rad at {}) is {} times the smallest ({} at {}); give stiffnesses and loads of physical magnitude",
+                crate::math::short(hi.1),
+                label(hi.0),
+                crate::math::short(ratio),
+                crate::math::short(lo.1),
+                label(lo.0)
+            )
+        } else {
+            "redundant or conflicting joints, or stiffnesses that cancel at this state (e.g. compressive loads at buckling)".into()
+        }
+    };
+    OperatingPointError::Singular(format!("{what}: likely {cause}"))
+}
+
 /// ∞-norm; NaN if any entry is NaN (`f64::max` would silently drop it).
 fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a: f64, b| {
@@ -209,8 +311,11 @@ fn norm_inf(v: &[f64]) -> f64 {
 pub const COMPONENT_LABELS: [&str; 6] = ["tx", "ty", "tz", "rx", "ry", "rz"];
 
 /// Checks that the rows of the constraint Jacobian of `cons` at `state` are linearly
-/// independent (Gram–Schmidt in joint order, relative tolerance 1e-9); the first
-/// dependent row names the joint and component that make the set redundant.
+/// independent (sparse elimination in joint order, [`crate::linalg::row_basis`],
+/// relative tolerance 1e-9; cost linear in the number of blades); the first
+/// dependent row names the joint and component that make the set redundant, and
+/// says which joints it duplicates where that is known (the root joint, or the
+/// temporary hub lock of a model without one).
 pub fn check_independent(
     model: &Model,
     cons: &Constraints,
@@ -218,47 +323,161 @@ pub fn check_independent(
 ) -> Result<(), OperatingPointError> {
     let n = model.dof_count();
     let ff = FloatingFrame::new(model, state, true);
-    let cq = cons.jacobian(&ff, state, n).to_dense();
-    let mut basis: Vec<Vec<f64>> = vec![];
+    let cq = cons.jacobian(&ff, state, n);
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![vec![]; cq.nrows];
+    for &(r, c, v) in &cq.entries {
+        rows[r].push((c, v));
+    }
+    let hub: Vec<usize> = (6 * model.hub..6 * model.hub + 6).collect();
+    let mut basis = RowBasis::new(n, &hub);
     for aj in &cons.list {
         for (i, comp) in aj.mask.components().iter().enumerate() {
             let r = aj.offset + i;
-            let mut v: Vec<f64> = (0..n).map(|j| cq[(r, j)]).collect();
-            let norm0 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !norm0.is_finite() {
-                return Err(OperatingPointError::NonFinite(format!(
-                    "constraint Jacobian of joint `{}`",
-                    aj.joint.name
-                )));
-            }
-            for _ in 0..2 {
-                for b in &basis {
-                    let d: f64 = v.iter().zip(b).map(|(x, y)| x * y).sum();
-                    for (x, y) in v.iter_mut().zip(b) {
-                        *x -= d * y;
-                    }
+            match basis.add(&rows[r]) {
+                Added::Independent => {}
+                Added::NonFinite => {
+                    return Err(OperatingPointError::NonFinite(format!(
+                        "constraint Jacobian of joint `{}`",
+                        aj.joint.name
+                    )))
+                }
+                Added::Dependent { .. } => {
+                    return Err(OperatingPointError::RedundantJoints {
+                        joint: aj.joint.name.clone(),
+                        component: COMPONENT_LABELS[*comp].into(),
+                        context: redundancy_context(model, cons, aj),
+                        rank: basis.rank(),
+                        rows: basis.rank() + 1,
+                    });
                 }
             }
-            let nr = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !(nr > 1e-9 * norm0) {
-                return Err(OperatingPointError::RedundantJoints {
-                    joint: aj.joint.name.clone(),
-                    component: COMPONENT_LABELS[*comp].into(),
-                    context: if aj.temporary {
-                        " (the operating point locks the hub of a model without root joint; a joint from the hub to ground duplicates that lock)".into()
-                    } else if model.root_joint.is_some() {
-                        " (the root joint is locked while the operating point is solved)".into()
-                    } else {
-                        String::new()
-                    },
-                    rank: basis.len(),
-                    rows: basis.len() + 1,
-                });
-            }
-            basis.push(v.into_iter().map(|x| x / nr).collect());
         }
     }
     Ok(())
+}
+
+/// What a redundant joint duplicates, for the message.
+fn redundancy_context(model: &Model, cons: &Constraints, aj: &ActiveJoint) -> String {
+    if aj.temporary {
+        return " (the operating point holds the hub of a model without root joint at its steady spin; the model's own joints already fix this hub component, which the solve accounts for, so this is a joint set that fixes the hub twice)".into();
+    }
+    match model.root_joint {
+        Some(r) if cons.list.iter().any(|a| a.joint.name == model.joints[r].name) => format!(
+            " (it duplicates a component the root joint `{}` already constrains; the root joint is also locked while the operating point is solved)",
+            model.joints[r].name
+        ),
+        _ => String::new(),
+    }
+}
+
+/// Largest axial strain of a beam element at the operating point.
+pub const MAX_STRAIN: f64 = 0.1;
+
+/// The converged operating point must stay within the small-strain beam: every
+/// element's chord stretched by at most [`MAX_STRAIN`] (a Newton "solution" of an
+/// overflowing model — a density of 1e300 kg/m³ — fails here instead of giving
+/// results).
+fn check_strain(model: &Model, state: &State) -> Result<(), OperatingPointError> {
+    for (k, e) in model.beams.iter().enumerate() {
+        let strain = state.chord(model, e.a, e.b).norm() / e.length - 1.0;
+        if !(strain.abs() <= MAX_STRAIN) {
+            return Err(OperatingPointError::LargeStrain {
+                element: k,
+                bodies: format!("{} and {}", model.bodies[e.a].name, model.bodies[e.b].name),
+                strain: crate::math::short(strain),
+                limit: MAX_STRAIN,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Joints to ground must allow the steady motion: at the steady spin Ω (hub-local,
+/// about the hub's reference point), the velocity of a joint's origin, Ω × p, and the
+/// angular velocity Ω itself must have no component the joint constrains (joint
+/// frame axes). The temporary hub lock of the operating point is not a joint of the
+/// model and is not checked.
+fn check_steady_joints(model: &Model) -> Result<(), OperatingPointError> {
+    let hub = &model.bodies[model.hub];
+    let omega = hub.orientation * model.spin;
+    let scale = omega.norm();
+    if scale == 0.0 {
+        return Ok(());
+    }
+    for j in &model.joints {
+        let (body, frame) = match (j.a, j.b) {
+            (Endpoint::Body(k), Endpoint::Ground) => (k, &j.frame_a),
+            (Endpoint::Ground, Endpoint::Body(k)) => (k, &j.frame_b),
+            _ => continue,
+        };
+        let b = &model.bodies[body];
+        let origin = b.position + b.orientation * frame.offset;
+        let axes = b.orientation * frame.orientation;
+        let v = axes.transpose() * omega.cross(&(origin - hub.position));
+        let w = axes.transpose() * omega;
+        let size = 1e-12 * scale * (1.0 + (origin - hub.position).norm());
+        for comp in j.mask.components() {
+            let (value, what, unit) = if comp < 3 {
+                (v[comp], "origin", "m/s")
+            } else {
+                (w[comp - 3], "frame", "rad/s")
+            };
+            if value.abs() > size {
+                return Err(OperatingPointError::NotSteady {
+                    joint: j.name.clone(),
+                    component: COMPONENT_LABELS[comp].into(),
+                    what,
+                    speed: crate::math::short(value),
+                    unit,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The temporary hub lock of a model without root joint fixes only the hub
+/// components the model's own joints leave free (its rows independent of theirs, in
+/// the order tx … rz): a joint between the hub and ground then constrains the
+/// operating point once, not twice.
+fn reduced_lock(model: &Model, locked: Constraints, state: &State) -> Constraints {
+    let Some(lock) = locked.list.iter().position(|a| a.temporary) else {
+        return locked;
+    };
+    let n = model.dof_count();
+    let ff = FloatingFrame::new(model, state, true);
+    let cq = locked.jacobian(&ff, state, n);
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![vec![]; cq.nrows];
+    for &(r, c, v) in &cq.entries {
+        rows[r].push((c, v));
+    }
+    let hub: Vec<usize> = (6 * model.hub..6 * model.hub + 6).collect();
+    let mut basis = RowBasis::new(n, &hub);
+    for (k, aj) in locked.list.iter().enumerate() {
+        if k != lock {
+            for i in 0..aj.mask.count() {
+                basis.add(&rows[aj.offset + i]);
+            }
+        }
+    }
+    let aj = &locked.list[lock];
+    let mut mask = DofMask {
+        translation: [false; 3],
+        rotation: [false; 3],
+    };
+    for (i, comp) in aj.mask.components().into_iter().enumerate() {
+        if basis.add(&rows[aj.offset + i]) == Added::Independent {
+            if comp < 3 {
+                mask.translation[comp] = true;
+            } else {
+                mask.rotation[comp - 3] = true;
+            }
+        }
+    }
+    if mask == aj.mask {
+        return locked;
+    }
+    locked.with_mask(lock, mask)
 }
 
 /// Force scale of the convergence test: `1 + max(‖inertial‖∞, ‖load‖∞)` at the
@@ -315,6 +534,7 @@ fn newton(
     // iteration (an upper bound: the largest entries are bending terms 12EI/L³).
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
+    let mut history: Vec<f64> = vec![];
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
@@ -346,13 +566,17 @@ fn newton(
         }
         let diverging = abort_on_growth && it >= 2 && rn > DIVERGENCE_GROWTH * previous;
         previous = rn;
+        history.push(rn / scale);
         if it == params.max_iterations || diverging {
+            let smallest = history.iter().copied().fold(f64::INFINITY, f64::min);
             return Err((
                 OperatingPointError::NotConverged {
                     iterations: it,
                     residual: rn,
                     relative: rn / scale,
                     tolerance: params.tolerance,
+                    history: history_text(&history),
+                    diverged: diverging || rn / scale > 10.0 * smallest,
                 },
                 it,
             ));
@@ -378,7 +602,8 @@ fn newton(
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) = solve_sparse(&k, &cq, &r, &c).map_err(|e| (e, it))?;
+        let (dq, dg) =
+            solve_sparse(&k, &cq, &r, &c).map_err(|e| (diagnose(model, &k, &cq, e), it))?;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;
@@ -396,6 +621,21 @@ fn with_load_factor(model: &Model, f: f64) -> Model {
     }
     m.gravity *= f;
     m
+}
+
+/// The first three and the last three values of a residual history, short.
+fn history_text(h: &[f64]) -> String {
+    let f = |v: &[f64]| {
+        v.iter()
+            .map(|&x| crate::math::short(x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if h.len() <= 6 {
+        f(h)
+    } else {
+        format!("{}, …, {}", f(&h[..3]), f(&h[h.len() - 3..]))
+    }
 }
 
 /// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
@@ -432,8 +672,9 @@ pub fn solve_spinning_up(
     if let Some((field, value)) = load::unsteady_load(model) {
         return Err(OperatingPointError::UnsteadyLoad { field, value });
     }
-    let locked = Constraints::locked(model);
+    check_steady_joints(model)?;
     let start = State::reference(model);
+    let locked = reduced_lock(model, Constraints::locked(model), &start);
     check_independent(model, &locked, &start)?;
     let scale = force_scale(model, &locked);
     let zero = vec![0.0; locked.count];
@@ -528,7 +769,7 @@ pub fn solve_spinning_up(
             });
         }
     }
-    let _ = DofMask::FIXED;
+    check_strain(model, &state)?;
     Ok(OperatingPoint {
         state,
         gamma: g,

@@ -82,12 +82,9 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let t0 = Instant::now();
     // The free rotation mode of every paper case from Krylov–Schur (shift-invert,
     // sparse), cross-checked by QZ on the reduced pencil; the models too small for
-    // Krylov–Schur (Table 1) fall back to the dense solver. The paper models are known
-    // not to stall faer's complex Schur path: the dense solver runs unguarded so that
-    // the parallel cases and sweeps stay parallel.
+    // Krylov–Schur (Table 1) fall back to the dense solver.
     let opts = AnalysisOptions {
         qz_max_size: 400,
-        eigen_stall_limit_s: f64::INFINITY,
         solver: crate::eigen::sparse::Solver::KrylovSchur,
         ..AnalysisOptions::default()
     };
@@ -96,7 +93,6 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let sweeps = run_paper_sweeps(
         root,
         &AnalysisOptions {
-            eigen_stall_limit_s: f64::INFINITY,
             solver: crate::eigen::sparse::Solver::KrylovSchur,
             ..AnalysisOptions::default()
         },

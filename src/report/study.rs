@@ -6,12 +6,12 @@
 use super::format;
 use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
 use super::render::RenderError;
-use crate::results::{CaseResult, Status};
-use crate::run::study::StudyRun;
+use crate::results::output_set::{OutputDir, OutputError, OutputSet};
+use crate::results::{CaseResult, FailedRow, Status};
+use crate::run::study::{RowRef, StudyRun};
 use faer::c64;
 use minijinja::{Environment, UndefinedBehavior};
 use serde::Serialize;
-use std::path::{Path, PathBuf};
 
 const MD: &str = include_str!("../../templates/study.md.j2");
 const HTML: &str = include_str!("../../templates/study.html.j2");
@@ -20,22 +20,12 @@ const CSS: &str = include_str!("../../templates/style.css");
 /// Errors writing a study's outputs.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
-    #[error("{path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Output(#[from] OutputError),
     #[error(transparent)]
     Render(#[from] RenderError),
     #[error("json: {0}")]
     Json(#[from] serde_json::Error),
-}
-
-fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, WriteError> {
-    r.map_err(|source| WriteError::Io {
-        path: p.display().to_string(),
-        source,
-    })
 }
 
 #[derive(Serialize)]
@@ -86,6 +76,8 @@ struct StudyContext {
     /// What the sweep's crossing searches and line fits found, one line per case.
     curves: Vec<String>,
     cases: Vec<CaseContext>,
+    /// The failed rows and sweep curves, one message each.
+    failed: Vec<String>,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
@@ -206,6 +198,34 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
     }
 }
 
+/// The table row of a failed row: its labels and "failed" (the error is listed
+/// under the table).
+fn failed_context(k: usize, f: &FailedRow) -> CaseContext {
+    CaseContext {
+        number: k,
+        subcase: f.subcase.clone(),
+        sweep: f
+            .sweep
+            .as_ref()
+            .map(|s| format!("{} = {}", s.parameter, crate::math::short(s.value)))
+            .unwrap_or_default(),
+        include: String::new(),
+        omega: String::new(),
+        loads: String::new(),
+        listed: "failed (see Failed rows)".into(),
+        reference: String::new(),
+        deviation: String::new(),
+        status: "✗ failed",
+        status_class: "bad",
+        newton: String::new(),
+        counts: String::new(),
+        residual: String::new(),
+        accuracy: String::new(),
+        speed_mode: String::new(),
+        modes: vec![],
+    }
+}
+
 /// The figure of a study: free-rotation eigenvalues in the complex plane (a root
 /// locus coloured by the swept parameter for sweeps), reference values as crosses.
 pub fn figure(run: &StudyRun) -> Result<String, RenderError> {
@@ -319,13 +339,28 @@ fn md_cell(s: String) -> String {
 pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderError> {
     let zero = 1e-12;
     let cases: Vec<CaseContext> = run
+        .rows()
+        .into_iter()
+        .map(|(k, r)| match r {
+            RowRef::Done { run: r, .. } => case_context(k, &r.result, zero),
+            RowRef::Failed(f) => failed_context(k, f),
+        })
+        .collect();
+    let compared = run
         .runs
         .iter()
-        .enumerate()
-        .map(|(k, (_, r))| case_context(k, &r.result, zero))
-        .collect();
-    let compared = cases.iter().filter(|c| !c.status.is_empty()).count();
-    let deviations = cases.iter().filter(|c| c.status_class == "bad").count();
+        .filter(|(_, r)| r.result.comparison.is_some())
+        .count();
+    let deviations = run
+        .runs
+        .iter()
+        .filter(|(_, r)| {
+            r.result
+                .comparison
+                .as_ref()
+                .is_some_and(|c| c.row_status == Status::Deviation)
+        })
+        .count();
     let ctx = StudyContext {
         title: run.spec.title.clone(),
         description: run.spec.description.clone(),
@@ -351,6 +386,7 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
         figure: figure.into(),
         curves: curve_lines(run),
         cases,
+        failed: run.failed.iter().map(|f| f.error.clone()).collect(),
     };
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);
@@ -367,67 +403,93 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
     Ok((md, html))
 }
 
-/// A file-name-safe short form of a label.
-fn slug(s: &str) -> String {
-    let mut out = String::new();
-    for ch in s.chars() {
-        if ch.is_ascii_alphanumeric() {
-            out.push(ch.to_ascii_lowercase());
-        } else if !out.ends_with('-') && !out.is_empty() {
-            out.push('-');
+/// One item of a JSON array, as a value (or the error making it).
+type JsonItem = Result<serde_json::Value, serde_json::Error>;
+
+/// The pretty JSON text of `{"key": [items…], …}` with the keys sorted (as a
+/// `serde_json::Value` object prints them), written item by item: each item is
+/// turned into a `Value` and printed on its own, so the memory is that of one item.
+fn write_json_arrays<W: std::io::Write>(
+    w: &mut W,
+    arrays: &mut [(&str, &mut dyn Iterator<Item = JsonItem>)],
+) -> Result<(), WriteError> {
+    arrays.sort_by(|a, b| a.0.cmp(b.0));
+    let ioe = |e: std::io::Error| WriteError::Json(serde_json::Error::io(e));
+    w.write_all(b"{\n").map_err(ioe)?;
+    for (k, (key, items)) in arrays.iter_mut().enumerate() {
+        if k > 0 {
+            w.write_all(b",\n").map_err(ioe)?;
         }
-        if out.len() >= 40 {
-            break;
+        write!(w, "  {}: [", serde_json::to_string(key)?).map_err(ioe)?;
+        let mut first = true;
+        for item in items {
+            w.write_all(if first { b"\n" } else { b",\n" })
+                .map_err(ioe)?;
+            first = false;
+            let text = serde_json::to_string_pretty(&item?)?;
+            for (i, line) in text.lines().enumerate() {
+                if i > 0 {
+                    w.write_all(b"\n").map_err(ioe)?;
+                }
+                write!(w, "    {line}").map_err(ioe)?;
+            }
         }
+        w.write_all(if first { b"]" } else { b"\n  ]" })
+            .map_err(ioe)?;
     }
-    out.trim_end_matches('-').to_string()
+    w.write_all(b"\n}\n").map_err(ioe)?;
+    Ok(())
 }
 
-/// Writes `results.json`, `report.md`, `index.html`, `figures/free_rotation.svg` into
-/// `out`, and the pencils into `matrices` (if given). Returns the written paths.
-pub fn write(
-    run: &StudyRun,
-    out: &Path,
-    matrices: Option<&Path>,
-) -> Result<Vec<PathBuf>, WriteError> {
-    let mut written = vec![];
-    io(std::fs::create_dir_all(out.join("figures")), out)?;
-    let mut put = |p: PathBuf, text: String| -> Result<(), WriteError> {
-        io(std::fs::write(&p, text), &p)?;
-        written.push(p);
-        Ok(())
-    };
-    let cases: Vec<&CaseResult> = run.runs.iter().map(|(_, r)| &r.result).collect();
-    let json = if run.spec.sweep.is_some() {
-        let curves: Vec<_> = run.curves.iter().map(|c| c.with_case()).collect();
-        serde_json::json!({ "cases": cases, "sweeps": curves })
-    } else {
-        serde_json::json!({ "cases": cases })
-    };
-    put(
-        out.join("results.json"),
-        serde_json::to_string_pretty(&json)? + "\n",
-    )?;
-    let fig = "figures/free_rotation.svg";
-    put(out.join(fig), figure(run)?)?;
-    let (md, html) = render(run, fig)?;
-    put(out.join("report.md"), md)?;
-    put(out.join("index.html"), html)?;
-    if let Some(dir) = matrices {
-        io(std::fs::create_dir_all(dir), dir)?;
-        for (k, (case, r)) in run.runs.iter().enumerate() {
-            let Some(p) = &r.pencil else { continue };
-            let mut stem = format!("row{k:03}_case{case}_{}", slug(&r.result.subcase));
-            if let Some(s) = &r.result.sweep {
-                stem.push_str(&format!("_{}-{}", s.parameter, s.value));
-            }
-            put(dir.join(format!("{stem}_A.mtx")), p.a.clone())?;
-            put(dir.join(format!("{stem}_E.mtx")), p.e.clone())?;
-            put(
-                dir.join(format!("{stem}_map.json")),
-                serde_json::to_string_pretty(&p.map)? + "\n",
-            )?;
-        }
+/// Writes `results.json`, `figures/free_rotation.svg`, `report.md` and `index.html`
+/// of a run into the directory `out` of an output set; the caller commits the set
+/// with every other file of the run (the pencils, streamed while the rows ran), so
+/// that all of them appear at once or none does ([`crate::results::output_set`]).
+pub fn write(run: &StudyRun, set: &OutputSet, out: OutputDir) -> Result<(), WriteError> {
+    let mut cases = run
+        .runs
+        .iter()
+        .map(|(_, r)| serde_json::to_value(&r.result));
+    let mut failed = run.failed.iter().map(serde_json::to_value);
+    let mut sweeps = run
+        .curves
+        .iter()
+        .map(|c| serde_json::to_value(c.with_case()));
+    let mut arrays: Vec<(&str, &mut dyn Iterator<Item = JsonItem>)> = vec![("cases", &mut cases)];
+    if run.spec.sweep.is_some() {
+        arrays.push(("sweeps", &mut sweeps));
     }
-    Ok(written)
+    if !run.failed.is_empty() {
+        arrays.push(("failed", &mut failed));
+    }
+    let mut f = set.create(out, "results.json")?;
+    write_json_arrays(&mut f, &mut arrays)?;
+    f.finish()?;
+    let fig = "figures/free_rotation.svg";
+    set.write(out, fig, figure(run)?)?;
+    let (md, html) = render(run, fig)?;
+    set.write(out, "report.md", md)?;
+    set.write(out, "index.html", html)?;
+    Ok(())
+}
+
+/// The pencil files of one row (`<stem>_A.mtx`, `<stem>_E.mtx`, `<stem>_map.json`,
+/// [`crate::results::export::export_stem`]) into the directory `dir` of an output set.
+pub fn write_pencil(
+    set: &OutputSet,
+    dir: OutputDir,
+    row: usize,
+    case: usize,
+    run: &crate::run::CaseRun,
+    pencil: &crate::results::export::PencilExport,
+) -> Result<(), WriteError> {
+    let stem = crate::results::export::export_stem(row, case, &run.result);
+    set.write(dir, &format!("{stem}_A.mtx"), &pencil.a)?;
+    set.write(dir, &format!("{stem}_E.mtx"), &pencil.e)?;
+    set.write(
+        dir,
+        &format!("{stem}_map.json"),
+        serde_json::to_string_pretty(&pencil.map)? + "\n",
+    )?;
+    Ok(())
 }

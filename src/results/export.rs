@@ -63,6 +63,35 @@ pub struct PencilMap {
 const LAYOUT: &str = "y = [z; ż; γ]. Index k < n is the coordinate z_k, n ≤ k < 2n the rate ż_(k−n), 2n ≤ k the multiplier γ_(k−2n); row k of A and E is the kinematic equation of z_k (k < n), the dynamic equation of DOF k−n (n ≤ k < 2n) or constraint k−2n. E = diag(I, M, 0), A = [0 I 0; −K −R −C_qᵀ; −C_q 0 0]. MatrixMarket indices are 1-based (index k here is line k+1).";
 const COORDINATES: &str = "Floating-frame coordinates at the operating point: the hub's translations (inertial, m) and virtual rotations (hub frame, rad); every other body's position relative to the hub in its blade frame H_i (span, chord, axis; m) and its own virtual rotations (body frame, rad).";
 
+/// A file-name-safe short form of a label (lower-case ASCII letters and digits,
+/// other runs of characters as `-`, at most 40 characters).
+pub fn slug(s: &str) -> String {
+    let mut out = String::new();
+    for ch in s.chars() {
+        if ch.is_ascii_alphanumeric() {
+            out.push(ch.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+        if out.len() >= 40 {
+            break;
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
+/// The file stem of the pencil files of row `row` (case `case`, result `r`):
+/// `rowNNN_caseC_<subcase>[_<parameter>-<value>]`, the swept value in at most six
+/// significant digits ([`crate::math::short`]: `1e-300`, `2.61799`), so that names
+/// stay short and stable.
+pub fn export_stem(row: usize, case: usize, r: &super::CaseResult) -> String {
+    let mut stem = format!("row{row:03}_case{case}_{}", slug(&r.subcase));
+    if let Some(s) = &r.sweep {
+        stem.push_str(&format!("_{}-{}", s.parameter, crate::math::short(s.value)));
+    }
+    stem
+}
+
 /// MatrixMarket coordinate text of `t` (duplicates summed, zeros dropped).
 pub fn matrix_market(t: &Triplets, comment: &str) -> String {
     let mut sum: BTreeMap<(usize, usize), f64> = BTreeMap::new();

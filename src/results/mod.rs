@@ -6,6 +6,7 @@
 pub mod compare;
 pub mod export;
 pub mod modes;
+pub mod output_set;
 pub mod row;
 pub mod sweep;
 
@@ -108,6 +109,25 @@ pub struct SpeedModeCheck {
     pub closed_form: crate::analysis::SpeedMode,
     /// |pole − closed form| / |closed form|; `None` where the closed form is 0.
     pub relative_deviation: Option<f64>,
+}
+
+/// A row (one case at one sweep value) or a sweep curve that failed; the study's
+/// other rows are still written (`results.json`: the `failed` array).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FailedRow {
+    /// Position of the row in the study's row order (case-major, then sweep order);
+    /// `null` for a sweep curve (its crossing search or line fit).
+    pub row: Option<usize>,
+    /// Index of the case in the study file.
+    pub case: usize,
+    pub subcase: String,
+    /// The sweep value of the row (sweeps only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepPoint>,
+    /// The study field that most likely controls the failure.
+    pub field: Option<&'static str>,
+    /// What went wrong, naming the case, the field and the cause.
+    pub error: String,
 }
 
 /// The swept parameter and its value at one row.

@@ -10,6 +10,7 @@
 
 pub mod open_question;
 pub mod paper;
+pub mod pool;
 pub mod study;
 pub mod sweep;
 
@@ -32,6 +33,12 @@ pub enum RunError {
     Model(#[from] ModelError),
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// A numerical failure with inputs of extreme magnitude in the case's model.
+    #[error("{source}; likely cause: {} (far outside physical magnitudes)", inputs.join(", "))]
+    LikelyCause {
+        source: AnalysisError,
+        inputs: Vec<String>,
+    },
 }
 
 impl From<BuildError> for RunError {
@@ -49,7 +56,7 @@ impl RunError {
         match self {
             RunError::Study(_) => None,
             RunError::Model(_) => Some("model"),
-            RunError::Analysis(e) => e.field(),
+            RunError::Analysis(e) | RunError::LikelyCause { source: e, .. } => e.field(),
         }
     }
 }
@@ -101,6 +108,30 @@ fn speed_mode_check(
     })
 }
 
+/// An analysis error, with the case's inputs of extreme magnitude named as its
+/// likely cause where the error is a numerical one (overflow, singular or badly
+/// scaled matrices, divergence).
+fn likely_cause(study: &StudySpec, index: usize, sweep: Option<f64>, e: AnalysisError) -> RunError {
+    use crate::operating_point::OperatingPointError as Op;
+    let numerical = !matches!(
+        e,
+        AnalysisError::Model(_)
+            | AnalysisError::OperatingPoint(
+                Op::UnsteadyLoad { .. } | Op::RedundantJoints { .. } | Op::NotSteady { .. }
+            )
+    );
+    let inputs = if numerical {
+        study.extreme_inputs(index, sweep)
+    } else {
+        vec![]
+    };
+    if inputs.is_empty() {
+        RunError::Analysis(e)
+    } else {
+        RunError::LikelyCause { source: e, inputs }
+    }
+}
+
 /// Runs one case of a study.
 pub fn run_case(
     study: &StudySpec,
@@ -127,7 +158,7 @@ pub fn run_point(
     let model = build_model(&spec)?;
     let include = include_of(&case.include);
     let o = options_for_case(study, index, opts);
-    let a = analyze(&model, &include, &o)?;
+    let a = analyze(&model, &include, &o).map_err(|e| likely_cause(study, index, sweep, e))?;
     let modes = outputs
         .modes
         .then(|| crate::results::modes::classify(&a, &model));

@@ -98,7 +98,6 @@ fn torque_pole(loads: PaperLoads, slope: f64) -> Result<TorquePole, RunError> {
     // eigenvalue only to ~1e-8 absolute (ε times the stiff axial modes' scale)
     let mut o = AnalysisOptions {
         solver: Solver::KrylovSchur,
-        eigen_stall_limit_s: f64::INFINITY,
         ..AnalysisOptions::default()
     };
     o.linearize.formulation = Formulation::Consistent;

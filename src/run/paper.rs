@@ -139,7 +139,7 @@ pub fn run_paper_sweeps(
         .into_iter()
         .map(|(name, f)| {
             let spec = StudySpec::parse(&io(std::fs::read_to_string(&f), &f)?, &name)?;
-            let r = run(spec, &name, opts, PointOutputs::default())?;
+            let r = run(spec, &name, opts, PointOutputs::default())?.complete()?;
             Ok(SweepOutcome {
                 file: name,
                 spec: r.spec,

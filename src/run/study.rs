@@ -1,15 +1,28 @@
 //! One study file run (the `study` binary): every case at every sweep value, in
 //! parallel, results in case-major then sweep order.
+//!
+//! A row that fails does not stop the others: the run keeps the rows that worked
+//! and records the failed ones ([`FailedRow`]); [`StudyRun::complete`] turns any
+//! failure into an error for callers that need every row (the paper report). Rows
+//! are independent: each runs on one worker thread from start to end (see
+//! [`super::pool`]), and an optional [`RowSink`] takes each row as soon as it is
+//! done (the `study` binary writes its pencil to disk and drops it), so the memory
+//! of a study is that of the rows in flight plus the kept results.
 
 use super::sweep::curves;
 use super::{run_point, CaseRun, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
-use crate::results::SweepResult;
+use crate::host::{read_text_capped, ReadError};
+use crate::math::Short;
+use crate::results::{FailedRow, SweepPoint, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
+
+/// Largest study file read [bytes] (a study file is a few kB; 300 cases are 8 kB).
+pub const MAX_STUDY_FILE_BYTES: u64 = 1 << 20;
 
 /// Errors of a study run.
 #[derive(Debug, thiserror::Error)]
@@ -19,6 +32,8 @@ pub enum StudyRunError {
         path: String,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Read(#[from] ReadError),
     #[error("{}", match source.as_ref() {
         StudyError::Parse { .. } => source.to_string(),
         other => format!("{file}: {other}"),
@@ -27,7 +42,7 @@ pub enum StudyRunError {
         file: String,
         source: Box<StudyError>,
     },
-    #[error("{file}: case[{case}] (\"{subcase}\"){at}: {}{source}", field.map(|f| format!("{f}: ")).unwrap_or_default())]
+    #[error("{file}: {}", case_message(*case, subcase, at, *field, source))]
     Case {
         file: String,
         case: usize,
@@ -38,13 +53,33 @@ pub enum StudyRunError {
         field: Option<&'static str>,
         source: Box<RunError>,
     },
+    /// Every row failed: nothing to write.
+    #[error("{file}: every row failed:\n{}", failed.iter().map(|f| format!("  {}", f.error)).collect::<Vec<_>>().join("\n"))]
+    AllFailed {
+        file: String,
+        failed: Vec<FailedRow>,
+    },
+    /// The row sink (e.g. writing a row's pencil) failed: the run stops.
+    #[error("{0}")]
+    Sink(String),
 }
 
-fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, StudyRunError> {
-    r.map_err(|source| StudyRunError::Io {
-        path: p.display().to_string(),
-        source,
-    })
+/// The message of a failed case, without the file: `case[3] ("label") at sweep
+/// speed = 3: FIELD: cause`.
+fn case_message(
+    case: usize,
+    subcase: &str,
+    at: &str,
+    field: Option<&'static str>,
+    source: &RunError,
+) -> String {
+    let text = source.to_string();
+    // the field is a prefix unless the message already starts with it
+    let prefix = match field {
+        Some(f) if !text.starts_with(f) => format!("{f}: "),
+        _ => String::new(),
+    };
+    format!("case[{case}] (\"{subcase}\"){at}: {prefix}{text}")
 }
 
 /// A study and the runs of its cases (case-major, then sweep order).
@@ -52,10 +87,50 @@ fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, StudyRunError> {
 pub struct StudyRun {
     pub file: String,
     pub spec: StudySpec,
-    /// `(case index, run)`.
+    /// `(case index, run)` of every row that worked, in row order.
     pub runs: Vec<(usize, CaseRun)>,
-    /// With a `[sweep]`: one curve per case (case order); else empty.
+    /// The position of each entry of `runs` in the study's row order.
+    pub row_numbers: Vec<usize>,
+    /// The rows (and sweep curves) that failed, in row order, curves last.
+    pub failed: Vec<FailedRow>,
+    /// With a `[sweep]`: one curve per case whose rows all worked (case order).
     pub curves: Vec<SweepResult>,
+    /// Number of rows of the study (worked + failed).
+    pub total_rows: usize,
+}
+
+/// One row of a [`StudyRun`], in row order.
+#[derive(Clone, Copy, Debug)]
+pub enum RowRef<'a> {
+    Done { case: usize, run: &'a CaseRun },
+    Failed(&'a FailedRow),
+}
+
+impl StudyRun {
+    /// Every row in row order, the failed ones included.
+    pub fn rows(&self) -> Vec<(usize, RowRef<'_>)> {
+        let mut out: Vec<(usize, RowRef<'_>)> = self
+            .runs
+            .iter()
+            .zip(&self.row_numbers)
+            .map(|((case, run), &k)| (k, RowRef::Done { case: *case, run }))
+            .chain(
+                self.failed
+                    .iter()
+                    .filter_map(|f| f.row.map(|k| (k, RowRef::Failed(f)))),
+            )
+            .collect();
+        out.sort_by_key(|(k, _)| *k);
+        out
+    }
+
+    /// The run if every row and curve worked, else the first failure as an error.
+    pub fn complete(self) -> Result<StudyRun, StudyRunError> {
+        match self.failed.first() {
+            None => Ok(self),
+            Some(f) => Err(StudyRunError::Sink(format!("{}: {}", self.file, f.error))),
+        }
+    }
 }
 
 /// Parses a study file's text (`file` names it in messages).
@@ -66,50 +141,140 @@ pub fn parse(text: &str, file: &str) -> Result<StudySpec, StudyRunError> {
     })
 }
 
+/// Takes each row as soon as it is done: `(row number, case index, run)`; it may
+/// take the row's pencil (`run.pencil.take()`) to write it and free its memory. An
+/// error stops the study ([`StudyRunError::Sink`]).
+pub type RowSink<'a> = &'a (dyn Fn(usize, usize, &mut CaseRun) -> Result<(), String> + Sync);
+
 /// Runs every case of a parsed study at every sweep value (in parallel), then the
-/// curves of a sweep study ([`super::sweep::curves`]).
+/// curves of a sweep study ([`super::sweep::curves`]). Failed rows are recorded,
+/// not fatal; see [`run_with`].
 pub fn run(
     spec: StudySpec,
     file: &str,
     opts: &AnalysisOptions,
     outputs: PointOutputs,
 ) -> Result<StudyRun, StudyRunError> {
+    run_with(spec, file, opts, outputs, None)
+}
+
+/// The sweep point of case `c`'s row at `p`, and its text for messages.
+fn sweep_at(spec: &StudySpec, p: Option<f64>) -> (Option<SweepPoint>, String) {
+    match (p, &spec.sweep) {
+        (Some(v), Some(s)) => (
+            Some(SweepPoint {
+                parameter: s.parameter.label().into(),
+                value: v,
+            }),
+            format!(" at sweep {} = {}", s.parameter.label(), Short(v)),
+        ),
+        _ => (None, String::new()),
+    }
+}
+
+/// [`run`] with a [`RowSink`]. Errors: only a failing sink and a study in which
+/// every row failed ([`StudyRunError::AllFailed`]); other failures are in
+/// [`StudyRun::failed`].
+pub fn run_with(
+    spec: StudySpec,
+    file: &str,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+    sink: Option<RowSink>,
+) -> Result<StudyRun, StudyRunError> {
     let points = spec.points();
     let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
         .collect();
-    let case_error = |c: usize, at: String, source: RunError| StudyRunError::Case {
-        file: file.into(),
-        case: c,
-        subcase: spec.cases[c].subcase.clone(),
-        at,
-        field: source.field(),
-        source: Box::new(source),
-    };
     let done = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
     let t0 = Instant::now();
-    let results: Vec<Result<(usize, CaseRun), StudyRunError>> = jobs
+    type Outcome = Result<Result<CaseRun, FailedRow>, String>;
+    let outcomes: Vec<Outcome> = jobs
         .par_iter()
-        .map(|&(c, p)| {
-            let r = run_point(&spec, c, p, opts, outputs).map(|r| (c, r));
+        .enumerate()
+        .map(|(k, &(c, p))| {
+            if stop.load(Ordering::Relaxed) {
+                return Err(String::new());
+            }
+            let r = run_point(&spec, c, p, opts, outputs);
             progress(file, &done, jobs.len(), &t0);
-            r.map_err(|source| {
-                let at = match (p, &spec.sweep) {
-                    (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
-                    _ => String::new(),
-                };
-                case_error(c, at, source)
-            })
+            match r {
+                Ok(mut run) => {
+                    if let Some(s) = sink {
+                        if let Err(e) = s(k, c, &mut run) {
+                            stop.store(true, Ordering::Relaxed);
+                            return Err(e);
+                        }
+                    }
+                    Ok(Ok(run))
+                }
+                Err(source) => {
+                    let (sweep, at) = sweep_at(&spec, p);
+                    let subcase = spec.cases[c].subcase.clone();
+                    let field = source.field();
+                    Ok(Err(FailedRow {
+                        row: Some(k),
+                        case: c,
+                        error: case_message(c, &subcase, &at, field, &source),
+                        subcase,
+                        sweep,
+                        field,
+                    }))
+                }
+            }
         })
         .collect();
-    let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let curves = curves(&spec, &runs, opts)
-        .map_err(|(c, source)| case_error(c, " along the sweep".into(), source))?;
+    let mut runs = vec![];
+    let mut row_numbers = vec![];
+    let mut failed = vec![];
+    let mut sink_error = None;
+    for (k, (o, &(c, _))) in outcomes.into_iter().zip(&jobs).enumerate() {
+        match o {
+            Ok(Ok(r)) => {
+                runs.push((c, r));
+                row_numbers.push(k);
+            }
+            Ok(Err(f)) => failed.push(f),
+            Err(e) if !e.is_empty() => sink_error = sink_error.or(Some(e)),
+            Err(_) => {}
+        }
+    }
+    if let Some(e) = sink_error {
+        return Err(StudyRunError::Sink(e));
+    }
+    if runs.is_empty() {
+        return Err(StudyRunError::AllFailed {
+            file: file.into(),
+            failed,
+        });
+    }
+    let mut kept_curves = vec![];
+    for (c, curve) in curves(&spec, &runs, opts).into_iter().enumerate() {
+        match curve {
+            Ok(cv) => kept_curves.push(cv),
+            Err(source) => {
+                let subcase = spec.cases[c].subcase.clone();
+                let field = source.field();
+                failed.push(FailedRow {
+                    row: None,
+                    case: c,
+                    error: case_message(c, &subcase, " along the sweep", field, &source),
+                    subcase,
+                    sweep: None,
+                    field,
+                });
+            }
+        }
+    }
     Ok(StudyRun {
         file: file.into(),
+        total_rows: jobs.len(),
         spec,
         runs,
-        curves,
+        row_numbers,
+        failed,
+        curves: kept_curves,
     })
 }
 
@@ -124,13 +289,18 @@ fn progress(file: &str, done: &AtomicUsize, total: usize, t0: &Instant) {
     }
 }
 
+/// Reads a study file: a regular file of at most [`MAX_STUDY_FILE_BYTES`].
+pub fn read_study_file(path: &Path) -> Result<String, StudyRunError> {
+    Ok(read_text_capped(path, MAX_STUDY_FILE_BYTES)?)
+}
+
 /// Reads, parses and runs a study file.
 pub fn run_file(
     path: &Path,
     opts: &AnalysisOptions,
     outputs: PointOutputs,
 ) -> Result<StudyRun, StudyRunError> {
-    let text = io(std::fs::read_to_string(path), path)?;
+    let text = read_study_file(path)?;
     let file = path.display().to_string();
     let spec = parse(&text, &file)?;
     run(spec, &file, opts, outputs)

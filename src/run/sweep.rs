@@ -98,16 +98,17 @@ fn curve(
 
 /// The curves of a sweep study, one per case in case order (cases in parallel), from
 /// its runs (`(case index, run)`, case-major then sweep order, as
-/// [`super::study::run`] returns them); empty without a sweep. An error comes with
-/// the index of its case.
+/// [`super::study::run`] returns them: the rows that worked); empty without a sweep.
+/// A case with a failed row has no curve: its entry is an error naming the missing
+/// rows.
 pub fn curves(
     study: &StudySpec,
     runs: &[(usize, CaseRun)],
     opts: &AnalysisOptions,
-) -> Result<Vec<SweepResult>, (usize, RunError)> {
-    if study.sweep.is_none() {
-        return Ok(vec![]);
-    }
+) -> Vec<Result<SweepResult, RunError>> {
+    let Some(sweep) = &study.sweep else {
+        return vec![];
+    };
     (0..study.cases.len())
         .into_par_iter()
         .map(|i| {
@@ -116,7 +117,17 @@ pub fn curves(
                 .filter(|(c, _)| *c == i)
                 .map(|(_, r)| r)
                 .collect();
-            curve(study, i, &rows, opts).map_err(|e| (i, e))
+            if rows.len() != sweep.count {
+                return Err(RunError::Study(StudyError::Invalid {
+                    field: format!("case[{i}]"),
+                    rule: format!(
+                        "no sweep curve: {} of its {} rows failed (see their errors)",
+                        sweep.count - rows.len(),
+                        sweep.count
+                    ),
+                }));
+            }
+            curve(study, i, &rows, opts)
         })
         .collect()
 }

@@ -2,6 +2,7 @@
 //! material) and its rules.
 
 use super::fields::FieldError;
+use crate::math::Short;
 use crate::model::beam_euler::{BeamSection, Material};
 use serde::{Deserialize, Serialize};
 
@@ -78,7 +79,7 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
     if !(b.length.is_finite() && b.length > 0.0) {
         return err(
             "length",
-            format!("blade length must be > 0 m, got {}", b.length),
+            format!("blade length must be > 0 m, got {}", Short(b.length)),
         );
     }
     if b.elements < 1 {
@@ -93,7 +94,7 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
                 if !(v.is_finite() && *v > 0.0) {
                     return err(
                         &format!("section.{name}"),
-                        format!("section {name} must be > 0 m, got {v}"),
+                        format!("section {name} must be > 0 m, got {}", Short(*v)),
                     );
                 }
             }
@@ -101,19 +102,22 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
             if !(m.young.is_finite() && m.young > 0.0) {
                 return err(
                     "material.young",
-                    format!("Young's modulus must be > 0 Pa, got {}", m.young),
+                    format!("Young's modulus must be > 0 Pa, got {}", Short(m.young)),
                 );
             }
             if !(m.poisson > -1.0 && m.poisson < 0.5) {
                 return err(
                     "material.poisson",
-                    format!("Poisson's ratio ν must be in (−1, 0.5), got {}", m.poisson),
+                    format!(
+                        "Poisson's ratio ν must be in (−1, 0.5), got {}",
+                        Short(m.poisson)
+                    ),
                 );
             }
             if !(m.density.is_finite() && m.density > 0.0) {
                 return err(
                     "material.density",
-                    format!("density must be > 0 kg/m³, got {}", m.density),
+                    format!("density must be > 0 kg/m³, got {}", Short(m.density)),
                 );
             }
         }
@@ -136,7 +140,7 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
                 if !(v.is_finite() && *v > 0.0) {
                     return err(
                         &format!("section.{name}"),
-                        format!("section property must be > 0 {unit}, got {v}"),
+                        format!("section property must be > 0 {unit}, got {}", Short(*v)),
                     );
                 }
             }
@@ -144,11 +148,63 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
                 if !(v.is_finite() && *v >= 0.0) {
                     return err(
                         &format!("section.{name}"),
-                        format!("rotary inertia must be ≥ 0 kg·m, got {v}"),
+                        format!("rotary inertia must be ≥ 0 kg·m, got {}", Short(*v)),
                     );
                 }
             }
         }
     }
-    Ok(())
+    validate_derived(b)
+}
+
+/// The section properties the model is built from (EA, GJ, EI, ρA, ρI and the polar
+/// radius of gyration) must be finite and positive: inputs of extreme magnitude
+/// (a chord of 1e-300 m, a density of 1e300 kg/m³) underflow or overflow in their
+/// products. The error names the inputs the user wrote.
+fn validate_derived(b: &BladeSpec) -> Result<(), FieldError> {
+    let s = section_of(b);
+    let positive = [
+        ("EA", s.ea, "N"),
+        ("GJ", s.gj, "N·m²"),
+        ("EI_flap", s.ei_y, "N·m²"),
+        ("EI_edge", s.ei_z, "N·m²"),
+        ("ρA", s.rho_a, "kg/m"),
+    ];
+    let bad = positive
+        .iter()
+        .find(|(_, v, _)| !(v.is_finite() && *v > 0.0))
+        .map(|(n, v, u)| (*n, *v, *u))
+        .or_else(|| {
+            [
+                ("ρI_flap", s.rho_iy, "kg·m"),
+                ("ρI_edge", s.rho_iz, "kg·m"),
+                (
+                    "the polar radius of gyration² (ρI_flap + ρI_edge)/ρA",
+                    s.polar_gyration2,
+                    "m²",
+                ),
+            ]
+            .into_iter()
+            .find(|(_, v, _)| !(v.is_finite() && *v >= 0.0))
+        });
+    let Some((name, value, unit)) = bad else {
+        return Ok(());
+    };
+    let inputs = match &b.section {
+        SectionSpec::Rectangle { chord, thickness } => format!(
+            "chord = {} m, thickness = {} m, young = {} Pa, density = {} kg/m³",
+            Short(*chord),
+            Short(*thickness),
+            Short(b.material.young),
+            Short(b.material.density)
+        ),
+        SectionSpec::Explicit { .. } => "the explicit section properties".into(),
+    };
+    Err(FieldError {
+        rel: "blade.section".into(),
+        rule: format!(
+            "the section properties computed from {inputs} are not finite and positive ({name} = {} {unit}): a value of extreme magnitude underflows or overflows; give physical magnitudes",
+            Short(value)
+        ),
+    })
 }

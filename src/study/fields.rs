@@ -4,6 +4,7 @@
 
 use super::sweep::SweepParameter;
 use super::StudyError;
+use crate::math::Short;
 use toml::Value;
 
 /// A rule broken at a path relative to some table.
@@ -19,6 +20,28 @@ pub(super) fn join(a: &str, b: &str) -> String {
         (_, true) => a.to_string(),
         _ => format!("{a}.{b}"),
     }
+}
+
+/// Longest line of an error message that echoes the input: the TOML parser quotes
+/// the offending line, which may be a 200 kB line of a mangled file.
+const MAX_ECHOED_LINE: usize = 160;
+
+/// `message` with every line longer than [`MAX_ECHOED_LINE`] characters cut, saying
+/// how long it was.
+pub(super) fn shorten_lines(message: &str) -> String {
+    message
+        .lines()
+        .map(|l| {
+            let n = l.chars().count();
+            if n <= MAX_ECHOED_LINE {
+                l.to_string()
+            } else {
+                let head: String = l.chars().take(MAX_ECHOED_LINE).collect();
+                format!("{head}… ({n} characters in all)")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Turns a serde/TOML error into a path and a rule (relative to the table it was
@@ -59,7 +82,7 @@ pub(super) fn serde_error(e: &toml::de::Error) -> FieldError {
     }
     FieldError {
         rel: keys,
-        rule: msg,
+        rule: shorten_lines(&msg),
     }
 }
 
@@ -72,7 +95,7 @@ pub(super) fn check_finite(v: &Value, path: &str) -> Result<(), StudyError> {
     match v {
         Value::Float(x) if !x.is_finite() => Err(StudyError::Invalid {
             field: path.into(),
-            rule: format!("numbers must be finite, got {x}"),
+            rule: format!("numbers must be finite, got {}", Short(*x)),
         }),
         Value::Array(a) => {
             for (i, x) in a.iter().enumerate() {
@@ -167,7 +190,7 @@ impl Origin<'_> {
     }
     pub(super) fn error(&self, e: FieldError) -> StudyError {
         let rule = match self.sweep {
-            Some((p, v)) => format!("{} (at sweep {} = {v})", e.rule, p.label()),
+            Some((p, v)) => format!("{} (at sweep {} = {})", e.rule, p.label(), Short(v)),
             None => e.rule,
         };
         StudyError::Invalid {

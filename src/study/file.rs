@@ -1,12 +1,13 @@
 //! A study file: the top-level fields, `[tolerance]`, the `[[case]]` list, parsing
 //! (every error names the field path) and the checks that need no model built.
 
-use super::fields::{check_finite, join, merge, serde_error, type_name, Origin};
+use super::fields::{check_finite, join, merge, serde_error, shorten_lines, type_name, Origin};
 use super::model::{model_from_table, ModelSpec};
 use super::solver::SolverSpec;
 use super::sweep::SweepSpec;
 use super::StudyError;
 use crate::linearize::Include;
+use crate::math::Short;
 use crate::model::beam_euler::KgLength;
 use serde::{Deserialize, Serialize};
 use toml::Value;
@@ -17,6 +18,32 @@ pub const MAX_DOFS: usize = 3000;
 pub const MAX_DOFS_KRYLOV: usize = 200_000;
 /// Largest number of sweep points.
 pub const MAX_SWEEP_POINTS: usize = 1000;
+
+/// The numbers of a TOML value with |x| ≥ 1e20 or 0 < |x| ≤ 1e-20, with their
+/// paths relative to it.
+fn collect_extreme(v: &Value, path: &str, out: &mut Vec<(String, f64)>) {
+    let x = match v {
+        Value::Float(x) => *x,
+        Value::Integer(i) => *i as f64,
+        Value::Array(a) => {
+            for (k, e) in a.iter().enumerate() {
+                collect_extreme(e, &format!("{path}[{k}]"), out);
+            }
+            return;
+        }
+        Value::Table(t) => {
+            for (k, e) in t {
+                collect_extreme(e, &join(path, k), out);
+            }
+            return;
+        }
+        _ => return,
+    };
+    let a = x.abs();
+    if a >= 1e20 || (a > 0.0 && a <= 1e-20) {
+        out.push((path.to_string(), x));
+    }
+}
 
 /// A switchable term, by the paper's name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -178,7 +205,7 @@ impl StudySpec {
     pub fn parse(text: &str, path: &str) -> Result<Self, StudyError> {
         let mut doc: toml::Table = toml::from_str(text).map_err(|e| StudyError::Parse {
             path: path.into(),
-            message: e.to_string(),
+            message: shorten_lines(&e.to_string()),
         })?;
         check_finite(&Value::Table(doc.clone()), "")?;
         let raw_cases = match doc.remove("case") {
@@ -241,13 +268,13 @@ impl StudySpec {
         if !(t.zero >= 0.0) {
             return bad(
                 "tolerance.zero",
-                format!("must be ≥ 0 [1/s], got {}", t.zero),
+                format!("must be ≥ 0 [1/s], got {}", Short(t.zero)),
             );
         }
         if !(t.relative >= 0.0) {
             return bad(
                 "tolerance.relative",
-                format!("must be ≥ 0, got {}", t.relative),
+                format!("must be ≥ 0, got {}", Short(t.relative)),
             );
         }
         self.solver.validate("solver")?;
@@ -352,6 +379,37 @@ impl StudySpec {
     /// The merged, checked model spec of case `i` (no sweep value applied).
     pub fn case_model(&self, i: usize) -> Result<ModelSpec, StudyError> {
         self.case_model_at(i, None)
+    }
+
+    /// The numbers of case `i`'s model at sweep value `sweep` that are far outside
+    /// physical magnitudes (|x| ≥ 1e20 or 0 < |x| ≤ 1e-20), named where they were
+    /// written (`model.blade.material.density = 1e300`): the likely cause when a stage
+    /// of the analysis overflows or is badly scaled.
+    pub fn extreme_inputs(&self, i: usize, sweep: Option<f64>) -> Vec<String> {
+        let Some(case) = self.cases.get(i) else {
+            return vec![];
+        };
+        let over = case.model.as_ref();
+        let mut t = match over {
+            Some(o) => merge(&self.model, o),
+            None => self.model.clone(),
+        };
+        let sw = match (sweep, &self.sweep) {
+            (Some(v), Some(s)) if s.apply(&mut t, v).is_ok() => Some((s.parameter, v)),
+            _ => None,
+        };
+        let origin = Origin {
+            index: i,
+            over,
+            shared: &self.model,
+            sweep: sw,
+        };
+        let mut found = vec![];
+        collect_extreme(&Value::Table(t), "", &mut found);
+        found
+            .into_iter()
+            .map(|(rel, v)| format!("{} = {}", origin.field(&rel), Short(v)))
+            .collect()
     }
 
     /// The merged, checked model spec of case `i` at sweep value `sweep`.

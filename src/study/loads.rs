@@ -4,6 +4,7 @@
 
 use super::blade::BladeSpec;
 use super::fields::{join, FieldError};
+use crate::math::{Short, ShortList};
 use crate::model::load::LoadKind;
 use crate::model::rotor::BladeLoads;
 use serde::{Deserialize, Serialize};
@@ -163,6 +164,32 @@ pub(super) fn blade_loads(l: &LoadSpec, nodes: usize) -> BladeLoads {
     }
 }
 
+/// The per-blade load magnitudes of a (validated) load spec for blades with `nodes`
+/// nodes: `(bending, axial)` [N] — the sum over the nodes of the force components
+/// across the span and along it (constant-direction loads, fixed in the inertial
+/// frame, are counted as bending).
+pub(super) fn load_magnitudes(l: &LoadSpec, nodes: usize) -> (f64, f64) {
+    let hyp = |a: f64, b: f64| (a * a + b * b).sqrt();
+    match blade_loads(l, nodes) {
+        BladeLoads::None => (0.0, 0.0),
+        BladeLoads::Follower {
+            out_of_plane,
+            in_plane,
+        } => (hyp(out_of_plane, in_plane), 0.0),
+        BladeLoads::ConstantAxial { axial } => (axial.abs(), 0.0),
+        BladeLoads::Nodal { kind, forces } => {
+            let along = matches!(kind, LoadKind::Follower);
+            forces.iter().fold((0.0, 0.0), |(b, a), f| {
+                if along {
+                    (b + hyp(f[1], f[2]), a + f[0].abs())
+                } else {
+                    (b + hyp(hyp(f[0], f[1]), f[2]), a)
+                }
+            })
+        }
+    }
+}
+
 pub(super) fn validate_loads(
     l: &LoadSpec,
     blade: Option<&BladeSpec>,
@@ -214,7 +241,10 @@ pub(super) fn validate_loads(
         );
     };
     if !fraction.is_finite() {
-        return err("fraction", format!("must be finite, got {fraction}"));
+        return err(
+            "fraction",
+            format!("must be finite, got {}", Short(fraction)),
+        );
     }
     let comp = components.iter().any(|c| c.is_some());
     let forms = comp as usize + total.is_some() as usize + per_node.is_some() as usize;
@@ -252,13 +282,13 @@ pub(super) fn validate_loads(
     if !(dn > 0.0 && dn.is_finite()) {
         return err(
             "direction",
-            format!("direction must be a non-zero vector, got {d:?}"),
+            format!("direction must be a non-zero vector, got {}", ShortList(&d)),
         );
     }
     if !follower && speed != 0.0 && (d[1].abs() + d[2].abs()) > 1e-12 * dn {
         return err(
             "direction",
-            format!("a constant-direction load must be along the rotor axis X = [1, 0, 0] when the rotor spins (no steady operating point otherwise), got {d:?}"),
+            format!("a constant-direction load must be along the rotor axis X = [1, 0, 0] when the rotor spins (no steady operating point otherwise), got {}", ShortList(&d)),
         );
     }
     if let Some(v) = per_node {

@@ -6,8 +6,9 @@ use super::blade::{section_of, validate_blade, BladeSpec};
 use super::fields::{finite_vec, join, serde_error, type_name, FieldError};
 use super::file::{MAX_DOFS, MAX_DOFS_KRYLOV};
 use super::joints::{validate_joint, JointSpec};
-use super::loads::{blade_loads, validate_loads, LoadSpec};
+use super::loads::{blade_loads, load_magnitudes, validate_loads, LoadSpec};
 use super::StudyError;
+use crate::math::{Short, ShortList};
 use crate::model::extra_joint::ExtraJoint;
 use crate::model::rotor::{BladeParams, RootFreedom, RotorParams};
 use crate::model::samples::BodyFreedom;
@@ -101,6 +102,148 @@ pub enum ModelSpec {
     Rotor(RotorSpec),
 }
 
+/// Structural DOFs of a rotor, `6·(1 + N·(elements + 2))` with blades and
+/// `6·(1 + N)` without; `None` if it overflows.
+pub fn rotor_dofs(blades: usize, elements: Option<usize>) -> Option<usize> {
+    let per_blade = match elements {
+        Some(e) => e.checked_add(2)?,
+        None => 1,
+    };
+    blades
+        .checked_mul(per_blade)?
+        .checked_add(1)?
+        .checked_mul(6)
+}
+
+/// The DOF limit of the eigensolver path, checked on the exact count (no wrap-around);
+/// the message blames `blades` when the blades alone exceed it, else `elements`.
+fn validate_size(r: &RotorSpec, max_dofs: usize) -> Result<(), FieldError> {
+    let elements = r.blade.as_ref().map(|b| b.elements);
+    let dofs = rotor_dofs(r.blades, elements);
+    if dofs.is_some_and(|d| d <= max_dofs) {
+        return Ok(());
+    }
+    let count = match dofs {
+        Some(d) => format!("{d} structural DOFs"),
+        None => {
+            "more structural DOFs than a computer can count (the count overflows 64 bits)".into()
+        }
+    };
+    let formula = match elements {
+        Some(e) => format!(
+            "6·(1 + N·(elements + 2)) with N = {} and elements = {e}",
+            r.blades
+        ),
+        None => format!("6·(1 + N) with N = {}", r.blades),
+    };
+    let blades_alone = rotor_dofs(r.blades, None).is_none_or(|d| d > max_dofs);
+    let field = if elements.is_none() || blades_alone {
+        "blades"
+    } else {
+        "blade.elements"
+    };
+    let limit = if max_dofs == MAX_DOFS {
+        format!(
+            "the dense eigensolver path supports at most {MAX_DOFS} (fewer blades or elements per blade, or `solver.eigensolver = \"krylov-schur\"` for up to {MAX_DOFS_KRYLOV})"
+        )
+    } else {
+        format!("the Krylov–Schur path supports at most {MAX_DOFS_KRYLOV}")
+    };
+    Err(FieldError {
+        rel: field.into(),
+        rule: format!("the model would have {count} ({formula}); {limit}"),
+    })
+}
+
+/// Largest axial strain of the operating point a study may ask for (the
+/// corotational Euler–Bernoulli beam assumes small strains).
+pub const MAX_STRAIN: f64 = 0.1;
+
+/// The blades must be able to carry the centrifugal force and the loads as the
+/// beam model describes them: estimated root strain from the centrifugal force
+/// `ρA Ω² (r₀L + L²/2)/EA` and from the axial loads `F_a/EA` at most [`MAX_STRAIN`],
+/// and the bending estimate `F_b L³/(8 EI_min)` at most the blade length. Inputs far
+/// outside physical magnitudes (E = 1 Pa, Ω = 1e6 rad/s, ρ = 1e300 kg/m³, a load of
+/// 1e300 N) fail here, naming the fields, instead of as a singular or diverging
+/// Newton iteration later.
+fn validate_strain(r: &RotorSpec, b: &BladeSpec, speed: f64) -> Result<(), FieldError> {
+    let s = section_of(b);
+    let (l, r0) = (b.length, r.bearing_radius);
+    let speed_field = if r.speed.is_some() {
+        "speed"
+    } else {
+        "speed_rpm"
+    };
+    let centrifugal = s.rho_a * speed * speed * (r0 * l + 0.5 * l * l) / s.ea;
+    if !(centrifugal <= MAX_STRAIN) {
+        return Err(FieldError {
+            rel: speed_field.into(),
+            rule: format!(
+                "at Ω = {} rad/s the centrifugal force would stretch the blade root by ε = ρA Ω²(r₀L + L²/2)/EA = {} (ρA = {} kg/m, EA = {} N, from `blade.section` and `blade.material`): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the speed, the density and Young's modulus",
+                Short(speed),
+                Short(centrifugal),
+                Short(s.rho_a),
+                Short(s.ea)
+            ),
+        });
+    }
+    let (bending, axial) = load_magnitudes(&r.loads, b.elements + 1);
+    let strain = axial / s.ea;
+    if !(strain <= MAX_STRAIN) {
+        return Err(FieldError {
+            rel: "loads".into(),
+            rule: format!(
+                "the loads along the span ({} N per blade) would stretch the blade by ε = F/EA = {} (EA = {} N): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the load values and `fraction`",
+                Short(axial),
+                Short(strain),
+                Short(s.ea)
+            ),
+        });
+    }
+    let ei = s.ei_y.min(s.ei_z);
+    let deflection = bending * l.powi(3) / (8.0 * ei);
+    if !(deflection <= l) {
+        return Err(FieldError {
+            rel: "loads".into(),
+            rule: format!(
+                "the loads across the span ({} N per blade) would deflect the blade by about F L³/(8 EI) = {} m (EI = {} N·m²), more than its length {} m: beyond the beam model; check the load values and `fraction`",
+                Short(bending),
+                Short(deflection),
+                Short(ei),
+                Short(l)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// A steady spin of a rigid body is about a principal axis (`J ω ∥ ω`); otherwise the
+/// body precesses and there is no steady state to linearize about.
+fn principal_spin(j: &[f64; 3], w: &[f64; 3]) -> Result<(), FieldError> {
+    let jw = [j[0] * w[0], j[1] * w[1], j[2] * w[2]];
+    let cross = [
+        jw[1] * w[2] - jw[2] * w[1],
+        jw[2] * w[0] - jw[0] * w[2],
+        jw[0] * w[1] - jw[1] * w[0],
+    ];
+    let jmax = j.iter().copied().fold(0.0, f64::max);
+    let w2 = w.iter().map(|x| x * x).sum::<f64>();
+    let c = cross.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if c <= 1e-12 * jmax * w2 {
+        return Ok(());
+    }
+    Err(FieldError {
+        rel: "spin".into(),
+        rule: format!(
+            "a steady spin must be about a principal axis of the body: x (J_xx = {} kg·m²), y (J_yy = {}) or z (J_zz = {}), or any axis in a plane of equal inertias; {} rad/s is not, so the body precesses (J ω is not parallel to ω) and there is no steady state to linearize about",
+            Short(j[0]),
+            Short(j[1]),
+            Short(j[2]),
+            ShortList(w)
+        ),
+    })
+}
+
 pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError> {
     let fe = |rel: &str, rule: String| FieldError {
         rel: rel.into(),
@@ -172,6 +315,8 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
 
 impl ModelSpec {
     /// Checks the physical rules of the model; errors are relative to the model table.
+    /// Sizes are computed with checked arithmetic and checked against `max_dofs`
+    /// before anything of the model's size is allocated.
     pub(super) fn validate(&self, max_dofs: usize) -> Result<(), FieldError> {
         let err = |rel: &str, rule: String| {
             Err(FieldError {
@@ -182,21 +327,28 @@ impl ModelSpec {
         match self {
             ModelSpec::RigidBody(r) => {
                 if !(r.mass.is_finite() && r.mass > 0.0) {
-                    return err("mass", format!("mass must be > 0 kg, got {}", r.mass));
+                    return err(
+                        "mass",
+                        format!("mass must be > 0 kg, got {}", Short(r.mass)),
+                    );
                 }
                 for (k, j) in r.inertia.iter().enumerate() {
                     if !(j.is_finite() && *j > 0.0) {
                         return err(
                             &format!("inertia[{k}]"),
-                            format!("principal inertias must be > 0 kg·m², got {j}"),
+                            format!("principal inertias must be > 0 kg·m², got {}", Short(*j)),
                         );
                     }
                 }
                 if !finite_vec(&r.spin) {
                     return err("spin", "spin must be finite".into());
                 }
-                for (k, j) in r.joints.iter().enumerate() {
-                    validate_joint(j, k, false, false)?;
+                principal_spin(&r.inertia, &r.spin)?;
+                if !r.joints.is_empty() {
+                    return err(
+                        "joints",
+                        "additional joints are not supported on a rigid body: give its joint to ground with `freedom` (`free` or `x-axis`). A joint away from the mass centre would make the linearized equations time-periodic in this formulation (the body's translations are inertial), so no eigenvalues would be right".into(),
+                    );
                 }
                 Ok(())
             }
@@ -214,14 +366,14 @@ impl ModelSpec {
                     if !(b.mass.is_finite() && b.mass > 0.0) {
                         return err(
                             &format!("{name}.mass"),
-                            format!("mass must be > 0 kg, got {}", b.mass),
+                            format!("mass must be > 0 kg, got {}", Short(b.mass)),
                         );
                     }
                     for (k, j) in b.inertia.iter().enumerate() {
                         if !(j.is_finite() && *j >= 0.0) {
                             return err(
                                 &format!("{name}.inertia[{k}]"),
-                                format!("principal inertias must be ≥ 0 kg·m², got {j}"),
+                                format!("principal inertias must be ≥ 0 kg·m², got {}", Short(*j)),
                             );
                         }
                     }
@@ -229,34 +381,21 @@ impl ModelSpec {
                 if !(r.bearing_radius.is_finite() && r.bearing_radius > 0.0) {
                     return err(
                         "bearing_radius",
-                        format!("bearing radius must be > 0 m, got {}", r.bearing_radius),
+                        format!(
+                            "bearing radius must be > 0 m, got {}",
+                            Short(r.bearing_radius)
+                        ),
                     );
                 }
                 let speed = self.speed()?;
-                let dofs =
-                    6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.elements + 1)));
+                validate_size(r, max_dofs)?;
                 if let Some(b) = &r.blade {
                     validate_blade(b)?;
                 }
-                if dofs > max_dofs {
-                    return err(
-                        if r.blade.is_some() {
-                            "blade.elements"
-                        } else {
-                            "blades"
-                        },
-                        if max_dofs == MAX_DOFS {
-                            format!(
-                                "the model would have {dofs} structural DOFs; the dense eigensolver path supports at most {MAX_DOFS} (fewer blades or elements per blade, or `solver.eigensolver = \"krylov-schur\"` for up to {MAX_DOFS_KRYLOV})"
-                            )
-                        } else {
-                            format!(
-                                "the model would have {dofs} structural DOFs; the Krylov–Schur path supports at most {MAX_DOFS_KRYLOV}"
-                            )
-                        },
-                    );
-                }
                 validate_loads(&r.loads, r.blade.as_ref(), speed)?;
+                if let Some(b) = &r.blade {
+                    validate_strain(r, b, speed)?;
+                }
                 for (name, v) in [
                     ("hub_torque.torque", r.hub_torque.torque),
                     ("hub_torque.slope", r.hub_torque.slope),
@@ -266,7 +405,7 @@ impl ModelSpec {
                     ),
                 ] {
                     if !v.is_finite() {
-                        return err(name, format!("must be finite, got {v}"));
+                        return err(name, format!("must be finite, got {}", Short(v)));
                     }
                 }
                 for (k, j) in r.joints.iter().enumerate() {

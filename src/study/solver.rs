@@ -6,6 +6,7 @@ use super::file::MAX_DOFS;
 use super::StudyError;
 use crate::analysis::AnalysisOptions;
 use crate::linearize::Formulation;
+use crate::math::Short;
 use serde::{Deserialize, Serialize};
 
 /// Solver options; every field is optional and overrides the caller's default.
@@ -57,7 +58,10 @@ impl SolverSpec {
         };
         if let Some(x) = self.newton_tolerance {
             if !(x > 0.0 && x < 1.0) {
-                return bad("newton_tolerance", format!("must be in (0, 1), got {x}"));
+                return bad(
+                    "newton_tolerance",
+                    format!("must be in (0, 1), got {}", Short(x)),
+                );
             }
         }
         if let Some(x) = self.newton_max_iterations {
@@ -70,7 +74,10 @@ impl SolverSpec {
         }
         if let Some(x) = self.coupling_tolerance {
             if !(0.0..1.0).contains(&x) {
-                return bad("coupling_tolerance", format!("must be in [0, 1), got {x}"));
+                return bad(
+                    "coupling_tolerance",
+                    format!("must be in [0, 1), got {}", Short(x)),
+                );
             }
         }
         if let Some(x) = self.qz_check_max_size {

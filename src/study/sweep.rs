@@ -4,6 +4,7 @@
 use super::fields::FieldError;
 use super::file::MAX_SWEEP_POINTS;
 use super::StudyError;
+use crate::math::Short;
 use crate::model::beam_euler::Material;
 use serde::{Deserialize, Serialize};
 use toml::Value;
@@ -99,7 +100,7 @@ impl SweepParameter {
     /// The rule a single value must satisfy, or `None` if it does.
     fn check(&self, v: f64) -> Option<String> {
         let positive = |what: &str, unit: &str| {
-            (!(v > 0.0)).then(|| format!("{what} must be > 0 {unit}, got {v}"))
+            (!(v > 0.0)).then(|| format!("{what} must be > 0 {unit}, got {}", Short(v)))
         };
         match self {
             SweepParameter::Speed | SweepParameter::SpeedRpm | SweepParameter::LoadFraction => None,
@@ -108,10 +109,14 @@ impl SweepParameter {
             SweepParameter::HubMass | SweepParameter::BearingMass => positive("mass", "kg"),
             SweepParameter::Young => positive("Young's modulus", "Pa"),
             SweepParameter::Elements => {
-                (v < 1.0).then(|| format!("elements per blade must be ≥ 1, got {v}"))
+                (v < 1.0).then(|| format!("elements per blade must be ≥ 1, got {}", Short(v)))
             }
-            SweepParameter::Blades => (v < 3.0)
-                .then(|| format!("number of blades must be ≥ 3 (MBC needs N ≥ 3), got {v}")),
+            SweepParameter::Blades => (v < 3.0).then(|| {
+                format!(
+                    "number of blades must be ≥ 3 (MBC needs N ≥ 3), got {}",
+                    Short(v)
+                )
+            }),
         }
     }
 }
@@ -225,10 +230,13 @@ impl SweepSpec {
         }
         for (f, v) in [("from", self.from), ("to", self.to)] {
             if !v.is_finite() {
-                return bad(f, format!("must be a finite number, got {v}"));
+                return bad(f, format!("must be a finite number, got {}", Short(v)));
             }
             if p.integer() && v.fract() != 0.0 {
-                return bad(f, format!("`{}` takes whole numbers, got {v}", p.label()));
+                return bad(
+                    f,
+                    format!("`{}` takes whole numbers, got {}", p.label(), Short(v)),
+                );
             }
             if let Some(rule) = p.check(v) {
                 return bad(f, rule);
@@ -239,7 +247,8 @@ impl SweepSpec {
                 "to",
                 format!(
                     "with count = 1 the range is a single value: `to` must equal `from` = {}, got {}",
-                    self.from, self.to
+                    Short(self.from),
+                    Short(self.to)
                 ),
             );
         }
@@ -248,7 +257,9 @@ impl SweepSpec {
                 "to",
                 format!(
                     "must be > `from` = {} when count = {} (sweeps run from `from` up to `to`), got {}",
-                    self.from, self.count, self.to
+                    Short(self.from),
+                    self.count,
+                    Short(self.to)
                 ),
             );
         }
