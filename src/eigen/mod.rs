@@ -3,6 +3,7 @@
 //! are which.
 pub mod dense;
 pub mod krylov_schur;
+pub mod massless;
 pub mod modes;
 /// The second-order system and its pencil live in [`crate::system`]; re-exported so
 /// `eigen::pencil::SecondOrder` keeps working.

@@ -13,7 +13,7 @@ pub mod terms;
 // re-exported here so that `linearize::{residual, inertia::Motion, constraint::…}`
 // keep working.
 pub use crate::dynamics::residual::{residual, ResidualParts};
-pub use crate::dynamics::{beam, constraint, inertia, load};
+pub use crate::dynamics::{beam, constraint, inertia, load, spring};
 
 use crate::kinematics::floating_frame::FloatingFrame;
 use crate::kinematics::motion::Motion;
@@ -68,11 +68,13 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
         ksm = ksm.summed();
     }
     let mut rq = Triplets::new(n, n);
-    rq.push(
-        6 * model.hub + 3,
-        6 * model.hub + 3,
-        -model.hub_torque.slope,
-    );
+    let tb = model.torque_body();
+    rq.push(6 * tb + 3, 6 * tb + 3, -model.hub_torque.slope);
+    let (mut ks, rs) = spring::matrices(model, &ff, &op.state, &mo);
+    if opts.formulation == Formulation::Consistent {
+        // true rotation increments at the spinning reference, as for K_i above
+        ks.add_scaled(&inertia::times_spin(&mo, &rs), 1.0);
+    }
     let kc = op.constraints.kc(&ff, &op.state, &op.gamma, n);
     let kf = load::kf(model, &ff, &op.state, n);
     let cq = op.constraints.jacobian(&ff, &op.state, n);
@@ -88,6 +90,8 @@ pub fn linearize(model: &Model, op: &OperatingPoint, opts: &LinearizeOptions) ->
         kf,
         ksm,
         rq,
+        ks,
+        rs,
         formulation: opts.formulation,
         cq,
         axial_forces,

@@ -2,15 +2,16 @@
 //! blades, loads, hub torque law, additional joints), its physical rules, and the
 //! model parameters it describes.
 
-use super::blade::{section_of, validate_blade, BladeSpec};
+use super::blade::{property_bounds, validate_blade, BladeSpec};
 use super::fields::{finite_vec, join, serde_error, type_name, FieldError};
 use super::file::{MAX_DOFS, MAX_DOFS_KRYLOV};
 use super::joints::{validate_joint, JointSpec};
 use super::loads::{blade_loads, load_magnitudes, validate_loads, LoadSpec};
+use super::rotor_parts::{self, DrivetrainSpec, HingeSpec, TipMassSpec};
 use super::StudyError;
 use crate::math::{Short, ShortList};
 use crate::model::extra_joint::ExtraJoint;
-use crate::model::rotor::{BladeParams, RootFreedom, RotorParams};
+use crate::model::rotor::{RootFreedom, RotorParams};
 use crate::model::samples::BodyFreedom;
 use serde::{Deserialize, Serialize};
 use toml::Value;
@@ -51,12 +52,32 @@ pub struct RotorSpec {
     pub blades: usize,
     pub hub: BodySpec,
     pub bearing: BodySpec,
-    /// Radius of the bearings (blade root) [m].
+    /// Radius of the bearings (blade root, hinge offset) [m], ≥ 0, along the coned
+    /// pitch axis.
     pub bearing_radius: f64,
     #[serde(default)]
     pub blade: Option<BladeSpec>,
-    /// `three-axes` or `x-axis`.
+    /// `three-axes`, `x-axis` or `locked` (hub fixed: the clamped-blade spectrum).
     pub root: RootFreedom,
+    /// Precone [rad] (blade span towards +X); or `precone_deg` [deg].
+    #[serde(default)]
+    pub precone: Option<f64>,
+    #[serde(default)]
+    pub precone_deg: Option<f64>,
+    /// Blade pitch [rad] about the coned span axis; or `pitch_deg` [deg].
+    #[serde(default)]
+    pub pitch: Option<f64>,
+    #[serde(default)]
+    pub pitch_deg: Option<f64>,
+    /// A tip mass on every blade ([`TipMassSpec`]).
+    #[serde(default)]
+    pub tip_mass: Option<TipMassSpec>,
+    /// Blade-root hinges (articulated rotor).
+    #[serde(default)]
+    pub hinge: Option<HingeSpec>,
+    /// Low-speed shaft, gearbox, generator, brake.
+    #[serde(default)]
+    pub drivetrain: Option<DrivetrainSpec>,
     /// Rotor speed about X [rad/s]; give either `speed` or `speed_rpm`.
     #[serde(default)]
     pub speed: Option<f64>,
@@ -102,8 +123,8 @@ pub enum ModelSpec {
     Rotor(RotorSpec),
 }
 
-/// Structural DOFs of a rotor, `6·(1 + N·(elements + 2))` with blades and
-/// `6·(1 + N)` without; `None` if it overflows.
+/// Structural DOFs of a rotor without drivetrain, `6·(1 + N·(elements + 2))` with
+/// blades and `6·(1 + N)` without; `None` if it overflows.
 pub fn rotor_dofs(blades: usize, elements: Option<usize>) -> Option<usize> {
     let per_blade = match elements {
         Some(e) => e.checked_add(2)?,
@@ -118,8 +139,14 @@ pub fn rotor_dofs(blades: usize, elements: Option<usize>) -> Option<usize> {
 /// The DOF limit of the eigensolver path, checked on the exact count (no wrap-around);
 /// the message blames `blades` when the blades alone exceed it, else `elements`.
 fn validate_size(r: &RotorSpec, max_dofs: usize) -> Result<(), FieldError> {
-    let elements = r.blade.as_ref().map(|b| b.elements);
-    let dofs = rotor_dofs(r.blades, elements);
+    let elements = r.blade.as_ref().map(|b| b.element_count());
+    // a drivetrain with a shaft stiffness adds the generator body
+    let generator = r
+        .drivetrain
+        .as_ref()
+        .is_some_and(|d| d.shaft_stiffness.is_some());
+    let dofs =
+        rotor_dofs(r.blades, elements).and_then(|d| d.checked_add(6 * usize::from(generator)));
     if dofs.is_some_and(|d| d <= max_dofs) {
         return Ok(());
     }
@@ -167,28 +194,30 @@ pub const MAX_STRAIN: f64 = 0.1;
 /// 1e300 N) fail here, naming the fields, instead of as a singular or diverging
 /// Newton iteration later.
 fn validate_strain(r: &RotorSpec, b: &BladeSpec, speed: f64) -> Result<(), FieldError> {
-    let s = section_of(b);
+    let (rho_a, ea, ei) = property_bounds(b);
     let (l, r0) = (b.length, r.bearing_radius);
+    let tip = r.tip_mass.map_or(0.0, |t| t.0.mass);
     let speed_field = if r.speed.is_some() {
         "speed"
     } else {
         "speed_rpm"
     };
-    let centrifugal = s.rho_a * speed * speed * (r0 * l + 0.5 * l * l) / s.ea;
+    let centrifugal = speed * speed * (rho_a * (r0 * l + 0.5 * l * l) + tip * (r0 + l)) / ea;
     if !(centrifugal <= MAX_STRAIN) {
         return Err(FieldError {
             rel: speed_field.into(),
             rule: format!(
-                "at Ω = {} rad/s the centrifugal force would stretch the blade root by ε = ρA Ω²(r₀L + L²/2)/EA = {} (ρA = {} kg/m, EA = {} N, from `blade.section` and `blade.material`): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the speed, the density and Young's modulus",
+                "at Ω = {} rad/s the centrifugal force would stretch the blade root by ε = Ω²(ρA(r₀L + L²/2) + m_tip(r₀ + L))/EA = {} (ρA = {} kg/m, EA = {} N from `blade`, m_tip = {} kg): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the speed, the density and Young's modulus (or the section properties)",
                 Short(speed),
                 Short(centrifugal),
-                Short(s.rho_a),
-                Short(s.ea)
+                Short(rho_a),
+                Short(ea),
+                Short(tip)
             ),
         });
     }
-    let (bending, axial) = load_magnitudes(&r.loads, b.elements + 1);
-    let strain = axial / s.ea;
+    let (bending, axial) = load_magnitudes(&r.loads, b.element_count() + 1);
+    let strain = axial / ea;
     if !(strain <= MAX_STRAIN) {
         return Err(FieldError {
             rel: "loads".into(),
@@ -196,11 +225,10 @@ fn validate_strain(r: &RotorSpec, b: &BladeSpec, speed: f64) -> Result<(), Field
                 "the loads along the span ({} N per blade) would stretch the blade by ε = F/EA = {} (EA = {} N): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the load values and `fraction`",
                 Short(axial),
                 Short(strain),
-                Short(s.ea)
+                Short(ea)
             ),
         });
     }
-    let ei = s.ei_y.min(s.ei_z);
     let deflection = bending * l.powi(3) / (8.0 * ei);
     if !(deflection <= l) {
         return Err(FieldError {
@@ -344,11 +372,8 @@ impl ModelSpec {
                     return err("spin", "spin must be finite".into());
                 }
                 principal_spin(&r.inertia, &r.spin)?;
-                if !r.joints.is_empty() {
-                    return err(
-                        "joints",
-                        "additional joints are not supported on a rigid body: give its joint to ground with `freedom` (`free` or `x-axis`). A joint away from the mass centre would make the linearized equations time-periodic in this formulation (the body's translations are inertial), so no eigenvalues would be right".into(),
-                    );
+                for (k, j) in r.joints.iter().enumerate() {
+                    validate_joint(j, k, false, false)?;
                 }
                 Ok(())
             }
@@ -378,11 +403,11 @@ impl ModelSpec {
                         }
                     }
                 }
-                if !(r.bearing_radius.is_finite() && r.bearing_radius > 0.0) {
+                if !(r.bearing_radius.is_finite() && r.bearing_radius >= 0.0) {
                     return err(
                         "bearing_radius",
                         format!(
-                            "bearing radius must be > 0 m, got {}",
+                            "bearing radius must be ≥ 0 m, got {}",
                             Short(r.bearing_radius)
                         ),
                     );
@@ -392,6 +417,16 @@ impl ModelSpec {
                 if let Some(b) = &r.blade {
                     validate_blade(b)?;
                 }
+                rotor_parts::validate(
+                    r.tip_mass.as_ref(),
+                    r.hinge.as_ref(),
+                    r.drivetrain.as_ref(),
+                    [
+                        (r.precone, r.precone_deg, "precone"),
+                        (r.pitch, r.pitch_deg, "pitch"),
+                    ],
+                    r.blade.is_some(),
+                )?;
                 validate_loads(&r.loads, r.blade.as_ref(), speed)?;
                 if let Some(b) = &r.blade {
                     validate_strain(r, b, speed)?;
@@ -468,12 +503,12 @@ impl ModelSpec {
         let ModelSpec::Rotor(r) = self else {
             return Ok(None);
         };
-        let blade = r.blade.as_ref().map(|b| BladeParams {
-            length: b.length,
-            section: section_of(b),
-            elements: b.elements,
-        });
-        let nodes = r.blade.as_ref().map_or(0, |b| b.elements + 1);
+        let blade = r.blade.as_ref().map(|b| b.blade());
+        let nodes = r.blade.as_ref().map_or(0, |b| b.element_count() + 1);
+        let field = |e: FieldError| StudyError::Invalid {
+            field: join("model", &e.rel),
+            rule: e.rule,
+        };
         Ok(Some(RotorParams {
             blades: r.blades,
             hub_mass: r.hub.mass,
@@ -485,6 +520,11 @@ impl ModelSpec {
             root: r.root,
             speed: self.speed_rad_s()?,
             loads: blade_loads(&r.loads, nodes),
+            precone: rotor_parts::angle(r.precone, r.precone_deg, "precone").map_err(field)?,
+            pitch: rotor_parts::angle(r.pitch, r.pitch_deg, "pitch").map_err(field)?,
+            tip_mass: r.tip_mass.map(|t| t.0),
+            hinge: r.hinge.as_ref().map(Into::into),
+            drivetrain: r.drivetrain.as_ref().map(Into::into),
         }))
     }
 }
