@@ -144,7 +144,15 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     (
         "report",
-        &["eigen", "transform", "analysis", "study", "results", "run"],
+        &[
+            "math",
+            "eigen",
+            "transform",
+            "analysis",
+            "study",
+            "results",
+            "run",
+        ],
     ),
 ];
 

@@ -136,6 +136,7 @@ fn four_bladed_rotor_runs_end_to_end_with_matrices() {
     let mut names: Vec<String> = std::fs::read_dir(&mats)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
         .collect();
     names.sort();
     assert_eq!(names.len(), 15, "{names:?}");
@@ -313,7 +314,10 @@ fn bad_file_exits_non_zero_naming_the_field() {
             dir.join("out").to_str().unwrap(),
         ]);
         assert_no_panic(&o);
-        assert_eq!(o.status.code(), Some(1), "{name}: {}", stderr(&o));
+        // a run-time failure of one case: the others are written (exit 2); a bad
+        // file: nothing runs (exit 1)
+        let code = if name == "newton.toml" { 2 } else { 1 };
+        assert_eq!(o.status.code(), Some(code), "{name}: {}", stderr(&o));
         assert!(stderr(&o).contains(field), "{name}: {}", stderr(&o));
     }
 }

@@ -211,7 +211,7 @@ fn non_positive_length_in_the_shared_model() {
 #[test]
 fn non_positive_bearing_radius() {
     let m = parse_err(&edit("bearing_radius = 0.2", "bearing_radius = -0.2"));
-    assert_names(&m, "model.bearing_radius", "bearing radius must be > 0 m");
+    assert_names(&m, "model.bearing_radius", "bearing radius must be ≥ 0 m");
 }
 
 #[test]
@@ -503,20 +503,33 @@ fn redundant_joint_is_a_clear_error_not_a_panic() {
         "speed = 0.0\n",
         "speed = 0.0\njoints = [{ name = \"extra pivot\", body = \"hub\", kind = \"spherical\" }]\n",
     ));
-    assert_names(&m, "model.joints", "extra pivot");
-    assert_names(&m, "redundant", "singular");
+    assert_names(
+        &m,
+        "model.joints[0]",
+        "already joined to ground by its root joint",
+    );
 }
 
 #[test]
 fn conflicting_joints_are_a_clear_error() {
-    // Root free about three axes and a revolute about X on the same hub: the two
-    // joints prescribe the same translations twice.
+    // Two tip stays from each blade tip to its bearing: the second prescribes the
+    // same translations again, C_q loses rank (sparse elimination in joint order),
+    // the multipliers are not unique and the pencil is singular.
+    let stay = |name: &str| {
+        format!(
+            "{{ name = \"{name}\", body = \"blade-tip\", to = \"bearing\", kind = \"spherical\" }}"
+        )
+    };
     let m = run_err(&edit(
-        "root = \"x-axis\"",
-        "root = \"three-axes\"\njoints = [{ name = \"hinge\", body = \"hub\", kind = \"revolute-x\" }]",
+        "speed = 0.0\n",
+        &format!(
+            "speed = 0.0\njoints = [{}, {}]\n",
+            stay("stay"),
+            stay("second stay")
+        ),
     ));
-    assert_names(&m, "model.joints", "hinge");
-    assert!(m.contains("rank"), "{m}");
+    assert_names(&m, "model.joints", "second stay 1");
+    assert!(m.contains("rank") && m.contains("redundant"), "{m}");
 }
 
 #[test]
@@ -527,7 +540,11 @@ fn redundant_bearing_joint_is_a_clear_error() {
         "speed = 0.0\n",
         "speed = 0.0\njoints = [{ name = \"double\", body = \"bearing\", to = \"hub\", kind = \"fixed\" }]\n",
     ));
-    assert_names(&m, "model.joints", "double 1");
+    assert_names(
+        &m,
+        "model.joints[0]",
+        "each bearing is already fixed to the hub",
+    );
 }
 
 #[test]

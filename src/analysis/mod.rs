@@ -58,7 +58,7 @@ pub enum AnalysisError {
     NonFinite(String),
     #[error("sparse eigen: {0}")]
     SparseEigen(#[from] SparseEigenError),
-    #[error("eigen: the reduced mass matrix is singular (smallest/largest eigenvalue {}): {detail}", crate::math::short(*ratio))]
+    #[error("eigen: the reduced mass matrix is singular{}: {detail}", if *ratio > 0.0 { format!(" (smallest/largest eigenvalue {})", crate::math::short(*ratio)) } else { String::new() })]
     Mass { ratio: f64, detail: String },
     #[error("{stage}: non-finite value ({what}); a physical input of extreme magnitude overflows")]
     NotFinite { stage: &'static str, what: String },
@@ -125,10 +125,10 @@ pub struct Analysis {
     pub hub_torque: HubTorque,
 }
 
-/// Why the reduced mass matrix is singular: DOFs without mass that no joint
-/// removes (named by body), or else a mass matrix badly scaled (the ratio of its
-/// largest to its smallest diagonal entry).
-fn mass_diagnosis(model: &Model, terms: &Terms) -> String {
+/// Why the reduced mass matrix is singular: `Ok`: DOFs without mass that no joint
+/// removes (named by body); `Err`: nothing is massless, the mass matrix is badly
+/// scaled (the ratio of its largest to its smallest diagonal entry).
+fn mass_diagnosis(model: &Model, terms: &Terms) -> Result<String, String> {
     let n = terms.n;
     let mut diag = vec![0.0_f64; n];
     for &(i, j, v) in &terms.mass.entries {
@@ -153,7 +153,7 @@ fn mass_diagnosis(model: &Model, terms: &Terms) -> String {
         .filter(|&i| diag[i] == 0.0 && !constrained[i])
         .collect();
     if !massless.is_empty() {
-        return format!(
+        return Ok(format!(
             "massless unconstrained DOFs: {}{} have no mass or rotary inertia and no joint (e.g. zero rotary inertias leave a blade node's rotations massless)",
             massless.iter().take(3).map(|&i| label(i)).collect::<Vec<_>>().join(", "),
             if massless.len() > 3 {
@@ -161,7 +161,7 @@ fn mass_diagnosis(model: &Model, terms: &Terms) -> String {
             } else {
                 String::new()
             }
-        );
+        ));
     }
     let (mut hi, mut lo) = ((0usize, 0.0_f64), (0usize, f64::INFINITY));
     for (i, &d) in diag.iter().enumerate() {
@@ -172,14 +172,14 @@ fn mass_diagnosis(model: &Model, terms: &Terms) -> String {
             lo = (i, d);
         }
     }
-    format!(
+    Err(format!(
         "nothing is massless, the mass matrix is badly scaled: its largest diagonal entry ({} kg or kg·m² at {}) is {} times its smallest ({} at {}); the dense eigensolver needs inertias within about 1e13 of each other",
         crate::math::short(hi.1),
         label(hi.0),
         crate::math::short(hi.1 / lo.1),
         crate::math::short(lo.1),
         label(lo.0)
-    )
+    ))
 }
 
 /// Every computed eigenvalue, eigenvector entry and residual must be finite, and so
@@ -254,7 +254,16 @@ pub fn analyze_at(
     } = spectrum::solve(&reduced, d, opts).map_err(|e| match e {
         AnalysisError::Eigen(EigenError::SingularMass { ratio }) => AnalysisError::Mass {
             ratio,
-            detail: mass_diagnosis(model, &terms),
+            detail: mass_diagnosis(model, &terms).unwrap_or_else(|scaled| scaled),
+        },
+        // "massless" directions of a mass matrix in which nothing is massless: a
+        // badly scaled model (e.g. a hub inertia of 1e300 kg·m²)
+        AnalysisError::Eigen(EigenError::Massless(m)) => match mass_diagnosis(model, &terms) {
+            Err(scaled) => AnalysisError::Mass {
+                ratio: 0.0,
+                detail: scaled,
+            },
+            Ok(_) => AnalysisError::Eigen(EigenError::Massless(m)),
         },
         other => other,
     })?;

@@ -74,7 +74,9 @@ fn main() -> Result<()> {
         eprintln!("report: {note}");
     }
     let t0 = Instant::now();
-    let s = pool.install(|| rotorfrm::report::generate::generate(&root, &out))?;
+    let s = pool.install(|| {
+        rotorfrm::report::generate::generate(&root, &out).map_err(anyhow::Error::from)
+    })?;
     eprintln!(
         "report: {} rows in {:.2} s ({} values exact to the printed digits, {} noise, {} within tolerance, {} deviations) → {}",
         s.rows,

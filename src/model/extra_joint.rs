@@ -153,6 +153,16 @@ fn steady_on_ground(
                 Ok(())
             }
         }
+        // A pin on the axis but away from the reference point (the mass centre): a
+        // tilt about the pin moves the mass centre, whose inertial translations then
+        // follow the spin, R(t)(δθ × p), and the linearized equations are
+        // time-periodic in this formulation's coordinates (inertial hub
+        // translations). Measured: J = (5.7, 3.3, 1.9) kg·m², m = 1.3 kg, pin 0.5 m
+        // along the axis, Ω = π: ±3.3406i against the pinned top's ±2.9704i.
+        JointKind::Spherical if arm.norm() > 1e-9 * (1.0 + hub.position.norm()) => Err(format!(
+            "a spherical joint to ground {:.3e} m from the body's reference point (its mass centre) along the spin axis: a tilt about it moves the mass centre, and the linearization of a spinning body pinned there is not available in this formulation (its equations would be time-periodic; the eigenvalues would be wrong); pin the body at its reference point (offset [0, 0, 0]), use `revolute-x` along the axis, or set the speed to 0",
+            arm.norm()
+        )),
         JointKind::Spherical => Ok(()),
     }
 }

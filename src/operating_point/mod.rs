@@ -14,7 +14,7 @@ use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::row_basis::{Added, RowBasis};
 use crate::linalg::sparse_lu::SparseLu;
 use crate::linalg::Triplets;
-use crate::model::joint::{DofMask, Endpoint};
+use crate::model::joint::DofMask;
 use crate::model::Model;
 
 /// Newton parameters.
@@ -56,14 +56,6 @@ pub enum OperatingPointError {
     UnsteadyLoad { field: String, value: f64 },
     #[error("non-finite value in the operating point ({0}): a force or stiffness of the model overflows")]
     NonFinite(String),
-    #[error("joint `{joint}` (component {component}) cannot follow the steady spin: its {what} would have to move at {speed} {unit} relative to ground. A joint to ground must let the body turn about the spin axis (origin on the axis; a revolute hinge along it; no fixed joint on a spinning body); the linearization would be about a state that is not steady")]
-    NotSteady {
-        joint: String,
-        component: String,
-        what: &'static str,
-        speed: String,
-        unit: &'static str,
-    },
     #[error("the operating point stretches beam element {element} (between {bodies}) by {strain} (axial strain), more than the small-strain beam allows ({limit}): the speed or the loads are too large for the blade's axial stiffness")]
     LargeStrain {
         element: usize,
@@ -392,50 +384,6 @@ fn check_strain(model: &Model, state: &State) -> Result<(), OperatingPointError>
     Ok(())
 }
 
-/// Joints to ground must allow the steady motion: at the steady spin Ω (hub-local,
-/// about the hub's reference point), the velocity of a joint's origin, Ω × p, and the
-/// angular velocity Ω itself must have no component the joint constrains (joint
-/// frame axes). The temporary hub lock of the operating point is not a joint of the
-/// model and is not checked.
-fn check_steady_joints(model: &Model) -> Result<(), OperatingPointError> {
-    let hub = &model.bodies[model.hub];
-    let omega = hub.orientation * model.spin;
-    let scale = omega.norm();
-    if scale == 0.0 {
-        return Ok(());
-    }
-    for j in &model.joints {
-        let (body, frame) = match (j.a, j.b) {
-            (Endpoint::Body(k), Endpoint::Ground) => (k, &j.frame_a),
-            (Endpoint::Ground, Endpoint::Body(k)) => (k, &j.frame_b),
-            _ => continue,
-        };
-        let b = &model.bodies[body];
-        let origin = b.position + b.orientation * frame.offset;
-        let axes = b.orientation * frame.orientation;
-        let v = axes.transpose() * omega.cross(&(origin - hub.position));
-        let w = axes.transpose() * omega;
-        let size = 1e-12 * scale * (1.0 + (origin - hub.position).norm());
-        for comp in j.mask.components() {
-            let (value, what, unit) = if comp < 3 {
-                (v[comp], "origin", "m/s")
-            } else {
-                (w[comp - 3], "frame", "rad/s")
-            };
-            if value.abs() > size {
-                return Err(OperatingPointError::NotSteady {
-                    joint: j.name.clone(),
-                    component: COMPONENT_LABELS[comp].into(),
-                    what,
-                    speed: crate::math::short(value),
-                    unit,
-                });
-            }
-        }
-    }
-    Ok(())
-}
-
 /// The temporary hub lock of a model without root joint fixes only the hub
 /// components the model's own joints leave free (its rows independent of theirs, in
 /// the order tx … rz): a joint between the hub and ground then constrains the
@@ -677,7 +625,6 @@ pub fn solve_spinning_up(
     if let Some((field, value)) = load::unsteady_load(model) {
         return Err(OperatingPointError::UnsteadyLoad { field, value });
     }
-    check_steady_joints(model)?;
     let start = State::reference(model);
     let locked = reduced_lock(model, Constraints::locked(model), &start);
     check_independent(model, &locked, &start)?;

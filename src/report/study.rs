@@ -60,7 +60,15 @@ struct CaseContext {
     /// `--check-speed-mode`: the computed speed pole against its closed form.
     speed_mode: String,
     modes: Vec<ModeRow>,
+    /// Modes of the row not shown (beyond [`MAX_REPORT_MODES`]; all are in
+    /// results.json).
+    more_modes: usize,
 }
+
+/// Most modes listed per row in report.md and index.html (the smallest |λ| first;
+/// results.json has every one): a 1000-value sweep of a 1000-DOF model would
+/// otherwise write two million table rows.
+pub const MAX_REPORT_MODES: usize = 50;
 
 #[derive(Serialize)]
 struct StudyContext {
@@ -122,10 +130,12 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
     } else {
         format::real(r.omega[0], 6)
     };
+    let all_modes = r.modes.as_ref().map_or(0, |m| m.len());
     let modes = r
         .modes
         .iter()
         .flatten()
+        .take(MAX_REPORT_MODES)
         .map(|m| ModeRow {
             index: m.index,
             lambda: format::complex(c(&m.lambda.0), 6, zero),
@@ -195,6 +205,7 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
         residual: format::real(r.max_residual, 2),
         accuracy: format::real(r.attainable_accuracy, 2),
         modes,
+        more_modes: all_modes.saturating_sub(MAX_REPORT_MODES),
     }
 }
 
@@ -223,6 +234,7 @@ fn failed_context(k: usize, f: &FailedRow) -> CaseContext {
         accuracy: String::new(),
         speed_mode: String::new(),
         modes: vec![],
+        more_modes: 0,
     }
 }
 

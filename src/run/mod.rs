@@ -36,7 +36,7 @@ pub enum RunError {
     /// A numerical failure with inputs of extreme magnitude in the case's model.
     #[error("{source}; likely cause: {} (far outside physical magnitudes)", inputs.join(", "))]
     LikelyCause {
-        source: AnalysisError,
+        source: Box<AnalysisError>,
         inputs: Vec<String>,
     },
 }
@@ -56,7 +56,8 @@ impl RunError {
         match self {
             RunError::Study(_) => None,
             RunError::Model(_) => Some("model"),
-            RunError::Analysis(e) | RunError::LikelyCause { source: e, .. } => e.field(),
+            RunError::Analysis(e) => e.field(),
+            RunError::LikelyCause { source, .. } => source.field(),
         }
     }
 }
@@ -116,9 +117,7 @@ fn likely_cause(study: &StudySpec, index: usize, sweep: Option<f64>, e: Analysis
     let numerical = !matches!(
         e,
         AnalysisError::Model(_)
-            | AnalysisError::OperatingPoint(
-                Op::UnsteadyLoad { .. } | Op::RedundantJoints { .. } | Op::NotSteady { .. }
-            )
+            | AnalysisError::OperatingPoint(Op::UnsteadyLoad { .. } | Op::RedundantJoints { .. })
     );
     let inputs = if numerical {
         study.extreme_inputs(index, sweep)
@@ -128,7 +127,10 @@ fn likely_cause(study: &StudySpec, index: usize, sweep: Option<f64>, e: Analysis
     if inputs.is_empty() {
         RunError::Analysis(e)
     } else {
-        RunError::LikelyCause { source: e, inputs }
+        RunError::LikelyCause {
+            source: Box::new(e),
+            inputs,
+        }
     }
 }
 

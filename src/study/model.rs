@@ -2,7 +2,7 @@
 //! blades, loads, hub torque law, additional joints), its physical rules, and the
 //! model parameters it describes.
 
-use super::blade::{property_bounds, validate_blade, BladeSpec};
+use super::blade::{property_bounds, validate_blade, BladeSpec, SectionSpec};
 use super::fields::{finite_vec, join, serde_error, type_name, FieldError};
 use super::file::{MAX_DOFS, MAX_DOFS_KRYLOV};
 use super::joints::{validate_joint, JointSpec};
@@ -205,7 +205,7 @@ fn validate_strain(r: &RotorSpec, b: &BladeSpec, speed: f64) -> Result<(), Field
     let centrifugal = speed * speed * (rho_a * (r0 * l + 0.5 * l * l) + tip * (r0 + l)) / ea;
     if !(centrifugal <= MAX_STRAIN) {
         return Err(FieldError {
-            rel: speed_field.into(),
+            rel: strain_culprit(r, b, speed, speed_field).into(),
             rule: format!(
                 "at Ω = {} rad/s the centrifugal force would stretch the blade root by ε = Ω²(ρA(r₀L + L²/2) + m_tip(r₀ + L))/EA = {} (ρA = {} kg/m, EA = {} N from `blade`, m_tip = {} kg): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the speed, the density and Young's modulus (or the section properties)",
                 Short(speed),
@@ -243,6 +243,55 @@ fn validate_strain(r: &RotorSpec, b: &BladeSpec, speed: f64) -> Result<(), Field
         });
     }
     Ok(())
+}
+
+/// The input most likely behind an implausible centrifugal strain: the one furthest
+/// outside its physical range (tip speed up to 1000 m/s; Young's modulus 1e6 …
+/// 1e13 Pa; density 1 … 1e5 kg/m³; specific axial stiffness EA/ρA 1e3 … 1e10 m²/s²),
+/// else the speed.
+fn strain_culprit(
+    r: &RotorSpec,
+    b: &BladeSpec,
+    speed: f64,
+    speed_field: &'static str,
+) -> &'static str {
+    let outside = |v: f64, lo: f64, hi: f64| {
+        if !(v.is_finite() && v > 0.0) {
+            f64::INFINITY
+        } else if v < lo {
+            (lo / v).log10()
+        } else if v > hi {
+            (v / hi).log10()
+        } else {
+            0.0
+        }
+    };
+    let tip_speed = speed.abs() * (r.bearing_radius + b.length);
+    let mut candidates = vec![(speed_field, outside(tip_speed.max(1e-300), 1e-300, 1e3))];
+    match (&b.section, &b.stations) {
+        (Some(SectionSpec::Rectangle { .. }), _) => {
+            candidates.push(("blade.material.young", outside(b.material.young, 1e6, 1e13)));
+            candidates.push((
+                "blade.material.density",
+                outside(b.material.density, 1.0, 1e5),
+            ));
+        }
+        (Some(SectionSpec::Explicit { ea, rho_a, .. }), _) => {
+            candidates.push(("blade.section", outside(ea / rho_a, 1e3, 1e10)));
+        }
+        (None, Some(_)) => {
+            let (rho_a, ea, _) = property_bounds(b);
+            candidates.push(("blade.stations", outside(ea / rho_a, 1e3, 1e10)));
+        }
+        _ => {}
+    }
+    candidates
+        .into_iter()
+        .fold(
+            (speed_field, 0.0),
+            |best, c| if c.1 > best.1 { c } else { best },
+        )
+        .0
 }
 
 /// A steady spin of a rigid body is about a principal axis (`J ω ∥ ω`); otherwise the
