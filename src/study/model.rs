@@ -2,13 +2,14 @@
 //! blades, loads, hub torque law, additional joints), its physical rules, and the
 //! model parameters it describes.
 
-use super::blade::{validate_blade, BladeSpec};
+use super::blade::{property_bounds, validate_blade, BladeSpec, SectionSpec};
 use super::fields::{finite_vec, join, serde_error, type_name, FieldError};
 use super::file::{MAX_DOFS, MAX_DOFS_KRYLOV};
 use super::joints::{validate_joint, JointSpec};
-use super::loads::{blade_loads, validate_loads, LoadSpec};
+use super::loads::{blade_loads, load_magnitudes, validate_loads, LoadSpec};
 use super::rotor_parts::{self, DrivetrainSpec, HingeSpec, TipMassSpec};
 use super::StudyError;
+use crate::math::{Short, ShortList};
 use crate::model::extra_joint::ExtraJoint;
 use crate::model::rotor::{RootFreedom, RotorParams};
 use crate::model::samples::BodyFreedom;
@@ -122,6 +123,204 @@ pub enum ModelSpec {
     Rotor(RotorSpec),
 }
 
+/// Structural DOFs of a rotor without drivetrain, `6·(1 + N·(elements + 2))` with
+/// blades and `6·(1 + N)` without; `None` if it overflows.
+pub fn rotor_dofs(blades: usize, elements: Option<usize>) -> Option<usize> {
+    let per_blade = match elements {
+        Some(e) => e.checked_add(2)?,
+        None => 1,
+    };
+    blades
+        .checked_mul(per_blade)?
+        .checked_add(1)?
+        .checked_mul(6)
+}
+
+/// The DOF limit of the eigensolver path, checked on the exact count (no wrap-around);
+/// the message blames `blades` when the blades alone exceed it, else `elements`.
+fn validate_size(r: &RotorSpec, max_dofs: usize) -> Result<(), FieldError> {
+    let elements = r.blade.as_ref().map(|b| b.element_count());
+    // a drivetrain with a shaft stiffness adds the generator body
+    let generator = r
+        .drivetrain
+        .as_ref()
+        .is_some_and(|d| d.shaft_stiffness.is_some());
+    let dofs =
+        rotor_dofs(r.blades, elements).and_then(|d| d.checked_add(6 * usize::from(generator)));
+    if dofs.is_some_and(|d| d <= max_dofs) {
+        return Ok(());
+    }
+    let count = match dofs {
+        Some(d) => format!("{d} structural DOFs"),
+        None => {
+            "more structural DOFs than a computer can count (the count overflows 64 bits)".into()
+        }
+    };
+    let formula = match elements {
+        Some(e) => format!(
+            "6·(1 + N·(elements + 2)) with N = {} and elements = {e}",
+            r.blades
+        ),
+        None => format!("6·(1 + N) with N = {}", r.blades),
+    };
+    let blades_alone = rotor_dofs(r.blades, None).is_none_or(|d| d > max_dofs);
+    let field = if elements.is_none() || blades_alone {
+        "blades"
+    } else {
+        "blade.elements"
+    };
+    let limit = if max_dofs == MAX_DOFS {
+        format!(
+            "the dense eigensolver path supports at most {MAX_DOFS} (fewer blades or elements per blade, or `solver.eigensolver = \"krylov-schur\"` for up to {MAX_DOFS_KRYLOV})"
+        )
+    } else {
+        format!("the Krylov–Schur path supports at most {MAX_DOFS_KRYLOV}")
+    };
+    Err(FieldError {
+        rel: field.into(),
+        rule: format!("the model would have {count} ({formula}); {limit}"),
+    })
+}
+
+/// Largest axial strain of the operating point a study may ask for (the
+/// corotational Euler–Bernoulli beam assumes small strains).
+pub const MAX_STRAIN: f64 = 0.1;
+
+/// The blades must be able to carry the centrifugal force and the loads as the
+/// beam model describes them: estimated root strain from the centrifugal force
+/// `ρA Ω² (r₀L + L²/2)/EA` and from the axial loads `F_a/EA` at most [`MAX_STRAIN`],
+/// and the bending estimate `F_b L³/(8 EI_min)` at most the blade length. Inputs far
+/// outside physical magnitudes (E = 1 Pa, Ω = 1e6 rad/s, ρ = 1e300 kg/m³, a load of
+/// 1e300 N) fail here, naming the fields, instead of as a singular or diverging
+/// Newton iteration later.
+fn validate_strain(r: &RotorSpec, b: &BladeSpec, speed: f64) -> Result<(), FieldError> {
+    let (rho_a, ea, ei) = property_bounds(b);
+    let (l, r0) = (b.length, r.bearing_radius);
+    let tip = r.tip_mass.map_or(0.0, |t| t.0.mass);
+    let speed_field = if r.speed.is_some() {
+        "speed"
+    } else {
+        "speed_rpm"
+    };
+    let centrifugal = speed * speed * (rho_a * (r0 * l + 0.5 * l * l) + tip * (r0 + l)) / ea;
+    if !(centrifugal <= MAX_STRAIN) {
+        return Err(FieldError {
+            rel: strain_culprit(r, b, speed, speed_field).into(),
+            rule: format!(
+                "at Ω = {} rad/s the centrifugal force would stretch the blade root by ε = Ω²(ρA(r₀L + L²/2) + m_tip(r₀ + L))/EA = {} (ρA = {} kg/m, EA = {} N from `blade`, m_tip = {} kg): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the speed, the density and Young's modulus (or the section properties)",
+                Short(speed),
+                Short(centrifugal),
+                Short(rho_a),
+                Short(ea),
+                Short(tip)
+            ),
+        });
+    }
+    let (bending, axial) = load_magnitudes(&r.loads, b.element_count() + 1);
+    let strain = axial / ea;
+    if !(strain <= MAX_STRAIN) {
+        return Err(FieldError {
+            rel: "loads".into(),
+            rule: format!(
+                "the loads along the span ({} N per blade) would stretch the blade by ε = F/EA = {} (EA = {} N): more than the small-strain beam allows (ε ≤ {MAX_STRAIN}); check the load values and `fraction`",
+                Short(axial),
+                Short(strain),
+                Short(ea)
+            ),
+        });
+    }
+    let deflection = bending * l.powi(3) / (8.0 * ei);
+    if !(deflection <= l) {
+        return Err(FieldError {
+            rel: "loads".into(),
+            rule: format!(
+                "the loads across the span ({} N per blade) would deflect the blade by about F L³/(8 EI) = {} m (EI = {} N·m²), more than its length {} m: beyond the beam model; check the load values and `fraction`",
+                Short(bending),
+                Short(deflection),
+                Short(ei),
+                Short(l)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The input most likely behind an implausible centrifugal strain: the one furthest
+/// outside its physical range (tip speed up to 1000 m/s; Young's modulus 1e6 …
+/// 1e13 Pa; density 1 … 1e5 kg/m³; specific axial stiffness EA/ρA 1e3 … 1e10 m²/s²),
+/// else the speed.
+fn strain_culprit(
+    r: &RotorSpec,
+    b: &BladeSpec,
+    speed: f64,
+    speed_field: &'static str,
+) -> &'static str {
+    let outside = |v: f64, lo: f64, hi: f64| {
+        if !(v.is_finite() && v > 0.0) {
+            f64::INFINITY
+        } else if v < lo {
+            (lo / v).log10()
+        } else if v > hi {
+            (v / hi).log10()
+        } else {
+            0.0
+        }
+    };
+    let tip_speed = speed.abs() * (r.bearing_radius + b.length);
+    let mut candidates = vec![(speed_field, outside(tip_speed.max(1e-300), 1e-300, 1e3))];
+    match (&b.section, &b.stations) {
+        (Some(SectionSpec::Rectangle { .. }), _) => {
+            candidates.push(("blade.material.young", outside(b.material.young, 1e6, 1e13)));
+            candidates.push((
+                "blade.material.density",
+                outside(b.material.density, 1.0, 1e5),
+            ));
+        }
+        (Some(SectionSpec::Explicit { ea, rho_a, .. }), _) => {
+            candidates.push(("blade.section", outside(ea / rho_a, 1e3, 1e10)));
+        }
+        (None, Some(_)) => {
+            let (rho_a, ea, _) = property_bounds(b);
+            candidates.push(("blade.stations", outside(ea / rho_a, 1e3, 1e10)));
+        }
+        _ => {}
+    }
+    candidates
+        .into_iter()
+        .fold(
+            (speed_field, 0.0),
+            |best, c| if c.1 > best.1 { c } else { best },
+        )
+        .0
+}
+
+/// A steady spin of a rigid body is about a principal axis (`J ω ∥ ω`); otherwise the
+/// body precesses and there is no steady state to linearize about.
+fn principal_spin(j: &[f64; 3], w: &[f64; 3]) -> Result<(), FieldError> {
+    let jw = [j[0] * w[0], j[1] * w[1], j[2] * w[2]];
+    let cross = [
+        jw[1] * w[2] - jw[2] * w[1],
+        jw[2] * w[0] - jw[0] * w[2],
+        jw[0] * w[1] - jw[1] * w[0],
+    ];
+    let jmax = j.iter().copied().fold(0.0, f64::max);
+    let w2 = w.iter().map(|x| x * x).sum::<f64>();
+    let c = cross.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if c <= 1e-12 * jmax * w2 {
+        return Ok(());
+    }
+    Err(FieldError {
+        rel: "spin".into(),
+        rule: format!(
+            "a steady spin must be about a principal axis of the body: x (J_xx = {} kg·m²), y (J_yy = {}) or z (J_zz = {}), or any axis in a plane of equal inertias; {} rad/s is not, so the body precesses (J ω is not parallel to ω) and there is no steady state to linearize about",
+            Short(j[0]),
+            Short(j[1]),
+            Short(j[2]),
+            ShortList(w)
+        ),
+    })
+}
+
 pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError> {
     let fe = |rel: &str, rule: String| FieldError {
         rel: rel.into(),
@@ -193,6 +392,8 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
 
 impl ModelSpec {
     /// Checks the physical rules of the model; errors are relative to the model table.
+    /// Sizes are computed with checked arithmetic and checked against `max_dofs`
+    /// before anything of the model's size is allocated.
     pub(super) fn validate(&self, max_dofs: usize) -> Result<(), FieldError> {
         let err = |rel: &str, rule: String| {
             Err(FieldError {
@@ -203,19 +404,23 @@ impl ModelSpec {
         match self {
             ModelSpec::RigidBody(r) => {
                 if !(r.mass.is_finite() && r.mass > 0.0) {
-                    return err("mass", format!("mass must be > 0 kg, got {}", r.mass));
+                    return err(
+                        "mass",
+                        format!("mass must be > 0 kg, got {}", Short(r.mass)),
+                    );
                 }
                 for (k, j) in r.inertia.iter().enumerate() {
                     if !(j.is_finite() && *j > 0.0) {
                         return err(
                             &format!("inertia[{k}]"),
-                            format!("principal inertias must be > 0 kg·m², got {j}"),
+                            format!("principal inertias must be > 0 kg·m², got {}", Short(*j)),
                         );
                     }
                 }
                 if !finite_vec(&r.spin) {
                     return err("spin", "spin must be finite".into());
                 }
+                principal_spin(&r.inertia, &r.spin)?;
                 for (k, j) in r.joints.iter().enumerate() {
                     validate_joint(j, k, false, false)?;
                 }
@@ -235,14 +440,14 @@ impl ModelSpec {
                     if !(b.mass.is_finite() && b.mass > 0.0) {
                         return err(
                             &format!("{name}.mass"),
-                            format!("mass must be > 0 kg, got {}", b.mass),
+                            format!("mass must be > 0 kg, got {}", Short(b.mass)),
                         );
                     }
                     for (k, j) in b.inertia.iter().enumerate() {
                         if !(j.is_finite() && *j >= 0.0) {
                             return err(
                                 &format!("{name}.inertia[{k}]"),
-                                format!("principal inertias must be ≥ 0 kg·m², got {j}"),
+                                format!("principal inertias must be ≥ 0 kg·m², got {}", Short(*j)),
                             );
                         }
                     }
@@ -250,10 +455,14 @@ impl ModelSpec {
                 if !(r.bearing_radius.is_finite() && r.bearing_radius >= 0.0) {
                     return err(
                         "bearing_radius",
-                        format!("bearing radius must be ≥ 0 m, got {}", r.bearing_radius),
+                        format!(
+                            "bearing radius must be ≥ 0 m, got {}",
+                            Short(r.bearing_radius)
+                        ),
                     );
                 }
                 let speed = self.speed()?;
+                validate_size(r, max_dofs)?;
                 if let Some(b) = &r.blade {
                     validate_blade(b)?;
                 }
@@ -267,32 +476,10 @@ impl ModelSpec {
                     ],
                     r.blade.is_some(),
                 )?;
-                let generator = r
-                    .drivetrain
-                    .as_ref()
-                    .is_some_and(|d| d.shaft_stiffness.is_some());
-                let dofs = 6
-                    * (1 + usize::from(generator)
-                        + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.element_count() + 1)));
-                if dofs > max_dofs {
-                    return err(
-                        if r.blade.is_some() {
-                            "blade.elements"
-                        } else {
-                            "blades"
-                        },
-                        if max_dofs == MAX_DOFS {
-                            format!(
-                                "the model would have {dofs} structural DOFs; the dense eigensolver path supports at most {MAX_DOFS} (fewer blades or elements per blade, or `solver.eigensolver = \"krylov-schur\"` for up to {MAX_DOFS_KRYLOV})"
-                            )
-                        } else {
-                            format!(
-                                "the model would have {dofs} structural DOFs; the Krylov–Schur path supports at most {MAX_DOFS_KRYLOV}"
-                            )
-                        },
-                    );
-                }
                 validate_loads(&r.loads, r.blade.as_ref(), speed)?;
+                if let Some(b) = &r.blade {
+                    validate_strain(r, b, speed)?;
+                }
                 for (name, v) in [
                     ("hub_torque.torque", r.hub_torque.torque),
                     ("hub_torque.slope", r.hub_torque.slope),
@@ -302,7 +489,7 @@ impl ModelSpec {
                     ),
                 ] {
                     if !v.is_finite() {
-                        return err(name, format!("must be finite, got {v}"));
+                        return err(name, format!("must be finite, got {}", Short(v)));
                     }
                 }
                 for (k, j) in r.joints.iter().enumerate() {
