@@ -6,6 +6,7 @@
 // `!(x > y)` is this crate's NaN-rejecting comparison (a NaN fails every check).
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 pub mod eigen;
+pub mod integrate;
 pub mod linalg;
 pub mod linearize;
 pub mod math;
