@@ -9,8 +9,9 @@
 //! fails with the offending input if any panics. Deterministic (fixed seeds) and
 //! bounded in time (a few seconds).
 
+use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::run::{run_point, PointOutputs};
 use rotorfrm::study::description::{ModelSpec, StudySpec};
-use rotorfrm::study::runner::{run_point, AnalysisOptions, PointOutputs};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -296,7 +297,7 @@ fn dofs(spec: &ModelSpec) -> usize {
     match spec {
         ModelSpec::RigidBody(_) => 6,
         ModelSpec::Rotor(r) => {
-            6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.elements + 1)))
+            6 * (1 + r.blades * (1 + r.blade.as_ref().map_or(0, |b| b.element_count() + 1)))
         }
     }
 }

@@ -14,11 +14,11 @@
 //! O(h²).
 
 use nalgebra::{Matrix3, Vector3};
+use rotorfrm::dynamics::constraint::Constraints;
 use rotorfrm::integrate::diagnostics::invariants;
 use rotorfrm::integrate::{consistent_start, project, Equations, Integrator, StepParams};
-use rotorfrm::linearize::constraint::Constraints;
+use rotorfrm::kinematics::floating_frame::State;
 use rotorfrm::model::samples::{pendulum, rigid_body, BodyFreedom};
-use rotorfrm::transform::floating_frame::State;
 
 fn order(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()

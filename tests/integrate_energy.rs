@@ -13,17 +13,17 @@
 
 use faer::c64;
 use nalgebra::{Matrix3, Vector3};
-use rotorfrm::integrate::checks::{options, prepare, Prepared};
+use rotorfrm::dynamics::constraint::Constraints;
 use rotorfrm::integrate::diagnostics::invariants;
 use rotorfrm::integrate::experiment::{Amplitude, Kinematics, Record};
 use rotorfrm::integrate::scheme::Coefficients;
 use rotorfrm::integrate::{consistent_start, Equations, Integrator, StepParams};
-use rotorfrm::linearize::constraint::Constraints;
+use rotorfrm::kinematics::floating_frame::State;
 use rotorfrm::linearize::{Formulation, Include};
 use rotorfrm::model::beam_euler::KgLength;
 use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
 use rotorfrm::model::samples::{paper_blade, rigid_body, BodyFreedom};
-use rotorfrm::transform::floating_frame::State;
+use rotorfrm::run::time_domain::{options, prepare, Prepared};
 
 /// (largest relative energy error, largest relative |H| error) over 20 s.
 fn tumbling(h: f64) -> (f64, f64) {

@@ -11,11 +11,12 @@
 //! formulations (Tables 4–5, Fig. 6 at 270 and 310 rpm). Source: the paper's
 //! Tables 1, 4, 5 and Fig. 6; the consistent formulation of this crate.
 
-use rotorfrm::integrate::checks::{blade_mode_check, rigid_body_check, BladeMode, Check};
-use rotorfrm::integrate::free_rotation::{
+use rotorfrm::linearize::Formulation;
+use rotorfrm::run::time_domain::free_rotation::{
     figure6_point, speed_controller, table4, table5, FreeRotationSettings,
 };
-use rotorfrm::linearize::Formulation;
+use rotorfrm::run::time_domain::single_mode::{blade_mode_check, rigid_body_check, BladeMode};
+use rotorfrm::run::time_domain::Check;
 
 fn show(c: &Check) {
     eprintln!(

@@ -12,7 +12,7 @@
 //!   classified by `β == 0` (faer misreports part of them as huge finite values);
 //!   the caller keeps the finite ones below a magnitude threshold.
 
-use super::pencil::SecondOrder;
+use crate::system::SecondOrder;
 use faer::{c64, Mat};
 
 /// Errors of the dense eigensolvers.
@@ -30,6 +30,8 @@ pub enum EigenError {
     },
     #[error("the reduced mass matrix is singular (smallest/largest eigenvalue {ratio:.2e}): massless unconstrained DOFs")]
     SingularMass { ratio: f64 },
+    #[error("massless DOFs: {0}")]
+    Massless(#[from] super::massless::MasslessError),
 }
 
 /// Eigenpairs of the pencil.
@@ -41,7 +43,8 @@ pub struct Spectrum {
     pub vectors: Vec<Vec<c64>>,
     /// Residual on the full pencil of each pair.
     pub residuals: Vec<f64>,
-    /// Number of finite eigenvalues `2(n − r)` and infinite ones `m + 2r` of the full pencil.
+    /// Number of finite eigenvalues `2(n − r − n₀)` and infinite ones `m + 2r + 2n₀`
+    /// of the full pencil (n₀ massless directions, condensed by [`super::massless`]).
     pub finite_count: usize,
     pub infinite_count: usize,
     /// Rank r of C_q.
@@ -256,77 +259,34 @@ pub fn deflated_with(
         p.stiffness.to_dense(),
         p.cq.to_dense(),
     );
+    let mut red = reduce(p, cyclic)?;
+    let massless = condense_massless(&mut red, cyclic.len())?;
     let Reduced {
         ns,
         nb,
         mr,
         kr,
         rr: rrd,
-    } = reduce(p, cyclic)?;
+    } = red;
     let nb = &nb;
     let nr = nb.ncols();
-    // check M_r
-    let msym = Mat::<f64>::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
-    let ev = msym
-        .self_adjoint_eigenvalues(faer::Side::Lower)
-        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
-    if nr > 0 {
-        let (lo, hi) = (ev[0], ev[nr - 1]);
-        if lo.is_nan() || lo <= 1e-13 * hi {
-            return Err(EigenError::SingularMass { ratio: lo / hi });
-        }
-    }
-    let lu = mr.partial_piv_lu();
-    use faer::linalg::solvers::Solve;
-    let mk = lu.solve(&kr);
-    let mrd = lu.solve(&rrd);
-    let mut s = Mat::<f64>::zeros(2 * nr, 2 * nr);
-    for i in 0..nr {
-        s[(i, nr + i)] = 1.0;
-        for j in 0..nr {
-            s[(nr + i, j)] = -mk[(i, j)];
-            s[(nr + i, nr + j)] = -mrd[(i, j)];
-        }
-    }
-    // faer's real Schur iteration was measured to stall (minutes) on some of these
-    // state matrices; its complex Schur path does not, so the real matrix is solved
-    // in complex arithmetic (under the stall guard all the same).
-    let mut states: Vec<(c64, Vec<c64>)> = vec![];
-    let kc = cyclic.len();
-    if kc > 0 {
-        // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
-        let (vals, vecs) = guarded_eigen(&delete_leading(&s, kc), stall_limit_s)?;
-        for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
-            let w = vecs.col(k);
-            let mut y = vec![c64::new(0.0, 0.0); nr];
-            // λ = 0 exactly (a decoupled cyclic speed, e.g. at rest): the velocity
-            // ẏ_c is the mode shape (a Jordan chain of the full pencil)
-            for (i, yi) in y.iter_mut().enumerate().take(kc) {
-                *yi = if lam.norm() > 0.0 {
-                    w[nr - kc + i] / lam
-                } else {
-                    w[nr - kc + i]
-                };
-            }
-            for j in kc..nr {
-                y[j] = w[j - kc];
-            }
-            states.push((lam, y));
-        }
-        for i in 0..kc {
-            let mut y = vec![c64::new(0.0, 0.0); nr];
-            y[i] = c64::new(1.0, 0.0);
-            states.push((c64::new(0.0, 0.0), y));
-        }
-    } else {
-        let (vals, vecs) = guarded_eigen(&s, stall_limit_s)?;
-        for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
-            let w = vecs.col(k);
-            states.push((lam, (0..nr).map(|j| w[j]).collect()));
-        }
-    }
     let (a_desc, e_desc) = p.descriptor();
     let (na, ne) = (norm_inf(&a_desc.to_dense()), norm_inf(&e_desc.to_dense()));
+    if nr == 0 {
+        // nothing left with dynamics: no finite eigenvalues
+        return Ok(Spectrum {
+            eigenvalues: vec![],
+            vectors: vec![],
+            residuals: vec![],
+            finite_count: 0,
+            infinite_count: m + 2 * ns.rank + 2 * massless,
+            constraint_rank: ns.rank,
+            norm_a: na,
+            norm_e: ne,
+        });
+    }
+    let s = state_matrix(&mr, &kr, &rrd);
+    let states = state_eigenpairs(&s, nr, cyclic.len(), stall_limit_s)?;
     let mut pairs = vec![];
     for (lam, w) in states {
         // z = N y (position part of the state vector)
@@ -375,11 +335,111 @@ pub fn deflated_with(
         residuals: pairs.iter().map(|p| p.2).collect(),
         vectors: pairs.into_iter().map(|p| p.1).collect(),
         finite_count: 2 * nr,
-        infinite_count: m + 2 * ns.rank,
+        infinite_count: m + 2 * ns.rank + 2 * massless,
         constraint_rank: ns.rank,
         norm_a: na,
         norm_e: ne,
     })
+}
+
+/// Checks `M_r` of the reduced system (positive semi-definite, not all NaN) and
+/// condenses exactly massless directions ([`super::massless`]) in place; returns how
+/// many were condensed.
+fn condense_massless(red: &mut Reduced, kc: usize) -> Result<usize, EigenError> {
+    let mr = &red.mr;
+    let nr0 = red.nb.ncols();
+    let msym = Mat::<f64>::from_fn(nr0, nr0, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+    let ev = msym
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|e| EigenError::Decomposition(format!("{e:?}")))?;
+    if nr0 == 0 {
+        return Ok(0);
+    }
+    let (lo, hi) = (ev[0], ev[nr0 - 1]);
+    if lo.is_nan() || !(hi >= 0.0) {
+        return Err(EigenError::SingularMass { ratio: lo / hi });
+    }
+    // (hi = 0: a block without any mass, e.g. torsion without rotary inertia)
+    if !(lo <= super::massless::MASSLESS_TOL * hi) {
+        return Ok(0);
+    }
+    match super::massless::condense(&red.mr, &red.rr, &red.kr, kc, hi)? {
+        Some(c) => {
+            red.nb = &red.nb * &c.basis;
+            (red.mr, red.rr, red.kr) = (c.mass, c.damping, c.stiffness);
+            Ok(c.massless)
+        }
+        None => Err(EigenError::SingularMass { ratio: lo / hi }),
+    }
+}
+
+/// The first-order state matrix `S = [0 I; −M_r⁻¹K_r −M_r⁻¹R_r]` of the reduced
+/// system (`M_r` regular: checked and condensed by [`condense_massless`]).
+fn state_matrix(mr: &Mat<f64>, kr: &Mat<f64>, rrd: &Mat<f64>) -> Mat<f64> {
+    use faer::linalg::solvers::Solve;
+    let nr = mr.nrows();
+    let lu = mr.partial_piv_lu();
+    let mk = lu.solve(kr);
+    let mrd = lu.solve(rrd);
+    let mut s = Mat::<f64>::zeros(2 * nr, 2 * nr);
+    for i in 0..nr {
+        s[(i, nr + i)] = 1.0;
+        for j in 0..nr {
+            s[(nr + i, j)] = -mk[(i, j)];
+            s[(nr + i, nr + j)] = -mrd[(i, j)];
+        }
+    }
+    s
+}
+
+/// The eigenvalues of the state matrix `s` (order 2·nr) with the position part `y`
+/// (length nr) of each eigenvector; the first `kc` reduced coordinates are cyclic:
+/// their zero columns are deleted first (`y_c = ẏ_c/λ` afterwards) and their exact
+/// zeros appended with unit vectors.
+///
+/// faer's real Schur iteration was measured to stall (minutes) on some of these
+/// state matrices; its complex Schur path does not, so the real matrix is solved in
+/// complex arithmetic (under the stall guard all the same).
+fn state_eigenpairs(
+    s: &Mat<f64>,
+    nr: usize,
+    kc: usize,
+    stall_limit_s: f64,
+) -> Result<Vec<(c64, Vec<c64>)>, EigenError> {
+    let mut states: Vec<(c64, Vec<c64>)> = vec![];
+    if kc > 0 {
+        // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
+        let (vals, vecs) = guarded_eigen(&delete_leading(s, kc), stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
+            let w = vecs.col(k);
+            let mut y = vec![c64::new(0.0, 0.0); nr];
+            // λ = 0 exactly (a decoupled cyclic speed, e.g. at rest): the velocity
+            // ẏ_c is the mode shape (a Jordan chain of the full pencil)
+            for (i, yi) in y.iter_mut().enumerate().take(kc) {
+                *yi = if lam.norm() > 0.0 {
+                    w[nr - kc + i] / lam
+                } else {
+                    w[nr - kc + i]
+                };
+            }
+            for j in kc..nr {
+                y[j] = w[j - kc];
+            }
+            states.push((lam, y));
+        }
+        for i in 0..kc {
+            let mut y = vec![c64::new(0.0, 0.0); nr];
+            y[i] = c64::new(1.0, 0.0);
+            states.push((c64::new(0.0, 0.0), y));
+        }
+    } else {
+        let (vals, vecs) = guarded_eigen(s, stall_limit_s)?;
+        for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
+            let w = vecs.col(k);
+            states.push((lam, (0..nr).map(|j| w[j]).collect()));
+        }
+    }
+    Ok(states)
 }
 
 /// Eigenvalues and eigenvectors (columns) of a real matrix.

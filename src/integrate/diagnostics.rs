@@ -12,10 +12,10 @@
 
 use super::equations::Equations;
 use super::stepper::{norm_inf, DynamicState};
+use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::model::beam_euler::local_material_stiffness;
 use crate::model::load::LoadKind;
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use nalgebra::Vector3;
 
 /// Energies [J], angular momentum [kg·m²/s] and constraint violations of one state.

@@ -10,7 +10,7 @@
 //! [m/s], ω (local) [rad/s]]` — the left-trivialized velocities of that group, so
 //! that `q̇ = q·ṽ` and an increment `h·Δq` moves `q` by `exp(h·Δq)`.
 //!
-//! The residual is the exact nonlinear one of [`crate::linearize::residual`]
+//! The residual is the exact nonlinear one of [`crate::dynamics::residual::residual`]
 //! (Eq. 9 inertial forces with all velocity and acceleration terms, corotational
 //! beam forces, follower and constant-direction loads and gravity, the hub torque
 //! law Q(Ω), joint reactions `Bᵀ C_qᵀ γ`), with the floating frame built at the
@@ -31,18 +31,20 @@
 //! joints' frames onto body a's.
 //!
 //! The iteration matrix only needs to make Newton converge: it is assembled from the
-//! existing tangent pieces, `S = K + c_v (R_i + R_Q) + c_a M` with
-//! `K = K_t (exact beam tangent) + K_i + K_c + K_f`, the inertial terms taken at the
-//! current angular velocities without the relative-velocity terms.
+//! existing tangent pieces, `S = K J + c_v (R_i + R_s + R_Q) + c_a M` with
+//! `K = K_t (exact beam tangent) + K_i + K_c + K_f + K_s`, the inertial terms taken
+//! at the current angular velocities without the relative-velocity terms, J the
+//! right Jacobian of the exponential map.
 
+use crate::dynamics::constraint::Constraints;
+use crate::dynamics::residual::{residual, ResidualParts};
+use crate::dynamics::{beam, inertia, load, spring};
+use crate::kinematics::floating_frame::{FloatingFrame, State};
+use crate::kinematics::motion::Motion;
 use crate::linalg::Triplets;
-use crate::linearize::constraint::Constraints;
-use crate::linearize::inertia::{self, Motion};
-use crate::linearize::{beam, load, residual, ResidualParts};
 use crate::math::{rot_x, skew};
 use crate::model::joint::{Endpoint, Pose};
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use nalgebra::Matrix3;
 use nalgebra::Vector3;
 
@@ -266,13 +268,16 @@ impl<'m> Equations<'m> {
             .chunks_exact(6)
             .map(|c| right_jacobian(&Vector3::new(c[3], c[4], c[5])))
             .collect();
+        let mut damping = ri;
+        if !model.springs.is_empty() {
+            let (ks, rs) = spring::matrices(model, &ff, state, &mo);
+            k.add_scaled(&ks, 1.0);
+            damping.add_scaled(&rs, 1.0);
+        }
         let mut s = times_jacobian(&k, &jr);
-        s.add_scaled(&ri, c_v);
-        s.push(
-            6 * model.hub + 3,
-            6 * model.hub + 3,
-            -model.hub_torque.slope * c_v,
-        );
+        s.add_scaled(&damping, c_v);
+        let tb = 6 * model.torque_body() + 3;
+        s.push(tb, tb, -model.hub_torque.slope * c_v);
         s.add_scaled(&mass, c_a);
         let bq = times_jacobian(&self.constraints.jacobian(&ff, state, n), &jr);
         (s, bq)

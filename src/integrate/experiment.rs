@@ -7,10 +7,10 @@ use super::equations::{flat, Equations};
 use super::probe::{Reference, Signal};
 use super::stepper::{consistent_start, project, DynamicState, Integrator, Stats, StepParams};
 use super::IntegrateError;
-use crate::linearize::inertia::Motion;
+use crate::kinematics::floating_frame::State;
+use crate::kinematics::motion::Motion;
 use crate::model::Model;
 use crate::operating_point::OperatingPoint;
-use crate::transform::floating_frame::State;
 use faer::c64;
 use nalgebra::Vector3;
 

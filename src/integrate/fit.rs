@@ -232,6 +232,54 @@ fn amplitudes(terms: &mut [Term], tau: &[f64], y: &DVector<f64>) -> Result<(), F
     Ok(())
 }
 
+/// Levenberg–Marquardt on the model of `shape` from parameters `p`: the refined
+/// parameters and the residual sum of squares.
+fn levenberg_marquardt(
+    shape: &[bool],
+    mut p: Vec<f64>,
+    tau: &[f64],
+    yv: &DVector<f64>,
+) -> (Vec<f64>, f64) {
+    let rss_of = |p: &[f64]| {
+        let (f, _) = evaluate(&terms_of(shape, p), tau);
+        (yv - f).norm_squared()
+    };
+    let mut rss = rss_of(&p);
+    let mut mu = 1e-3;
+    for _ in 0..200 {
+        let (f, j) = evaluate(&terms_of(shape, &p), tau);
+        let r = yv - f;
+        let jtj = j.transpose() * &j;
+        let g = j.transpose() * r;
+        let mut improved = false;
+        for _ in 0..30 {
+            let mut a = jtj.clone();
+            for i in 0..a.nrows() {
+                a[(i, i)] += mu * jtj[(i, i)].max(1e-300);
+            }
+            let Some(step) = a.lu().solve(&g) else {
+                mu *= 10.0;
+                continue;
+            };
+            let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
+            let rt = rss_of(&trial);
+            if rt.is_finite() && rt < rss {
+                let small = (rss - rt) <= 1e-15 * rss.max(1e-300);
+                p = trial;
+                rss = rt;
+                mu = (mu / 3.0).max(1e-12);
+                improved = !small;
+                break;
+            }
+            mu *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    (p, rss)
+}
+
 /// Fits `order` exponentials (complex pairs count 2) to the uniformly sampled `y(t)`.
 pub fn modal(t: &[f64], y: &[f64], order: usize) -> Result<ModalFit, FitError> {
     let needed = 3 * order + 3;
@@ -280,45 +328,7 @@ pub fn modal(t: &[f64], y: &[f64], order: usize) -> Result<ModalFit, FitError> {
     let tau: Vec<f64> = t.iter().map(|x| x - t[0]).collect();
     let yv = DVector::from_iterator(y.len(), y.iter().map(|v| v / ymax));
     amplitudes(&mut terms, &tau, &yv)?;
-    // Levenberg–Marquardt
-    let mut p = params_of(&terms);
-    let rss_of = |p: &[f64]| {
-        let (f, _) = evaluate(&terms_of(&shape, p), &tau);
-        (&yv - f).norm_squared()
-    };
-    let mut rss = rss_of(&p);
-    let mut mu = 1e-3;
-    for _ in 0..200 {
-        let (f, j) = evaluate(&terms_of(&shape, &p), &tau);
-        let r = &yv - f;
-        let jtj = j.transpose() * &j;
-        let g = j.transpose() * r;
-        let mut improved = false;
-        for _ in 0..30 {
-            let mut a = jtj.clone();
-            for i in 0..a.nrows() {
-                a[(i, i)] += mu * jtj[(i, i)].max(1e-300);
-            }
-            let Some(step) = a.lu().solve(&g) else {
-                mu *= 10.0;
-                continue;
-            };
-            let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
-            let rt = rss_of(&trial);
-            if rt.is_finite() && rt < rss {
-                let small = (rss - rt) <= 1e-15 * rss.max(1e-300);
-                p = trial;
-                rss = rt;
-                mu = (mu / 3.0).max(1e-12);
-                improved = !small;
-                break;
-            }
-            mu *= 4.0;
-        }
-        if !improved {
-            break;
-        }
-    }
+    let (p, rss) = levenberg_marquardt(&shape, params_of(&terms), &tau, &yv);
     let (_, j) = evaluate(&terms_of(&shape, &p), &tau);
     let np = p.len();
     let dof = (y.len() - np).max(1) as f64;

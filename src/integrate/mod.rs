@@ -48,12 +48,10 @@
 //! * O. Brüls, A. Cardona, "On the use of Lie group time integrators in multibody
 //!   dynamics", J. Comput. Nonlinear Dyn. 5 (2010) 031002.
 
-pub mod checks;
 pub mod diagnostics;
 pub mod equations;
 pub mod experiment;
 pub mod fit;
-pub mod free_rotation;
 pub mod probe;
 pub mod saddle;
 pub mod scheme;

@@ -1,9 +1,9 @@
 //! Measured signals of a simulation, each in the frame the eigenanalysis uses.
 
 use super::stepper::DynamicState;
+use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::model::rigid_body::BodyRole;
 use crate::model::Model;
-use crate::transform::floating_frame::{FloatingFrame, State};
 use faer::c64;
 use nalgebra::Vector3;
 

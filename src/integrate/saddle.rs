@@ -6,7 +6,7 @@
 //! ```
 //!
 //! equilibrated by powers of two (Ruiz) before the sparse LU of
-//! [`crate::sparse_lu::SparseLu`]. The equilibration is what scales the multipliers
+//! [`crate::linalg::sparse_lu::SparseLu`]. The equilibration is what scales the multipliers
 //! of the index-3 system: without it the condition number grows like h⁻⁴ (the
 //! mass block carries 1/h², the constraint block 1).
 //!
@@ -19,8 +19,8 @@
 //! the frozen system with the hub-translation rows of the residual turned back by Qᵀ
 //! and the solution's hub translation turned by Q, Q = R_H(now) R_H(factored)ᵀ.
 
+use crate::linalg::sparse_lu::SparseLu;
 use crate::linalg::Triplets;
-use crate::sparse_lu::SparseLu;
 use nalgebra::{Matrix3, Vector3};
 
 /// A factorization kept across Newton iterations and steps (modified Newton).

@@ -20,7 +20,7 @@ use super::equations::Equations;
 use super::saddle::Saddle;
 use super::scheme::Coefficients;
 use super::IntegrateError;
-use crate::transform::floating_frame::State;
+use crate::kinematics::floating_frame::State;
 
 /// Newton's starting point for a step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -222,51 +222,24 @@ impl<'m> Integrator<'m> {
     }
 
     fn attempt(&mut self, h: f64, predictor: Predictor) -> Result<(), IntegrateError> {
-        let Coefficients {
-            alpha_m: am,
-            alpha_f: af,
-            beta: b,
-            gamma: g,
-            ..
-        } = self.coefficients;
         let c_v = self.coefficients.damping_factor(h);
         let c_a = self.coefficients.mass_factor(h);
-        let cur = self.current.clone();
-        let n = cur.v.len();
-        let mut d: Vec<f64> = (0..n)
-            .map(|i| {
-                let vd1 = match predictor {
-                    Predictor::SameAcceleration => cur.vdot[i],
-                    Predictor::ZeroAcceleration => 0.0,
-                };
-                let a1 = ((1.0 - af) * vd1 + af * cur.vdot[i] - am * cur.a[i]) / (1.0 - am);
-                h * cur.v[i] + h * h * ((0.5 - b) * cur.a[i] + b * a1)
-            })
-            .collect();
-        let mut gamma = cur.gamma.clone();
-        let kinematics = |d: &[f64]| {
-            let a1: Vec<f64> = (0..n)
-                .map(|i| (d[i] - h * cur.v[i] - h * h * (0.5 - b) * cur.a[i]) / (h * h * b))
-                .collect();
-            let v1: Vec<f64> = (0..n)
-                .map(|i| cur.v[i] + h * ((1.0 - g) * cur.a[i] + g * a1[i]))
-                .collect();
-            let vd1: Vec<f64> = (0..n)
-                .map(|i| ((1.0 - am) * a1[i] + am * cur.a[i] - af * cur.vdot[i]) / (1.0 - af))
-                .collect();
-            (a1, v1, vd1)
+        let step = Step {
+            cur: self.current.clone(),
+            h,
+            c: self.coefficients,
         };
-        let t1 = cur.t + h;
-        let mut previous = f64::INFINITY;
-        let mut first = f64::INFINITY;
+        let mut d = step.predictor(predictor);
+        let mut gamma = step.cur.gamma.clone();
+        let t1 = step.cur.t + h;
+        let (mut previous, mut first) = (f64::INFINITY, f64::INFINITY);
         let mut fresh = false;
         let scale = self.force_scale;
         let ctol = self.constraint_tolerance;
-        let hub_rx = 6 * self.eq.model.hub + 3;
-        let lscale = self.length_scale;
+        let hub = self.eq.model.hub;
         for it in 0..=self.params.max_iterations {
-            let q1 = self.eq.advance(&cur.state, &d);
-            let (a1, v1, vd1) = kinematics(&d);
+            let q1 = self.eq.advance(&step.cur.state, &d);
+            let (_, v1, vd1) = step.at(&d);
             let r = self.eq.residual(&q1, &v1, &vd1, &gamma);
             let c = self.eq.constraint_values(&q1);
             let (rn, cn) = (norm_inf(&r), norm_inf(&c));
@@ -277,17 +250,7 @@ impl<'m> Integrator<'m> {
                 first = rn;
             }
             if rn <= self.params.tolerance * scale && cn <= ctol {
-                let rotor_angle = cur.rotor_angle + d[hub_rx];
-                self.accept(rn, cn, it);
-                self.current = DynamicState {
-                    t: t1,
-                    state: q1,
-                    v: v1,
-                    vdot: vd1,
-                    a: a1,
-                    gamma,
-                    rotor_angle,
-                };
+                self.finish(&step, &d, gamma, (rn, cn), it);
                 return Ok(());
             }
             if it == self.params.max_iterations {
@@ -302,7 +265,6 @@ impl<'m> Integrator<'m> {
             let slow = it > 0 && rn > REFRESH_RATIO * previous;
             if self.saddle.is_none() || (slow && !fresh) {
                 let (s, bq) = self.eq.iteration_matrix(&q1, &v1, &gamma, c_v, c_a, &d);
-                let hub = self.eq.model.hub;
                 self.saddle = Some(Saddle::factor_at(&s, &bq, hub, q1.r[hub]).ok_or_else(|| {
                     IntegrateError::Singular {
                         time: t1,
@@ -312,51 +274,112 @@ impl<'m> Integrator<'m> {
                 self.stats.factorizations += 1;
                 fresh = true;
             }
-            let (dd, dg) = self.saddle.as_ref().expect("factored above").solve_turned(
-                &r,
-                &c,
-                &q1.r[self.eq.model.hub],
-            );
-            for (x, y) in d.iter_mut().zip(&dd) {
-                *x += y;
-            }
-            for (x, y) in gamma.iter_mut().zip(&dg) {
-                *x += y;
-            }
+            let saddle = self.saddle.as_ref().expect("factored above");
+            let (dd, dg) = saddle.solve_turned(&r, &c, &q1.r[hub]);
+            d.iter_mut().zip(&dd).for_each(|(x, y)| *x += y);
+            gamma.iter_mut().zip(&dg).for_each(|(x, y)| *x += y);
             // the correction is at the rounding level of the positions: the residual
             // is at its round-off floor (see [`INCREMENT_TOLERANCE`])
-            let dn = dd
-                .chunks_exact(6)
-                .flat_map(|c| {
-                    [
-                        c[0] / lscale,
-                        c[1] / lscale,
-                        c[2] / lscale,
-                        c[3],
-                        c[4],
-                        c[5],
-                    ]
-                })
-                .fold(0.0, |m: f64, x| m.max(x.abs()));
+            let dn = increment_norm(&dd, self.length_scale);
             if dn <= self.params.increment_tolerance && cn <= 1e3 * ctol {
-                let q1 = self.eq.advance(&cur.state, &d);
-                let (a1, v1, vd1) = kinematics(&d);
-                let rotor_angle = cur.rotor_angle + d[hub_rx];
-                self.accept(rn, cn, it + 1);
-                self.current = DynamicState {
-                    t: t1,
-                    state: q1,
-                    v: v1,
-                    vdot: vd1,
-                    a: a1,
-                    gamma,
-                    rotor_angle,
-                };
+                self.finish(&step, &d, gamma, (rn, cn), it + 1);
                 return Ok(());
             }
             previous = rn;
         }
         unreachable!("the loop returns at it == max_iterations")
+    }
+
+    /// Accepts the step with position increment `d` and multipliers `gamma`.
+    fn finish(
+        &mut self,
+        step: &Step,
+        d: &[f64],
+        gamma: Vec<f64>,
+        (rn, cn): (f64, f64),
+        iterations: usize,
+    ) {
+        let (a1, v1, vd1) = step.at(d);
+        self.accept(rn, cn, iterations);
+        self.current = DynamicState {
+            t: step.cur.t + step.h,
+            state: self.eq.advance(&step.cur.state, d),
+            v: v1,
+            vdot: vd1,
+            a: a1,
+            gamma,
+            rotor_angle: step.cur.rotor_angle + d[6 * self.eq.model.hub + 3],
+        };
+    }
+}
+
+/// The largest component of a correction, translations per `lscale` [m].
+fn increment_norm(dd: &[f64], lscale: f64) -> f64 {
+    dd.chunks_exact(6)
+        .flat_map(|c| {
+            [
+                c[0] / lscale,
+                c[1] / lscale,
+                c[2] / lscale,
+                c[3],
+                c[4],
+                c[5],
+            ]
+        })
+        .fold(0.0, |m: f64, x| m.max(x.abs()))
+}
+
+/// One step's kinematics: `(a_{n+1}, v_{n+1}, v̇_{n+1})` as functions of the
+/// position increment `d = h Δq_n` (module docs).
+struct Step {
+    cur: DynamicState,
+    h: f64,
+    c: Coefficients,
+}
+
+impl Step {
+    /// The predictor's position increment.
+    fn predictor(&self, predictor: Predictor) -> Vec<f64> {
+        let (cur, h) = (&self.cur, self.h);
+        let Coefficients {
+            alpha_m: am,
+            alpha_f: af,
+            beta: b,
+            ..
+        } = self.c;
+        (0..cur.v.len())
+            .map(|i| {
+                let vd1 = match predictor {
+                    Predictor::SameAcceleration => cur.vdot[i],
+                    Predictor::ZeroAcceleration => 0.0,
+                };
+                let a1 = ((1.0 - af) * vd1 + af * cur.vdot[i] - am * cur.a[i]) / (1.0 - am);
+                h * cur.v[i] + h * h * ((0.5 - b) * cur.a[i] + b * a1)
+            })
+            .collect()
+    }
+
+    /// `(a_{n+1}, v_{n+1}, v̇_{n+1})` of the increment `d`.
+    fn at(&self, d: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (cur, h) = (&self.cur, self.h);
+        let Coefficients {
+            alpha_m: am,
+            alpha_f: af,
+            beta: b,
+            gamma: g,
+            ..
+        } = self.c;
+        let n = cur.v.len();
+        let a1: Vec<f64> = (0..n)
+            .map(|i| (d[i] - h * cur.v[i] - h * h * (0.5 - b) * cur.a[i]) / (h * h * b))
+            .collect();
+        let v1: Vec<f64> = (0..n)
+            .map(|i| cur.v[i] + h * ((1.0 - g) * cur.a[i] + g * a1[i]))
+            .collect();
+        let vd1: Vec<f64> = (0..n)
+            .map(|i| ((1.0 - am) * a1[i] + am * cur.a[i] - af * cur.vdot[i]) / (1.0 - af))
+            .collect();
+        (a1, v1, vd1)
     }
 }
 
@@ -495,7 +518,7 @@ pub fn project(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linearize::constraint::Constraints;
+    use crate::dynamics::constraint::Constraints;
     use crate::model::samples::{rigid_body, BodyFreedom};
     use nalgebra::Vector3;
 

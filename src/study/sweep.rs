@@ -1,326 +1,377 @@
-//! Parameter sweeps of the free rotation mode (paper Figs. 6–7): rotor speed or
-//! follower-force amplitude, each point with its own quasi-static operating point,
-//! run in parallel with results in a deterministic order.
-//!
-//! The speed sweep also locates the speed where the free-rotation pair crosses zero
-//! (real → imaginary) by root finding on λ² (Illinois false position between the grid
-//! points that bracket the sign change), and the force sweep fits |Re λ| against the
-//! amplitude (least squares, R²).
+//! The `[sweep]` table: one model parameter varied over equally spaced values, every
+//! case run at every value.
 
-use super::description::{include_of, ModelSpec, StudyError, Term};
-use super::results::Complex2;
-use super::runner::{analyze, analyze_at, build_model, AnalysisError, AnalysisOptions};
-use crate::linearize::Formulation;
-use crate::model::beam_euler::KgLength;
-use crate::operating_point::solve;
-use faer::c64;
-use rayon::prelude::*;
+use super::fields::FieldError;
+use super::file::MAX_SWEEP_POINTS;
+use super::StudyError;
+use crate::model::beam_euler::Material;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Instant;
+use toml::Value;
 
-/// The swept parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SweepParameter {
-    /// Rotor speed about X [rpm].
-    RotorSpeedRpm,
-    /// Fraction of the study's external loads [−].
-    ForceFraction,
-}
-
-/// One curve of a sweep: the paper-faithful formulation with K_g on either length,
-/// or the consistent formulation at a relative equilibrium.
+/// The model parameter a sweep varies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum SweepVariant {
-    /// The paper's split, K_g on the unstretched length L₀ (the paper's choice).
-    Reference,
-    /// The paper's split, K_g on the current chord length.
-    Current,
-    /// The consistent formulation (exact beam tangent, K_f), loads' driving torque
-    /// balanced by a hub torque: the physical free rotation pair.
-    Consistent,
+pub enum SweepParameter {
+    /// Rotor speed [rad/s] (`speed`; a rigid body keeps its spin direction).
+    Speed,
+    /// Rotor speed [rpm] (`speed_rpm`).
+    SpeedRpm,
+    /// Blade length [m] (`blade.length`).
+    BladeLength,
+    /// Elements per blade (`blade.elements`, whole numbers).
+    Elements,
+    /// Number of blades (`blades`, whole numbers).
+    Blades,
+    /// Hub mass [kg] (`hub.mass`).
+    HubMass,
+    /// Bearing mass [kg] (`bearing.mass`).
+    BearingMass,
+    /// Bearing radius [m] (`bearing_radius`).
+    BearingRadius,
+    /// Load scale factor [−] (`loads.fraction`).
+    LoadFraction,
+    /// Young's modulus [Pa] (`blade.material.young`).
+    Young,
 }
 
-impl SweepVariant {
-    /// The analysis options of this curve on top of `base`.
-    pub fn options(self, base: &AnalysisOptions) -> AnalysisOptions {
-        let mut o = *base;
+impl SweepParameter {
+    /// The study-file spelling.
+    pub fn label(&self) -> &'static str {
         match self {
-            Self::Reference => o.linearize.kg_length = KgLength::Reference,
-            Self::Current => o.linearize.kg_length = KgLength::Current,
-            Self::Consistent => {
-                o.linearize.formulation = Formulation::Consistent;
-                o.balance_hub_torque = true;
-            }
+            SweepParameter::Speed => "speed",
+            SweepParameter::SpeedRpm => "speed-rpm",
+            SweepParameter::BladeLength => "blade-length",
+            SweepParameter::Elements => "elements",
+            SweepParameter::Blades => "blades",
+            SweepParameter::HubMass => "hub-mass",
+            SweepParameter::BearingMass => "bearing-mass",
+            SweepParameter::BearingRadius => "bearing-radius",
+            SweepParameter::LoadFraction => "load-fraction",
+            SweepParameter::Young => "young",
         }
-        o
+    }
+    /// Unit of the parameter, for labels.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            SweepParameter::Speed => "rad/s",
+            SweepParameter::SpeedRpm => "rpm",
+            SweepParameter::BladeLength | SweepParameter::BearingRadius => "m",
+            SweepParameter::HubMass | SweepParameter::BearingMass => "kg",
+            SweepParameter::Young => "Pa",
+            SweepParameter::Elements | SweepParameter::Blades | SweepParameter::LoadFraction => "",
+        }
+    }
+    /// The parameter's name in the `sweeps` curves of `results.json` (snake case; the
+    /// speed in rpm and the load fraction keep the names of the paper's Figs. 6–7:
+    /// `rotor_speed_rpm`, `force_fraction`).
+    pub fn curve_name(&self) -> &'static str {
+        match self {
+            SweepParameter::Speed => "rotor_speed",
+            SweepParameter::SpeedRpm => "rotor_speed_rpm",
+            SweepParameter::BladeLength => "blade_length",
+            SweepParameter::Elements => "elements",
+            SweepParameter::Blades => "blades",
+            SweepParameter::HubMass => "hub_mass",
+            SweepParameter::BearingMass => "bearing_mass",
+            SweepParameter::BearingRadius => "bearing_radius",
+            SweepParameter::LoadFraction => "force_fraction",
+            SweepParameter::Young => "young",
+        }
+    }
+    /// The model field it sets (relative to `model`).
+    pub fn target(&self) -> &'static str {
+        match self {
+            SweepParameter::Speed => "speed",
+            SweepParameter::SpeedRpm => "speed_rpm",
+            SweepParameter::BladeLength => "blade.length",
+            SweepParameter::Elements => "blade.elements",
+            SweepParameter::Blades => "blades",
+            SweepParameter::HubMass => "hub.mass",
+            SweepParameter::BearingMass => "bearing.mass",
+            SweepParameter::BearingRadius => "bearing_radius",
+            SweepParameter::LoadFraction => "loads.fraction",
+            SweepParameter::Young => "blade.material.young",
+        }
+    }
+    pub(super) fn integer(&self) -> bool {
+        matches!(self, SweepParameter::Elements | SweepParameter::Blades)
+    }
+    /// The rule a single value must satisfy, or `None` if it does.
+    fn check(&self, v: f64) -> Option<String> {
+        let positive = |what: &str, unit: &str| {
+            (!(v > 0.0)).then(|| format!("{what} must be > 0 {unit}, got {v}"))
+        };
+        match self {
+            SweepParameter::Speed | SweepParameter::SpeedRpm | SweepParameter::LoadFraction => None,
+            SweepParameter::BladeLength => positive("blade length", "m"),
+            SweepParameter::BearingRadius => positive("bearing radius", "m"),
+            SweepParameter::HubMass | SweepParameter::BearingMass => positive("mass", "kg"),
+            SweepParameter::Young => positive("Young's modulus", "Pa"),
+            SweepParameter::Elements => {
+                (v < 1.0).then(|| format!("elements per blade must be ≥ 1, got {v}"))
+            }
+            SweepParameter::Blades => (v < 3.0)
+                .then(|| format!("number of blades must be ≥ 3 (MBC needs N ≥ 3), got {v}")),
+        }
     }
 }
 
-/// A published point to overlay: parameter value and eigenvalue.
+/// A parameter sweep: every case runs at `count` values from `from` to `to` (equal
+/// steps; `count = 1` needs `from = to`). Per case, the sign change of λ² of the free
+/// rotation pair can be located and |Re λ| fitted against the parameter.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct PaperPoint {
+pub struct SweepSpec {
+    pub parameter: SweepParameter,
+    /// First value (unit of the parameter).
+    pub from: f64,
+    /// Last value (unit of the parameter), ≥ `from`.
+    pub to: f64,
+    /// Number of values, 1 ..= [`MAX_SWEEP_POINTS`].
+    pub count: usize,
+    /// Locate, for every case, the first value where λ² of the free rotation pair
+    /// changes sign from + (a real pair) to − (an imaginary pair), by root finding
+    /// between the grid values that bracket it (to 0.01 of the parameter's unit;
+    /// needs `count ≥ 2` and a continuous parameter). A case may override it.
+    #[serde(default)]
+    pub find_crossing: bool,
+    /// Fit, for every case, |Re λ| of the free rotation pair linearly against the
+    /// parameter (least squares: slope and R²; needs `count ≥ 2`). A case may
+    /// override it.
+    #[serde(default)]
+    pub fit_real_part: bool,
+    /// Published points to draw with the sweep (references only, never an input).
+    #[serde(default)]
+    pub paper: Vec<SweepReference>,
+}
+
+/// A published point of a sweep: parameter value and eigenvalue [1/s].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepReference {
     pub label: String,
-    pub parameter: f64,
+    /// Value of the swept parameter (its unit).
+    pub value: f64,
     pub re: f64,
     pub im: f64,
 }
 
-/// A sweep study file (`studies/figure*.toml`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepSpec {
-    pub title: String,
-    pub figure: u32,
-    #[serde(default)]
-    pub description: String,
-    pub parameter: SweepParameter,
-    /// `[first, last]` value of the parameter.
-    pub range: [f64; 2],
-    /// Number of points (≥ 2).
-    pub count: usize,
-    pub include: Vec<Term>,
-    /// The curves to sweep ("reference", "current", "consistent").
-    pub variants: Vec<SweepVariant>,
-    #[serde(default)]
-    pub find_crossing: bool,
-    #[serde(default)]
-    pub fit_real_part: bool,
-    pub model: ModelSpec,
-    #[serde(default)]
-    pub paper: Vec<PaperPoint>,
-}
-
-/// A sweep's result for one variant (the `results.json` `sweeps` entry).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SweepResult {
-    pub figure: u32,
-    pub parameter: SweepParameter,
-    /// The curve: "reference" (the paper's), "current" or "consistent".
-    pub variant: SweepVariant,
-    pub values: Vec<f64>,
-    /// The free-rotation pair at each value, ordered (Re, Im) descending-first.
-    pub eigenvalues: Vec<[Complex2; 2]>,
-    /// Speed [rpm] where λ² changes sign from + (real pair) to − (imaginary pair).
-    pub crossing: Option<f64>,
-    /// Least-squares slope [1/s per unit fraction] and R² of |Re λ| against the parameter.
-    pub slope: Option<f64>,
-    pub r_squared: Option<f64>,
-}
-
 impl SweepSpec {
-    pub fn parse(text: &str, path: &str) -> Result<Self, StudyError> {
-        let s: SweepSpec = toml::from_str(text).map_err(|e| StudyError::Parse {
-            path: path.into(),
-            message: e.to_string(),
-        })?;
-        let bad = |f: &str, r: String| {
+    /// The swept values, `from` to `to` in equal steps: `from + (to − from)·k/(count − 1)`,
+    /// the last one exactly `to`.
+    pub fn values(&self) -> Vec<f64> {
+        if self.count <= 1 {
+            return vec![self.from];
+        }
+        let (a, b, n) = (self.from, self.to, self.count);
+        (0..n)
+            .map(|k| {
+                if k + 1 == n {
+                    b
+                } else {
+                    a + (b - a) * k as f64 / (n - 1) as f64
+                }
+            })
+            .collect()
+    }
+
+    /// Checks the crossing and fit options that apply to a case; errors name
+    /// `field(option)`, the field that asked for it.
+    pub(super) fn validate_analyses(
+        &self,
+        crossing: bool,
+        fit: bool,
+        field: &dyn Fn(&str) -> String,
+    ) -> Result<(), StudyError> {
+        for (on, name) in [(crossing, "find_crossing"), (fit, "fit_real_part")] {
+            if on && self.count < 2 {
+                return Err(StudyError::Invalid {
+                    field: field(name),
+                    rule: format!(
+                        "needs at least 2 sweep values (`sweep.count` = {})",
+                        self.count
+                    ),
+                });
+            }
+        }
+        if crossing && self.parameter.integer() {
+            return Err(StudyError::Invalid {
+                field: field("find_crossing"),
+                rule: format!(
+                    "the crossing search needs a continuous parameter; `{}` takes whole numbers",
+                    self.parameter.label()
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    pub(super) fn validate(&self) -> Result<(), StudyError> {
+        let bad = |f: &str, rule: String| {
             Err(StudyError::Invalid {
-                field: f.into(),
-                rule: r,
+                field: format!("sweep.{f}"),
+                rule,
             })
         };
-        if s.count < 2 {
+        let p = self.parameter;
+        if self.count == 0 || self.count > MAX_SWEEP_POINTS {
             return bad(
                 "count",
-                format!("a sweep needs at least 2 points, got {}", s.count),
+                format!(
+                    "must be between 1 and {MAX_SWEEP_POINTS}, got {}",
+                    self.count
+                ),
             );
         }
-        if !(s.range[0].is_finite() && s.range[1].is_finite()) || s.range[1] <= s.range[0] {
-            return bad(
-                "range",
-                format!("range must be finite with first < last, got {:?}", s.range),
-            );
-        }
-        if s.variants.is_empty() {
-            return bad(
-                "variants",
-                "give at least one of \"reference\", \"current\", \"consistent\"".into(),
-            );
-        }
-        if !matches!(s.model, ModelSpec::Rotor(_)) {
-            return bad("model.kind", "sweeps need a rotor model".into());
-        }
-        Ok(s)
-    }
-
-    /// The parameter values of the grid.
-    pub fn values(&self) -> Vec<f64> {
-        let [a, b] = self.range;
-        (0..self.count)
-            .map(|i| a + (b - a) * i as f64 / (self.count - 1) as f64)
-            .collect()
-    }
-
-    /// The model at parameter value `x`.
-    pub fn model_at(&self, x: f64) -> Result<crate::model::Model, AnalysisError> {
-        let mut spec = self.model.clone();
-        if let ModelSpec::Rotor(r) = &mut spec {
-            match self.parameter {
-                SweepParameter::RotorSpeedRpm => {
-                    r.speed = None;
-                    r.speed_rpm = Some(x);
-                }
-                SweepParameter::ForceFraction => match &mut r.loads {
-                    super::description::LoadSpec::Follower { fraction, .. }
-                    | super::description::LoadSpec::ConstantDirection { fraction, .. } => {
-                        *fraction = x
-                    }
-                    super::description::LoadSpec::None => {}
-                },
+        for (f, v) in [("from", self.from), ("to", self.to)] {
+            if !v.is_finite() {
+                return bad(f, format!("must be a finite number, got {v}"));
+            }
+            if p.integer() && v.fract() != 0.0 {
+                return bad(f, format!("`{}` takes whole numbers, got {v}", p.label()));
+            }
+            if let Some(rule) = p.check(v) {
+                return bad(f, rule);
             }
         }
-        build_model(&spec)
+        if self.count == 1 && self.from != self.to {
+            return bad(
+                "to",
+                format!(
+                    "with count = 1 the range is a single value: `to` must equal `from` = {}, got {}",
+                    self.from, self.to
+                ),
+            );
+        }
+        if self.count > 1 && !(self.to > self.from) {
+            return bad(
+                "to",
+                format!(
+                    "must be > `from` = {} when count = {} (sweeps run from `from` up to `to`), got {}",
+                    self.from, self.count, self.to
+                ),
+            );
+        }
+        if p.integer() && self.count > 1 {
+            let step = (self.to - self.from) / (self.count - 1) as f64;
+            if step.fract() != 0.0 {
+                return bad(
+                    "count",
+                    format!(
+                        "`{}` takes whole numbers: the step (to − from)/(count − 1) = {step} must be whole; use count = {} or a range divisible by count − 1",
+                        p.label(),
+                        (self.to - self.from) as usize + 1
+                    ),
+                );
+            }
+        }
+        Ok(())
     }
 
-    /// The free-rotation pair at parameter `x` for each variant (one operating point).
-    pub fn point(&self, x: f64, opts: &AnalysisOptions) -> Result<Vec<[c64; 2]>, AnalysisError> {
-        let model = self.model_at(x)?;
-        let op = solve(&model, &opts.newton)?;
-        let inc = include_of(&self.include);
-        self.variants
-            .iter()
-            .map(|v| {
-                let mut o = v.options(opts);
-                o.free_rotation_only = true;
-                // the shared operating point serves the paper-faithful curves; a
-                // curve with its own force model or a balancing torque solves its own
-                let a = if o.balance_hub_torque || o.linearize.formulation != Formulation::Paper {
-                    analyze(&model, &inc, &o)?
+    /// Sets the swept field to `v` in a merged model table.
+    pub(super) fn apply(&self, t: &mut toml::Table, v: f64) -> Result<(), FieldError> {
+        let kind = t.get("kind").and_then(|k| k.as_str()).unwrap_or("");
+        let p = self.parameter;
+        let need = |what: &str| FieldError {
+            rel: String::new(),
+            rule: format!("sweep parameter `{}` needs {what}", p.label()),
+        };
+        let rigid = kind == "rigid-body";
+        if rigid && p != SweepParameter::Speed {
+            return Err(need("a rotor model (`kind = \"rotor\"`)"));
+        }
+        let sub = |t: &toml::Table, key: &str, what: &str| -> Result<toml::Table, FieldError> {
+            match t.get(key) {
+                Some(Value::Table(b)) => Ok(b.clone()),
+                _ => Err(need(what)),
+            }
+        };
+        let float = Value::Float(v);
+        let int = Value::Integer(v as i64);
+        match p {
+            SweepParameter::Speed if rigid => {
+                let spin: Vec<f64> = t
+                    .get("spin")
+                    .and_then(|s| s.as_array())
+                    .map(|a| {
+                        a.iter()
+                            .filter_map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let n = spin.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let dir = if spin.len() == 3 && n > 0.0 {
+                    [spin[0] / n, spin[1] / n, spin[2] / n]
                 } else {
-                    analyze_at(&model, op.clone(), &inc, &o)?
+                    [1.0, 0.0, 0.0]
                 };
-                let mut pair = [a.free_rotation[0], a.free_rotation[1]];
-                pair.sort_by(|p, q| (p.re + p.im).total_cmp(&(q.re + q.im)).reverse());
-                Ok(pair)
-            })
-            .collect()
-    }
-}
-
-/// λ² of a free-rotation pair (±λ): `−λ₁λ₂`, real up to round-off.
-pub fn lambda_squared(pair: &[c64; 2]) -> f64 {
-    -(pair[0] * pair[1]).re
-}
-
-/// Runs a sweep (points in parallel, deterministic order), then crossing and fit.
-pub fn run_sweep(
-    spec: &SweepSpec,
-    opts: &AnalysisOptions,
-) -> Result<Vec<SweepResult>, AnalysisError> {
-    let xs = spec.values();
-    let done = AtomicUsize::new(0);
-    let t0 = Instant::now();
-    let pts: Vec<Result<Vec<[c64; 2]>, AnalysisError>> = xs
-        .par_iter()
-        .map(|&x| {
-            let r = spec.point(x, opts);
-            let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if t0.elapsed().as_secs_f64() > 1.0 && (k.is_multiple_of(10) || k == xs.len()) {
-                eprint!("\rsweep figure {}: {k}/{} points", spec.figure, xs.len());
-                if k == xs.len() {
-                    eprintln!();
+                t.insert(
+                    "spin".into(),
+                    Value::Array(dir.iter().map(|d| Value::Float(d * v)).collect()),
+                );
+            }
+            SweepParameter::Speed => {
+                t.remove("speed_rpm");
+                t.insert("speed".into(), float);
+            }
+            SweepParameter::SpeedRpm => {
+                t.remove("speed");
+                t.insert("speed_rpm".into(), float);
+            }
+            SweepParameter::Blades => {
+                t.insert("blades".into(), int);
+            }
+            SweepParameter::BearingRadius => {
+                t.insert("bearing_radius".into(), float);
+            }
+            SweepParameter::HubMass | SweepParameter::BearingMass => {
+                let key = if p == SweepParameter::HubMass {
+                    "hub"
+                } else {
+                    "bearing"
+                };
+                let mut b = sub(t, key, &format!("`model.{key}`"))?;
+                b.insert("mass".into(), float);
+                t.insert(key.into(), Value::Table(b));
+            }
+            SweepParameter::LoadFraction => {
+                let mut l = sub(t, "loads", "`model.loads`")?;
+                if l.get("kind").and_then(|k| k.as_str()) == Some("none") {
+                    return Err(need("loads (`model.loads.kind` is `none`)"));
                 }
+                l.insert("fraction".into(), float);
+                t.insert("loads".into(), Value::Table(l));
             }
-            r
-        })
-        .collect();
-    let pts: Vec<Vec<[c64; 2]>> = pts.into_iter().collect::<Result<_, _>>()?;
-    let mut out = vec![];
-    for (vi, v) in spec.variants.iter().enumerate() {
-        let pairs: Vec<[c64; 2]> = pts.iter().map(|p| p[vi]).collect();
-        let crossing = if spec.find_crossing && *v != SweepVariant::Consistent {
-            find_crossing(spec, vi, &xs, &pairs, opts)?
-        } else {
-            None
-        };
-        let (slope, r2) = if spec.fit_real_part {
-            let ys: Vec<f64> = pairs
-                .iter()
-                .map(|p| p[0].re.abs().max(p[1].re.abs()))
-                .collect();
-            let (s, r) = linear_fit(&xs, &ys);
-            (Some(s), Some(r))
-        } else {
-            (None, None)
-        };
-        out.push(SweepResult {
-            figure: spec.figure,
-            parameter: spec.parameter,
-            variant: *v,
-            values: xs.clone(),
-            eigenvalues: pairs
-                .iter()
-                .map(|p| [Complex2::from(&p[0]), Complex2::from(&p[1])])
-                .collect(),
-            crossing,
-            slope,
-            r_squared: r2,
-        });
-    }
-    Ok(out)
-}
-
-/// Refines the first + → − sign change of λ² on the grid to 0.01 (parameter units)
-/// by the Illinois variant of false position; `None` if λ² never changes sign.
-pub fn find_crossing(
-    spec: &SweepSpec,
-    variant: usize,
-    xs: &[f64],
-    pairs: &[[c64; 2]],
-    opts: &AnalysisOptions,
-) -> Result<Option<f64>, AnalysisError> {
-    let f: Vec<f64> = pairs.iter().map(lambda_squared).collect();
-    let Some(i) = (0..f.len() - 1).find(|&i| f[i] > 0.0 && f[i + 1] <= 0.0) else {
-        return Ok(None);
-    };
-    let eval = |x: f64| -> Result<f64, AnalysisError> {
-        Ok(lambda_squared(&spec.point(x, opts)?[variant]))
-    };
-    let (mut a, mut b, mut fa, mut fb) = (xs[i], xs[i + 1], f[i], f[i + 1]);
-    let mut side = 0;
-    for _ in 0..60 {
-        let c = (a * fb - b * fa) / (fb - fa);
-        let fc = eval(c)?;
-        if fc > 0.0 {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
+            SweepParameter::BladeLength | SweepParameter::Elements | SweepParameter::Young => {
+                let mut b = sub(t, "blade", "flexible blades (`model.blade`)")?;
+                match p {
+                    SweepParameter::BladeLength => {
+                        b.insert("length".into(), float);
+                    }
+                    SweepParameter::Elements => {
+                        b.insert("elements".into(), int);
+                    }
+                    _ => {
+                        let mut m = match b.get("material") {
+                            Some(Value::Table(m)) => m.clone(),
+                            _ => {
+                                let s = Material::steel();
+                                let mut m = toml::Table::new();
+                                m.insert("young".into(), Value::Float(s.young));
+                                m.insert("poisson".into(), Value::Float(s.poisson));
+                                m.insert("density".into(), Value::Float(s.density));
+                                m
+                            }
+                        };
+                        m.insert("young".into(), float);
+                        b.insert("material".into(), Value::Table(m));
+                    }
+                }
+                t.insert("blade".into(), Value::Table(b));
             }
-            side = -1;
-        } else {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
         }
-        if (b - a).abs() < 0.01 || fc == 0.0 {
-            return Ok(Some(c));
-        }
+        Ok(())
     }
-    Ok(Some(0.5 * (a + b)))
-}
-
-/// Least-squares line y = a + s x: returns (s, R²).
-pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
-    let syy: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
-    let s = sxy / sxx;
-    let r2 = if syy > 0.0 {
-        sxy * sxy / (sxx * syy)
-    } else {
-        1.0
-    };
-    (s, r2)
 }
 
 #[cfg(test)]
@@ -328,16 +379,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn linear_fit_recovers_a_line() {
-        let x = [0.0, 1.0, 2.0, 3.0];
-        let y = [1.0, 3.0, 5.0, 7.0];
-        let (s, r2) = linear_fit(&x, &y);
-        assert!((s - 2.0).abs() < 1e-14 && (r2 - 1.0).abs() < 1e-14);
-    }
-
-    #[test]
-    fn lambda_squared_sign_tells_real_from_imaginary() {
-        assert!(lambda_squared(&[c64::new(0.5, 0.0), c64::new(-0.5, 0.0)]) > 0.0);
-        assert!(lambda_squared(&[c64::new(0.0, 0.5), c64::new(0.0, -0.5)]) < 0.0);
+    fn sweep_values_are_equally_spaced_and_end_exactly() {
+        let s = SweepSpec {
+            parameter: SweepParameter::Speed,
+            from: 0.0,
+            to: 0.3,
+            count: 4,
+            find_crossing: false,
+            fit_real_part: false,
+            paper: vec![],
+        };
+        let v = s.values();
+        assert_eq!(v.len(), 4);
+        assert_eq!(v[0], 0.0);
+        assert_eq!(v[3], 0.3);
+        assert!((v[1] - 0.1).abs() < 1e-15);
+        let one = SweepSpec {
+            count: 1,
+            to: 0.0,
+            ..s
+        };
+        assert_eq!(one.values(), vec![0.0]);
     }
 }

@@ -1,0 +1,210 @@
+//! The output types: one [`CaseResult`] row per analysed case (serialized as
+//! `results.json`, the contract described in the README), built from an
+//! [`crate::analysis::Analysis`] by [`row::case_result`]; the comparison with printed
+//! values ([`compare()`]); per-mode tables ([`modes`]); the pencil export ([`export`]).
+
+pub mod compare;
+pub mod export;
+pub mod modes;
+pub mod row;
+pub mod sweep;
+
+pub use crate::analysis::{HubStiffness, TipDeflection};
+pub use compare::{compare, Comparison, Status};
+pub use sweep::{SweepResult, SweepVariant};
+
+use crate::eigen::sparse::Solver;
+use crate::linearize::Formulation;
+use crate::operating_point::ReleasedReaction;
+use faer::c64;
+use serde::Serialize;
+
+/// A complex number as `[re, im]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Complex2(pub [f64; 2]);
+
+impl From<&c64> for Complex2 {
+    fn from(z: &c64) -> Self {
+        Complex2([z.re, z.im])
+    }
+}
+
+/// One row of the results contract (see the README).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CaseResult {
+    pub table: Option<u32>,
+    pub subcase: String,
+    pub model: String,
+    pub free: String,
+    pub include: Vec<String>,
+    pub loads: String,
+    /// Angular velocity [rad/s] (rigid body: body-local; rotor: about X).
+    pub omega: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<[f64; 3]>,
+    /// The computed counterparts of the values the paper's row lists.
+    pub eigenvalues: Vec<Complex2>,
+    /// The paper's printed values of the row.
+    pub paper: Vec<Complex2>,
+    /// A user study's reference values (`case.reference`), if any.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub reference: Vec<Complex2>,
+    /// All free-rotation eigenvalues (the 2·d smallest).
+    pub free_rotation: Vec<Complex2>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closed_form: Option<Vec<Complex2>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Comparison>,
+    /// Largest residual ‖(A−λE)x‖/((‖A‖+|λ|‖E‖)‖x‖) over all eigenpairs.
+    pub max_residual: f64,
+    /// Attainable accuracy of the free rotation values [1/s]: with Krylov–Schur the
+    /// worst of its per-value estimates (condition number × backward error, or
+    /// √(ε‖A‖/‖E‖) where the pair is defective); on the dense path √(ε‖A‖/‖E‖), the
+    /// accuracy of a defective (Jordan) eigenvalue.
+    pub attainable_accuracy: f64,
+    pub finite_eigenvalues: usize,
+    pub infinite_eigenvalues: usize,
+    pub blocks: usize,
+    pub newton_iterations: usize,
+    pub newton_relative_residual: f64,
+    /// Final Newton residual ∞-norm [N or N·m].
+    pub newton_residual: f64,
+    pub released: Vec<ReleasedReaction>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_deflection: Option<TipDeflection>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub qz_deviation: Option<f64>,
+    /// "paper" or "consistent".
+    pub formulation: Formulation,
+    /// Eigensolver that produced the free rotation values: "krylov-schur" or "dense"
+    /// (the dense solver where the pencil is too small for Krylov–Schur).
+    pub solver: Solver,
+    /// Rotors: the stiffness of each term along the rigid rotation about X, φᵀKφ
+    /// [N·m/rad] (φ: hub rotation about X with every body turning rigidly with it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hub_stiffness: Option<HubStiffness>,
+    /// `study --check-speed-mode`: the speed pole against its closed form.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_mode: Option<SpeedModeCheck>,
+    /// Rotors free about X: how exactly the rigid rotation about X is a null vector
+    /// of the linearization, and whether its zero was deflated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotation_symmetry: Option<crate::transform::rotation_symmetry::RotationSymmetry>,
+    /// The sweep value of this row, for studies with a `[sweep]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepPoint>,
+    /// Every finite eigenvalue with its modal data (`study` binary only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<ModeResult>>,
+}
+
+/// The computed speed pole of a row against its closed form from quasi-static
+/// snapshots of the nonlinear model.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpeedModeCheck {
+    /// The computed pole: the free rotation value of largest magnitude [1/s].
+    pub pole: f64,
+    /// The closed form and its ingredients.
+    pub closed_form: crate::analysis::SpeedMode,
+    /// |pole − closed form| / |closed form|; `None` where the closed form is 0.
+    pub relative_deviation: Option<f64>,
+}
+
+/// The swept parameter and its value at one row.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// The `sweep.parameter` name (e.g. "speed-rpm").
+    pub parameter: String,
+    /// Its value, in the parameter's unit.
+    pub value: f64,
+}
+
+/// What a mode mainly moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeClass {
+    /// One of the 2·d smallest-magnitude eigenvalues (the free rotation mode).
+    FreeRotation,
+    /// The hub (rigid-body coordinates of the rotor) carries most of the modal mass.
+    Hub,
+    /// Dominated by the collective blade coordinates (all blades in phase).
+    Collective,
+    /// Dominated by the first cyclic pair (1c/1s), which couples to hub tilt and
+    /// in-plane hub motion.
+    Cyclic,
+    /// Dominated by reactionless blade coordinates (cyclic k ≥ 2, differential): the
+    /// blades vibrate against each other and the hub does not move.
+    BladeLocal,
+}
+
+impl ModeClass {
+    pub fn label(&self) -> &'static str {
+        match self {
+            ModeClass::FreeRotation => "free rotation",
+            ModeClass::Hub => "hub",
+            ModeClass::Collective => "collective",
+            ModeClass::Cyclic => "cyclic",
+            ModeClass::BladeLocal => "blade-local",
+        }
+    }
+}
+
+/// Fractions of a mode's kinetic-energy weight `Σ M_ii |z_i|²` by coordinate group.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Default)]
+pub struct Participation {
+    /// Hub (non-blade) coordinates.
+    pub hub: f64,
+    /// Collective blade coordinates.
+    pub collective: f64,
+    /// First cyclic pair (1c, 1s).
+    pub cyclic: f64,
+    /// Cyclic k ≥ 2 and differential coordinates.
+    pub reactionless: f64,
+}
+
+/// One finite eigenvalue of a case.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModeResult {
+    /// Index in the spectrum (sorted by |λ|).
+    pub index: usize,
+    /// Eigenvalue λ [1/s], `[re, im]`.
+    pub lambda: Complex2,
+    /// Frequency |Im λ|/2π [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio −Re λ/|λ| [−]; `null` for λ = 0.
+    pub damping_ratio: Option<f64>,
+    pub class: ModeClass,
+    /// The single MBC harmonic with the largest weight ("hub", "collective",
+    /// "cyclic 1c", "differential", …).
+    pub harmonic: String,
+    pub participation: Participation,
+    /// Residual of the eigenpair on the full pencil.
+    pub residual: f64,
+}
+
+/// One Q(Ω) experiment: the computed pole against its closed forms.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TorquePole {
+    /// dQ/dΩ [N·m·s/rad].
+    pub slope: f64,
+    /// Rotor speed [rad/s].
+    pub speed: f64,
+    pub loads: String,
+    /// Computed pole [1/s] (real part; imaginary part below).
+    pub pole: f64,
+    pub pole_imag: f64,
+    /// (dQ/dΩ)/J with J = φᵀMφ [1/s] (the hub torque law's slope only).
+    pub closed_form: f64,
+    /// Relative deviation from `closed_form`; `None` where that is zero (no slope).
+    pub relative_deviation: Option<f64>,
+    /// First-order quasi-static pole Q_Ω/(H_Ω − Q_Ω̇) ([`crate::analysis::SpeedMode`]) [1/s].
+    pub first_order: f64,
+    pub first_order_deviation: f64,
+    /// The cubic's root ([`crate::analysis::SpeedMode::pole`]) [1/s].
+    pub quasi_static: f64,
+    pub quasi_static_deviation: f64,
+    /// Ω dJ/dΩ / J: how much the deformation's growth with speed adds to the inertia.
+    pub inertia_growth: f64,
+    /// −Q_Ω̇/J: how much the loads' torque under the blades' lag adds to the inertia.
+    pub lag_inertia: f64,
+}
