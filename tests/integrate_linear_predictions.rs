@@ -43,7 +43,7 @@ fn table1_rigid_body_growth_rate_and_precession_frequencies() {
         let paper = [3.7889, 1.7499, 1.6707][axis];
         assert!((c.predicted[0].hypot(c.predicted[1]) - paper).abs() < 1e-4);
         // linear in ε: ten times the amplitude gives the same eigenvalue
-        let (_, _, m10) = c.variations[0];
+        let m10 = c.variations[0].measured;
         assert!((m10[0] - c.measured[0]).abs() + (m10[1] - c.measured[1]).abs() < 1e-6);
     }
 }
@@ -55,7 +55,7 @@ fn flexible_rotor_lowest_flap_and_edge_frequencies() {
         show(&c);
         assert!(c.agrees, "{mode:?}: {c:?}");
         // second order in the step: the frequency errors of h, h/2, h/4 fall by ~4
-        let f: Vec<f64> = c.variations.iter().map(|v| v.2[1]).collect();
+        let f: Vec<f64> = c.variations.iter().map(|v| v.measured[1]).collect();
         let order = ((c.measured[1] - f[0]) / (c.measured[1] - f[1])).log2();
         assert!((order - 2.0).abs() < 0.1, "{mode:?}: {f:?}, order {order}");
     }

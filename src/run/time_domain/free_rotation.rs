@@ -19,7 +19,7 @@
 //! the 2×2 responses `θ = A e^{λ₁t} + B e^{λ₂t}` of each formulation's pair from the
 //! same initial (θ, Ω).
 
-use super::{options, prepare, Check, CheckError, History, Prepared};
+use super::{options, prepare, Check, CheckError, History, Identified, Prepared};
 use crate::analysis::{driving_torque, hub_stiffness};
 use crate::integrate::experiment::{steady, Amplitude, Kinematics, Record, Run};
 use crate::integrate::fit;
@@ -88,6 +88,8 @@ fn pair(p: &Prepared) -> [c64; 2] {
 struct Measured {
     run: Run,
     fit: fit::PairFit,
+    /// The fit window [s].
+    window: [f64; 2],
     theta0: f64,
     omega0: f64,
 }
@@ -200,7 +202,9 @@ fn excite(
         .position(|&t| t >= SETTLE * s.duration)
         .unwrap_or(0);
     let fit = fit::rotor_pair(&run.time[i0..], &th[i0..], &om[i0..])?;
+    let window = [run.time[i0], run.time[run.time.len() - 1]];
     Ok(Measured {
+        window,
         theta0: th[0],
         omega0: om[0],
         fit,
@@ -294,10 +298,13 @@ fn finish(mut c: Check, m: &Measured, s: &FreeRotationSettings, history: History
     c.duration = s.duration;
     c.epsilon = s.epsilon;
     c.epsilon_unit = "rad/s (speed), ±ε runs".into();
-    c.variations = vec![
-        ("k [1/s²]".into(), m.fit.k, [m.fit.std_error_k, 0.0]),
-        ("d [1/s]".into(), m.fit.d, [m.fit.std_error_d, 0.0]),
-    ];
+    c.identified = Some(Identified {
+        k: m.fit.k,
+        std_error_k: m.fit.std_error_k,
+        d: m.fit.d,
+        std_error_d: m.fit.std_error_d,
+        window: m.window,
+    });
     c.history = history;
     c
 }

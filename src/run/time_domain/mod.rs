@@ -52,6 +52,31 @@ pub struct History {
     pub log_scale: bool,
 }
 
+/// The same measurement with one parameter changed.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Variation {
+    /// `"epsilon"` or `"time_step"`.
+    pub parameter: String,
+    /// Its value (ε in the check's unit, or h [s]).
+    pub value: f64,
+    /// The measured value [re, im].
+    pub measured: [f64; 2],
+}
+
+/// The rotor-angle/speed pair identified from a free-rotation run,
+/// `Ω̇ = k θ + d Ω` ([`crate::integrate::fit::rotor_pair`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Identified {
+    /// k [1/s²] and its standard error.
+    pub k: f64,
+    pub std_error_k: f64,
+    /// d [1/s] and its standard error.
+    pub d: f64,
+    pub std_error_d: f64,
+    /// Fit window start [s] (the release transient left out) and end [s].
+    pub window: [f64; 2],
+}
+
 /// One prediction checked against the nonlinear simulation (a `time_domain` entry of
 /// results.json).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -82,9 +107,11 @@ pub struct Check {
     /// Perturbation amplitude ε and its unit.
     pub epsilon: f64,
     pub epsilon_unit: String,
-    /// Measured values of the same quantity at other ε (linearity) or other steps
-    /// (convergence): `(ε or h, [re, im])`.
-    pub variations: Vec<(String, f64, [f64; 2])>,
+    /// Measured values of the same quantity at other ε (linearity) or other time
+    /// steps (convergence).
+    pub variations: Vec<Variation>,
+    /// Free-rotation rows: the identified pair `Ω̇ = kθ + dΩ`.
+    pub identified: Option<Identified>,
     #[serde(skip)]
     pub history: History,
 }
@@ -125,6 +152,7 @@ impl Check {
             epsilon: 0.0,
             epsilon_unit: String::new(),
             variations: vec![],
+            identified: None,
             history: History::default(),
         }
     }

@@ -1,7 +1,9 @@
 //! Checks of single modes against the nonlinear simulation: the rigid body of
 //! Table 1 (Euler equations) and the lowest flap and edge modes of the flexible rotor.
 
-use super::{modal_curve, nearest_component, options, prepare, Check, CheckError, History};
+use super::{
+    modal_curve, nearest_component, options, prepare, Check, CheckError, History, Variation,
+};
 use crate::integrate::experiment::{Amplitude, Kinematics, ModePerturbation, Record, Run};
 use crate::integrate::fit;
 use crate::integrate::probe::Signal;
@@ -105,7 +107,11 @@ pub fn rigid_body_check(axis: usize) -> Result<Check, CheckError> {
     check.duration = duration;
     check.epsilon = eps;
     check.epsilon_unit = "rad/s".into();
-    check.variations = vec![("epsilon".into(), 10.0 * eps, c10.lambda)];
+    check.variations = vec![Variation {
+        parameter: "epsilon".into(),
+        value: 10.0 * eps,
+        measured: c10.lambda,
+    }];
     let reference = p.reference();
     let cm = reference.linear(&p.model, &signal, &m.z, &m.w);
     check.history = History {
@@ -242,7 +248,11 @@ pub fn blade_mode_check(mode: BladeMode, formulation: Formulation) -> Result<Che
     check.epsilon_unit = "largest component of the mode (m or rad)".into();
     check.variations = values
         .iter()
-        .map(|(h, c)| ("step".to_string(), *h, c.lambda))
+        .map(|(h, c)| Variation {
+            parameter: "time_step".into(),
+            value: *h,
+            measured: c.lambda,
+        })
         .collect();
     let run = last.expect("three runs");
     let cm = reference.linear(&p.model, &signal, &m.z, &m.w);
