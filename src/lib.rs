@@ -10,7 +10,9 @@
 pub mod analysis;
 pub mod dynamics;
 pub mod eigen;
+pub mod host;
 pub mod import;
+pub mod integrate;
 pub mod kinematics;
 pub mod linalg;
 pub mod linearize;

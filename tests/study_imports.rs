@@ -299,3 +299,20 @@ fn example_studies_run_coarse() {
         }
     }
 }
+
+#[test]
+fn the_strain_check_follows_the_imported_span() {
+    // the IEA-15 blade at rated speed is fine (its tip EA is 100× below the root's, so
+    // a check with the root's ρA against the tip's EA would refuse it) ...
+    let text = study(&format!(
+        "{RIGID_PARTS}\nblade = {{ windio = \"../turbines/iea-15-240-rwt/IEA-15-240-RWT.yaml\", elements = 8 }}"
+    ))
+    .replace("speed_rpm = 12.1", "speed_rpm = 7.56");
+    params(&text, &example_path());
+    // ... and at 1000 rpm it is stretched beyond the small-strain beam
+    let m = err(
+        &text.replace("speed_rpm = 7.56", "speed_rpm = 1000.0"),
+        &example_path(),
+    );
+    assert!(m.contains("would stretch the blade by ε = N/EA"), "{m}");
+}
