@@ -215,6 +215,17 @@ fn bad_study_fields_name_the_field() {
             "GJStff",
         ),
         (
+            // a device is refused before anything is read
+            blade("windio = \"/dev/zero\", elements = 4"),
+            "model.blade.windio",
+            "not a regular file",
+        ),
+        (
+            study("elastodyn = \"/dev/zero\""),
+            "model.elastodyn",
+            "not a regular file",
+        ),
+        (
             blade("bmodes = \"../turbines/none.bmi\", elements = 4"),
             "model.blade.bmodes",
             "none.bmi: cannot read the file",

@@ -255,6 +255,14 @@ impl DeckSource {
     }
 }
 
+/// The text of a deck file if it is a regular file within the size cap (for sniffing
+/// its format), else `None`.
+pub fn read_deck_text(path: &Path) -> Option<String> {
+    text::read_bytes(path)
+        .ok()
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+}
+
 /// Resolves `name` (as written in `file`) relative to the directory of `file`.
 pub(crate) fn sibling(file: &Path, name: &str) -> PathBuf {
     let p = Path::new(name);

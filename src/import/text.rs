@@ -6,6 +6,45 @@ use super::ImportError;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// Largest deck file read [bytes] (the IEA-22 windIO file is 0.7 MB).
+pub(crate) const MAX_DECK_BYTES: u64 = 64 << 20;
+
+/// Reads a deck file: a regular file of at most [`MAX_DECK_BYTES`] (devices, pipes
+/// and directories are refused before anything is read; at most the cap + 1 bytes are
+/// ever read).
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, ImportError> {
+    use std::io::Read;
+    let io = |source| ImportError::Io {
+        file: path.to_path_buf(),
+        source,
+    };
+    let refuse = |why: String| io(std::io::Error::new(std::io::ErrorKind::InvalidInput, why));
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(refuse(
+            "not a regular file (a directory, device or pipe)".into(),
+        ));
+    }
+    let too_large = || {
+        refuse(format!(
+            "larger than {MAX_DECK_BYTES} bytes, the largest deck read"
+        ))
+    };
+    if meta.len() > MAX_DECK_BYTES {
+        return Err(too_large());
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_DECK_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_DECK_BYTES {
+        return Err(too_large());
+    }
+    Ok(bytes)
+}
+
 /// A text input file held as lines.
 pub(crate) struct TextFile {
     pub path: PathBuf,
@@ -15,10 +54,7 @@ pub(crate) struct TextFile {
 impl TextFile {
     /// Reads `path`; bytes that are not UTF-8 (Latin-1 comments) are replaced.
     pub fn read(path: &Path) -> Result<Self, ImportError> {
-        let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let bytes = read_bytes(path)?;
         let text = String::from_utf8_lossy(&bytes);
         Ok(Self {
             path: path.to_path_buf(),

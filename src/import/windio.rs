@@ -207,9 +207,10 @@ fn interp(x: &[f64], y: &[f64], t: f64) -> f64 {
 /// Reads the blade and rotor of a windIO v2 turbine file; also returns what the
 /// reduction dropped.
 pub fn read(path: &Path) -> Result<(BladeStructure, RotorDeck, WindioDropped), ImportError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ImportError::Io {
+    let bytes = super::text::read_bytes(path)?;
+    let text = String::from_utf8(bytes).map_err(|e| ImportError::Io {
         file: path.to_path_buf(),
-        source,
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
     })?;
     let docs = MarkedYaml::load_from_str(&text).map_err(|e| ImportError::Syntax {
         file: path.to_path_buf(),

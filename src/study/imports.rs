@@ -149,7 +149,9 @@ fn torsion_axial(v: Option<&Value>, base: &Path) -> Result<TorsionAxial, FieldEr
 
 /// Whether an ElastoDyn file is a main file (it names the blade files).
 fn is_elastodyn_main(path: &Path) -> bool {
-    std::fs::read_to_string(path).is_ok_and(|t| {
+    // a file that is not a small regular text file goes to the main-file reader,
+    // which reports it
+    crate::import::read_deck_text(path).is_none_or(|t| {
         t.lines()
             .any(|l| l.split_whitespace().any(|w| w.starts_with("BldFile")))
     })
