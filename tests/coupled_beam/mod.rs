@@ -4,6 +4,9 @@
 //! changes of the k×k boundary determinant, refined by bisection.
 #![allow(dead_code)]
 
+/// `dy/dx = f(x, ω, y)`.
+pub type Rhs<'a> = &'a dyn Fn(f64, f64, &[f64]) -> Vec<f64>;
+
 /// A linear boundary-value problem for the shooter.
 pub struct Shooter<'a> {
     /// Number of states.
@@ -13,7 +16,7 @@ pub struct Shooter<'a> {
     /// Number of unknowns = number of tip conditions.
     pub unknowns: usize,
     /// `dy/dx` at `x` for frequency `omega`.
-    pub rhs: &'a dyn Fn(f64, f64, &[f64]) -> Vec<f64>,
+    pub rhs: Rhs<'a>,
     /// The tip conditions (zero at a natural frequency).
     pub tip: &'a dyn Fn(&[f64], f64) -> Vec<f64>,
     pub length: f64,
@@ -34,10 +37,11 @@ fn det(mut a: Vec<Vec<f64>>) -> f64 {
             d = -d;
         }
         d *= a[c][c];
-        for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            for k in c..n {
-                a[r][k] -= f * a[c][k];
+        let pivot = a[c].clone();
+        for row in a.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                *x -= f * p;
             }
         }
     }

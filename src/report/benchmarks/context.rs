@@ -435,67 +435,8 @@ pub(super) fn peers_context(p: &Peers) -> PeersContext {
         Some(f) if settings.iter().all(|s| s == f) => f.clone(),
         _ => "per pencil, see the file".into(),
     };
-    let rows = p
-        .pencils
-        .iter()
-        .map(|c| PeerRow {
-            elements: c.elements_per_blade.to_string(),
-            order: order(c.order),
-            ours: format::real(c.ours_krylov_schur, 3),
-            ours_rounds: round_times(&c.ours.total_runs),
-            arpack: opt(c.arpack_best, 3),
-            arpack_config: c.arpack_best_config.clone().unwrap_or_else(|| DASH.into()),
-            slepc: opt(c.slepc_best, 3),
-            slepc_config: c.slepc_best_config.clone().unwrap_or_else(|| DASH.into()),
-            arpack_over_ours: ratio_text(
-                c.arpack_best_over_ours,
-                c.arpack_best_over_ours_per_round_median,
-            ),
-            slepc_over_ours: ratio_text(
-                c.slepc_best_over_ours,
-                c.slepc_best_over_ours_per_round_median,
-            ),
-            ours_over_lower_bound: opt(c.ours_over_lower_bound_faer, 3),
-            agreement_free_rotation: [
-                c.arpack_best_agreement_free_rotation,
-                c.slepc_best_agreement_free_rotation,
-            ]
-            .map(|a| opt(a, 2))
-            .join(" / "),
-            agreement_all: [c.arpack_best_agreement, c.slepc_best_agreement]
-                .map(|a| opt(a, 2))
-                .join(" / "),
-            load: load_text(c),
-        })
-        .collect();
-    let naive_rows = p
-        .pencils
-        .iter()
-        .map(|c| {
-            let (ca, cs) = (&c.configurations.arpack, &c.configurations.slepc);
-            let ratio = |t: Option<f64>, l: Option<f64>| match (t, l) {
-                (Some(t), _) => format::real(t / c.ours_krylov_schur, 3),
-                (None, Some(l)) => format!("> {}", format::real(l / c.ours_krylov_schur, 3)),
-                _ => DASH.into(),
-            };
-            NaiveRow {
-                order: order(c.order),
-                arpack: naive_time(
-                    c.naive_arpack,
-                    c.naive_arpack_at_least,
-                    &c.naive_arpack_status,
-                ),
-                arpack_over_ours: ratio(c.naive_arpack, c.naive_arpack_at_least),
-                arpack_fill: naive_fill(naive_of(ca), best_of(ca, &c.arpack_best_config)),
-                slepc: naive_time(c.naive_slepc, c.naive_slepc_at_least, &c.naive_slepc_status),
-                slepc_over_ours: ratio(c.naive_slepc, c.naive_slepc_at_least),
-                slepc_fill: naive_fill(naive_of(cs), best_of(cs, &c.slepc_best_config)),
-                slepc_ordering: naive_of(cs)
-                    .and_then(|r| r.ordering_used.clone())
-                    .unwrap_or_else(|| DASH.into()),
-            }
-        })
-        .collect();
+    let rows = p.pencils.iter().map(peer_row).collect();
+    let naive_rows = p.pencils.iter().map(naive_row).collect();
     let dense_rows = p
         .pencils
         .iter()
@@ -549,5 +490,64 @@ pub(super) fn peers_context(p: &Peers) -> PeersContext {
              --rounds 3"
                 .to_string(),
         ],
+    }
+}
+
+/// One row of the peers table: our time against each peer's best configuration.
+fn peer_row(c: &Pencil) -> PeerRow {
+    PeerRow {
+        elements: c.elements_per_blade.to_string(),
+        order: order(c.order),
+        ours: format::real(c.ours_krylov_schur, 3),
+        ours_rounds: round_times(&c.ours.total_runs),
+        arpack: opt(c.arpack_best, 3),
+        arpack_config: c.arpack_best_config.clone().unwrap_or_else(|| DASH.into()),
+        slepc: opt(c.slepc_best, 3),
+        slepc_config: c.slepc_best_config.clone().unwrap_or_else(|| DASH.into()),
+        arpack_over_ours: ratio_text(
+            c.arpack_best_over_ours,
+            c.arpack_best_over_ours_per_round_median,
+        ),
+        slepc_over_ours: ratio_text(
+            c.slepc_best_over_ours,
+            c.slepc_best_over_ours_per_round_median,
+        ),
+        ours_over_lower_bound: opt(c.ours_over_lower_bound_faer, 3),
+        agreement_free_rotation: [
+            c.arpack_best_agreement_free_rotation,
+            c.slepc_best_agreement_free_rotation,
+        ]
+        .map(|a| opt(a, 2))
+        .join(" / "),
+        agreement_all: [c.arpack_best_agreement, c.slepc_best_agreement]
+            .map(|a| opt(a, 2))
+            .join(" / "),
+        load: load_text(c),
+    }
+}
+
+/// One row of the table of each peer's naive configuration.
+fn naive_row(c: &Pencil) -> NaiveRow {
+    let (ca, cs) = (&c.configurations.arpack, &c.configurations.slepc);
+    let ratio = |t: Option<f64>, l: Option<f64>| match (t, l) {
+        (Some(t), _) => format::real(t / c.ours_krylov_schur, 3),
+        (None, Some(l)) => format!("> {}", format::real(l / c.ours_krylov_schur, 3)),
+        _ => DASH.into(),
+    };
+    NaiveRow {
+        order: order(c.order),
+        arpack: naive_time(
+            c.naive_arpack,
+            c.naive_arpack_at_least,
+            &c.naive_arpack_status,
+        ),
+        arpack_over_ours: ratio(c.naive_arpack, c.naive_arpack_at_least),
+        arpack_fill: naive_fill(naive_of(ca), best_of(ca, &c.arpack_best_config)),
+        slepc: naive_time(c.naive_slepc, c.naive_slepc_at_least, &c.naive_slepc_status),
+        slepc_over_ours: ratio(c.naive_slepc, c.naive_slepc_at_least),
+        slepc_fill: naive_fill(naive_of(cs), best_of(cs, &c.slepc_best_config)),
+        slepc_ordering: naive_of(cs)
+            .and_then(|r| r.ordering_used.clone())
+            .unwrap_or_else(|| DASH.into()),
     }
 }
