@@ -4,7 +4,7 @@
 //! changes of the k×k boundary determinant, refined by bisection.
 #![allow(dead_code)]
 
-/// `dy/dx(x, ω, y)`.
+/// `dy/dx = f(x, ω, y)`.
 pub type Rhs<'a> = &'a dyn Fn(f64, f64, &[f64]) -> Vec<f64>;
 
 /// A linear boundary-value problem for the shooter.
@@ -37,10 +37,10 @@ fn det(mut a: Vec<Vec<f64>>) -> f64 {
             d = -d;
         }
         d *= a[c][c];
-        for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            let (top, bottom) = a.split_at_mut(r);
-            for (x, p) in bottom[0][c..].iter_mut().zip(&top[c][c..]) {
+        let pivot = a[c].clone();
+        for row in a.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
                 *x -= f * p;
             }
         }
