@@ -238,6 +238,37 @@ fn rigid_body_joint_repros_are_clear_errors_under_the_limits() {
     }
 }
 
+/// A spinning body pinned to ground on its spin axis but away from its mass centre:
+/// this formulation's linearization would be time-periodic there (measured ±3.3406i
+/// against the pinned top's closed form ±2.9704i, J' = J + m d²), so it is refused;
+/// at rest the same pin runs.
+#[test]
+fn a_spinning_body_pinned_off_its_centre_is_refused() {
+    let dir = scratch("pinned_top");
+    let text = |spin: f64| {
+        format!(
+            "title = \"pinned top\"\n[model]\nkind = \"rigid-body\"\nmass = 1.3\ninertia = [5.7, 3.3, 1.9]\nspin = [{spin}, 0.0, 0.0]\nfreedom = \"free\"\njoints = [{{ name = \"pivot\", body = \"hub\", to = \"ground\", kind = \"spherical\", offset = [0.5, 0.0, 0.0] }}]\n[[case]]\nsubcase = \"a\"\n"
+        )
+    };
+    for (spin, code) in [(std::f64::consts::PI, 1), (0.0, 0)] {
+        let f = dir.join(format!("pin{code}.toml"));
+        std::fs::write(&f, text(spin)).unwrap();
+        let out = dir.join(format!("out{code}"));
+        let o = run_limited(
+            &[f.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            4_000_000,
+            120,
+            &[],
+        );
+        let want: &[&str] = if code == 1 {
+            &["model.joints[0]", "mass centre"]
+        } else {
+            &[]
+        };
+        assert_outcome("pinned top", &o, code, want, &[]);
+    }
+}
+
 #[test]
 fn swept_values_give_short_file_names() {
     // before: 1e-300 spelled out in 300 digits ("File name too long"), after the

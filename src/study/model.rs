@@ -577,3 +577,33 @@ impl ModelSpec {
         }))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dof_counts_are_exact_or_none() {
+        assert_eq!(rotor_dofs(4, Some(6)), Some(198));
+        assert_eq!(rotor_dofs(3, None), Some(24));
+        // the repros' values: 6·(1 + 4·(E + 2)) wrapped to 30 and to 6 DOFs before
+        assert_eq!(rotor_dofs(4, Some(9_223_372_036_854_775_807)), None);
+        assert_eq!(rotor_dofs(4, Some(4_611_686_018_427_387_902)), None);
+        assert_eq!(rotor_dofs(1_152_921_504_606_846_976, Some(6)), None);
+        assert_eq!(rotor_dofs(3_074_457_345_618_258_602, None), None);
+        assert_eq!(rotor_dofs(usize::MAX, Some(usize::MAX)), None);
+    }
+
+    #[test]
+    fn only_principal_spins_are_steady() {
+        let j = [5.7, 3.3, 1.9];
+        assert!(principal_spin(&j, &[3.0, 0.0, 0.0]).is_ok());
+        assert!(principal_spin(&j, &[0.0, 0.0, -1.0]).is_ok());
+        assert!(principal_spin(&j, &[0.0, 0.0, 0.0]).is_ok());
+        let e = principal_spin(&j, &[2.0, 1.0, 0.0]).unwrap_err();
+        assert_eq!(e.rel, "spin");
+        assert!(e.rule.contains("principal axis") && e.rule.contains("[2, 1, 0]"));
+        // equal inertias: every axis of their plane is principal
+        assert!(principal_spin(&[5.7, 2.85, 2.85], &[0.0, 1.0, 1.0]).is_ok());
+    }
+}
