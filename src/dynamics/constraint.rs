@@ -89,6 +89,20 @@ impl Constraints {
         Self::from(list)
     }
 
+    /// [`Constraints::locked`] with every joint fixed (hinges and bearings too): the
+    /// first stage of releasing an operating point ([`crate::operating_point`]).
+    pub fn all_fixed(model: &Model) -> Self {
+        let mut c = Self::locked(model);
+        let mut off = 0;
+        for aj in &mut c.list {
+            aj.mask = DofMask::FIXED;
+            aj.offset = off;
+            off += 6;
+        }
+        c.count = off;
+        c
+    }
+
     /// The same set with the mask of joint `k` replaced (multiplier rows renumbered).
     pub fn with_mask(&self, k: usize, mask: DofMask) -> Self {
         Self::from(

@@ -7,12 +7,15 @@
 //! - [`study`]: a whole study file (the `study` binary, and every paper study file).
 //! - [`sweep`]: the curves of a sweep study (crossing search, line fit).
 //! - [`paper`]: the paper's study files and the open-question reruns (the `report`).
+//! - [`time_domain`]: the linear predictions checked against the simulated nonlinear
+//!   model ([`crate::integrate`]).
 
 pub mod open_question;
 pub mod paper;
 pub mod pool;
 pub mod study;
 pub mod sweep;
+pub mod time_domain;
 
 use crate::analysis::{analyze, free_hub_dofs, speed_mode, speed_pole, Analysis};
 use crate::analysis::{AnalysisError, AnalysisOptions};
@@ -70,7 +73,7 @@ pub struct PointOutputs {
     /// The pencil (A, E) and its row map.
     pub pencil: bool,
     /// Rotors free about X, consistent formulation: the speed pole against its closed
-    /// form from quasi-static snapshots ([`crate::analysis::speed_mode`]).
+    /// form from quasi-static snapshots ([`crate::analysis::speed_mode()`]).
     pub speed_mode: bool,
 }
 

@@ -232,6 +232,19 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
             )
         }
     };
+    validate_section(section, &b.material)?;
+    validate_derived(b)
+}
+
+/// The rules of a uniform section (and of the material a `rectangle` uses); errors
+/// relative to the model table (`blade.section.chord`, `blade.material.young`).
+fn validate_section(section: &SectionSpec, m: &Material) -> Result<(), FieldError> {
+    let err = |rel: &str, rule: String| {
+        Err(FieldError {
+            rel: format!("blade.{rel}"),
+            rule,
+        })
+    };
     match section {
         SectionSpec::Rectangle { chord, thickness } => {
             for (name, v) in [("chord", chord), ("thickness", thickness)] {
@@ -242,7 +255,6 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
                     );
                 }
             }
-            let m = &b.material;
             if !(m.young.is_finite() && m.young > 0.0) {
                 return err(
                     "material.young",
@@ -298,7 +310,7 @@ pub(super) fn validate_blade(b: &BladeSpec) -> Result<(), FieldError> {
             }
         }
     }
-    validate_derived(b)
+    Ok(())
 }
 
 /// Bounds of a (validated) blade's properties for plausibility estimates: the
