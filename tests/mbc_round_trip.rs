@@ -76,3 +76,43 @@ fn round_trip_is_identity_and_harmonics_decouple() {
         }
     }
 }
+
+/// `DofMbc` (used to classify modes: no N²-entry matrix, issue 13) applies the same
+/// `Tᵀ` as the triplet transformation, and names the same harmonics.
+#[test]
+fn matrix_free_dof_transform_equals_the_triplet_one() {
+    use faer::c64;
+    use rotorfrm::transform::mbc::DofMbc;
+    for n in [3usize, 4, 7] {
+        let m = build_rotor(&RotorParams {
+            blades: n,
+            blade: Some(paper_blade(2)),
+            speed: 2.0,
+            ..RotorParams::default()
+        })
+        .unwrap();
+        let op = solve(&m, &NewtonParams::default()).unwrap();
+        let mbc = Mbc::new(&m, &op.constraints).unwrap();
+        let free = DofMbc::new(&m, &op.constraints).unwrap();
+        assert_eq!(free.harmonic, mbc.dofs.harmonic, "N={n}");
+        let re: Vec<f64> = (0..m.dof_count())
+            .map(|i| ((i * 7919) % 101) as f64 / 13.0 - 3.0)
+            .collect();
+        let im: Vec<f64> = (0..m.dof_count())
+            .map(|i| ((i * 104_729) % 37) as f64 / 7.0 - 2.0)
+            .collect();
+        let z: Vec<c64> = re.iter().zip(&im).map(|(&a, &b)| c64::new(a, b)).collect();
+        let got = free.to_mbc_c(&z);
+        let (want_re, want_im) = (mbc.dofs.to_mbc(&re), mbc.dofs.to_mbc(&im));
+        assert_eq!(got.len(), want_re.len());
+        for k in 0..got.len() {
+            assert!(
+                (got[k].re - want_re[k]).abs() < 1e-14 && (got[k].im - want_im[k]).abs() < 1e-14,
+                "N={n}, coordinate {k}: {:?} vs ({}, {})",
+                got[k],
+                want_re[k],
+                want_im[k]
+            );
+        }
+    }
+}

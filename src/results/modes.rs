@@ -17,7 +17,7 @@ use super::{Complex2, ModeClass, ModeResult, Participation};
 use crate::analysis::Analysis;
 use crate::linalg::Triplets;
 use crate::model::Model;
-use crate::transform::mbc::{Harmonic, Mbc};
+use crate::transform::mbc::{DofMbc, Harmonic};
 use faer::c64;
 
 fn mul(t: &Triplets, z: &[c64]) -> Vec<c64> {
@@ -28,26 +28,18 @@ fn mul(t: &Triplets, z: &[c64]) -> Vec<c64> {
     y
 }
 
-fn mul_t(t: &Triplets, z: &[c64]) -> Vec<c64> {
-    let mut y = vec![c64::new(0.0, 0.0); t.ncols];
-    for &(r, c, v) in &t.entries {
-        y[c] += z[r] * v;
-    }
-    y
-}
-
 /// Classifies every finite eigenvalue of an analysis of `model`.
 pub fn classify(a: &Analysis, model: &Model) -> Vec<ModeResult> {
     let n = a.solved.n();
     // Harmonic of each coordinate, and the transformation to MBC coordinates when
     // the solved system is physical.
-    let (harm, t): (Vec<Harmonic>, Option<Triplets>) = match &a.harmonics {
+    let (harm, t): (Vec<Harmonic>, Option<DofMbc>) = match &a.harmonics {
         Some(h) => (h.clone(), None),
         None => match (model.blade_count >= 3)
-            .then(|| Mbc::new(model, &a.op.constraints).ok())
+            .then(|| DofMbc::new(model, &a.op.constraints).ok())
             .flatten()
         {
-            Some(m) => (m.dofs.harmonic.clone(), Some(m.dofs.t.clone())),
+            Some(m) => (m.harmonic.clone(), Some(m)),
             None => (
                 model
                     .bodies
@@ -76,7 +68,7 @@ pub fn classify(a: &Analysis, model: &Model) -> Vec<ModeResult> {
     {
         let mz = mul(&a.solved.mass, z);
         let (zm, mzm) = match &t {
-            Some(t) => (mul_t(t, z), mul_t(t, &mz)),
+            Some(t) => (t.to_mbc_c(z), t.to_mbc_c(&mz)),
             None => (z.clone(), mz),
         };
         let mut w: Vec<f64> = (0..n.min(zm.len()))

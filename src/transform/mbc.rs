@@ -149,52 +149,9 @@ pub struct Mbc {
 impl Mbc {
     pub fn new(model: &Model, cons: &Constraints) -> Result<Self, MbcError> {
         let n = model.blade_count;
-        if n < 3 {
-            return Err(MbcError::TooFewBlades(n));
-        }
-        let mut free = vec![];
-        let mut groups: Vec<Vec<usize>> = vec![vec![]; n];
-        for (k, b) in model.bodies.iter().enumerate() {
-            match b.blade {
-                Some(i) => groups[i].extend(6 * k..6 * k + 6),
-                None => free.extend(6 * k..6 * k + 6),
-            }
-        }
-        for (i, g) in groups.iter().enumerate() {
-            if g.len() != groups[0].len() {
-                return Err(MbcError::Anisotropic {
-                    blade: i + 1,
-                    what: "DOFs",
-                    got: g.len(),
-                    expected: groups[0].len(),
-                });
-            }
-        }
+        let (free, groups) = dof_groups(model)?;
+        let (rfree, rgroups) = multiplier_groups(model, cons)?;
         let dofs = IndexTransform::build(model.dof_count(), n, &free, &groups);
-        let mut rfree = vec![];
-        let mut rgroups: Vec<Vec<usize>> = vec![vec![]; n];
-        for aj in &cons.list {
-            let blades: Vec<Option<usize>> = Constraints::bodies(&aj.joint)
-                .into_iter()
-                .filter(|&k| k != model.hub)
-                .map(|k| model.bodies[k].blade)
-                .collect();
-            let rows = aj.offset..aj.offset + aj.mask.count();
-            match blades.first() {
-                Some(Some(i)) if blades.iter().all(|b| *b == Some(*i)) => rgroups[*i].extend(rows),
-                _ => rfree.extend(rows),
-            }
-        }
-        for (i, g) in rgroups.iter().enumerate() {
-            if g.len() != rgroups[0].len() {
-                return Err(MbcError::Anisotropic {
-                    blade: i + 1,
-                    what: "constraint rows",
-                    got: g.len(),
-                    expected: rgroups[0].len(),
-                });
-            }
-        }
         let multipliers = IndexTransform::build(cons.count, n, &rfree, &rgroups);
         Ok(Self {
             blades: n,
@@ -225,6 +182,119 @@ impl Mbc {
             stiffness: cong(&p.stiffness, &rows_t),
             cq: cong(&p.cq, &rows_g),
         }
+    }
+}
+
+/// The structural DOFs of a rotor model: the non-blade ones and, per blade, its own
+/// in local order (every blade alike).
+fn dof_groups(model: &Model) -> Result<(Vec<usize>, Vec<Vec<usize>>), MbcError> {
+    let n = model.blade_count;
+    if n < 3 {
+        return Err(MbcError::TooFewBlades(n));
+    }
+    let mut free = vec![];
+    let mut groups: Vec<Vec<usize>> = vec![vec![]; n];
+    for (k, b) in model.bodies.iter().enumerate() {
+        match b.blade {
+            Some(i) => groups[i].extend(6 * k..6 * k + 6),
+            None => free.extend(6 * k..6 * k + 6),
+        }
+    }
+    alike(&groups, "DOFs")?;
+    Ok((free, groups))
+}
+
+/// The constraint rows (multipliers) of a rotor model, grouped like [`dof_groups`].
+fn multiplier_groups(
+    model: &Model,
+    cons: &Constraints,
+) -> Result<(Vec<usize>, Vec<Vec<usize>>), MbcError> {
+    let mut rfree = vec![];
+    let mut rgroups: Vec<Vec<usize>> = vec![vec![]; model.blade_count];
+    for aj in &cons.list {
+        let blades: Vec<Option<usize>> = Constraints::bodies(&aj.joint)
+            .into_iter()
+            .filter(|&k| k != model.hub)
+            .map(|k| model.bodies[k].blade)
+            .collect();
+        let rows = aj.offset..aj.offset + aj.mask.count();
+        match blades.first() {
+            Some(Some(i)) if blades.iter().all(|b| *b == Some(*i)) => rgroups[*i].extend(rows),
+            _ => rfree.extend(rows),
+        }
+    }
+    alike(&rgroups, "constraint rows")?;
+    Ok((rfree, rgroups))
+}
+
+fn alike(groups: &[Vec<usize>], what: &'static str) -> Result<(), MbcError> {
+    for (i, g) in groups.iter().enumerate() {
+        if g.len() != groups[0].len() {
+            return Err(MbcError::Anisotropic {
+                blade: i + 1,
+                what,
+                got: g.len(),
+                expected: groups[0].len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `Tᵀz` of the structural DOFs' MBC transformation for complex vectors, without
+/// forming `T` (it has N entries per blade DOF, N²·(DOFs per blade) in all: 1.2 GB
+/// for 1000 blades of 48 DOFs, issue 13). The sums are those of `Tᵀz` on
+/// triplets, in the same order, so the results are bitwise the same.
+#[derive(Clone, Debug)]
+pub struct DofMbc {
+    /// Harmonic of each MBC coordinate.
+    pub harmonic: Vec<Harmonic>,
+    free: Vec<usize>,
+    groups: Vec<Vec<usize>>,
+    /// `coef[h·N + i]` = [`coefficient`] of harmonic h on blade i.
+    coef: Vec<f64>,
+}
+
+impl DofMbc {
+    /// As [`Mbc::new`] (the same checks), for the DOFs only.
+    pub fn new(model: &Model, cons: &Constraints) -> Result<Self, MbcError> {
+        let n = model.blade_count;
+        let (free, groups) = dof_groups(model)?;
+        multiplier_groups(model, cons)?;
+        let hs = harmonics(n);
+        let per = groups.first().map_or(0, |g| g.len());
+        let mut harmonic = vec![Harmonic::NonBlade; free.len()];
+        for &h in &hs {
+            harmonic.extend(std::iter::repeat_n(h, per));
+        }
+        let coef = hs
+            .iter()
+            .flat_map(|&h| (0..n).map(move |i| coefficient(h, i, n)))
+            .collect();
+        Ok(Self {
+            harmonic,
+            free,
+            groups,
+            coef,
+        })
+    }
+
+    /// `Tᵀz` (physical → MBC coordinates).
+    pub fn to_mbc_c(&self, z: &[faer::c64]) -> Vec<faer::c64> {
+        let zero = faer::c64::new(0.0, 0.0);
+        let n = self.groups.len();
+        let per = self.groups.first().map_or(0, |g| g.len());
+        let mut y: Vec<faer::c64> = self.free.iter().map(|&f| zero + z[f] * 1.0).collect();
+        for h in 0..self.coef.len() / n.max(1) {
+            for l in 0..per {
+                let mut s = zero;
+                for (i, g) in self.groups.iter().enumerate() {
+                    s += z[g[l]] * self.coef[h * n + i];
+                }
+                y.push(s);
+            }
+        }
+        y
     }
 }
 

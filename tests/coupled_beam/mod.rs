@@ -2,7 +2,7 @@
 //! a linear ODE system `y' = f(x, ω, y)` on [0, L] (RK4), with the root state spanned
 //! by `k` unknowns and `k` tip conditions; the natural frequencies are the sign
 //! changes of the k×k boundary determinant, refined by bisection.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::type_complexity, clippy::needless_range_loop)]
 
 /// A linear boundary-value problem for the shooter.
 pub struct Shooter<'a> {

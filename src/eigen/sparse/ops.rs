@@ -16,13 +16,22 @@ pub(super) fn spmv_c(a: &SparseColMat<usize, f64>, x: &[c64]) -> Vec<c64> {
     y
 }
 
-/// Rank of the constraint Jacobian (m × n, m ≪ n) from the singular values of the
-/// dense m × n matrix (cost O(m²n); no n × n matrix), with the tolerance of the
-/// dense path: `σ_i > 1e-10 · σ_max · max(m, n)`.
+/// Largest dense C_q (m·n entries, 128 MB) whose rank is taken from its singular
+/// values; above it the rank is found by sparse elimination (issue 13: the dense
+/// matrix of 1000 blades is 4.6 GB and its SVD O(m²n), > 150 s at 250 blades).
+pub const DENSE_RANK_MAX_ENTRIES: usize = 1 << 24;
+
+/// Rank of the constraint Jacobian (m × n, m ≪ n). Up to
+/// [`DENSE_RANK_MAX_ENTRIES`] from the singular values of the dense m × n matrix
+/// (cost O(m²n); no n × n matrix), with the tolerance of the dense path:
+/// `σ_i > 1e-10 · σ_max · max(m, n)`; above it by [`sparse_constraint_rank`].
 pub fn constraint_rank(cq: &Triplets) -> Result<usize, SparseEigenError> {
     let (m, n) = (cq.nrows, cq.ncols);
     if m == 0 || n == 0 {
         return Ok(0);
+    }
+    if m.saturating_mul(n) > DENSE_RANK_MAX_ENTRIES {
+        return sparse_constraint_rank(cq);
     }
     let d = cq.to_dense();
     let tol = |smax: f64| 1e-10 * smax.max(1e-300) * (m.max(n) as f64);
@@ -49,6 +58,25 @@ pub fn constraint_rank(cq: &Triplets) -> Result<usize, SparseEigenError> {
             Ok(rank)
         }
     }
+}
+
+/// Rank of C_q by sparse elimination of its rows in order
+/// ([`crate::linalg::row_basis`], relative tolerance 1e-9), memory and time linear in
+/// the number of blades. Columns shared by many rows (the hub's, which every root
+/// joint touches: more than 4× the mean row count of a column, plus 8) are pivots of
+/// last resort, so that fill stays within one blade's joints.
+pub fn sparse_constraint_rank(cq: &Triplets) -> Result<usize, SparseEigenError> {
+    let mut count = vec![0usize; cq.ncols];
+    for &(_, c, _) in &cq.entries {
+        count[c] += 1;
+    }
+    let used = count.iter().filter(|&&k| k > 0).count().max(1);
+    let dense_above = 4.0 * cq.entries.len() as f64 / used as f64 + 8.0;
+    let late: Vec<usize> = (0..cq.ncols)
+        .filter(|&c| count[c] as f64 > dense_above)
+        .collect();
+    crate::linalg::row_basis::rank(cq.nrows, cq.ncols, &cq.entries, &late)
+        .ok_or_else(|| SparseEigenError::Rank("non-finite entries in C_q".into()))
 }
 
 /// `t` (square, of a descriptor pencil) without the rows and columns `del` (sorted).
@@ -106,4 +134,64 @@ pub(super) fn pencil_residual(
             .collect::<Vec<_>>(),
     );
     r / ((norm_a + l.norm() * norm_e) * norm2(x).max(f64::MIN_POSITIVE))
+}
+
+#[cfg(test)]
+mod rank_tests {
+    use super::*;
+
+    /// A rotor-like C_q: every joint row touches the hub's six columns and one
+    /// blade's; some rows are sums of others (rank deficiency known by construction).
+    fn rotor_like(blades: usize) -> (Triplets, usize) {
+        let n = 6 + 12 * blades;
+        let mut t = Triplets::new(0, n);
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut rows: Vec<Vec<(usize, f64)>> = vec![];
+        for b in 0..blades {
+            for k in 0..5 {
+                let mut r: Vec<(usize, f64)> = (0..6).map(|c| (c, rnd())).collect();
+                r.extend((0..12).map(|c| (6 + 12 * b + c, rnd() + if c == k { 2.0 } else { 0.0 })));
+                rows.push(r);
+            }
+            // a dependent row: the sum of the blade's first two
+            let mut d = rows[rows.len() - 5].clone();
+            d.extend(rows[rows.len() - 4].iter().copied());
+            rows.push(d);
+        }
+        for (i, r) in rows.iter().enumerate() {
+            for &(c, v) in r {
+                t.entries.push((i, c, v));
+            }
+        }
+        t.nrows = rows.len();
+        (t, 5 * blades)
+    }
+
+    #[test]
+    fn sparse_and_dense_ranks_agree() {
+        for blades in [3, 40] {
+            let (t, want) = rotor_like(blades);
+            assert_eq!(constraint_rank(&t).unwrap(), want, "dense, {blades} blades");
+            assert_eq!(
+                sparse_constraint_rank(&t).unwrap(),
+                want,
+                "sparse, {blades} blades"
+            );
+        }
+    }
+
+    #[test]
+    fn a_thousand_blades_take_the_sparse_path() {
+        let (t, want) = rotor_like(1000);
+        assert!(t.nrows * t.ncols > DENSE_RANK_MAX_ENTRIES);
+        let t0 = std::time::Instant::now();
+        assert_eq!(constraint_rank(&t).unwrap(), want);
+        assert!(t0.elapsed().as_secs_f64() < 5.0, "{:?}", t0.elapsed());
+    }
 }
