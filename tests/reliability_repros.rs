@@ -394,10 +394,39 @@ fn heavy_repros_complete_within_the_limits() {
         "stackoverflow_fuzz_rotor5_count300",
         "slow_krylov_blades250",
         "memory_krylov_blades1000",
-        "stackoverflow_memgrowth_heavy_sweep1000",
     ] {
         let (o, _) = run_repro(name, &[]);
         assert_outcome(name, &o, 0, &[], &[]);
+    }
+}
+
+/// The 1014-DOF model with 1000 sweep values: each row is a dense eigensolve of
+/// order ~2000 (measured 1.2 s of CPU per row), so the sweep needs ~20 min of CPU
+/// and cannot meet the 120 s timeout of the other reproducers; what it must show is
+/// that it completes with the memory of the rows in flight (before: abort at 3.5 GB
+/// after 22 s). Timeout 2 h.
+#[test]
+#[ignore = "heavy: ~20 CPU minutes; run with -- --ignored --nocapture"]
+fn heavy_thousand_value_sweep_completes_with_bounded_memory() {
+    let name = "stackoverflow_memgrowth_heavy_sweep1000";
+    let dir = scratch(name);
+    let out = dir.join("out");
+    let file = repro(name);
+    let o = run_limited(
+        &[file.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        4_000_000,
+        7200,
+        &[],
+    );
+    eprintln!(
+        "{name}: exit {} in {:.1} s, peak RSS {} MB",
+        o.code,
+        o.seconds,
+        o.peak_rss_kb.map_or("?".into(), |k| (k / 1024).to_string())
+    );
+    assert_outcome(name, &o, 0, &["1000 rows"], &[]);
+    if let Some(kb) = o.peak_rss_kb {
+        assert!(kb < 1024 * 1024, "peak RSS {kb} kB");
     }
 }
 
