@@ -233,7 +233,13 @@ fn rigid_body_joint_repros_are_clear_errors_under_the_limits() {
         for freedom in ["free", "x-axis"] {
             let name = format!("err_rb_joint_{freedom}_{kind}");
             let (o, _) = run_repro(&name, &[]);
-            assert_outcome(&name, &o, 1, &["model.joints[0]"], &["hub lock"]);
+            assert_outcome(
+                &name,
+                &o,
+                1,
+                &["(\"a\"): model.joints[0]: "],
+                &["hub lock", "model: model"],
+            );
         }
     }
 }

@@ -74,6 +74,12 @@ fn case_message(
     source: &RunError,
 ) -> String {
     let text = source.to_string();
+    // a stage label that the message's own field path repeats is dropped
+    // (`model: model.joints[0]: …` → `model.joints[0]: …`)
+    let text = match text.split_once(": ") {
+        Some((stage, rest)) if rest.starts_with(&format!("{stage}.")) => rest.to_string(),
+        _ => text,
+    };
     // the field is a prefix unless the message already starts with it
     let prefix = match field {
         Some(f) if !text.starts_with(f) => format!("{f}: "),
