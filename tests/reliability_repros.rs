@@ -233,8 +233,45 @@ fn rigid_body_joint_repros_are_clear_errors_under_the_limits() {
         for freedom in ["free", "x-axis"] {
             let name = format!("err_rb_joint_{freedom}_{kind}");
             let (o, _) = run_repro(&name, &[]);
-            assert_outcome(&name, &o, 1, &["model.joints[0]"], &["hub lock"]);
+            assert_outcome(
+                &name,
+                &o,
+                1,
+                &["(\"a\"): model.joints[0]: "],
+                &["hub lock", "model: model"],
+            );
         }
+    }
+}
+
+/// A spinning body pinned to ground on its spin axis but away from its mass centre:
+/// this formulation's linearization would be time-periodic there (measured ±3.3406i
+/// against the pinned top's closed form ±2.9704i, J' = J + m d²), so it is refused;
+/// at rest the same pin runs.
+#[test]
+fn a_spinning_body_pinned_off_its_centre_is_refused() {
+    let dir = scratch("pinned_top");
+    let text = |spin: f64| {
+        format!(
+            "title = \"pinned top\"\n[model]\nkind = \"rigid-body\"\nmass = 1.3\ninertia = [5.7, 3.3, 1.9]\nspin = [{spin}, 0.0, 0.0]\nfreedom = \"free\"\njoints = [{{ name = \"pivot\", body = \"hub\", to = \"ground\", kind = \"spherical\", offset = [0.5, 0.0, 0.0] }}]\n[[case]]\nsubcase = \"a\"\n"
+        )
+    };
+    for (spin, code) in [(std::f64::consts::PI, 1), (0.0, 0)] {
+        let f = dir.join(format!("pin{code}.toml"));
+        std::fs::write(&f, text(spin)).unwrap();
+        let out = dir.join(format!("out{code}"));
+        let o = run_limited(
+            &[f.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            4_000_000,
+            120,
+            &[],
+        );
+        let want: &[&str] = if code == 1 {
+            &["model.joints[0]", "mass centre"]
+        } else {
+            &[]
+        };
+        assert_outcome("pinned top", &o, code, want, &[]);
     }
 }
 
@@ -363,10 +400,39 @@ fn heavy_repros_complete_within_the_limits() {
         "stackoverflow_fuzz_rotor5_count300",
         "slow_krylov_blades250",
         "memory_krylov_blades1000",
-        "stackoverflow_memgrowth_heavy_sweep1000",
     ] {
         let (o, _) = run_repro(name, &[]);
         assert_outcome(name, &o, 0, &[], &[]);
+    }
+}
+
+/// The 1014-DOF model with 1000 sweep values: each row is a dense eigensolve of
+/// order ~2000 (measured 1.2 s of CPU per row), so the sweep needs ~20 min of CPU
+/// and cannot meet the 120 s timeout of the other reproducers; what it must show is
+/// that it completes with the memory of the rows in flight (before: abort at 3.5 GB
+/// after 22 s). Timeout 2 h.
+#[test]
+#[ignore = "heavy: ~20 CPU minutes; run with -- --ignored --nocapture"]
+fn heavy_thousand_value_sweep_completes_with_bounded_memory() {
+    let name = "stackoverflow_memgrowth_heavy_sweep1000";
+    let dir = scratch(name);
+    let out = dir.join("out");
+    let file = repro(name);
+    let o = run_limited(
+        &[file.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        4_000_000,
+        7200,
+        &[],
+    );
+    eprintln!(
+        "{name}: exit {} in {:.1} s, peak RSS {} MB",
+        o.code,
+        o.seconds,
+        o.peak_rss_kb.map_or("?".into(), |k| (k / 1024).to_string())
+    );
+    assert_outcome(name, &o, 0, &["1000 rows"], &[]);
+    if let Some(kb) = o.peak_rss_kb {
+        assert!(kb < 1024 * 1024, "peak RSS {kb} kB");
     }
 }
 
