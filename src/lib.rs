@@ -15,6 +15,7 @@ pub mod kinematics;
 pub mod linalg;
 pub mod linearize;
 pub mod math;
+pub mod modal;
 pub mod model;
 pub mod operating_point;
 pub mod report;

@@ -133,6 +133,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "operating_point",
             "linearize",
             "eigen",
+            "modal",
             "analysis",
             "study",
             "results",

@@ -67,35 +67,60 @@ fn check_outputs(dir: &Path, rows: usize) -> Vec<serde_json::Value> {
         ] {
             assert!(c.get(key).is_some(), "row lacks `{key}`");
         }
+        // one row per mode (conjugate pairs merged), the first 20 by default
         let modes = c["modes"].as_array().expect("modes array");
         let finite = c["finite_eigenvalues"].as_u64().unwrap();
-        if c["solver"] == "krylov-schur" {
-            // only the computed values nearest the shift
-            assert!(modes.len() as u64 <= finite && !modes.is_empty());
-        } else {
-            assert_eq!(modes.len() as u64, finite, "one mode per finite eigenvalue");
-        }
+        let total = c["mode_count"].as_u64().expect("mode_count");
+        assert!(!modes.is_empty() && modes.len() <= 20 && modes.len() as u64 <= total);
+        assert!(total <= finite);
         let free = c["free_rotation"].as_array().unwrap().len();
-        let classes: Vec<&str> = modes.iter().map(|m| m["class"].as_str().unwrap()).collect();
-        assert_eq!(
-            classes.iter().filter(|c| **c == "free-rotation").count(),
-            free
+        let n_free = modes
+            .iter()
+            .filter(|m| m["harmonic"] == "free-rotation")
+            .count();
+        assert!(
+            n_free >= 1 && n_free <= free,
+            "{n_free} free-rotation rows of {free}"
         );
         for m in modes {
+            let name = m["name"].as_str().unwrap();
+            assert!(!name.is_empty());
             let l = &m["lambda"];
             let (re, im) = (l[0].as_f64().unwrap(), l[1].as_f64().unwrap());
+            assert!(im >= 0.0, "the representative has Im λ ≥ 0");
             let f = m["frequency_hz"].as_f64().unwrap();
-            assert!((f - im.abs() / (2.0 * std::f64::consts::PI)).abs() <= 1e-12 * (1.0 + f));
+            if m["real"] == true {
+                assert_eq!(f, 0.0);
+            } else {
+                assert!((f - im / (2.0 * std::f64::consts::PI)).abs() <= 1e-12 * (1.0 + f));
+            }
             if let Some(z) = m["damping_ratio"].as_f64() {
                 let n = (re * re + im * im).sqrt();
-                assert!((z + re / n).abs() < 1e-12);
+                if m["damping_resolved"] == true {
+                    assert!((z + re / n).abs() < 1e-12);
+                } else {
+                    assert_eq!(z, 0.0);
+                    let b = m["damping_bound"].as_f64().unwrap();
+                    assert!((re / n).abs() <= b * (1.0 + 1e-12), "{re} {n} {b}");
+                }
             }
             let p = &m["participation"];
-            let sum: f64 = ["hub", "collective", "cyclic", "reactionless"]
+            let arr = |k: &str| -> f64 {
+                p[k].as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .sum()
+            };
+            let sum: f64 = ["hub", "drivetrain", "other", "collective", "differential"]
                 .iter()
                 .map(|k| p[k].as_f64().unwrap())
-                .sum();
-            assert!((sum - 1.0).abs() < 1e-9, "participation sums to {sum}");
+                .sum::<f64>()
+                + arr("backward")
+                + arr("forward");
+            if m["harmonic"] != "free-rotation" {
+                assert!((sum - 1.0).abs() < 1e-9, "participation sums to {sum}");
+            }
         }
     }
     for f in ["report.md", "index.html", "figures/free_rotation.svg"] {
@@ -118,20 +143,23 @@ fn four_bladed_rotor_runs_end_to_end_with_matrices() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let rows = check_outputs(&out, 5);
-    // classes of a 4-bladed rotor: collective, 1c/1s cyclic, differential (blade-local)
+    // harmonics of a spinning 4-bladed rotor: collective, BW / FW whirl, differential
     let classes: std::collections::BTreeSet<String> = rows[1]["modes"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|m| m["class"].as_str().unwrap().to_string())
+        .map(|m| m["harmonic"].as_str().unwrap().to_string())
         .collect();
-    for c in ["free-rotation", "collective", "cyclic", "blade-local"] {
+    for c in ["free-rotation", "collective", "BW", "FW", "differential"] {
         assert!(classes.contains(c), "no {c} mode in {classes:?}");
     }
     // the reference comparison of case 0
     assert!(rows[0]["comparison"].is_object());
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(md.contains("## Modes") && md.contains("blade-local"));
+    assert!(
+        md.contains("## Modes") && md.contains("1st differential flap"),
+        "{md}"
+    );
     // pencils: A, E and the map of every row
     let mut names: Vec<String> = std::fs::read_dir(&mats)
         .unwrap()
@@ -211,9 +239,26 @@ fn five_bladed_rotor_sweep_runs_end_to_end() {
         .iter()
         .map(|m| m["harmonic"].as_str().unwrap().to_string())
         .collect();
-    for h in ["collective", "cyclic 1c", "cyclic 2s"] {
+    for h in ["collective", "BW", "FW", "BW2", "FW2"] {
         assert!(harmonics.contains(h), "{harmonics:?}");
     }
+    // a sweep over the rotor speed, two cases: a Campbell diagram per case
+    for k in 0..2 {
+        for f in [
+            format!("campbell_case{k}.csv"),
+            format!("campbell_case{k}.cmb"),
+            format!("campbell_case{k}_rotating.cmb"),
+            format!("figures/campbell_case{k}_rotating.svg"),
+            format!("figures/campbell_case{k}_ground.svg"),
+        ] {
+            assert!(out.join(&f).exists(), "{f} not written");
+        }
+    }
+    let csv = std::fs::read_to_string(out.join("campbell_case0.csv")).unwrap();
+    assert!(csv.starts_with("rotor_speed_rpm,mode,name,frequency_hz,damping_percent,frame,mac\n"));
+    assert!(csv.contains(",rotating,") && csv.contains(",ground,"));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("## Campbell diagram"), "{md}");
 }
 
 #[test]
@@ -410,5 +455,5 @@ fn speed_controller_study_gives_the_torque_law_pole() {
         .as_array()
         .unwrap()
         .iter()
-        .any(|m| m["class"] == "free-rotation"));
+        .any(|m| m["harmonic"] == "free-rotation"));
 }

@@ -17,6 +17,7 @@
 
 pub mod check;
 pub mod derived;
+pub mod modes;
 pub mod operating;
 pub mod options;
 pub mod reduce;

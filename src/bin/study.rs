@@ -1,4 +1,4 @@
-//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode]`:
+//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode] [--quiet]`:
 //! runs one study file and writes its results and report.
 
 use rotorfrm::analysis::AnalysisOptions;
@@ -11,12 +11,15 @@ use std::process::ExitCode;
 const HELP: &str =
     "study — run one study file (the model, cases and optional sweep of studies/README.md)
 
-USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode]
+USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode] [--quiet]
 
   FILE.toml               the study file
   --out DIR               output directory (default: study-out/<file stem>); receives
                           results.json (the report/ row contract plus a `modes` array
-                          per row), report.md, index.html and figures/free_rotation.svg
+                          per row), modes.csv, report.md, index.html, figures/ (the
+                          free rotation figure, mode shapes) and, for a sweep over the
+                          rotor speed, campbell.csv, campbell.cmb, campbell_rotating.cmb
+                          and the Campbell figures (campbell_case<k>.* with several cases)
   --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,
                           <row>_E.mtx (MatrixMarket coordinate) and <row>_map.json
                           (which index is which body DOF or joint multiplier)
@@ -24,6 +27,8 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
                           compute the speed pole's closed form from quasi-static
                           snapshots of the nonlinear model (13 operating points per
                           row) and compare it with the computed pole
+  --quiet                 no progress report on standard error (runs longer than
+                          1 s report points done / total, elapsed time and time left)
   --help                  this text
 
 Exit status: 0 on success, 1 on any error (bad arguments, bad study file, failed
@@ -34,6 +39,7 @@ struct Args {
     out: Option<PathBuf>,
     matrices: Option<PathBuf>,
     speed_mode: bool,
+    quiet: bool,
 }
 
 fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
@@ -44,6 +50,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
     let mut out = None;
     let mut matrices = None;
     let mut speed_mode = false;
+    let mut quiet = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -54,6 +61,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
                 ))
             }
             "--check-speed-mode" => speed_mode = true,
+            "--quiet" | "-q" => quiet = true,
             s if s.starts_with('-') => return Err(format!("unknown option {s}")),
             s => {
                 if file.is_some() {
@@ -69,6 +77,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
         out,
         matrices,
         speed_mode,
+        quiet,
     }))
 }
 
@@ -98,6 +107,8 @@ fn main() -> ExitCode {
         modes: true,
         pencil: a.matrices.is_some(),
         speed_mode: a.speed_mode,
+        quiet: a.quiet,
+        ..PointOutputs::default()
     };
     let result = run_file(&a.file, &AnalysisOptions::default(), outputs)
         .map_err(|e| e.to_string())

@@ -6,7 +6,8 @@
 use super::format;
 use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
 use super::render::RenderError;
-use crate::results::{CaseResult, Status};
+use super::study_modes::{prepare, ModalOutputs};
+use crate::results::{CaseResult, ModeResult, Status};
 use crate::run::study::StudyRun;
 use faer::c64;
 use minijinja::{Environment, UndefinedBehavior};
@@ -41,13 +42,22 @@ fn io<T>(r: std::io::Result<T>, p: &Path) -> Result<T, WriteError> {
 #[derive(Serialize)]
 struct ModeRow {
     index: usize,
-    lambda: String,
+    name: String,
     frequency: String,
+    per_rev: String,
+    ground: String,
     damping: String,
-    class: &'static str,
-    harmonic: String,
-    hub: String,
-    blades: String,
+    residual: String,
+    /// The figure of the mode's shape (relative path), if drawn.
+    shape: String,
+}
+
+/// The modes table of a case (modes within the limit) and its figures' paths.
+#[derive(Serialize)]
+struct ModesContext {
+    rows: Vec<ModeRow>,
+    /// Number of modes of the case (all rows, `modes.csv`).
+    total: usize,
 }
 
 #[derive(Serialize)]
@@ -69,7 +79,9 @@ struct CaseContext {
     accuracy: String,
     /// `--check-speed-mode`: the computed speed pole against its closed form.
     speed_mode: String,
-    modes: Vec<ModeRow>,
+    /// The mode table (non-sweep studies, and the last point of each case of a
+    /// sweep); `None` elsewhere.
+    modes: Option<ModesContext>,
 }
 
 #[derive(Serialize)]
@@ -86,17 +98,73 @@ struct StudyContext {
     /// What the sweep's crossing searches and line fits found, one line per case.
     curves: Vec<String>,
     cases: Vec<CaseContext>,
+    /// Rotor-speed sweeps: per case, the Campbell figures and the compact table.
+    campbell: Vec<CampbellContext>,
+    /// The limit of the mode tables, in words.
+    mode_limit: String,
+}
+
+#[derive(Serialize)]
+struct CampbellContext {
+    rotating: String,
+    ground: String,
+    table: super::campbell::Table,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
     c64::new(v[0], v[1])
 }
 
-fn pct(x: f64) -> String {
-    format!("{:.1} %", 100.0 * x)
+/// A mode's damping ratio as shown: the value in %, or 0 with the bound below which
+/// it is not resolved; "—" for λ = 0.
+fn damping_text(m: &ModeResult) -> String {
+    match (m.damping_ratio, m.damping_bound) {
+        (None, _) => "—".into(),
+        (Some(z), _) if m.damping_resolved => format::real(100.0 * z, 3),
+        (Some(_), Some(b)) => format!("0 (|ζ| < {} %)", format::real(100.0 * b, 1)),
+        (Some(_), None) => "0".into(),
+    }
 }
 
-fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
+/// The rows of a case's mode table; `shapes` maps a mode index to its figure.
+fn mode_rows(r: &CaseResult, shapes: &[(usize, String)], zero: f64) -> Option<ModesContext> {
+    let modes = r.modes.as_ref()?;
+    let rows = modes
+        .iter()
+        .map(|m| ModeRow {
+            index: m.index,
+            name: m.name.clone(),
+            frequency: if m.real {
+                format!("real (λ = {})", format::real(m.lambda.0[0], 6))
+            } else {
+                format::real(m.frequency_hz, 5)
+            },
+            per_rev: m
+                .per_rev
+                .filter(|_| !m.real)
+                .map(|x| format::real(x, 4))
+                .unwrap_or_default(),
+            ground: if m.real || (m.ground_frequency_hz - m.frequency_hz).abs() <= zero {
+                String::new()
+            } else {
+                format::real(m.ground_frequency_hz, 5)
+            },
+            damping: damping_text(m),
+            residual: format::real(m.residual, 2),
+            shape: shapes
+                .iter()
+                .find(|(i, _)| *i == m.index)
+                .map(|(_, p)| p.clone())
+                .unwrap_or_default(),
+        })
+        .collect();
+    Some(ModesContext {
+        rows,
+        total: r.mode_count.unwrap_or(modes.len()),
+    })
+}
+
+fn case_context(k: usize, r: &CaseResult, zero: f64, modes: Option<ModesContext>) -> CaseContext {
     let ours: Vec<c64> = r
         .comparison
         .as_ref()
@@ -130,29 +198,6 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
     } else {
         format::real(r.omega[0], 6)
     };
-    let modes = r
-        .modes
-        .iter()
-        .flatten()
-        .map(|m| ModeRow {
-            index: m.index,
-            lambda: format::complex(c(&m.lambda.0), 6, zero),
-            frequency: format::real(m.frequency_hz, 5),
-            damping: m
-                .damping_ratio
-                .map(|d| format::real(d, 3))
-                .unwrap_or_else(|| "—".into()),
-            class: m.class.label(),
-            harmonic: m.harmonic.clone(),
-            hub: pct(m.participation.hub),
-            blades: format!(
-                "{} / {} / {}",
-                pct(m.participation.collective),
-                pct(m.participation.cyclic),
-                pct(m.participation.reactionless)
-            ),
-        })
-        .collect();
     let speed_mode = r
         .speed_mode
         .as_ref()
@@ -315,14 +360,38 @@ fn md_cell(s: String) -> String {
     s.replace('|', "\\|").replace(['\n', '\r'], " ")
 }
 
-/// `(report.md, index.html)` of a study run; `figure` is the figure's relative path.
-pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderError> {
+/// The limit of the mode tables (`count`, `max_frequency_hz`), in words.
+fn limit_text(count: Option<usize>, max_frequency_hz: Option<f64>) -> String {
+    match (count, max_frequency_hz) {
+        (Some(c), Some(f)) => format!("the first {c} modes up to {f} Hz"),
+        (Some(c), None) => format!("the first {c} modes"),
+        (None, Some(f)) => format!("every mode up to {f} Hz"),
+        (None, None) => "the first modes".into(),
+    }
+}
+
+/// `(report.md, index.html)` of a study run; `figure` is the figure's relative path,
+/// `modal` its prepared modal outputs ([`super::study_modes::prepare`]).
+pub fn render(
+    run: &StudyRun,
+    figure: &str,
+    modal: &ModalOutputs,
+) -> Result<(String, String), RenderError> {
     let zero = 1e-12;
     let cases: Vec<CaseContext> = run
         .runs
         .iter()
         .enumerate()
-        .map(|(k, (_, r))| case_context(k, &r.result, zero))
+        .map(|(k, (_, r))| {
+            let modes = modal.rows.get(k).and_then(|m| m.as_ref()).and_then(|m| {
+                let shapes: Vec<(usize, String)> =
+                    m.figures.iter().map(|f| (f.0, f.1.clone())).collect();
+                let mut with = r.result.clone();
+                with.modes = Some(m.modes.clone());
+                mode_rows(&with, &shapes, zero)
+            });
+            case_context(k, &r.result, zero, modes)
+        })
         .collect();
     let compared = cases.iter().filter(|c| !c.status.is_empty()).count();
     let deviations = cases.iter().filter(|c| c.status_class == "bad").count();
@@ -351,6 +420,16 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
         figure: figure.into(),
         curves: curve_lines(run),
         cases,
+        campbell: modal
+            .campbell
+            .iter()
+            .map(|c| CampbellContext {
+                rotating: c.rotating.0.clone(),
+                ground: c.ground.0.clone(),
+                table: c.table.clone(),
+            })
+            .collect(),
+        mode_limit: limit_text(run.mode_limit.count, run.mode_limit.max_frequency_hz),
     };
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);
@@ -383,8 +462,10 @@ fn slug(s: &str) -> String {
     out.trim_end_matches('-').to_string()
 }
 
-/// Writes `results.json`, `report.md`, `index.html`, `figures/free_rotation.svg` into
-/// `out`, and the pencils into `matrices` (if given). Returns the written paths.
+/// Writes `results.json`, `report.md`, `index.html`, `figures/free_rotation.svg`, the
+/// modal outputs (`modes.csv`, mode-shape figures; for rotor-speed sweeps the Campbell
+/// figures, `campbell.csv` and `.cmb` files; [`super::study_modes`]) into `out`, and
+/// the pencils into `matrices` (if given). Returns the written paths.
 pub fn write(
     run: &StudyRun,
     out: &Path,
@@ -397,20 +478,51 @@ pub fn write(
         written.push(p);
         Ok(())
     };
-    let cases: Vec<&CaseResult> = run.runs.iter().map(|(_, r)| &r.result).collect();
-    let json = if run.spec.sweep.is_some() {
+    let modal = prepare(run)?;
+    // the rows with a mode table carry their modes' shapes
+    let cases: Vec<CaseResult> = run
+        .runs
+        .iter()
+        .zip(&modal.rows)
+        .map(|((_, r), m)| {
+            let mut c = r.result.clone();
+            if let Some(m) = m {
+                c.modes = Some(m.modes.clone());
+            }
+            c
+        })
+        .collect();
+    let mut json = serde_json::json!({ "cases": cases });
+    if run.spec.sweep.is_some() {
         let curves: Vec<_> = run.curves.iter().map(|c| c.with_case()).collect();
-        serde_json::json!({ "cases": cases, "sweeps": curves })
-    } else {
-        serde_json::json!({ "cases": cases })
-    };
+        json["sweeps"] = serde_json::to_value(curves)?;
+    }
+    if !run.campbell.is_empty() {
+        json["campbell"] = serde_json::to_value(&run.campbell)?;
+    }
     put(
         out.join("results.json"),
         serde_json::to_string_pretty(&json)? + "\n",
     )?;
     let fig = "figures/free_rotation.svg";
     put(out.join(fig), figure(run)?)?;
-    let (md, html) = render(run, fig)?;
+    for m in modal.rows.iter().flatten() {
+        for (_, path, svg) in &m.figures {
+            put(out.join(path), svg.clone())?;
+        }
+    }
+    for c in &modal.campbell {
+        for (path, svg) in [&c.rotating, &c.ground] {
+            put(out.join(path), svg.clone())?;
+        }
+        for (name, text) in &c.files {
+            put(out.join(name), text.clone())?;
+        }
+    }
+    if let Some(t) = &modal.modes_csv {
+        put(out.join("modes.csv"), t.clone())?;
+    }
+    let (md, html) = render(run, fig, &modal)?;
     put(out.join("report.md"), md)?;
     put(out.join("index.html"), html)?;
     if let Some(dir) = matrices {

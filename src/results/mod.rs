@@ -3,6 +3,7 @@
 //! [`crate::analysis::Analysis`] by [`row::case_result`]; the comparison with printed
 //! values ([`compare()`]); per-mode tables ([`modes`]); the pencil export ([`export`]).
 
+pub mod campbell;
 pub mod compare;
 pub mod export;
 pub mod modes;
@@ -11,6 +12,7 @@ pub mod sweep;
 
 pub use crate::analysis::{HubStiffness, TipDeflection};
 pub use compare::{compare, Comparison, Status};
+pub use modes::ModeResult;
 pub use sweep::{SweepResult, SweepVariant};
 
 use crate::eigen::sparse::Solver;
@@ -93,9 +95,13 @@ pub struct CaseResult {
     /// The sweep value of this row, for studies with a `[sweep]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepPoint>,
-    /// Every finite eigenvalue with its modal data (`study` binary only).
+    /// The modes within the study's mode limit, one entry per mode (conjugate pairs
+    /// merged; `study` binary only; [`modes`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modes: Option<Vec<ModeResult>>,
+    /// Number of modes of the case (rows of the full mode table, `modes.csv`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode_count: Option<usize>,
 }
 
 /// The computed speed pole of a row against its closed form from quasi-static
@@ -117,69 +123,6 @@ pub struct SweepPoint {
     pub parameter: String,
     /// Its value, in the parameter's unit.
     pub value: f64,
-}
-
-/// What a mode mainly moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModeClass {
-    /// One of the 2·d smallest-magnitude eigenvalues (the free rotation mode).
-    FreeRotation,
-    /// The hub (rigid-body coordinates of the rotor) carries most of the modal mass.
-    Hub,
-    /// Dominated by the collective blade coordinates (all blades in phase).
-    Collective,
-    /// Dominated by the first cyclic pair (1c/1s), which couples to hub tilt and
-    /// in-plane hub motion.
-    Cyclic,
-    /// Dominated by reactionless blade coordinates (cyclic k ≥ 2, differential): the
-    /// blades vibrate against each other and the hub does not move.
-    BladeLocal,
-}
-
-impl ModeClass {
-    pub fn label(&self) -> &'static str {
-        match self {
-            ModeClass::FreeRotation => "free rotation",
-            ModeClass::Hub => "hub",
-            ModeClass::Collective => "collective",
-            ModeClass::Cyclic => "cyclic",
-            ModeClass::BladeLocal => "blade-local",
-        }
-    }
-}
-
-/// Fractions of a mode's kinetic-energy weight `Σ M_ii |z_i|²` by coordinate group.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Default)]
-pub struct Participation {
-    /// Hub (non-blade) coordinates.
-    pub hub: f64,
-    /// Collective blade coordinates.
-    pub collective: f64,
-    /// First cyclic pair (1c, 1s).
-    pub cyclic: f64,
-    /// Cyclic k ≥ 2 and differential coordinates.
-    pub reactionless: f64,
-}
-
-/// One finite eigenvalue of a case.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ModeResult {
-    /// Index in the spectrum (sorted by |λ|).
-    pub index: usize,
-    /// Eigenvalue λ [1/s], `[re, im]`.
-    pub lambda: Complex2,
-    /// Frequency |Im λ|/2π [Hz].
-    pub frequency_hz: f64,
-    /// Damping ratio −Re λ/|λ| [−]; `null` for λ = 0.
-    pub damping_ratio: Option<f64>,
-    pub class: ModeClass,
-    /// The single MBC harmonic with the largest weight ("hub", "collective",
-    /// "cyclic 1c", "differential", …).
-    pub harmonic: String,
-    pub participation: Participation,
-    /// Residual of the eigenpair on the full pencil.
-    pub residual: f64,
 }
 
 /// One Q(Ω) experiment: the computed pole against its closed forms.

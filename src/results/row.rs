@@ -172,5 +172,6 @@ pub fn case_result(
             _ => None,
         },
         modes,
+        mode_count: None,
     })
 }

@@ -8,14 +8,17 @@
 //! - [`sweep`]: the curves of a sweep study (crossing search, line fit).
 //! - [`paper`]: the paper's study files and the open-question reruns (the `report`).
 
+pub mod campbell;
 pub mod open_question;
 pub mod paper;
+pub mod progress;
 pub mod study;
 pub mod sweep;
 
 use crate::analysis::{analyze, free_hub_dofs, speed_mode, speed_pole, Analysis};
 use crate::analysis::{AnalysisError, AnalysisOptions};
 use crate::linearize::Formulation;
+use crate::modal::{ModalSet, ModeLimit};
 use crate::model::{Model, ModelError};
 use crate::results::export::PencilExport;
 use crate::results::row::{case_result, RowSource};
@@ -55,10 +58,15 @@ impl RunError {
 }
 
 /// What to produce besides the results row.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PointOutputs {
-    /// Per-mode table (λ, frequency, damping ratio, class) of every finite eigenvalue.
+    /// Per-mode table (one row per mode: name, frequencies, damping, participation)
+    /// of the modes within `mode_limit`, and the [`ModalSet`] for tracking.
     pub modes: bool,
+    /// The modes shown (and, widened, the modes tracked along a sweep).
+    pub mode_limit: ModeLimit,
+    /// No progress report on standard error.
+    pub quiet: bool,
     /// The pencil (A, E) and its row map.
     pub pencil: bool,
     /// Rotors free about X, consistent formulation: the speed pole against its closed
@@ -71,6 +79,9 @@ pub struct PointOutputs {
 pub struct CaseRun {
     pub result: CaseResult,
     pub pencil: Option<PencilExport>,
+    /// With [`PointOutputs::modes`]: every mode, eigenvectors kept for the modes
+    /// within the widened mode limit (tracking, shapes).
+    pub modal: Option<ModalSet>,
 }
 
 /// The speed pole of `a` against its closed form, for a rotor free about X with the
@@ -128,9 +139,12 @@ pub fn run_point(
     let include = include_of(&case.include);
     let o = options_for_case(study, index, opts);
     let a = analyze(&model, &include, &o)?;
-    let modes = outputs
+    let modal = outputs
         .modes
-        .then(|| crate::results::modes::classify(&a, &model));
+        .then(|| crate::analysis::modes::modal_set(&a, &model, o.linearize.blade_frames));
+    let modes = modal
+        .as_ref()
+        .map(|m| crate::results::modes::mode_results(m, &outputs.mode_limit, false));
     let pencil = outputs
         .pencil
         .then(|| crate::results::export::pencil(&model, &a, &include));
@@ -148,8 +162,17 @@ pub fn run_point(
         include: &include,
         formulation: o.linearize.formulation,
     };
-    let result = case_result(&src, &a, modes, speed_mode)?;
-    Ok(CaseRun { result, pencil })
+    let mut result = case_result(&src, &a, modes, speed_mode)?;
+    result.mode_count = modal.as_ref().map(|m| m.modes.len());
+    let modal = modal.map(|mut m| {
+        m.keep_vectors(&outputs.mode_limit.widened());
+        m
+    });
+    Ok(CaseRun {
+        result,
+        pencil,
+        modal,
+    })
 }
 
 /// Runs every case of a study, in order.

@@ -1,15 +1,16 @@
 //! One study file run (the `study` binary): every case at every sweep value, in
 //! parallel, results in case-major then sweep order.
 
+use super::campbell::campbells;
+use super::progress::Progress;
 use super::sweep::curves;
 use super::{run_point, CaseRun, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
+use crate::results::campbell::Campbell;
 use crate::results::SweepResult;
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Instant;
 
 /// Errors of a study run.
 #[derive(Debug, thiserror::Error)]
@@ -56,6 +57,10 @@ pub struct StudyRun {
     pub runs: Vec<(usize, CaseRun)>,
     /// With a `[sweep]`: one curve per case (case order); else empty.
     pub curves: Vec<SweepResult>,
+    /// With a sweep over the rotor speed and modes: one Campbell diagram per case.
+    pub campbell: Vec<Campbell>,
+    /// The modes shown (mode tables, Campbell lines).
+    pub mode_limit: crate::modal::ModeLimit,
 }
 
 /// Parses a study file's text (`file` names it in messages).
@@ -86,13 +91,12 @@ pub fn run(
         field: source.field(),
         source: Box::new(source),
     };
-    let done = AtomicUsize::new(0);
-    let t0 = Instant::now();
+    let progress = Progress::new(file, "points", jobs.len(), outputs.quiet);
     let results: Vec<Result<(usize, CaseRun), StudyRunError>> = jobs
         .par_iter()
         .map(|&(c, p)| {
             let r = run_point(&spec, c, p, opts, outputs).map(|r| (c, r));
-            progress(file, &done, jobs.len(), &t0);
+            progress.tick();
             r.map_err(|source| {
                 let at = match (p, &spec.sweep) {
                     (Some(v), Some(s)) => format!(" at sweep {} = {v}", s.parameter.label()),
@@ -102,26 +106,25 @@ pub fn run(
             })
         })
         .collect();
+    progress.finish();
     let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
     let curves = curves(&spec, &runs, opts)
         .map_err(|(c, source)| case_error(c, " along the sweep".into(), source))?;
+    let campbell = campbells(&spec, &runs, opts, outputs);
+    let refined: usize = campbell.iter().map(|c| c.refinements).sum();
+    if refined > 0 && !outputs.quiet {
+        eprintln!(
+            "{file}: mode tracking analysed {refined} midpoint(s) to resolve uncertain steps"
+        );
+    }
     Ok(StudyRun {
         file: file.into(),
         spec,
         runs,
         curves,
+        campbell,
+        mode_limit: outputs.mode_limit,
     })
-}
-
-/// Reports the progress of long runs on standard error (after 1 s, every tenth run).
-fn progress(file: &str, done: &AtomicUsize, total: usize, t0: &Instant) {
-    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-    if t0.elapsed().as_secs_f64() > 1.0 && (k.is_multiple_of(10) || k == total) {
-        eprint!("\r{file}: {k}/{total} runs");
-        if k == total {
-            eprintln!();
-        }
-    }
 }
 
 /// Reads, parses and runs a study file.

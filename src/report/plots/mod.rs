@@ -5,11 +5,13 @@
 //! font library is involved: text is written as SVG `<text>` elements and rendered by whatever
 //! views the SVG (layout uses a fixed average glyph-width estimate).
 //!
-//! Three kinds of figure are provided:
+//! Four kinds of figure are provided:
 //!
 //! * [`xy_plot`]: scatter/line chart of several series with a legend, optionally log–log;
 //! * [`complex_plane`]: eigenvalues in the complex plane, with zero axes and symmetric ranges;
-//! * [`root_locus`]: points coloured by a parameter (viridis) with a colour bar, plus overlays.
+//! * [`root_locus`]: points coloured by a parameter (viridis) with a colour bar, plus overlays;
+//! * [`stacked`]: panels one above the other sharing the x axis, with text notes and one
+//!   legend (Campbell diagrams, mode shapes).
 //!
 //! All output is deterministic: identical inputs give byte-identical SVG. Non-finite points are
 //! skipped, empty inputs still give a valid (empty) figure.
@@ -24,6 +26,7 @@ mod data;
 mod draw;
 mod frame;
 mod locus;
+mod panels;
 mod render;
 mod style;
 #[cfg(test)]
@@ -34,6 +37,7 @@ mod xy;
 pub use complex::{complex_plane, IM_LABEL, RE_LABEL};
 pub use data::{Axes, Marker, Series};
 pub use locus::root_locus;
+pub use panels::{stacked, Note, Panel};
 pub use render::PlotError;
 pub use style::{viridis, Aspect, LegendPosition, PlotStyle, Rgb, OKABE_ITO};
 pub use xy::xy_plot;

@@ -1,0 +1,102 @@
+//! Stage 8, the modes engineers read: the spectrum of an [`Analysis`] with its
+//! eigenvectors mapped to physical floating-frame coordinates (undoing MBC where
+//! the dense path applied it), an accuracy bound per eigenvalue, and the rows of
+//! [`crate::modal::modes`] (conjugate pairs merged, names, participation).
+
+use super::Analysis;
+use crate::modal::{accuracy_bound, modes, ModalSet, SpectrumInput};
+use crate::model::Model;
+use crate::transform::mbc::Mbc;
+use faer::c64;
+
+/// `x_phys = T x_mbc` for complex vectors.
+fn to_physical(t: &crate::linalg::Triplets, x: &[c64]) -> Vec<c64> {
+    let mut y = vec![c64::new(0.0, 0.0); t.nrows];
+    for &(r, c, v) in &t.entries {
+        y[r] += x[c] * v;
+    }
+    y
+}
+
+/// The dense path's accuracy of eigenvalue `l` [1/s]: the state matrix
+/// `S = [0 I; −M⁻¹K −M⁻¹R]` (not scaled) is solved to a backward error ε‖S‖ with
+/// ‖S‖ ≈ max(1, ρ²), ρ the largest |λ| of the spectrum, and an undamped mode's
+/// eigenvalue of S has the condition number (1 + |λ|²)/(2|λ|) (its right and left
+/// eigenvectors `[φ; λφ]`, `[λ̄φ; φ]`).
+fn dense_bound(l: c64, rho: f64) -> f64 {
+    let m = l.norm().max(1e-12 * rho.max(1.0));
+    f64::EPSILON * rho.max(1.0).powi(2) * (1.0 + m * m) / (2.0 * m)
+}
+
+/// The accuracy bound |δλ| [1/s] of every eigenvalue of `a`: the Krylov–Schur
+/// estimate where it computed one, else the larger of [`accuracy_bound`] from the
+/// residual and, on the dense path, the state matrix's [`dense_bound`].
+pub fn accuracies(a: &Analysis) -> Vec<f64> {
+    let s = &a.spectrum;
+    let rho = if a.krylov.is_none() {
+        s.eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    s.eigenvalues
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let from_residual = accuracy_bound(
+                s.residuals.get(i).copied().unwrap_or(0.0),
+                *l,
+                s.norm_a,
+                s.norm_e,
+            );
+            match &a.krylov {
+                Some(k) => k
+                    .attainable_accuracy
+                    .get(i)
+                    .map_or(from_residual, |&x| x.max(from_residual)),
+                None => from_residual.max(dense_bound(*l, rho)),
+            }
+        })
+        .collect()
+}
+
+/// The modes of an analysis of `model` (`blade_frames`: the linearization option the
+/// analysis ran with).
+pub fn modal_set(a: &Analysis, model: &Model, blade_frames: bool) -> ModalSet {
+    let s = &a.spectrum;
+    let t = a
+        .harmonics
+        .as_ref()
+        .and_then(|_| Mbc::new(model, &a.op.constraints).ok())
+        .map(|m| m.dofs.t);
+    let physical: Vec<Vec<c64>>;
+    let vectors: &[Vec<c64>] = match &t {
+        Some(t) => {
+            physical = s
+                .vectors
+                .iter()
+                .map(|v| {
+                    if v.len() == t.ncols {
+                        to_physical(t, v)
+                    } else {
+                        v.clone()
+                    }
+                })
+                .collect();
+            &physical
+        }
+        None => &s.vectors,
+    };
+    let acc = accuracies(a);
+    modes(
+        model,
+        &a.terms.mass,
+        blade_frames,
+        SpectrumInput {
+            eigenvalues: &s.eigenvalues,
+            vectors,
+            residuals: &s.residuals,
+            accuracy: &acc,
+            free_rotation: a.free_rotation.len(),
+        },
+    )
+}

@@ -1,0 +1,234 @@
+//! Mode tracking along a sweep: which mode at one point is which at the next.
+//!
+//! Between consecutive points a and b the modes are compared by the weighted modal
+//! assurance criterion ([`mac`]) and assigned one to one by the Hungarian algorithm
+//! ([`super::assign`]) on the cost `1 − MAC`. Each assigned pair gets a
+//! **confidence**: its MAC minus the best MAC either of its two modes has with any
+//! other candidate (the margin by which the assignment beats the nearest
+//! alternative; 1 for two orthogonal families, 0 when two candidates fit equally).
+//! When a step is uncertain — an assigned MAC below [`TrackParams::refine_mac`] or a
+//! confidence below [`TrackParams::refine_confidence`] — the interval is bisected:
+//! the analysis runs at the midpoint (the `refine` callback) and the modes are
+//! tracked a → mid → b, recursively up to [`TrackParams::max_depth`] levels. Mode
+//! shapes change continuously with the parameter, so a fine enough step follows
+//! every eigenvalue branch: through a crossing of modes that do not couple (their
+//! MAC stays ≈ 0) the lines cross; through a veering (coupled modes exchange their
+//! shapes over a short interval) each line stays on its own branch and its point
+//! names record the change of character. A pair with MAC below
+//! [`TrackParams::accept_mac`] even after refinement is not linked: the line ends
+//! and a new one starts. A mode reported for a step is the weakest link: the smallest
+//! MAC and confidence over the sub-steps.
+
+use super::assign::assign;
+use super::modes::ModalSet;
+use faer::c64;
+
+/// The weighted MAC `|aᴴWb|² / ((aᴴWa)(bᴴWb))` ∈ [0, 1] (0 if either vector is
+/// empty or null).
+pub fn mac(a: &[c64], b: &[c64], w: &[f64]) -> f64 {
+    if a.len() != b.len() || a.is_empty() {
+        return 0.0;
+    }
+    let (mut ab, mut aa, mut bb) = (c64::new(0.0, 0.0), 0.0, 0.0);
+    for ((x, y), wj) in a.iter().zip(b).zip(w) {
+        ab += x.conj() * y * *wj;
+        aa += wj * x.norm_sqr();
+        bb += wj * y.norm_sqr();
+    }
+    if aa > 0.0 && bb > 0.0 {
+        (ab.norm_sqr() / (aa * bb)).min(1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Tracking thresholds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackParams {
+    /// Refine a step whose smallest assigned MAC is below this.
+    pub refine_mac: f64,
+    /// Refine a step whose smallest confidence is below this.
+    pub refine_confidence: f64,
+    /// Link two modes only with a MAC of at least this.
+    pub accept_mac: f64,
+    /// Bisection levels per step (2^depth sub-steps at most).
+    pub max_depth: usize,
+}
+
+impl Default for TrackParams {
+    fn default() -> Self {
+        Self {
+            refine_mac: 0.8,
+            refine_confidence: 0.3,
+            accept_mac: 0.5,
+            max_depth: 4,
+        }
+    }
+}
+
+/// One point of a tracked line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinePoint {
+    /// Row of the mode in that point's [`ModalSet`].
+    pub mode: usize,
+    /// MAC with the line's mode at the previous point (the smallest over the
+    /// refinement sub-steps); `None` at the line's first point.
+    pub mac: Option<f64>,
+    /// Confidence of that link (module docs); `None` at the first point.
+    pub confidence: Option<f64>,
+}
+
+/// A tracked mode: its point at each sweep point (`None` where it is not present).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Line {
+    pub points: Vec<Option<LinePoint>>,
+}
+
+/// The result of tracking a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tracking {
+    pub lines: Vec<Line>,
+    /// Midpoints analysed to resolve uncertain steps.
+    pub refinements: usize,
+}
+
+/// A link from a mode at one point to the next: `(row at b, mac, confidence)`.
+type Link = Option<(usize, f64, f64)>;
+
+/// The assignment of `rows` (modes of `a`) to `cand` (modes of `b`).
+fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> Vec<Link> {
+    let w = &a.weights;
+    let m: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|&r| {
+            cand.iter()
+                .map(|&c| mac(&a.modes[r].vector, &b.modes[c].vector, w))
+                .collect()
+        })
+        .collect();
+    let cost: Vec<Vec<f64>> = m
+        .iter()
+        .map(|row| row.iter().map(|x| 1.0 - x).collect())
+        .collect();
+    let pick = assign(&cost);
+    pick.iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let j = (*j)?;
+            let v = m[i][j];
+            let other_row = (0..cand.len())
+                .filter(|&k| k != j)
+                .map(|k| m[i][k])
+                .fold(0.0, f64::max);
+            let other_col = (0..rows.len())
+                .filter(|&k| k != i)
+                .map(|k| m[k][j])
+                .fold(0.0, f64::max);
+            Some((cand[j], v, (v - other_row.max(other_col)).max(0.0)))
+        })
+        .collect()
+}
+
+/// What a tracking run needs at every step.
+struct Ctx<'a> {
+    candidates: &'a dyn Fn(&ModalSet) -> Vec<usize>,
+    refine: &'a mut dyn FnMut(f64, f64) -> Option<ModalSet>,
+    params: &'a TrackParams,
+    refinements: usize,
+}
+
+impl Ctx<'_> {
+    /// Tracks `rows` of `a` to the candidates of `b`, bisecting uncertain steps.
+    fn link(&mut self, a: &ModalSet, rows: &[usize], b: &ModalSet, depth: usize) -> Vec<Link> {
+        let p = *self.params;
+        let direct = assign_step(a, rows, b, &(self.candidates)(b));
+        let uncertain = direct
+            .iter()
+            .flatten()
+            .any(|&(_, m, c)| m < p.refine_mac || c < p.refine_confidence);
+        if !(uncertain && depth < p.max_depth) {
+            return direct;
+        }
+        let Some(mid) = (self.refine)(a.speed, b.speed) else {
+            return direct;
+        };
+        self.refinements += 1;
+        let first = self.link(a, rows, &mid, depth + 1);
+        let carried: Vec<usize> = first.iter().flatten().map(|l| l.0).collect();
+        let second = self.link(&mid, &carried, b, depth + 1);
+        let mut k = 0;
+        first
+            .iter()
+            .map(|l| {
+                let (_, m1, c1) = (*l)?;
+                let s = second[k];
+                k += 1;
+                let (row, m2, c2) = s?;
+                Some((row, m1.min(m2), c1.min(c2)))
+            })
+            .collect()
+    }
+}
+
+/// Tracks the modes of a sweep's points (in sweep order). `candidates(set)`: the
+/// rows of a point that are tracked (with vectors); `refine(x_a, x_b)`: the modes at
+/// the midpoint of two points' speeds, or `None` (no refinement).
+pub fn track(
+    points: &[&ModalSet],
+    candidates: &dyn Fn(&ModalSet) -> Vec<usize>,
+    refine: &mut dyn FnMut(f64, f64) -> Option<ModalSet>,
+    params: &TrackParams,
+) -> Tracking {
+    let np = points.len();
+    let mut lines: Vec<Line> = vec![];
+    let mut active: Vec<usize> = vec![]; // lines present at the previous point
+    let mut ctx = Ctx {
+        candidates,
+        refine,
+        params,
+        refinements: 0,
+    };
+    for (k, set) in points.iter().enumerate() {
+        let cand = candidates(set);
+        let mut taken = vec![false; set.modes.len()];
+        if k > 0 && !active.is_empty() {
+            let prev = points[k - 1];
+            let rows: Vec<usize> = active
+                .iter()
+                .map(|&l| lines[l].points[k - 1].expect("active").mode)
+                .collect();
+            let links = ctx.link(prev, &rows, set, 0);
+            let mut next = vec![];
+            for (&l, lk) in active.iter().zip(links) {
+                if let Some((row, m, c)) = lk {
+                    if m >= params.accept_mac && !taken[row] {
+                        taken[row] = true;
+                        lines[l].points[k] = Some(LinePoint {
+                            mode: row,
+                            mac: Some(m),
+                            confidence: Some(c),
+                        });
+                        next.push(l);
+                    }
+                }
+            }
+            active = next;
+        }
+        for &row in &cand {
+            if !taken[row] {
+                let mut pts = vec![None; np];
+                pts[k] = Some(LinePoint {
+                    mode: row,
+                    mac: None,
+                    confidence: None,
+                });
+                lines.push(Line { points: pts });
+                active.push(lines.len() - 1);
+            }
+        }
+    }
+    Tracking {
+        lines,
+        refinements: ctx.refinements,
+    }
+}

@@ -1,0 +1,275 @@
+//! The Campbell diagram of a rotor-speed sweep: the tracked modes of one case
+//! ([`crate::modal::track`]) as lines of frequency and damping against the rotor
+//! speed, in the rotating and the ground frame, and their interchange files:
+//! `campbell.csv` and a HAWCStab2-style `.cmb` ([`cmb`]).
+
+use crate::modal::{ModalSet, ModeLimit, Tracking};
+use serde::Serialize;
+
+/// One tracked mode at one sweep point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CampbellPoint {
+    /// Rotating-frame damped frequency [Hz].
+    pub frequency_hz: f64,
+    /// Ground-frame frequency [Hz] (see [`crate::results::ModeResult`]).
+    pub ground_frequency_hz: f64,
+    /// Damping ratio [%] in the rotating frame (0 where unresolved).
+    pub damping_percent: f64,
+    /// Damping ratio [%] with the ground-frame frequency, −Re λ / |Re λ + i ω_g|.
+    pub ground_damping_percent: f64,
+    /// Re λ [1/s] (the same in both frames; 0 where unresolved).
+    pub real_part: f64,
+    /// The mode's own name at this point.
+    pub name: String,
+    /// Row in the point's mode table.
+    pub index: usize,
+    /// MAC with the line's mode at the previous point (the weakest sub-step when the
+    /// step was refined); `None` at the line's first point.
+    pub mac: Option<f64>,
+    /// Confidence of that link ([`crate::modal::track`]).
+    pub confidence: Option<f64>,
+}
+
+/// One tracked mode along the sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CampbellLine {
+    /// 1-based mode number (lines ordered by their frequency where they start).
+    pub mode: usize,
+    /// The line's label: the name its points carry most often (the first on ties).
+    pub name: String,
+    /// The smallest link confidence along the line (`None`: a single point).
+    pub min_confidence: Option<f64>,
+    /// One entry per sweep value (`null` where the mode is not tracked there).
+    pub points: Vec<Option<CampbellPoint>>,
+}
+
+/// The Campbell diagram of one case.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Campbell {
+    pub case: usize,
+    pub subcase: String,
+    /// Number of blades N (the NP excitation line).
+    pub blades: usize,
+    /// The sweep's rotor speeds [rpm].
+    pub rotor_speed_rpm: Vec<f64>,
+    pub lines: Vec<CampbellLine>,
+    /// Midpoints analysed to resolve uncertain tracking steps.
+    pub refinements: usize,
+}
+
+/// The point of row `row` of `set`.
+fn point(set: &ModalSet, row: usize, lp: &crate::modal::LinePoint) -> CampbellPoint {
+    let m = &set.modes[row];
+    let zeta = if m.damping_resolved() {
+        m.damping_ratio().unwrap_or(0.0)
+    } else {
+        0.0
+    };
+    let wg = 2.0 * std::f64::consts::PI * m.ground_frequency_hz(set.speed);
+    let sigma = if m.damping_resolved() {
+        m.lambda.re
+    } else {
+        0.0
+    };
+    let ng = (sigma * sigma + wg * wg).sqrt();
+    CampbellPoint {
+        frequency_hz: m.frequency_hz(),
+        ground_frequency_hz: m.ground_frequency_hz(set.speed),
+        damping_percent: 100.0 * zeta,
+        ground_damping_percent: if ng > 0.0 { -100.0 * sigma / ng } else { 0.0 },
+        real_part: sigma,
+        name: m.name.clone(),
+        index: m.index,
+        mac: lp.mac,
+        confidence: lp.confidence,
+    }
+}
+
+/// The most frequent name of a line's points (the first on ties).
+fn label(points: &[Option<CampbellPoint>]) -> String {
+    let mut counts: Vec<(String, usize)> = vec![];
+    for p in points.iter().flatten() {
+        match counts.iter_mut().find(|(n, _)| *n == p.name) {
+            Some(c) => c.1 += 1,
+            None => counts.push((p.name.clone(), 1)),
+        }
+    }
+    let mut best: Option<&(String, usize)> = None;
+    for c in &counts {
+        if best.is_none_or(|b| c.1 > b.1) {
+            best = Some(c);
+        }
+    }
+    best.map(|b| b.0.clone()).unwrap_or_default()
+}
+
+/// The Campbell diagram of case `case` from the tracking of its points (`sets[k]`
+/// at rotor speed `rotor_speed_rpm[k]`; `None` for a point that failed), keeping the
+/// lines that are within `limit` at one point at least.
+pub fn campbell(
+    case: usize,
+    subcase: &str,
+    blades: usize,
+    rotor_speed_rpm: Vec<f64>,
+    sets: &[Option<&ModalSet>],
+    tracking: &Tracking,
+    limit: &ModeLimit,
+) -> Campbell {
+    let mut lines: Vec<CampbellLine> = tracking
+        .lines
+        .iter()
+        .filter(|l| {
+            l.points
+                .iter()
+                .enumerate()
+                .any(|(k, p)| match (p, sets[k]) {
+                    (Some(p), Some(s)) => {
+                        let m = &s.modes[p.mode];
+                        limit.admits(m.index, m.frequency_hz())
+                    }
+                    _ => false,
+                })
+        })
+        .map(|l| {
+            let points: Vec<Option<CampbellPoint>> = l
+                .points
+                .iter()
+                .enumerate()
+                .map(|(k, p)| Some(point(sets[k]?, p.as_ref()?.mode, p.as_ref()?)))
+                .collect();
+            let min_confidence = points
+                .iter()
+                .flatten()
+                .filter_map(|p| p.confidence)
+                .reduce(f64::min);
+            CampbellLine {
+                mode: 0,
+                name: label(&points),
+                min_confidence,
+                points,
+            }
+        })
+        .collect();
+    let start = |l: &CampbellLine| {
+        l.points
+            .iter()
+            .enumerate()
+            .find_map(|(k, p)| p.as_ref().map(|p| (k, p.frequency_hz)))
+            .unwrap_or((usize::MAX, f64::INFINITY))
+    };
+    lines.sort_by(|a, b| {
+        let (ka, fa) = start(a);
+        let (kb, fb) = start(b);
+        fa.total_cmp(&fb).then(ka.cmp(&kb))
+    });
+    for (i, l) in lines.iter_mut().enumerate() {
+        l.mode = i + 1;
+    }
+    Campbell {
+        case,
+        subcase: subcase.into(),
+        blades,
+        rotor_speed_rpm,
+        lines,
+        refinements: tracking.refinements,
+    }
+}
+
+/// A CSV field: quoted when it holds a comma, a quote or a line break.
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// `campbell.csv`: `rotor_speed_rpm,mode,name,frequency_hz,damping_percent,frame,mac`,
+/// one line per point and mode, the rotating frame first, then the ground frame
+/// (each by mode, then speed); `mac` empty at a line's first point.
+pub fn csv(c: &Campbell) -> String {
+    let mut out =
+        String::from("rotor_speed_rpm,mode,name,frequency_hz,damping_percent,frame,mac\n");
+    for frame in ["rotating", "ground"] {
+        for l in &c.lines {
+            for (k, p) in l.points.iter().enumerate() {
+                let Some(p) = p else { continue };
+                let (f, z) = if frame == "rotating" {
+                    (p.frequency_hz, p.damping_percent)
+                } else {
+                    (p.ground_frequency_hz, p.ground_damping_percent)
+                };
+                let mac = p.mac.map(|m| format!("{m:.6}")).unwrap_or_default();
+                out.push_str(&format!(
+                    "{},{},{},{:.9e},{:.6e},{frame},{mac}\n",
+                    c.rotor_speed_rpm[k],
+                    l.mode,
+                    field(&l.name),
+                    f,
+                    z
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The HAWCStab2-style `.cmb` file (see [`cmb::write`]).
+pub mod cmb {
+    use super::Campbell;
+
+    /// Modes per block: CampbellViewer's HAWCStab2 reader expects 60 (its older
+    /// version indexes the blocks at columns 1, 61 and 121; the newer one takes
+    /// three blocks when (columns − 1)/2 is a multiple of 3, which 180 is).
+    pub const MODES: usize = 60;
+
+    /// One `.cmb` file of case `c` in `frame` (`"ground"`: HAWCStab2's
+    /// convention, or `"rotating"`): a one-line `#` header, then one row per
+    /// sweep point: the rotor speed [rpm], the frequencies [Hz] of modes 1–60,
+    /// their damping ratios [%] and the real parts of their eigenvalues [1/s];
+    /// `nan` where a mode is absent (lines beyond 60 are left out).
+    pub fn write(c: &Campbell, frame: &str) -> String {
+        let ground = frame == "ground";
+        let names: Vec<String> = c
+            .lines
+            .iter()
+            .take(MODES)
+            .map(|l| format!("{}={}", l.mode, l.name.replace(' ', "_")))
+            .collect();
+        let mut out = format!(
+            "# rotorfrm Campbell data, {frame} frame: rotor speed [rpm], frequency [Hz] x {MODES}, damping ratio [%] x {MODES}, real part [1/s] x {MODES}; modes {}\n",
+            names.join(" ")
+        );
+        for (k, speed) in c.rotor_speed_rpm.iter().enumerate() {
+            let mut row = vec![format!("{speed:.8e}")];
+            let mut freq = vec![];
+            let mut damp = vec![];
+            let mut real = vec![];
+            for m in 0..MODES {
+                match c.lines.get(m).and_then(|l| l.points[k].as_ref()) {
+                    Some(p) => {
+                        let (f, z) = if ground {
+                            (p.ground_frequency_hz, p.ground_damping_percent)
+                        } else {
+                            (p.frequency_hz, p.damping_percent)
+                        };
+                        freq.push(format!("{f:.8e}"));
+                        damp.push(format!("{z:.8e}"));
+                        real.push(format!("{:.8e}", p.real_part));
+                    }
+                    None => {
+                        freq.push("nan".into());
+                        damp.push("nan".into());
+                        real.push("nan".into());
+                    }
+                }
+            }
+            row.extend(freq);
+            row.extend(damp);
+            row.extend(real);
+            out.push_str(&row.join(" "));
+            out.push('\n');
+        }
+        out
+    }
+}
