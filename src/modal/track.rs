@@ -9,7 +9,12 @@
 //! When a step is uncertain — an assigned MAC below [`TrackParams::refine_mac`] or a
 //! confidence below [`TrackParams::refine_confidence`] — the interval is bisected:
 //! the analysis runs at the midpoint (the `refine` callback) and the modes are
-//! tracked a → mid → b, recursively up to [`TrackParams::max_depth`] levels. Mode
+//! tracked a → mid → b, recursively up to [`TrackParams::max_depth`] levels. A step
+//! whose assignment makes two lines swap their frequency order is refined too when
+//! either link's MAC is below [`TrackParams::crossing_mac`]: an exact crossing of
+//! modes that do not couple keeps MAC ≈ 1 and is accepted as it is, while a coarse
+//! step over a veering links each mode to the *other* branch with a high but not
+//! perfect MAC (the shapes have exchanged) and is resolved by bisection. Mode
 //! shapes change continuously with the parameter, so a fine enough step follows
 //! every eigenvalue branch: through a crossing of modes that do not couple (their
 //! MAC stays ≈ 0) the lines cross; through a veering (coupled modes exchange their
@@ -51,6 +56,9 @@ pub struct TrackParams {
     pub refine_confidence: f64,
     /// Link two modes only with a MAC of at least this.
     pub accept_mac: f64,
+    /// Refine a step in which two assigned lines swap their frequency order and
+    /// one of the two links has a MAC below this (a possible veering).
+    pub crossing_mac: f64,
     /// Bisection levels per step (2^depth sub-steps at most).
     pub max_depth: usize,
 }
@@ -61,6 +69,7 @@ impl Default for TrackParams {
             refine_mac: 0.8,
             refine_confidence: 0.3,
             accept_mac: 0.5,
+            crossing_mac: 0.98,
             max_depth: 4,
         }
     }
@@ -129,6 +138,30 @@ fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> Ve
         .collect()
 }
 
+/// Whether the links of `rows` (modes of `a`) to `b` make two lines swap their
+/// frequency order with a link MAC below `crossing_mac`.
+fn suspicious_crossing(
+    a: &ModalSet,
+    rows: &[usize],
+    b: &ModalSet,
+    links: &[Link],
+    crossing_mac: f64,
+) -> bool {
+    let ends: Vec<(f64, f64, f64)> = rows
+        .iter()
+        .zip(links)
+        .filter_map(|(&r, l)| {
+            let (c, m, _) = (*l)?;
+            Some((a.modes[r].lambda.im, b.modes[c].lambda.im, m))
+        })
+        .collect();
+    ends.iter().enumerate().any(|(i, x)| {
+        ends[i + 1..]
+            .iter()
+            .any(|y| (x.0 - y.0) * (x.1 - y.1) < 0.0 && x.2.min(y.2) < crossing_mac)
+    })
+}
+
 /// What a tracking run needs at every step.
 struct Ctx<'a> {
     candidates: &'a dyn Fn(&ModalSet) -> Vec<usize>,
@@ -145,7 +178,8 @@ impl Ctx<'_> {
         let uncertain = direct
             .iter()
             .flatten()
-            .any(|&(_, m, c)| m < p.refine_mac || c < p.refine_confidence);
+            .any(|&(_, m, c)| m < p.refine_mac || c < p.refine_confidence)
+            || suspicious_crossing(a, rows, b, &direct, p.crossing_mac);
         if !(uncertain && depth < p.max_depth) {
             return direct;
         }
@@ -230,5 +264,136 @@ pub fn track(
     Tracking {
         lines,
         refinements: ctx.refinements,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::modal::layout::Layout;
+    use crate::modal::modes::Mode;
+    use crate::modal::name::{Harmonic, Motion};
+    use std::sync::Arc;
+
+    /// The modes of the 2-DOF family `K(x) = [[1 + 2x, c], [c, 3 − 2x]]`, `M = I`:
+    /// the uncoupled frequencies cross at x = ½; with coupling `c` the branches
+    /// veer (the lower one keeps below, its shape turns from e₁ to e₂ over
+    /// |Δx| ≈ c). `speed` carries x.
+    fn family(x: f64, c: f64) -> ModalSet {
+        let (k1, k2) = (1.0 + 2.0 * x, 3.0 - 2.0 * x);
+        let (m, d) = (0.5 * (k1 + k2), (0.25 * (k1 - k2).powi(2) + c * c).sqrt());
+        let pair = |mu: f64| -> Vec<c64> {
+            // (K − μ) v = 0: v = (c, μ − k1), or e₁ / e₂ when uncoupled
+            let v = if c == 0.0 {
+                if (mu - k1).abs() < (mu - k2).abs() {
+                    [1.0, 0.0]
+                } else {
+                    [0.0, 1.0]
+                }
+            } else {
+                let n = (c * c + (mu - k1).powi(2)).sqrt();
+                [c / n, (mu - k1) / n]
+            };
+            v.iter().map(|&a| c64::new(a, 0.0)).collect()
+        };
+        let modes = [m - d, m + d]
+            .iter()
+            .enumerate()
+            .map(|(k, &mu)| Mode {
+                index: k,
+                lambda: c64::new(0.0, mu.sqrt()),
+                spectrum_index: vec![k],
+                residual: 0.0,
+                accuracy: 0.0,
+                real: false,
+                free_rotation: false,
+                harmonic: Harmonic::Collective,
+                motion: Motion::Flap,
+                shift: 0,
+                order: k + 1,
+                name: format!("mode {k}"),
+                participation: Default::default(),
+                vector: pair(mu),
+            })
+            .collect();
+        let layout = Layout {
+            n: 2,
+            blades: 0,
+            hub: 0,
+            hub_weight: [0.0; 6],
+            generator: None,
+            others: vec![],
+            bodies: vec![],
+            speed: x,
+            length: 0.0,
+        };
+        ModalSet {
+            modes,
+            speed: x,
+            layout: Arc::new(layout),
+            weights: Arc::new(vec![1.0, 1.0]),
+        }
+    }
+
+    fn all(s: &ModalSet) -> Vec<usize> {
+        (0..s.modes.len()).collect()
+    }
+
+    /// Row of the line that starts on the lower mode, at each point.
+    fn lower_line(t: &Tracking) -> Vec<usize> {
+        let l = t
+            .lines
+            .iter()
+            .find(|l| l.points[0].map(|p| p.mode) == Some(0))
+            .unwrap();
+        l.points.iter().map(|p| p.unwrap().mode).collect()
+    }
+
+    const XS: [f64; 6] = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
+
+    #[test]
+    fn a_veering_pair_keeps_its_branches_with_refinement() {
+        let c = 0.05;
+        let sets: Vec<ModalSet> = XS.iter().map(|&x| family(x, c)).collect();
+        let refs: Vec<&ModalSet> = sets.iter().collect();
+        let mut refine = |a: f64, b: f64| Some(family(0.5 * (a + b), c));
+        let t = track(&refs, &all, &mut refine, &TrackParams::default());
+        assert_eq!(t.lines.len(), 2, "both lines run through the sweep");
+        assert_eq!(lower_line(&t), vec![0; 6], "the lower branch stays lower");
+        assert!(t.refinements > 0);
+        // the step over the veering is the least certain link, but it was resolved
+        let weakest = t.lines[0].points[3].unwrap();
+        assert!(weakest.mac.unwrap() >= TrackParams::default().accept_mac);
+        // without refinement the coarse step 0.4 → 0.6 (the shapes have swapped)
+        // links the lower mode to the upper one: the test can fail
+        let mut none = |_: f64, _: f64| None;
+        let coarse = track(&refs, &all, &mut none, &TrackParams::default());
+        assert_ne!(lower_line(&coarse), vec![0; 6]);
+    }
+
+    #[test]
+    fn uncoupled_modes_cross() {
+        let sets: Vec<ModalSet> = XS.iter().map(|&x| family(x, 0.0)).collect();
+        let refs: Vec<&ModalSet> = sets.iter().collect();
+        let mut refine = |a: f64, b: f64| Some(family(0.5 * (a + b), 0.0));
+        let t = track(&refs, &all, &mut refine, &TrackParams::default());
+        assert_eq!(t.lines.len(), 2);
+        assert_eq!(lower_line(&t), vec![0, 0, 0, 1, 1, 1], "the lines cross");
+        for l in &t.lines {
+            for p in l.points.iter().skip(1) {
+                let p = p.unwrap();
+                assert!(p.mac.unwrap() > 0.999 && p.confidence.unwrap() > 0.999);
+            }
+        }
+    }
+
+    #[test]
+    fn mac_is_scale_and_phase_invariant() {
+        let a = vec![c64::new(1.0, 0.0), c64::new(2.0, 0.0)];
+        let b: Vec<c64> = a.iter().map(|x| x * c64::new(0.0, -3.0)).collect();
+        assert!((mac(&a, &b, &[1.0, 1.0]) - 1.0).abs() < 1e-15);
+        let o = vec![c64::new(2.0, 0.0), c64::new(-1.0, 0.0)];
+        assert!(mac(&a, &o, &[1.0, 1.0]) < 1e-15);
+        assert_eq!(mac(&a, &[], &[1.0, 1.0]), 0.0);
     }
 }

@@ -69,7 +69,8 @@ fn row_modes(run: &StudyRun, k: usize) -> Result<Option<RowModes>, RenderError> 
             super::format::real(m.frequency_hz, 4)
         );
         if let Some(svg) = shape_figure(m, &title) {
-            let path = format!("figures/shape_row{k:03}_mode{:03}.svg", m.index);
+            let row = run.row_numbers.get(k).copied().unwrap_or(k);
+            let path = format!("figures/shape_row{row:03}_mode{:03}.svg", m.index);
             figures.push((m.index, path, svg?));
         }
     }

@@ -224,7 +224,8 @@ pub mod cmb {
     pub const MODES: usize = 60;
 
     /// One `.cmb` file of case `c` in `frame` (`"ground"`: HAWCStab2's
-    /// convention, or `"rotating"`): a one-line `#` header, then one row per
+    /// convention, or `"rotating"`): a one-line `#` header ending with the number
+    /// of modes, then one row per
     /// sweep point: the rotor speed [rpm], the frequencies [Hz] of modes 1–60,
     /// their damping ratios [%] and the real parts of their eigenvalues [1/s];
     /// `nan` where a mode is absent (lines beyond 60 are left out).
@@ -236,8 +237,10 @@ pub mod cmb {
             .take(MODES)
             .map(|l| format!("{}={}", l.mode, l.name.replace(' ', "_")))
             .collect();
+        // one header line (CampbellViewer skips it); its last token is the number of
+        // modes (the convention pyDatView's HAWCStab2 reader relies on)
         let mut out = format!(
-            "# rotorfrm Campbell data, {frame} frame: rotor speed [rpm], frequency [Hz] x {MODES}, damping ratio [%] x {MODES}, real part [1/s] x {MODES}; modes {}\n",
+            "# rotorfrm Campbell data, {frame} frame: rotor speed [rpm], frequency [Hz] x {MODES}, damping ratio [%] x {MODES}, real part [1/s] x {MODES}; modes {}; number of modes {MODES}\n",
             names.join(" ")
         );
         for (k, speed) in c.rotor_speed_rpm.iter().enumerate() {
@@ -271,5 +274,98 @@ pub mod cmb {
             out.push('\n');
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pt(f: f64, z: f64, mac: Option<f64>) -> Option<CampbellPoint> {
+        Some(CampbellPoint {
+            frequency_hz: f,
+            ground_frequency_hz: f + 0.5,
+            damping_percent: z,
+            ground_damping_percent: z / 2.0,
+            real_part: -0.01,
+            name: "1st BW flap".into(),
+            index: 3,
+            mac,
+            confidence: mac,
+        })
+    }
+
+    fn sample() -> Campbell {
+        Campbell {
+            case: 0,
+            subcase: "a, b".into(),
+            blades: 3,
+            rotor_speed_rpm: vec![0.0, 10.0, 20.0],
+            lines: vec![
+                CampbellLine {
+                    mode: 1,
+                    name: "1st BW flap".into(),
+                    min_confidence: Some(0.9),
+                    points: vec![pt(1.0, 0.1, None), pt(1.1, 0.2, Some(0.99)), None],
+                },
+                CampbellLine {
+                    mode: 2,
+                    name: "1st collective, edge".into(),
+                    min_confidence: None,
+                    points: vec![None, None, pt(3.0, 0.3, None)],
+                },
+            ],
+            refinements: 0,
+        }
+    }
+
+    /// The layout CampbellViewer's HAWCStab2 reader takes (`numpy.loadtxt`,
+    /// one header line skipped): every row all numbers (`nan` allowed), the speed
+    /// then three blocks of the same number of modes, which the newer reader
+    /// recognises by `((columns − 1)/2) mod 3 = 0`; the header's last token is the
+    /// number of modes (pyDatView's reader).
+    #[test]
+    fn cmb_has_the_hawcstab2_layout() {
+        let c = sample();
+        for frame in ["ground", "rotating"] {
+            let text = cmb::write(&c, frame);
+            let mut lines = text.lines();
+            let head = lines.next().unwrap();
+            assert!(head.starts_with('#'));
+            let n: usize = head.split_whitespace().last().unwrap().parse().unwrap();
+            assert_eq!(n, cmb::MODES);
+            let rows: Vec<Vec<f64>> = lines
+                .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+                .collect();
+            assert_eq!(rows.len(), 3);
+            for r in &rows {
+                assert_eq!(r.len(), 1 + 3 * n);
+                assert_eq!(((r.len() - 1) / 2) % 3, 0);
+            }
+            assert_eq!(rows[1][0], 10.0);
+            let f = if frame == "ground" { 1.6 } else { 1.1 };
+            assert!((rows[1][1] - f).abs() < 1e-12);
+            let z = if frame == "ground" { 0.1 } else { 0.2 };
+            assert!((rows[1][1 + n] - z).abs() < 1e-12);
+            assert!((rows[1][1 + 2 * n] + 0.01).abs() < 1e-12);
+            let f2 = if frame == "ground" { 3.5 } else { 3.0 };
+            assert!(rows[2][1].is_nan() && rows[2][2] == f2 && rows[0][2].is_nan());
+        }
+    }
+
+    #[test]
+    fn csv_has_one_line_per_point_mode_and_frame() {
+        let t = csv(&sample());
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(
+            lines[0],
+            "rotor_speed_rpm,mode,name,frequency_hz,damping_percent,frame,mac"
+        );
+        assert_eq!(lines.len(), 1 + 2 * 3);
+        assert!(lines[1].starts_with("0,1,1st BW flap,1.0"));
+        assert!(lines[1].ends_with(",rotating,"));
+        assert!(lines[2].ends_with(",rotating,0.990000"));
+        assert!(lines[3].contains(",\"1st collective, edge\","));
+        assert!(lines[4].starts_with("0,1,1st BW flap,1.5") && lines[4].contains(",ground,"));
     }
 }
