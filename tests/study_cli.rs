@@ -461,3 +461,56 @@ fn speed_controller_study_gives_the_torque_law_pole() {
         .iter()
         .any(|m| m["harmonic"] == "free-rotation"));
 }
+
+/// The Campbell example: named, tracked lines in campbell.csv and the report, the
+/// progress report on standard error (the run takes longer than 1 s) and `--quiet`
+/// silencing it without changing any output file.
+#[test]
+fn campbell_example_tracks_named_modes_and_progress_changes_no_file() {
+    let loud = tmp("campbell_loud");
+    let quiet = tmp("campbell_quiet");
+    let file = "studies/examples/campbell_4_blades.toml";
+    let o1 = study(&[file, "--out", loud.to_str().unwrap()]);
+    assert!(o1.status.success(), "{}", stderr(&o1));
+    let o2 = study(&[file, "--out", quiet.to_str().unwrap(), "--quiet"]);
+    assert!(o2.status.success(), "{}", stderr(&o2));
+    assert!(stderr(&o1).contains("11/11 points"), "{}", stderr(&o1));
+    assert!(!stderr(&o2).contains("points,"), "{}", stderr(&o2));
+    let mut names: Vec<String> = vec![];
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        for e in std::fs::read_dir(loud.join(&rel)).unwrap() {
+            let e = e.unwrap();
+            let r = rel.join(e.file_name());
+            if e.file_type().unwrap().is_dir() {
+                stack.push(r);
+            } else {
+                names.push(r.to_string_lossy().into_owned());
+            }
+        }
+    }
+    assert!(names.len() > 20, "{names:?}");
+    for n in &names {
+        let a = std::fs::read(loud.join(n)).unwrap();
+        let b = std::fs::read(quiet.join(n)).unwrap_or_default();
+        assert!(a == b, "{n} differs between --quiet and not");
+    }
+    let csv = std::fs::read_to_string(loud.join("campbell.csv")).unwrap();
+    for name in [
+        "1st BW flap",
+        "1st FW flap",
+        "1st collective flap",
+        "1st BW edge",
+    ] {
+        assert!(csv.contains(&format!(",{name},")), "{name} not tracked");
+    }
+    let r = results(&loud);
+    let lines = r["campbell"][0]["lines"].as_array().unwrap();
+    assert_eq!(lines.len(), 20);
+    // the first line runs through all 11 speeds with its name at every point
+    let first: Vec<&serde_json::Value> = lines[0]["points"].as_array().unwrap().iter().collect();
+    assert_eq!(first.len(), 11);
+    assert!(first.iter().all(|p| p["name"] == lines[0]["name"]));
+    let md = std::fs::read_to_string(loud.join("report.md")).unwrap();
+    assert!(md.contains("![Campbell diagram, ground frame](figures/campbell_ground.svg)"));
+}

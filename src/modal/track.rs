@@ -61,6 +61,10 @@ pub struct TrackParams {
     pub crossing_mac: f64,
     /// Bisection levels per step (2^depth sub-steps at most).
     pub max_depth: usize,
+    /// Midpoints analysed per sweep step on average at most (the budget of a
+    /// sweep: this × its steps; a bound on the cost where some link stays
+    /// uncertain at every depth, e.g. near-degenerate modes).
+    pub refinements_per_step: usize,
 }
 
 impl Default for TrackParams {
@@ -71,6 +75,7 @@ impl Default for TrackParams {
             accept_mac: 0.5,
             crossing_mac: 0.98,
             max_depth: 4,
+            refinements_per_step: 4,
         }
     }
 }
@@ -155,10 +160,15 @@ fn suspicious_crossing(
             Some((a.modes[r].lambda.im, b.modes[c].lambda.im, m))
         })
         .collect();
+    // equal frequencies (repeated eigenvalues) have no order to swap
+    let apart = |p: f64, q: f64| (p - q).abs() > 1e-9 * p.abs().max(q.abs());
     ends.iter().enumerate().any(|(i, x)| {
-        ends[i + 1..]
-            .iter()
-            .any(|y| (x.0 - y.0) * (x.1 - y.1) < 0.0 && x.2.min(y.2) < crossing_mac)
+        ends[i + 1..].iter().any(|y| {
+            (x.0 - y.0) * (x.1 - y.1) < 0.0
+                && apart(x.0, y.0)
+                && apart(x.1, y.1)
+                && x.2.min(y.2) < crossing_mac
+        })
     })
 }
 
@@ -168,6 +178,8 @@ struct Ctx<'a> {
     refine: &'a mut dyn FnMut(f64, f64) -> Option<ModalSet>,
     params: &'a TrackParams,
     refinements: usize,
+    /// Most midpoints of the whole sweep.
+    budget: usize,
 }
 
 impl Ctx<'_> {
@@ -180,7 +192,7 @@ impl Ctx<'_> {
             .flatten()
             .any(|&(_, m, c)| m < p.refine_mac || c < p.refine_confidence)
             || suspicious_crossing(a, rows, b, &direct, p.crossing_mac);
-        if !(uncertain && depth < p.max_depth) {
+        if !(uncertain && depth < p.max_depth && self.refinements < self.budget) {
             return direct;
         }
         let Some(mid) = (self.refine)(a.speed, b.speed) else {
@@ -221,6 +233,7 @@ pub fn track(
         refine,
         params,
         refinements: 0,
+        budget: params.refinements_per_step * np.saturating_sub(1),
     };
     for (k, set) in points.iter().enumerate() {
         let cand = candidates(set);
