@@ -140,6 +140,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "transform",
             "eigen",
             "integrate",
+            "modal",
             "analysis",
             "study",
             "results",

@@ -114,5 +114,18 @@ fn matrix_free_dof_transform_equals_the_triplet_one() {
                 want_im[k]
             );
         }
+        // and the same `T` back (MBC → physical), used to report mode shapes
+        let back = free.to_physical_c(&z);
+        let (want_re, want_im) = (mbc.dofs.to_physical(&re), mbc.dofs.to_physical(&im));
+        assert_eq!(back.len(), want_re.len());
+        for k in 0..back.len() {
+            assert!(
+                (back[k].re - want_re[k]).abs() < 1e-13 && (back[k].im - want_im[k]).abs() < 1e-13,
+                "N={n}, DOF {k}: {:?} vs ({}, {})",
+                back[k],
+                want_re[k],
+                want_im[k]
+            );
+        }
     }
 }

@@ -1,4 +1,4 @@
-//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode] [--threads N]`:
+//! `cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode] [--threads N] [--quiet]`:
 //! runs one study file and writes its results and report, atomically.
 
 use rotorfrm::analysis::AnalysisOptions;
@@ -13,12 +13,15 @@ use std::process::ExitCode;
 const HELP: &str =
     "study — run one study file (the model, cases and optional sweep of studies/README.md)
 
-USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode] [--threads N]
+USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matrices DIR] [--check-speed-mode] [--threads N] [--quiet]
 
   FILE.toml               the study file (a regular file of at most 1 MiB)
   --out DIR               output directory (default: study-out/<file stem>); receives
                           results.json (the report/ row contract plus a `modes` array
-                          per row), report.md, index.html and figures/free_rotation.svg
+                          per row), modes.csv, report.md, index.html, figures/ (the
+                          free rotation figure, mode shapes) and, for a sweep over the
+                          rotor speed, campbell.csv, campbell.cmb, campbell_rotating.cmb
+                          and the Campbell figures (campbell_case<k>.* with several cases)
   --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,
                           <row>_E.mtx (MatrixMarket coordinate) and <row>_map.json
                           (which index is which body DOF or joint multiplier)
@@ -29,6 +32,9 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
   --threads N             analysis threads (default: RAYON_NUM_THREADS, else the
                           number of CPUs; fewer under a tight `ulimit -v`); the
                           outputs do not depend on it
+  --quiet                 no progress report on standard error (runs longer than
+                          1 s report points done / total, elapsed time and time left;
+                          the outputs do not depend on it)
   --help                  this text
 
 Outputs are atomic: every file is written into a hidden directory beside DIR and
@@ -50,6 +56,7 @@ struct Args {
     matrices: Option<PathBuf>,
     speed_mode: bool,
     threads: Option<usize>,
+    quiet: bool,
 }
 
 fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
@@ -61,6 +68,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
     let mut matrices = None;
     let mut speed_mode = false;
     let mut threads = None;
+    let mut quiet = false;
     let mut it = args.iter();
     let dir = |v: Option<&String>, flag: &str| -> Result<PathBuf, String> {
         match v {
@@ -74,6 +82,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
             "--out" => out = Some(dir(it.next(), "--out")?),
             "--export-matrices" => matrices = Some(dir(it.next(), "--export-matrices")?),
             "--check-speed-mode" => speed_mode = true,
+            "--quiet" | "-q" => quiet = true,
             "--threads" => {
                 let v = it.next().ok_or("--threads needs a number")?;
                 let n: usize =
@@ -101,6 +110,7 @@ fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
         matrices,
         speed_mode,
         threads,
+        quiet,
     }))
 }
 
@@ -130,6 +140,8 @@ fn run_into(
         modes: true,
         pencil: matrices.is_some(),
         speed_mode: a.speed_mode,
+        quiet: a.quiet,
+        ..PointOutputs::default()
     };
     // each row's pencil is written as soon as the row is done, then dropped
     let sink = |row: usize, case: usize, run: &mut CaseRun| -> Result<(), String> {

@@ -6,8 +6,9 @@
 use super::format;
 use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
 use super::render::RenderError;
+use super::study_modes::{prepare, ModalOutputs};
 use crate::results::output_set::{OutputDir, OutputError, OutputSet};
-use crate::results::{CaseResult, FailedRow, Status};
+use crate::results::{CaseResult, FailedRow, ModeResult, Status};
 use crate::run::study::{RowRef, StudyRun};
 use faer::c64;
 use minijinja::{Environment, UndefinedBehavior};
@@ -31,13 +32,22 @@ pub enum WriteError {
 #[derive(Serialize)]
 struct ModeRow {
     index: usize,
-    lambda: String,
+    name: String,
     frequency: String,
+    per_rev: String,
+    ground: String,
     damping: String,
-    class: &'static str,
-    harmonic: String,
-    hub: String,
-    blades: String,
+    residual: String,
+    /// The figure of the mode's shape (relative path), if drawn.
+    shape: String,
+}
+
+/// The modes table of a case (modes within the limit) and its figures' paths.
+#[derive(Serialize)]
+struct ModesContext {
+    rows: Vec<ModeRow>,
+    /// Number of modes of the case (all rows, `modes.csv`).
+    total: usize,
 }
 
 #[derive(Serialize)]
@@ -59,16 +69,10 @@ struct CaseContext {
     accuracy: String,
     /// `--check-speed-mode`: the computed speed pole against its closed form.
     speed_mode: String,
-    modes: Vec<ModeRow>,
-    /// Modes of the row not shown (beyond [`MAX_REPORT_MODES`]; all are in
-    /// results.json).
-    more_modes: usize,
+    /// The mode table (rows without a sweep, and the last point of each case of a
+    /// sweep; at most the study's mode limit); `None` elsewhere.
+    modes: Option<ModesContext>,
 }
-
-/// Most modes listed per row in report.md and index.html (the smallest |λ| first;
-/// results.json has every one): a 1000-value sweep of a 1000-DOF model would
-/// otherwise write two million table rows.
-pub const MAX_REPORT_MODES: usize = 50;
 
 #[derive(Serialize)]
 struct StudyContext {
@@ -86,17 +90,75 @@ struct StudyContext {
     cases: Vec<CaseContext>,
     /// The failed rows and sweep curves, one message each.
     failed: Vec<String>,
+    /// Rotor-speed sweeps: per case, the Campbell figures and the compact table.
+    campbell: Vec<CampbellContext>,
+    /// The limit of the mode tables, in words.
+    mode_limit: String,
+}
+
+#[derive(Serialize)]
+struct CampbellContext {
+    rotating: String,
+    ground: String,
+    table: super::campbell::Table,
 }
 
 fn c(v: &[f64; 2]) -> c64 {
     c64::new(v[0], v[1])
 }
 
-fn pct(x: f64) -> String {
-    format!("{:.1} %", 100.0 * x)
+/// A mode's damping ratio as shown: the value in %, or 0 with the bound below which
+/// it is not resolved; "—" for λ = 0.
+fn damping_text(m: &ModeResult) -> String {
+    match (m.damping_ratio, m.damping_bound) {
+        (None, _) => "—".into(),
+        (Some(z), _) if m.damping_resolved => format::real(100.0 * z, 3),
+        (Some(_), Some(b)) => format!("0 (|ζ| < {} %)", format::real(100.0 * b, 1)),
+        (Some(_), None) => "0".into(),
+    }
 }
 
-fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
+/// The rows of a mode table; `shapes` maps a mode index to its figure, `total` is
+/// the number of modes of the case.
+fn mode_rows(
+    modes: &[ModeResult],
+    total: usize,
+    shapes: &[(usize, String)],
+    zero: f64,
+) -> ModesContext {
+    let rows = modes
+        .iter()
+        .map(|m| ModeRow {
+            index: m.index,
+            name: m.name.clone(),
+            frequency: if m.real {
+                format!("real (λ = {})", format::real(m.lambda.0[0], 6))
+            } else {
+                format::real(m.frequency_hz, 5)
+            },
+            per_rev: m
+                .per_rev
+                .filter(|_| !m.real)
+                .map(|x| format::real(x, 4))
+                .unwrap_or_default(),
+            ground: if m.real || (m.ground_frequency_hz - m.frequency_hz).abs() <= zero {
+                String::new()
+            } else {
+                format::real(m.ground_frequency_hz, 5)
+            },
+            damping: damping_text(m),
+            residual: format::real(m.residual, 2),
+            shape: shapes
+                .iter()
+                .find(|(i, _)| *i == m.index)
+                .map(|(_, p)| p.clone())
+                .unwrap_or_default(),
+        })
+        .collect();
+    ModesContext { rows, total }
+}
+
+fn case_context(k: usize, r: &CaseResult, zero: f64, modes: Option<ModesContext>) -> CaseContext {
     let ours: Vec<c64> = r
         .comparison
         .as_ref()
@@ -130,31 +192,6 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
     } else {
         format::real(r.omega[0], 6)
     };
-    let all_modes = r.modes.as_ref().map_or(0, |m| m.len());
-    let modes = r
-        .modes
-        .iter()
-        .flatten()
-        .take(MAX_REPORT_MODES)
-        .map(|m| ModeRow {
-            index: m.index,
-            lambda: format::complex(c(&m.lambda.0), 6, zero),
-            frequency: format::real(m.frequency_hz, 5),
-            damping: m
-                .damping_ratio
-                .map(|d| format::real(d, 3))
-                .unwrap_or_else(|| "—".into()),
-            class: m.class.label(),
-            harmonic: m.harmonic.clone(),
-            hub: pct(m.participation.hub),
-            blades: format!(
-                "{} / {} / {}",
-                pct(m.participation.collective),
-                pct(m.participation.cyclic),
-                pct(m.participation.reactionless)
-            ),
-        })
-        .collect();
     let speed_mode = r
         .speed_mode
         .as_ref()
@@ -205,7 +242,6 @@ fn case_context(k: usize, r: &CaseResult, zero: f64) -> CaseContext {
         residual: format::real(r.max_residual, 2),
         accuracy: format::real(r.attainable_accuracy, 2),
         modes,
-        more_modes: all_modes.saturating_sub(MAX_REPORT_MODES),
     }
 }
 
@@ -233,8 +269,7 @@ fn failed_context(k: usize, f: &FailedRow) -> CaseContext {
         residual: String::new(),
         accuracy: String::new(),
         speed_mode: String::new(),
-        modes: vec![],
-        more_modes: 0,
+        modes: None,
     }
 }
 
@@ -347,14 +382,41 @@ fn md_cell(s: String) -> String {
     s.replace('|', "\\|").replace(['\n', '\r'], " ")
 }
 
-/// `(report.md, index.html)` of a study run; `figure` is the figure's relative path.
-pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderError> {
+/// The limit of the mode tables (`count`, `max_frequency_hz`), in words.
+fn limit_text(count: Option<usize>, max_frequency_hz: Option<f64>) -> String {
+    match (count, max_frequency_hz) {
+        (Some(c), Some(f)) => format!("the first {c} modes up to {f} Hz"),
+        (Some(c), None) => format!("the first {c} modes"),
+        (None, Some(f)) => format!("every mode up to {f} Hz"),
+        (None, None) => "the first modes".into(),
+    }
+}
+
+/// `(report.md, index.html)` of a study run; `figure` is the figure's relative path,
+/// `modal` its prepared modal outputs ([`super::study_modes::prepare`]).
+pub fn render(
+    run: &StudyRun,
+    figure: &str,
+    modal: &ModalOutputs,
+) -> Result<(String, String), RenderError> {
     let zero = 1e-12;
     let cases: Vec<CaseContext> = run
         .rows()
         .into_iter()
         .map(|(k, r)| match r {
-            RowRef::Done { run: r, .. } => case_context(k, &r.result, zero),
+            RowRef::Done { run: r, .. } => {
+                let pos = run.row_numbers.iter().position(|&n| n == k);
+                let modes = pos
+                    .and_then(|p| modal.rows.get(p))
+                    .and_then(|m| m.as_ref())
+                    .map(|m| {
+                        let shapes: Vec<(usize, String)> =
+                            m.figures.iter().map(|f| (f.0, f.1.clone())).collect();
+                        let total = r.result.mode_count.unwrap_or(m.modes.len());
+                        mode_rows(&m.modes, total, &shapes, zero)
+                    });
+                case_context(k, &r.result, zero, modes)
+            }
             RowRef::Failed(f) => failed_context(k, f),
         })
         .collect();
@@ -399,6 +461,16 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
         curves: curve_lines(run),
         cases,
         failed: run.failed.iter().map(|f| f.error.clone()).collect(),
+        campbell: modal
+            .campbell
+            .iter()
+            .map(|c| CampbellContext {
+                rotating: c.rotating.0.clone(),
+                ground: c.ground.0.clone(),
+                table: c.table.clone(),
+            })
+            .collect(),
+        mode_limit: limit_text(run.mode_limit.count, run.mode_limit.max_frequency_hz),
     };
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);
@@ -458,10 +530,17 @@ fn write_json_arrays<W: std::io::Write>(
 /// with every other file of the run (the pencils, streamed while the rows ran), so
 /// that all of them appear at once or none does ([`crate::results::output_set`]).
 pub fn write(run: &StudyRun, set: &OutputSet, out: OutputDir) -> Result<(), WriteError> {
-    let mut cases = run
-        .runs
-        .iter()
-        .map(|(_, r)| serde_json::to_value(&r.result));
+    let modal = prepare(run)?;
+    // the rows with a mode table carry their modes' shapes
+    let mut cases = run.runs.iter().zip(&modal.rows).map(|((_, r), m)| match m {
+        Some(m) => {
+            let mut c = r.result.clone();
+            c.modes = Some(m.modes.clone());
+            serde_json::to_value(&c)
+        }
+        None => serde_json::to_value(&r.result),
+    });
+    let mut campbell = run.campbell.iter().map(serde_json::to_value);
     let mut failed = run.failed.iter().map(serde_json::to_value);
     let mut sweeps = run
         .curves
@@ -474,12 +553,31 @@ pub fn write(run: &StudyRun, set: &OutputSet, out: OutputDir) -> Result<(), Writ
     if !run.failed.is_empty() {
         arrays.push(("failed", &mut failed));
     }
+    if !run.campbell.is_empty() {
+        arrays.push(("campbell", &mut campbell));
+    }
     let mut f = set.create(out, "results.json")?;
     write_json_arrays(&mut f, &mut arrays)?;
     f.finish()?;
     let fig = "figures/free_rotation.svg";
     set.write(out, fig, figure(run)?)?;
-    let (md, html) = render(run, fig)?;
+    for m in modal.rows.iter().flatten() {
+        for (_, path, svg) in &m.figures {
+            set.write(out, path, svg)?;
+        }
+    }
+    for c in &modal.campbell {
+        for (path, svg) in [&c.rotating, &c.ground] {
+            set.write(out, path, svg)?;
+        }
+        for (name, text) in &c.files {
+            set.write(out, name, text)?;
+        }
+    }
+    if let Some(t) = &modal.modes_csv {
+        set.write(out, "modes.csv", t)?;
+    }
+    let (md, html) = render(run, fig, &modal)?;
     set.write(out, "report.md", md)?;
     set.write(out, "index.html", html)?;
     Ok(())

@@ -9,17 +9,19 @@
 //! done (the `study` binary writes its pencil to disk and drops it), so the memory
 //! of a study is that of the rows in flight plus the kept results.
 
+use super::campbell::campbells;
+use super::progress::Progress;
 use super::sweep::curves;
 use super::{run_point, CaseRun, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
 use crate::host::{read_text_capped, ReadError};
 use crate::math::Short;
+use crate::results::campbell::Campbell;
 use crate::results::{FailedRow, SweepPoint, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Largest study file read [bytes] (a study file is a few kB; 300 cases are 8 kB).
 pub const MAX_STUDY_FILE_BYTES: u64 = 1 << 20;
@@ -103,6 +105,11 @@ pub struct StudyRun {
     pub curves: Vec<SweepResult>,
     /// Number of rows of the study (worked + failed).
     pub total_rows: usize,
+    /// With a sweep over the rotor speed and modes: one Campbell diagram per case
+    /// with rows that worked.
+    pub campbell: Vec<Campbell>,
+    /// The modes shown (mode tables, Campbell lines).
+    pub mode_limit: crate::modal::ModeLimit,
 }
 
 /// One row of a [`StudyRun`], in row order.
@@ -192,9 +199,8 @@ pub fn run_with(
     let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
         .collect();
-    let done = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
-    let t0 = Instant::now();
+    let progress = Progress::new(file, "points", jobs.len(), outputs.quiet);
     type Outcome = Result<Result<CaseRun, FailedRow>, String>;
     let outcomes: Vec<Outcome> = jobs
         .par_iter()
@@ -204,7 +210,7 @@ pub fn run_with(
                 return Err(String::new());
             }
             let r = run_point(&spec, c, p, opts, outputs);
-            progress(file, &done, jobs.len(), &t0);
+            progress.tick();
             match r {
                 Ok(mut run) => {
                     if let Some(s) = sink {
@@ -231,6 +237,7 @@ pub fn run_with(
             }
         })
         .collect();
+    progress.finish();
     let mut runs = vec![];
     let mut row_numbers = vec![];
     let mut failed = vec![];
@@ -273,6 +280,13 @@ pub fn run_with(
             }
         }
     }
+    let campbell = campbells(&spec, &runs, opts, outputs);
+    let refined: usize = campbell.iter().map(|c| c.refinements).sum();
+    if refined > 0 && !outputs.quiet {
+        eprintln!(
+            "{file}: mode tracking analysed {refined} midpoint(s) to resolve uncertain steps"
+        );
+    }
     Ok(StudyRun {
         file: file.into(),
         total_rows: jobs.len(),
@@ -281,18 +295,9 @@ pub fn run_with(
         row_numbers,
         failed,
         curves: kept_curves,
+        campbell,
+        mode_limit: outputs.mode_limit,
     })
-}
-
-/// Reports the progress of long runs on standard error (after 1 s, every tenth run).
-fn progress(file: &str, done: &AtomicUsize, total: usize, t0: &Instant) {
-    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-    if t0.elapsed().as_secs_f64() > 1.0 && (k.is_multiple_of(10) || k == total) {
-        eprint!("\r{file}: {k}/{total} runs");
-        if k == total {
-            eprintln!();
-        }
-    }
 }
 
 /// Reads a study file: a regular file of at most [`MAX_STUDY_FILE_BYTES`].

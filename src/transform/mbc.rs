@@ -279,6 +279,37 @@ impl DofMbc {
         })
     }
 
+    /// Number of MBC coordinates (= physical DOFs).
+    pub fn len(&self) -> usize {
+        self.harmonic.len()
+    }
+
+    /// Whether there are no coordinates.
+    pub fn is_empty(&self) -> bool {
+        self.harmonic.is_empty()
+    }
+
+    /// `T y` (MBC → physical coordinates), without forming `T`.
+    pub fn to_physical_c(&self, y: &[faer::c64]) -> Vec<faer::c64> {
+        let zero = faer::c64::new(0.0, 0.0);
+        let n = self.groups.len();
+        let per = self.groups.first().map_or(0, |g| g.len());
+        let nf = self.free.len();
+        let mut z = vec![zero; self.harmonic.len()];
+        for (j, &f) in self.free.iter().enumerate() {
+            z[f] = y[j];
+        }
+        for h in 0..self.coef.len() / n.max(1) {
+            for l in 0..per {
+                let yh = y[nf + h * per + l];
+                for (i, g) in self.groups.iter().enumerate() {
+                    z[g[l]] += yh * self.coef[h * n + i];
+                }
+            }
+        }
+        z
+    }
+
     /// `Tᵀz` (physical → MBC coordinates).
     pub fn to_mbc_c(&self, z: &[faer::c64]) -> Vec<faer::c64> {
         let zero = faer::c64::new(0.0, 0.0);
