@@ -4,7 +4,7 @@
 
 use super::reduce::Reduced;
 use super::AnalysisOptions;
-use crate::eigen::dense::{qz_reduced, EigenError};
+use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
 use faer::c64;
 
 /// Input: the reduced system and the free rotation values. Output: the largest
@@ -45,4 +45,13 @@ pub fn qz_deviation(
             })
             .fold(0.0, f64::max),
     ))
+}
+
+/// Largest accepted [`qz_deviation`] [1/s]: `10·√(ε‖A‖/‖E‖) + 1e-10·max|λ|` over the
+/// free rotation values — ten times the accuracy of a defective (Jordan) eigenvalue,
+/// the worst either solver can attain on these values (measured on the paper's
+/// tables: deviations up to 1.8e-4 1/s against a bound of 2.9e-4 1/s).
+pub fn qz_tolerance(s: &Spectrum, free_rotation: &[c64]) -> f64 {
+    let lmax = free_rotation.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    10.0 * s.jordan_accuracy() + 1e-10 * lmax
 }

@@ -58,6 +58,8 @@ pub enum AnalysisError {
     NonFinite(String),
     #[error("sparse eigen: {0}")]
     SparseEigen(#[from] SparseEigenError),
+    #[error("failed QZ cross-check: a free rotation value is {deviation:.3e} 1/s from the nearest QZ eigenvalue, above the tolerance {tolerance:.3e} 1/s (10 × the Jordan accuracy √(ε‖A‖/‖E‖) + 1e-10·|λ|); the eigenvalues of this model cannot be trusted")]
+    QzDeviation { deviation: f64, tolerance: f64 },
 }
 
 impl AnalysisError {
@@ -80,6 +82,7 @@ impl AnalysisError {
             AnalysisError::Eigen(_) => Some("solver"),
             AnalysisError::NonFinite(_) => Some("model"),
             AnalysisError::SparseEigen(_) => Some("solver"),
+            AnalysisError::QzDeviation { .. } => Some("solver.qz_check_max_size"),
         }
     }
 }
@@ -158,6 +161,15 @@ pub fn analyze_at(
     spectrum::restore(&reduced, &mut spectrum);
     let fr = free_rotation(&spectrum, d);
     let qz_deviation = check::qz_deviation(&reduced, &fr, opts)?;
+    if let Some(deviation) = qz_deviation {
+        let tolerance = check::qz_tolerance(&spectrum, &fr);
+        if !(deviation <= tolerance) {
+            return Err(AnalysisError::QzDeviation {
+                deviation,
+                tolerance,
+            });
+        }
+    }
     let harmonics = reduced.harmonics.clone();
     let symmetry = reduced.symmetry.clone();
     Ok(Analysis {

@@ -55,6 +55,7 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
             &r.cyclic,
         )?,
     };
+    check_residuals(&spectrum)?;
     Ok(Solved {
         spectrum,
         blocks,
@@ -68,5 +69,22 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
 pub fn restore(r: &Reduced, spectrum: &mut Spectrum) {
     for v in spectrum.vectors.iter_mut() {
         r.restore(v);
+    }
+}
+
+/// Every reported pair must have a backward error ≤
+/// [`crate::eigen::inverse_iteration::BACKWARD_ERROR_TOL`] (the dense path refines
+/// and checks its pairs itself; this also covers the Krylov–Schur ones).
+fn check_residuals(s: &Spectrum) -> Result<(), AnalysisError> {
+    use crate::eigen::inverse_iteration::BACKWARD_ERROR_TOL;
+    match s.residuals.iter().position(|r| !(*r <= BACKWARD_ERROR_TOL)) {
+        Some(k) => Err(crate::eigen::dense::EigenError::Inaccurate {
+            lambda: s.eigenvalues[k],
+            backward_error: s.residuals[k],
+            balanced_backward_error: f64::NAN,
+            refined: "no refinement",
+        }
+        .into()),
+        None => Ok(()),
     }
 }

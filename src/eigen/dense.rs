@@ -12,6 +12,7 @@
 //!   classified by `β == 0` (faer misreports part of them as huge finite values);
 //!   the caller keeps the finite ones below a magnitude threshold.
 
+use super::shift_invert::reduced_pencil_eigen;
 use crate::system::SecondOrder;
 use faer::{c64, Mat};
 
@@ -32,6 +33,14 @@ pub enum EigenError {
     SingularMass { ratio: f64 },
     #[error("massless DOFs: {0}")]
     Massless(#[from] super::massless::MasslessError),
+    #[error("failed residual check: the eigenpair λ = {lambda} has backward error {backward_error:.2e} > {tol:.0e} ({balanced_backward_error:.2e} on the balanced pencil), after {refined}; the eigenvalues of this model cannot be trusted", tol = super::inverse_iteration::BACKWARD_ERROR_TOL)]
+    Inaccurate {
+        lambda: c64,
+        backward_error: f64,
+        balanced_backward_error: f64,
+        /// What was tried: "inverse-iteration refinement" or "no refinement".
+        refined: &'static str,
+    },
 }
 
 /// Eigenpairs of the pencil.
@@ -165,11 +174,6 @@ fn reduce(p: &SecondOrder, cyclic: &[usize]) -> Result<Reduced, EigenError> {
     Ok(Reduced { ns, nb, mr, kr, rr })
 }
 
-/// `m` without its first `k` rows and columns.
-fn delete_leading(m: &Mat<f64>, k: usize) -> Mat<f64> {
-    Mat::from_fn(m.nrows() - k, m.ncols() - k, |i, j| m[(i + k, j + k)])
-}
-
 /// QZ on the reduced first-order pencil `([0 I; −K_r −R_r], diag(I, M_r))` — a
 /// cross-check of [`deflated`] by a different algorithm (no inverse of M_r, no
 /// Hessenberg QR), free of infinite eigenvalues. Sorted by |λ|. With a `cyclic`
@@ -285,8 +289,7 @@ pub fn deflated_with(
             norm_e: ne,
         });
     }
-    let s = state_matrix(&mr, &kr, &rrd);
-    let states = state_eigenpairs(&s, nr, cyclic.len(), stall_limit_s)?;
+    let states = state_eigenpairs(&mr, &kr, &rrd, cyclic.len(), stall_limit_s)?;
     let mut pairs = vec![];
     for (lam, w) in states {
         // z = N y (position part of the state vector)
@@ -327,8 +330,9 @@ pub fn deflated_with(
         }
         let xn = (1.0 + lam.norm_sqr() + gamma.iter().map(|g| g.norm_sqr()).sum::<f64>()).sqrt();
         let res = r2.sqrt() / ((na + lam.norm() * ne) * xn);
-        pairs.push((lam, z, res));
+        pairs.push((lam, z, res, gamma));
     }
+    super::inverse_iteration::refine_dense_pairs(p, &mut pairs, na, ne)?;
     pairs.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
     Ok(Spectrum {
         eigenvalues: pairs.iter().map(|p| p.0).collect(),
@@ -373,43 +377,23 @@ fn condense_massless(red: &mut Reduced, kc: usize) -> Result<usize, EigenError> 
     }
 }
 
-/// The first-order state matrix `S = [0 I; −M_r⁻¹K_r −M_r⁻¹R_r]` of the reduced
-/// system (`M_r` regular: checked and condensed by [`condense_massless`]).
-fn state_matrix(mr: &Mat<f64>, kr: &Mat<f64>, rrd: &Mat<f64>) -> Mat<f64> {
-    use faer::linalg::solvers::Solve;
-    let nr = mr.nrows();
-    let lu = mr.partial_piv_lu();
-    let mk = lu.solve(kr);
-    let mrd = lu.solve(rrd);
-    let mut s = Mat::<f64>::zeros(2 * nr, 2 * nr);
-    for i in 0..nr {
-        s[(i, nr + i)] = 1.0;
-        for j in 0..nr {
-            s[(nr + i, j)] = -mk[(i, j)];
-            s[(nr + i, nr + j)] = -mrd[(i, j)];
-        }
-    }
-    s
-}
-
-/// The eigenvalues of the state matrix `s` (order 2·nr) with the position part `y`
-/// (length nr) of each eigenvector; the first `kc` reduced coordinates are cyclic:
-/// their zero columns are deleted first (`y_c = ẏ_c/λ` afterwards) and their exact
-/// zeros appended with unit vectors.
-///
-/// faer's real Schur iteration was measured to stall (minutes) on some of these
-/// state matrices; its complex Schur path does not, so the real matrix is solved in
-/// complex arithmetic (under the stall guard all the same).
+/// The eigenvalues of the reduced system `(mr, kr, rrd)` (order nr) with the
+/// position part `y` (length nr) of each eigenvector, by the dense shift-and-invert
+/// of its first-order pencil ([`super::shift_invert`]); the first `kc` reduced
+/// coordinates are cyclic: their position states are deleted first (`y_c = ẏ_c/λ`
+/// afterwards) and their exact zeros appended with unit vectors.
 fn state_eigenpairs(
-    s: &Mat<f64>,
-    nr: usize,
+    mr: &Mat<f64>,
+    kr: &Mat<f64>,
+    rrd: &Mat<f64>,
     kc: usize,
     stall_limit_s: f64,
 ) -> Result<Vec<(c64, Vec<c64>)>, EigenError> {
+    let nr = mr.nrows();
     let mut states: Vec<(c64, Vec<c64>)> = vec![];
     if kc > 0 {
         // state [y_c, y', ẏ_c, ẏ'] without y_c (zero columns): y_c = ẏ_c/λ afterwards
-        let (vals, vecs) = guarded_eigen(&delete_leading(s, kc), stall_limit_s)?;
+        let (vals, vecs) = reduced_pencil_eigen(mr, kr, rrd, kc, stall_limit_s)?;
         for (k, &lam) in vals.iter().enumerate().take(2 * nr - kc) {
             let w = vecs.col(k);
             let mut y = vec![c64::new(0.0, 0.0); nr];
@@ -433,7 +417,7 @@ fn state_eigenpairs(
             states.push((c64::new(0.0, 0.0), y));
         }
     } else {
-        let (vals, vecs) = guarded_eigen(s, stall_limit_s)?;
+        let (vals, vecs) = reduced_pencil_eigen(mr, kr, rrd, 0, stall_limit_s)?;
         for (k, &lam) in vals.iter().enumerate().take(2 * nr) {
             let w = vecs.col(k);
             states.push((lam, (0..nr).map(|j| w[j]).collect()));
@@ -551,7 +535,7 @@ fn balance(s: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
 /// exactly the unguarded result. With `base_s = ∞` the guard is off and the
 /// decomposition runs on the calling thread (no helper thread, no waiting rayon
 /// worker), which keeps parallel sweeps parallel.
-fn guarded_eigen(s: &Mat<f64>, base_s: f64) -> Result<Eig, EigenError> {
+pub(crate) fn guarded_eigen(s: &Mat<f64>, base_s: f64) -> Result<Eig, EigenError> {
     if base_s.is_infinite() {
         return to_complex(s)
             .eigen()

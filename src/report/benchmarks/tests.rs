@@ -45,7 +45,10 @@ fn committed_files_parse() {
     let ctx = context(Some(&b));
     assert!(ctx.missing.is_empty());
     // the committed run was taken on a loaded machine, and the findings say so
-    assert!(ctx.findings.iter().any(|f| f.contains("shared the machine")));
+    assert!(ctx
+        .findings
+        .iter()
+        .any(|f| f.contains("shared the machine")));
     assert_eq!(ctx.scaling.as_ref().unwrap().rows.len(), 6);
     assert_eq!(ctx.scaling.as_ref().unwrap().rows[5].dense_total, DASH);
     assert_eq!(ctx.targets.len(), 4);
