@@ -53,7 +53,6 @@ pub fn reduced_pencil_eigen(
     kr: &Mat<f64>,
     rr: &Mat<f64>,
     kc: usize,
-    stall_limit_s: f64,
 ) -> Result<(Vec<c64>, Mat<c64>), EigenError> {
     let nr = mr.nrows();
     let (a, e) = first_order(mr, kr, rr, kc);
@@ -68,7 +67,7 @@ pub fn reduced_pencil_eigen(
             last = Some(format!("shift {sigma}: A − σE is singular"));
             continue;
         }
-        let (thetas, mut vectors) = guarded_eigen(&t, stall_limit_s)?;
+        let (thetas, mut vectors) = guarded_eigen(&t)?;
         for (i, d) in dc.iter().enumerate() {
             for j in 0..vectors.ncols() {
                 vectors[(i, j)] *= *d;
@@ -194,7 +193,7 @@ mod tests {
             _ => -k2,
         });
         let rr = Mat::<f64>::zeros(2, 2);
-        let (l, _) = reduced_pencil_eigen(&mr, &kr, &rr, 0, f64::INFINITY).unwrap();
+        let (l, _) = reduced_pencil_eigen(&mr, &kr, &rr, 0).unwrap();
         // exact: det(K − ω²M) = 0
         let (a, b, c) = (m1 * m2, -(m1 * k2 + m2 * (k1 + k2)), k1 * k2);
         let disc = (b * b - 4.0 * a * c).sqrt();
