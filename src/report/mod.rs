@@ -3,6 +3,7 @@
 //! figures/*.svg}`. This layer knows no physics.
 pub mod benchmarks;
 pub mod context;
+pub mod document;
 pub mod format;
 pub mod generate;
 pub mod plots;

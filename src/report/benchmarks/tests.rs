@@ -45,7 +45,10 @@ fn committed_files_parse() {
     let ctx = context(Some(&b));
     assert!(ctx.missing.is_empty());
     // the committed run was taken on a loaded machine, and the findings say so
-    assert!(ctx.findings.iter().any(|f| f.contains("shared the machine")));
+    assert!(ctx
+        .findings
+        .iter()
+        .any(|f| f.contains("shared the machine")));
     assert_eq!(ctx.scaling.as_ref().unwrap().rows.len(), 6);
     assert_eq!(ctx.scaling.as_ref().unwrap().rows[5].dense_total, DASH);
     assert_eq!(ctx.targets.len(), 4);
@@ -238,14 +241,16 @@ fn figures_have_one_series_per_path() {
     let s = b.scaling.as_ref().unwrap();
     let svg = &figs[0].1;
     for label in SCALING_SERIES {
-        assert_eq!(svg.matches(label).count(), 1, "{label}");
+        // once in the legend (the marker group carries it as data-label too)
+        assert_eq!(svg.matches(&format!(">\n{label}\n<")).count(), 1, "{label}");
     }
     // one circle per Krylov–Schur point plus the legend sample
     assert_eq!(svg.matches("<circle").count(), s.cases.len() + 1);
     assert!(svg.contains("time (s)") && svg.contains("pencil order"));
     let svg = &figs[1].1;
     for label in PEERS_SERIES {
-        assert_eq!(svg.matches(label).count(), 1, "{label}");
+        // once in the legend (the marker group carries it as data-label too)
+        assert_eq!(svg.matches(&format!(">\n{label}\n<")).count(), 1, "{label}");
     }
     assert_eq!(figures(Some(&b)).unwrap(), figs, "deterministic");
 }

@@ -11,19 +11,26 @@ pub(super) fn extents(points: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
         })
 }
 
-/// Symmetric complex-plane ranges for a plot area of `pw` x `ph` pixels.
+/// Symmetric complex-plane ranges for a plot area of `pw` x `ph` pixels; extents
+/// below `floor` are raised to it.
 pub(super) fn complex_ranges(
-    ex: f64,
-    ey: f64,
+    (ex, ey): (f64, f64),
     pw: f64,
     ph: f64,
     aspect: Aspect,
+    floor: f64,
 ) -> ((f64, f64), (f64, f64)) {
     const PAD: f64 = 1.15;
     // Extents below 1e-9 of the other one are numerical noise: treat them as zero.
     let scale = ex.max(ey);
     let ex = if ex <= 1e-9 * scale { 0.0 } else { ex };
     let ey = if ey <= 1e-9 * scale { 0.0 } else { ey };
+    let (ex, ey) = if floor > 0.0 {
+        (ex.max(floor), ey.max(floor))
+    } else {
+        (ex, ey)
+    };
+    let scale = ex.max(ey);
     if scale == 0.0 {
         let u = PAD / (pw.min(ph) / 2.0);
         return ((-u * pw / 2.0, u * pw / 2.0), (-u * ph / 2.0, u * ph / 2.0));
@@ -54,20 +61,20 @@ pub fn complex_plane(
     series: &[Series],
 ) -> Result<String, PlotError> {
     let (ex, ey) = extents(series.iter().flat_map(|s| s.points.iter().copied()));
-    render(style, |root| {
+    render(style, |root, layers| {
         let body = titled(root, style, title)?;
         let entries = legend_entries(style, series);
-        let (main, edge) = keep_right(&body, legend_reserve(style, &entries))?;
+        let (main, _, outside) = legend_area(&body, style, &entries, 0)?;
         let (w, h) = area_size(&main);
-        let layout = Layout::compute(style, w, h, (false, false), &|pw, ph| {
-            complex_ranges(ex, ey, pw, ph, style.aspect)
+        let layout = Layout::compute(style, w, h, (false, false), false, &|pw, ph| {
+            complex_ranges((ex, ey), pw, ph, style.aspect, style.floor)
         })?;
         let chart = build_chart(&main, style, &layout, RE_LABEL, IM_LABEL)?;
         draw_zero_axes(root, &chart, &layout)?;
-        let covered = draw_series(root, &chart, style, &layout, series)?;
+        let covered = draw_series(root, &chart, style, &layout, series, layers)?;
         let rect = plot_rect(&chart);
         draw_frame(root, rect)?;
-        draw_legend(root, style, rect, &entries, &covered, edge)?;
+        queue_legend(layers, style, rect, entries, covered, outside);
         Ok(())
     })
 }

@@ -32,6 +32,12 @@ pub struct Series {
     pub dashed: bool,
     /// Index into [`PlotStyle::palette`](super::PlotStyle::palette) (taken modulo its length).
     pub color: usize,
+    /// Marker radius in pixels; `None` takes [`PlotStyle::marker_size`](super::PlotStyle::marker_size).
+    pub size: Option<u32>,
+    /// Extra CSS class of the SVG group holding the series' markers (the group is
+    /// `<g class="series {class}" data-label="{label}">`), e.g. "computed" or
+    /// "reference", so that a page can tell the marker kinds apart.
+    pub class: String,
 }
 
 impl Series {
@@ -44,6 +50,8 @@ impl Series {
             line: false,
             dashed: false,
             color: 0,
+            size: None,
+            class: String::new(),
         }
     }
 
@@ -81,6 +89,18 @@ impl Series {
         self
     }
 
+    /// Sets the marker radius in pixels.
+    pub fn with_size(mut self, radius: u32) -> Self {
+        self.size = Some(radius);
+        self
+    }
+
+    /// Sets the CSS class of the series' marker group.
+    pub fn with_class(mut self, class: impl Into<String>) -> Self {
+        self.class = class.into();
+        self
+    }
+
     pub(super) fn effective_marker(&self) -> Option<Marker> {
         match (self.marker, self.line) {
             (None, false) => Some(Marker::Circle),
@@ -106,6 +126,34 @@ pub struct Axes {
     pub log_x: bool,
     /// Logarithmic vertical axis (non-positive y values are skipped).
     pub log_y: bool,
+    /// Labelled vertical lines across the plot (e.g. where a curve crosses zero).
+    pub marks: Vec<Mark>,
+    /// A second horizontal axis along the top: the same positions in another unit.
+    pub top: Option<TopAxis>,
+}
+
+/// A labelled vertical line at `x` (data units), drawn dashed across the plot with
+/// its label at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mark {
+    pub x: f64,
+    pub label: String,
+}
+
+/// A secondary horizontal axis along the top of an [`xy_plot`](super::xy_plot): the
+/// value shown at position `x` is `x * scale` (linear axes only).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TopAxis {
+    pub scale: f64,
+    pub label: String,
+}
+
+/// A text note pointing at a point of a complex-plane figure (data units): a ring
+/// around the point and the text beside it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Note {
+    pub at: (f64, f64),
+    pub text: String,
 }
 
 impl Axes {
@@ -139,6 +187,24 @@ impl Axes {
     pub fn with_log(mut self, log_x: bool, log_y: bool) -> Self {
         self.log_x = log_x;
         self.log_y = log_y;
+        self
+    }
+
+    /// Adds a labelled vertical line at `x`.
+    pub fn with_mark(mut self, x: f64, label: impl Into<String>) -> Self {
+        self.marks.push(Mark {
+            x,
+            label: label.into(),
+        });
+        self
+    }
+
+    /// Adds a top axis showing `x * scale`, labelled `label`.
+    pub fn with_top_axis(mut self, scale: f64, label: impl Into<String>) -> Self {
+        self.top = Some(TopAxis {
+            scale,
+            label: label.into(),
+        });
         self
     }
 }

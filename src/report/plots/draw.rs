@@ -184,13 +184,16 @@ pub(super) fn stroke(
     Ok(())
 }
 
-/// Draws the series on the chart; returns the pixel positions it covered (for the legend).
+/// Draws the series' lines on the chart and queues their markers as one layer per
+/// series (on top of every line, in series order: a later series covers an earlier
+/// one); returns the pixel positions they cover (for the legend).
 pub(super) fn draw_series(
     root: &DrawingArea<SVGBackend<'_>, Shift>,
     chart: &Chart<'_, '_>,
     style: &PlotStyle,
     layout: &Layout,
     series: &[Series],
+    layers: &mut Vec<Layer>,
 ) -> Result<Vec<(i32, i32)>, PlotError> {
     let xr = (layout.x.lo, layout.x.hi);
     let yr = (layout.y.lo, layout.y.hi);
@@ -218,23 +221,35 @@ pub(super) fn draw_series(
             }
         }
         if let Some(marker) = s.effective_marker() {
-            for p in pts.iter().flatten() {
-                if p.0 < xr.0 || p.0 > xr.1 || p.1 < yr.0 || p.1 > yr.1 {
-                    continue;
-                }
-                let px = chart.backend_coord(p);
-                covered.push(px);
-                draw_marker(root, px, marker, style.marker_size, color)?;
+            let px: Vec<(i32, i32)> = pts
+                .iter()
+                .flatten()
+                .filter(|p| p.0 >= xr.0 && p.0 <= xr.1 && p.1 >= yr.0 && p.1 <= yr.1)
+                .map(|p| chart.backend_coord(p))
+                .collect();
+            if px.is_empty() {
+                continue;
             }
+            covered.extend(px.iter().copied());
+            let radius = s.size.unwrap_or(style.marker_size);
+            let class = format!("series {}", s.class);
+            layers.push(Layer::new(class.trim(), s.label.clone(), move |root| {
+                for p in px {
+                    draw_marker(root, p, marker, radius, color)?;
+                }
+                Ok(())
+            }));
         }
     }
     Ok(covered)
 }
 
 /// One legend row.
+#[derive(Clone)]
 pub(super) struct LegendEntry {
     pub(super) label: String,
     pub(super) marker: Option<Marker>,
+    pub(super) size: u32,
     pub(super) line: bool,
     pub(super) dashed: bool,
     pub(super) color: RGBColor,
@@ -247,6 +262,10 @@ pub(super) fn legend_entries(style: &PlotStyle, series: &[Series]) -> Vec<Legend
         .map(|s| LegendEntry {
             label: s.label.clone(),
             marker: s.effective_marker(),
+            size: s
+                .size
+                .unwrap_or(style.marker_size)
+                .min(style.font_size / 2 + 1),
             line: s.line,
             dashed: s.dashed,
             color: style.color(s.color),
@@ -291,15 +310,137 @@ pub(super) fn legend_reserve(style: &PlotStyle, entries: &[LegendEntry]) -> u32 
     }
 }
 
+/// Columns and rows of a [`LegendPosition::Below`] legend `width` pixels wide, and
+/// the width of one column.
+pub(super) fn below_grid(
+    style: &PlotStyle,
+    entries: &[LegendEntry],
+    width: i32,
+) -> (i32, i32, i32) {
+    let g = legend_geometry(style, entries);
+    let col = g.w - g.pad + style.font_size as i32;
+    let cols = (width / col.max(1)).clamp(1, entries.len().max(1) as i32);
+    let rows = (entries.len() as i32 + cols - 1) / cols;
+    (cols, rows, col)
+}
+
+/// Height to keep free below the chart for a [`LegendPosition::Below`] legend.
+pub(super) fn below_reserve(style: &PlotStyle, entries: &[LegendEntry], width: u32) -> u32 {
+    if style.legend != LegendPosition::Below || entries.is_empty() {
+        return 0;
+    }
+    let g = legend_geometry(style, entries);
+    let (_, rows, _) = below_grid(style, entries, width as i32 - 2 * style.font_size as i32);
+    (g.pad + rows * g.row + style.font_size as i32 / 2) as u32
+}
+
+/// Where a legend outside the plot goes: its left edge, its top (`None`: the top of
+/// the plot) and the width it may take.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Outside {
+    pub(super) x: i32,
+    pub(super) y: Option<i32>,
+    pub(super) width: i32,
+}
+
+/// Splits `body` into the chart area and the strips for an outside legend (right or
+/// below) and `extra` pixels on the right (a colour bar). Returns the chart area, the
+/// left edge of the right strips, and where an outside legend goes.
+pub(super) fn legend_area<'b>(
+    body: &DrawingArea<SVGBackend<'b>, Shift>,
+    style: &PlotStyle,
+    entries: &[LegendEntry],
+    extra: u32,
+) -> Result<(DrawingArea<SVGBackend<'b>, Shift>, i32, Outside), PlotError> {
+    let (w, h) = area_size(body);
+    let (xs, ys) = body.get_pixel_range();
+    let below = below_reserve(style, entries, w);
+    if below > 0 {
+        if below + 100 > h {
+            return Err(PlotError::InvalidStyle(
+                "figure too low for the legend below it".to_string(),
+            ));
+        }
+        let (top, _) = body.split_vertically(h - below);
+        let (main, edge) = keep_right(&top, extra)?;
+        let fs = style.font_size as i32;
+        let spot = Outside {
+            x: xs.start + fs,
+            y: Some(ys.start + (h - below) as i32),
+            width: w as i32 - 2 * fs,
+        };
+        return Ok((main, edge, spot));
+    }
+    let right = legend_reserve(style, entries);
+    let (main, edge) = keep_right(body, right + extra)?;
+    Ok((
+        main,
+        edge,
+        Outside {
+            x: edge,
+            y: None,
+            width: right as i32,
+        },
+    ))
+}
+
+/// Queues the legend as the top layer: inside the plot rectangle `rect` (avoiding
+/// `covered` pixels when automatic), or outside it at `outside`.
+pub(super) fn queue_legend(
+    layers: &mut Vec<Layer>,
+    style: &PlotStyle,
+    rect: (i32, i32, i32, i32),
+    entries: Vec<LegendEntry>,
+    covered: Vec<(i32, i32)>,
+    outside: Outside,
+) {
+    if entries.is_empty() || style.legend == LegendPosition::Hidden {
+        return;
+    }
+    let style = style.clone();
+    layers.push(Layer::new("legend", "", move |root| {
+        draw_legend(root, &style, rect, &entries, &covered, outside)
+    }));
+}
+
+/// One legend row's sample (line and marker) and text at the left edge `sx`,
+/// centre line `cy`.
+fn legend_row(
+    root: &DrawingArea<SVGBackend<'_>, Shift>,
+    style: &PlotStyle,
+    e: &LegendEntry,
+    sx: i32,
+    cy: i32,
+    sample: i32,
+) -> Result<(), PlotError> {
+    let fs = style.font_size as i32;
+    if e.line {
+        stroke(
+            root,
+            &[(sx, cy), (sx + sample, cy)],
+            e.dashed,
+            style,
+            e.color,
+        )?;
+    }
+    if let Some(m) = e.marker {
+        draw_marker(root, (sx + sample / 2, cy), m, e.size, e.color)?;
+    }
+    let ts = text_style(style, style.font_size).pos(Pos::new(HPos::Left, VPos::Center));
+    root.draw_text(&e.label, &ts, (sx + sample + fs / 2, cy))
+        .map_err(draw_err)
+}
+
 /// Draws the legend inside the plot rectangle `rect` (avoiding `covered` pixels when
-/// automatic), or with its left edge at `outside_x` for [`LegendPosition::OutsideRight`].
+/// automatic), or at `outside` for [`LegendPosition::OutsideRight`] and
+/// [`LegendPosition::Below`] (in columns, without a box).
 pub(super) fn draw_legend(
     root: &DrawingArea<SVGBackend<'_>, Shift>,
     style: &PlotStyle,
     rect: (i32, i32, i32, i32),
     entries: &[LegendEntry],
     covered: &[(i32, i32)],
-    outside_x: i32,
+    outside: Outside,
 ) -> Result<(), PlotError> {
     if entries.is_empty() || style.legend == LegendPosition::Hidden {
         return Ok(());
@@ -312,6 +453,23 @@ pub(super) fn draw_legend(
         w,
         h,
     } = legend_geometry(style, entries);
+    if style.legend == LegendPosition::Below {
+        let (_, rows, col) = below_grid(style, entries, outside.width);
+        let y0 = outside.y.unwrap_or(rect.3) + pad;
+        for (i, e) in entries.iter().enumerate() {
+            // column-major: read down the first column, then the next
+            let (c, r) = (i as i32 / rows, i as i32 % rows);
+            legend_row(
+                root,
+                style,
+                e,
+                outside.x + c * col,
+                y0 + fs / 2 + r * row,
+                sample,
+            )?;
+        }
+        return Ok(());
+    }
     let inset = 8;
     let (x0, y0, x1, y1) = rect;
     let corners = [
@@ -330,7 +488,7 @@ pub(super) fn draw_legend(
             .count()
     };
     let (bx, by) = match style.legend {
-        LegendPosition::OutsideRight => (outside_x, y0),
+        LegendPosition::OutsideRight => (outside.x, outside.y.unwrap_or(y0)),
         LegendPosition::Auto => {
             let mut best = corners[0].1;
             let mut best_cost = cost(best);
@@ -359,24 +517,9 @@ pub(super) fn draw_legend(
         LEGEND_BORDER.stroke_width(1),
     ))
     .map_err(draw_err)?;
-    let ts = text_style(style, style.font_size).pos(Pos::new(HPos::Left, VPos::Center));
     for (i, e) in entries.iter().enumerate() {
         let cy = by + pad + fs / 2 + row * i as i32;
-        let sx = bx + pad;
-        if e.line {
-            stroke(
-                root,
-                &[(sx, cy), (sx + sample, cy)],
-                e.dashed,
-                style,
-                e.color,
-            )?;
-        }
-        if let Some(m) = e.marker {
-            draw_marker(root, (sx + sample / 2, cy), m, style.marker_size, e.color)?;
-        }
-        root.draw_text(&e.label, &ts, (sx + sample + fs / 2, cy))
-            .map_err(draw_err)?;
+        legend_row(root, style, e, bx + pad, cy, sample)?;
     }
     Ok(())
 }

@@ -27,10 +27,11 @@ impl Layout {
         w: u32,
         h: u32,
         log: (bool, bool),
+        top_axis: bool,
         ranges: &dyn Fn(f64, f64) -> ((f64, f64), (f64, f64)),
     ) -> Result<Layout, PlotError> {
         let fs = style.font_size;
-        let top = fs / 2 + 2;
+        let top = fs / 2 + 2 + if top_axis { top_axis_height(fs) } else { 0 };
         let bottom = fs / 3 + 2;
         let left = fs / 3 + 2;
         // tick labels + gap + axis description

@@ -72,6 +72,20 @@ pub fn root_locus(
     param_label: &str,
     overlays: &[Series],
 ) -> Result<String, PlotError> {
+    root_locus_with_notes(style, title, points, param_label, overlays, &[])
+}
+
+/// [`root_locus`] with notes pointing at points of the plane. The overlays are drawn
+/// first, the locus on top of them (class `series locus`), the notes and the legend
+/// on top of everything.
+pub fn root_locus_with_notes(
+    style: &PlotStyle,
+    title: &str,
+    points: &[(f64, f64, f64)],
+    param_label: &str,
+    overlays: &[Series],
+    notes: &[Note],
+) -> Result<String, PlotError> {
     let finite: Vec<(f64, f64, f64)> = points
         .iter()
         .copied()
@@ -94,39 +108,47 @@ pub fn root_locus(
         let half = if p0 == 0.0 { 1.0 } else { 0.05 * p0.abs() };
         (p0, p1) = (p0 - half, p1 + half);
     }
-    render(style, |root| {
+    render(style, |root, layers| {
         let body = titled(root, style, title)?;
         let (_, h) = area_size(&body);
         let bar_target = ((f64::from(h) / (2.6 * f64::from(style.font_size))) as usize).clamp(2, 8);
         let bar_ticks = AxisSpec::linear(p0, p1, bar_target);
         let entries = legend_entries(style, overlays);
-        let legend_w = legend_reserve(style, &entries);
-        let (main, edge) = keep_right(&body, legend_w + colorbar_width(style, &bar_ticks))?;
+        let right_legend = legend_reserve(style, &entries);
+        let (main, edge, outside) =
+            legend_area(&body, style, &entries, colorbar_width(style, &bar_ticks))?;
         let (mw, mh) = area_size(&main);
-        let layout = Layout::compute(style, mw, mh, (false, false), &|pw, ph| {
-            complex_ranges(ex, ey, pw, ph, style.aspect)
+        let layout = Layout::compute(style, mw, mh, (false, false), false, &|pw, ph| {
+            complex_ranges((ex, ey), pw, ph, style.aspect, style.floor)
         })?;
         let chart = build_chart(&main, style, &layout, RE_LABEL, IM_LABEL)?;
         draw_zero_axes(root, &chart, &layout)?;
+        let mut covered = draw_series(root, &chart, style, &layout, overlays, layers)?;
         let (xr, yr) = ((layout.x.lo, layout.x.hi), (layout.y.lo, layout.y.hi));
-        let mut covered = Vec::new();
+        let mut locus = Vec::new();
         for &(re, im, p) in &finite {
             if re < xr.0 || re > xr.1 || im < yr.0 || im > yr.1 {
                 continue;
             }
             let px = chart.backend_coord(&(re, im));
             covered.push(px);
-            let c = viridis((p - p0) / (p1 - p0)).to_plotters();
-            draw_marker(root, px, Marker::Circle, style.marker_size, c)?;
+            locus.push((px, viridis((p - p0) / (p1 - p0)).to_plotters()));
         }
-        covered.extend(draw_series(root, &chart, style, &layout, overlays)?);
+        let radius = style.marker_size;
+        layers.push(Layer::new("series locus", "", move |root| {
+            for (px, c) in locus {
+                draw_marker(root, px, Marker::Circle, radius, c)?;
+            }
+            Ok(())
+        }));
         let rect = plot_rect(&chart);
         draw_frame(root, rect)?;
-        draw_legend(root, style, rect, &entries, &covered, edge)?;
+        queue_notes(layers, &chart, style, &layout, rect, notes);
+        queue_legend(layers, style, rect, entries, covered, outside);
         draw_colorbar(
             root,
             style,
-            edge + legend_w as i32,
+            edge + right_legend as i32,
             rect,
             (p0, p1),
             &bar_ticks,

@@ -18,6 +18,7 @@
 //! (colours, [`PlotStyle`]), `data` (series, axes), `axis` (ticks, ranges), `frame`
 //! (layout, chart, title), `draw` (markers, lines, legend), `text` and `render`.
 
+mod annotate;
 mod axis;
 mod complex;
 mod data;
@@ -32,12 +33,16 @@ mod text;
 mod xy;
 
 pub use complex::{complex_plane, IM_LABEL, RE_LABEL};
-pub use data::{Axes, Marker, Series};
-pub use locus::root_locus;
+pub use data::{Axes, Mark, Marker, Note, Series, TopAxis};
+pub use locus::{root_locus, root_locus_with_notes};
 pub use render::PlotError;
-pub use style::{viridis, Aspect, LegendPosition, PlotStyle, Rgb, OKABE_ITO};
+pub use style::{
+    computed_series, reference_series, viridis, Aspect, LegendPosition, PlotStyle, Rgb,
+    COMPUTED_RADIUS, OKABE_ITO, REFERENCE_RADIUS, REPORT_FONT,
+};
 pub use xy::xy_plot;
 
+use annotate::*;
 use axis::*;
 use complex::{complex_ranges, extents};
 use draw::*;

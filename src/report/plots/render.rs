@@ -50,21 +50,93 @@ pub(super) fn validate(style: &PlotStyle) -> Result<(), PlotError> {
     Ok(())
 }
 
-/// Runs `draw` on a white SVG canvas of the style's size and returns the document.
+/// The drawing area of one pass.
+pub(super) type Root<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+
+/// The drawing of one [`Layer`].
+pub(super) type LayerDraw = Box<dyn FnOnce(&Root<'_>) -> Result<(), PlotError>>;
+
+/// A part of a figure drawn after the main pass, on top of it, into its own SVG
+/// group `<g class="{class}" data-label="{label}">`: the data markers of a series
+/// (so that they cover the grid and the lines, and a page can find them by class),
+/// the legend and the notes (on top of everything).
+pub(super) struct Layer {
+    pub(super) class: String,
+    pub(super) label: String,
+    pub(super) draw: LayerDraw,
+}
+
+impl Layer {
+    pub(super) fn new(
+        class: impl Into<String>,
+        label: impl Into<String>,
+        draw: impl FnOnce(&Root<'_>) -> Result<(), PlotError> + 'static,
+    ) -> Self {
+        Layer {
+            class: class.into(),
+            label: label.into(),
+            draw: Box::new(draw),
+        }
+    }
+}
+
+/// Escapes an SVG attribute value.
+fn attr(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('"', "&quot;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The elements one drawing pass writes (the document without its `<svg>` wrapper).
+fn pass(
+    style: &PlotStyle,
+    draw: LayerDraw,
+) -> Result<String, PlotError> {
+    let mut buf = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut buf, (style.width, style.height)).into_drawing_area();
+        draw(&root)?;
+        root.present().map_err(draw_err)?;
+    }
+    let start = buf.find('>').map_or(0, |i| i + 1);
+    let end = buf.rfind("</svg>").unwrap_or(buf.len());
+    Ok(buf[start..end].trim_start_matches('\n').to_string())
+}
+
+/// Runs `draw` on a white SVG canvas of the style's size, then the layers it queued,
+/// in order, each on top of what came before; returns the document.
 pub(super) fn render<F>(style: &PlotStyle, draw: F) -> Result<String, PlotError>
 where
-    F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), PlotError>,
+    F: FnOnce(&Root<'_>, &mut Vec<Layer>) -> Result<(), PlotError>,
 {
     validate(style)?;
+    let mut layers = vec![];
     let mut buf = String::new();
     {
         let root =
             SVGBackend::with_string(&mut buf, (style.width, style.height)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        draw(&root)?;
+        draw(&root, &mut layers)?;
         root.present().map_err(draw_err)?;
     }
-    Ok(tidy_font_sizes(&buf))
+    let end = buf.rfind("</svg>").unwrap_or(buf.len());
+    let mut out = buf[..end].to_string();
+    for layer in layers {
+        let inner = pass(style, layer.draw)?;
+        let label = if layer.label.is_empty() {
+            String::new()
+        } else {
+            format!(" data-label=\"{}\"", attr(&layer.label))
+        };
+        out.push_str(&format!(
+            "<g class=\"{}\"{label}>\n{inner}</g>\n",
+            attr(&layer.class)
+        ));
+    }
+    out.push_str("</svg>\n");
+    Ok(tidy_font_sizes(&out))
 }
 
 pub(super) fn area_size(area: &DrawingArea<SVGBackend<'_>, Shift>) -> (u32, u32) {

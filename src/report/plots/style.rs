@@ -79,6 +79,8 @@ pub enum LegendPosition {
     LowerLeft,
     /// Outside the plotting area, to its right, top-aligned (the plot gets narrower).
     OutsideRight,
+    /// Below the plotting area, in as many columns as fit (the plot gets lower).
+    Below,
     /// No legend.
     Hidden,
 }
@@ -119,6 +121,10 @@ pub struct PlotStyle {
     pub legend: LegendPosition,
     /// Aspect policy for complex-plane figures.
     pub aspect: Aspect,
+    /// Smallest half-range of the complex-plane axes in data units: extents below it
+    /// (values that are all numerical noise) are shown on ±`floor`, never magnified
+    /// to a span of 1e-35. 0 keeps the data's own extents.
+    pub floor: f64,
 }
 
 impl Default for PlotStyle {
@@ -133,11 +139,69 @@ impl Default for PlotStyle {
             line_width: 2,
             legend: LegendPosition::Auto,
             aspect: Aspect::Auto,
+            floor: 0.0,
         }
     }
 }
 
+/// The font of the report figures: the pages' own sans-serif stack (no quotes, so
+/// that it can sit in an SVG attribute).
+pub const REPORT_FONT: &str =
+    "system-ui, -apple-system, Segoe UI, Roboto, Helvetica Neue, Noto Sans, Liberation Sans, DejaVu Sans, Arial, sans-serif";
+
+/// Marker radius of reference (published) values in the report figures [px].
+pub const REFERENCE_RADIUS: u32 = 4;
+/// Ring radius of computed values in the report figures [px]: larger than the
+/// reference dot, so that agreement reads as a dot inside a ring.
+pub const COMPUTED_RADIUS: u32 = 7;
+
+/// A series of reference values (published, printed): filled dots, to be drawn
+/// before (under) the computed values, class `reference`.
+pub fn reference_series(label: impl Into<String>, points: Vec<(f64, f64)>, color: usize) -> Series {
+    Series::new(label, points)
+        .with_marker(Some(Marker::Circle))
+        .with_size(REFERENCE_RADIUS)
+        .with_color(color)
+        .with_class("reference")
+}
+
+/// A series of computed values: open rings, to be drawn after (on top of) the
+/// reference values, class `computed`.
+pub fn computed_series(label: impl Into<String>, points: Vec<(f64, f64)>, color: usize) -> Series {
+    Series::new(label, points)
+        .with_marker(Some(Marker::HollowCircle))
+        .with_size(COMPUTED_RADIUS)
+        .with_color(color)
+        .with_class("computed")
+}
+
 impl PlotStyle {
+    /// The style of every report figure (paper report and study pages): the pages'
+    /// font, 15 px text, light markers, the legend below the plot, 760 × 500 px
+    /// (figures scale down with the page; this size keeps text legible at half).
+    pub fn report() -> Self {
+        PlotStyle {
+            width: 760,
+            height: 500,
+            font_family: REPORT_FONT,
+            font_size: 15,
+            marker_size: 3,
+            line_width: 2,
+            legend: LegendPosition::Below,
+            ..PlotStyle::default()
+        }
+    }
+
+    /// Sets the smallest half-range of the complex-plane axes (data units).
+    pub fn with_floor(mut self, floor: f64) -> Self {
+        self.floor = if floor.is_finite() {
+            floor.max(0.0)
+        } else {
+            0.0
+        };
+        self
+    }
+
     /// Sets the figure size in pixels.
     pub fn with_size(mut self, width: u32, height: u32) -> Self {
         self.width = width;

@@ -306,8 +306,9 @@ fn legend_outside_right_narrows_the_plot() {
     let b = complex_plane(&outside, "t", &series).unwrap();
     let c = complex_plane(&hidden, "t", &series).unwrap();
     assert!(frame_width(&b) + 100 < frame_width(&a));
-    assert!(b.contains("computed") && b.contains("reference"));
-    assert!(!c.contains("computed"));
+    assert!(b.contains(">\ncomputed\n<") && b.contains(">\nreference\n<"));
+    // the hidden legend: no legend text (the series groups keep their data-label)
+    assert!(!c.contains(">\ncomputed\n<"));
     assert_eq!(count(&c, "<circle"), 4);
     let pts = [(0.0, 1.0, 0.0), (0.0, -1.0, 1.0)];
     let d = root_locus(&outside, "t", &pts, "p", &series).unwrap();

@@ -41,17 +41,34 @@ pub fn xy_plot(style: &PlotStyle, axes: &Axes, series: &[Series]) -> Result<Stri
             axes.log_y,
         )
     });
-    render(style, |root| {
+    let top_axis = axes
+        .top
+        .as_ref()
+        .filter(|t| !axes.log_x && t.scale.is_finite() && t.scale != 0.0);
+    render(style, |root, layers| {
         let body = titled(root, style, &axes.title)?;
         let entries = legend_entries(style, series);
-        let (main, edge) = keep_right(&body, legend_reserve(style, &entries))?;
+        let (main, _, outside) = legend_area(&body, style, &entries, 0)?;
         let (w, h) = area_size(&main);
-        let layout = Layout::compute(style, w, h, (axes.log_x, axes.log_y), &|_, _| (xr, yr))?;
+        let layout = Layout::compute(
+            style,
+            w,
+            h,
+            (axes.log_x, axes.log_y),
+            top_axis.is_some(),
+            &|_, _| (xr, yr),
+        )?;
         let chart = build_chart(&main, style, &layout, &axes.x_label, &axes.y_label)?;
-        let covered = draw_series(root, &chart, style, &layout, series)?;
         let rect = plot_rect(&chart);
+        for m in &axes.marks {
+            draw_mark(root, style, &layout, rect, m, layers)?;
+        }
+        let covered = draw_series(root, &chart, style, &layout, series, layers)?;
         draw_frame(root, rect)?;
-        draw_legend(root, style, rect, &entries, &covered, edge)?;
+        if let Some(t) = top_axis {
+            draw_top_axis(root, style, &layout, rect, t)?;
+        }
+        queue_legend(layers, style, rect, entries, covered, outside);
         Ok(())
     })
 }
