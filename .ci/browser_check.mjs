@@ -1,28 +1,148 @@
-// Renders report/index.html in headless Chromium (Debian's /usr/bin/chromium) with
-// playwright-core, saves a screenshot under target/, and fails on any console error,
-// failed request or figure that did not load.
+// Real-browser check of the report pages in headless Chromium (Debian's
+// /usr/bin/chromium, driven by playwright-core). For every page given on the command
+// line (an index.html with its report.md beside it) it asserts what a reviewer
+// relies on, and fails with the list of what broke:
+//  - no console error, page error or failed request;
+//  - the body text is set in the intended sans-serif stack (not a default serif);
+//  - at 1400 px and at 390 px nothing overflows the window horizontally except
+//    inside a scroll container (`scrollWidth <= innerWidth`, and no element wider
+//    than the window outside `.scroll`);
+//  - every figure renders with non-zero size, and every table figure shows both the
+//    computed and the published markers;
+//  - the page copied alone into an empty directory still shows every figure (it is
+//    self-contained);
+//  - report.md and index.html have the same headings in the same order.
+// Screenshots of the first screen at both widths go to SHOTS (default target/).
+//
+// usage: node browser_check.mjs SHOTS PAGE.html [PAGE.html ...]
 import { chromium } from 'playwright-core';
+import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
-const root = process.argv[2];
-const page_url = pathToFileURL(path.join(root, 'report', 'index.html')).href;
-const browser = await chromium.launch({
+const [shots, ...pages] = process.argv.slice(2);
+if (!shots || pages.length === 0) {
+  console.error('usage: node browser_check.mjs SHOTS PAGE.html [PAGE.html ...]');
+  process.exit(2);
+}
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'report-check-profile-'));
+const browser = await chromium.launchPersistentContext(profile, {
   executablePath: '/usr/bin/chromium',
+  headless: true,
   args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
          '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
 const problems = [];
-const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
-page.on('console', m => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
-page.on('pageerror', e => problems.push(`page error: ${e.message}`));
-page.on('requestfailed', r => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
-await page.goto(page_url, { waitUntil: 'load' });
-const images = await page.$$eval('img', imgs => imgs.map(i => ({ src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })));
-for (const i of images) if (!i.ok) problems.push(`figure did not load: ${i.src}`);
-if (images.length === 0) problems.push('no figures on the page');
-const shot = path.join(root, 'target', 'report-screenshot.png');
-await page.screenshot({ path: shot, fullPage: true });
+const WIDTHS = [1400, 390];
+const SERIF = /^\s*("?times|"?georgia|serif|"?liberation serif|"?dejavu serif|"?noto serif)/i;
+
+// The headings of a Markdown file in order (ATX headings outside code fences),
+// as plain text: markup and escapes removed.
+function mdHeadings(md) {
+  const out = [];
+  let fence = false;
+  for (const line of md.split('\n')) {
+    if (/^\s*(```|~~~)/.test(line)) fence = !fence;
+    const m = !fence && line.match(/^(#{1,6})\s+(.*?)\s*#*\s*$/);
+    if (m) out.push(m[2].replace(/\\(.)/g, '$1').replace(/[*`]/g, '').replace(/\s+/g, ' ').trim());
+  }
+  return out;
+}
+
+// Figures on the page: size and the marker groups inside.
+async function figures(page) {
+  return page.$$eval('figure svg, figure img, img', els => els.map(e => {
+    const r = e.getBoundingClientRect();
+    const fig = e.closest('figure');
+    return {
+      what: fig?.dataset.file || e.getAttribute('src') || e.getAttribute('aria-label') || e.tagName,
+      kind: fig?.dataset.kind || '',
+      img: e.tagName.toLowerCase() === 'img',
+      ok: r.width > 0 && r.height > 0 && (e.tagName.toLowerCase() !== 'img' || (e.complete && e.naturalWidth > 0)),
+      computed: e.querySelectorAll ? e.querySelectorAll('g.computed *').length : 0,
+      reference: e.querySelectorAll ? e.querySelectorAll('g.reference *').length : 0,
+    };
+  }));
+}
+
+async function open(url, width, label) {
+  const page = await browser.newPage();
+  await page.setViewportSize({ width, height: 900 });
+  page.on('console', m => { if (m.type() === 'error') problems.push(`${label}: console error: ${m.text()}`); });
+  page.on('pageerror', e => problems.push(`${label}: page error: ${e.message}`));
+  page.on('requestfailed', r => problems.push(`${label}: request failed: ${r.url()} ${r.failure()?.errorText}`));
+  await page.goto(url, { waitUntil: 'load' });
+  return page;
+}
+
+for (const file of pages) {
+  const name = path.basename(path.dirname(path.resolve(file)));
+  const url = pathToFileURL(path.resolve(file)).href;
+  let count = 0;
+  for (const width of WIDTHS) {
+    const label = `${file} @${width}px`;
+    const page = await open(url, width, label);
+    const font = await page.evaluate(() => getComputedStyle(document.body).fontFamily);
+    if (SERIF.test(font) || !/sans-serif/.test(font)) problems.push(`${label}: body font is "${font}", not the sans-serif stack`);
+    const overflow = await page.evaluate(() => {
+      const w = window.innerWidth;
+      const doc = document.documentElement.scrollWidth;
+      const wide = [];
+      for (const e of document.querySelectorAll('body *')) {
+        if (e.closest('.scroll')) continue;
+        const r = e.getBoundingClientRect();
+        if (r.right > w + 1 && getComputedStyle(e).position !== 'fixed') wide.push(`${e.tagName.toLowerCase()}${e.id ? '#' + e.id : ''}${e.className && typeof e.className === 'string' ? '.' + e.className.split(' ')[0] : ''} (right edge ${Math.round(r.right)})`);
+      }
+      return { w, doc, wide: wide.slice(0, 5), n: wide.length };
+    });
+    if (overflow.doc > overflow.w) problems.push(`${label}: page scrolls sideways (scrollWidth ${overflow.doc} > innerWidth ${overflow.w})`);
+    if (overflow.n) problems.push(`${label}: ${overflow.n} elements wider than the window outside a scroll container, e.g. ${overflow.wide.join(', ')}`);
+    const figs = await figures(page);
+    if (figs.length === 0) problems.push(`${label}: no figures on the page`);
+    for (const f of figs) {
+      if (!f.ok) problems.push(`${label}: figure ${f.what} does not render (zero size or not loaded)`);
+      if (f.kind === 'table' && (f.computed === 0 || f.reference === 0))
+        problems.push(`${label}: table figure ${f.what} lacks computed or published markers (${f.computed} / ${f.reference})`);
+    }
+    if (!figs.some(f => f.kind === 'table') && /<h2[^>]*>Table 1/.test(await page.content()))
+      problems.push(`${label}: the paper tables' figures are not marked as table figures (no computed / published marker groups)`);
+    count = figs.length;
+    fs.mkdirSync(shots, { recursive: true });
+    await page.screenshot({ path: path.join(shots, `${name}-${width}.png`) });
+    await page.close();
+  }
+  // the page alone in an empty directory
+  const alone = fs.mkdtempSync(path.join(os.tmpdir(), 'report-alone-'));
+  fs.copyFileSync(file, path.join(alone, 'index.html'));
+  {
+    const label = `${file} copied alone`;
+    const page = await open(pathToFileURL(path.join(alone, 'index.html')).href, 1400, label);
+    const figs = await figures(page);
+    const shown = figs.filter(f => f.ok).length;
+    if (shown < count || count === 0) problems.push(`${label}: ${shown} of ${count} figures shown`);
+    await page.close();
+  }
+  fs.rmSync(alone, { recursive: true, force: true });
+  // the same headings in both formats
+  const md = path.join(path.dirname(file), 'report.md');
+  if (!fs.existsSync(md)) problems.push(`${file}: no report.md beside it`);
+  else {
+    const page = await open(url, 1400, `${file} headings`);
+    const html = await page.$$eval('h1, h2, h3, h4, h5, h6', hs => hs.map(h => h.textContent.replace(/\s+/g, ' ').trim()));
+    await page.close();
+    const mdh = mdHeadings(fs.readFileSync(md, 'utf8'));
+    const n = Math.max(html.length, mdh.length);
+    for (let i = 0; i < n; i++) {
+      if (html[i] !== mdh[i]) {
+        problems.push(`${file}: heading ${i + 1} differs: index.html "${html[i] ?? '(none)'}" vs report.md "${mdh[i] ?? '(none)'}" (${html.length} vs ${mdh.length} headings)`);
+        break;
+      }
+    }
+  }
+  console.log(`${file}: ${count} figures checked at ${WIDTHS.join(' and ')} px`);
+}
 await browser.close();
+fs.rmSync(profile, { recursive: true, force: true });
 if (problems.length) { console.error(problems.join('\n')); process.exit(1); }
-console.log(`browser check: ${images.length} figures loaded, no console errors; screenshot ${shot}`);
+console.log(`browser check passed; screenshots in ${shots}`);

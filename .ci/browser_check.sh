@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Real-browser check of report/index.html: installs Debian's chromium and
-# playwright-core (no browser download) if missing, then runs browser_check.mjs.
+# Real-browser check of the report pages: the paper report (report/index.html) and
+# the report of an example study (written to target/). Installs Debian's chromium
+# and playwright-core (no browser download) if missing, then runs
+# browser_check.mjs (see its header for the assertions). Screenshots at 1400 px and
+# 390 px go to report/screenshots/.
+#   bash .ci/browser_check.sh [PAGE.html ...]   check these pages instead
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 if ! command -v chromium >/dev/null 2>&1; then
@@ -13,4 +17,10 @@ if [ ! -d "$dir/node_modules/playwright-core" ]; then
   (cd "$dir" && npm init -y >/dev/null && npm install --silent --no-audit --no-fund playwright-core@1 >/dev/null)
 fi
 cp "$root/.ci/browser_check.mjs" "$dir/browser_check.mjs"
-node "$dir/browser_check.mjs" "$root"
+if [ "$#" -gt 0 ]; then
+  node "$dir/browser_check.mjs" "$root/target/browser-check/shots" "$@"
+  exit
+fi
+study="$root/target/browser-check/rotor_4_blades"
+(cd "$root" && cargo run --release --quiet --bin study -- studies/examples/rotor_4_blades.toml --out "$study" >/dev/null)
+node "$dir/browser_check.mjs" "$root/report/screenshots" "$root/report/index.html" "$study/index.html"
