@@ -5,11 +5,13 @@
 //! multipliers, the released components' reactions (e.g. the driving torque of
 //! in-plane loads) are reported, not used.
 
+use crate::dynamics::constraint::ActiveJoint;
 use crate::dynamics::constraint::Constraints;
 use crate::dynamics::residual::residual;
 use crate::dynamics::{beam, inertia, load, spring};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
+use crate::linalg::row_basis::{Added, RowBasis};
 use crate::linalg::sparse_lu::SparseLu;
 use crate::linalg::Triplets;
 use crate::model::joint::DofMask;
@@ -36,19 +38,31 @@ impl Default for NewtonParams {
 /// Errors of the operating-point solve.
 #[derive(Debug, thiserror::Error)]
 pub enum OperatingPointError {
-    #[error("Newton did not converge in {iterations} iterations: residual {residual:.3e} (relative {relative:.3e}, tolerance {tolerance:.1e})")]
+    #[error("Newton {} in {iterations} iterations: residual {residual:.3e} (relative {relative:.3e}, tolerance {tolerance:.1e}); relative residual by iteration: {history}", if *diverged { "diverged" } else { "did not converge" })]
     NotConverged {
         iterations: usize,
         residual: f64,
         relative: f64,
         tolerance: f64,
+        /// The relative residual of the first and last iterations, as text.
+        history: String,
+        /// The residual grew (≥ 10× its smallest value): the iteration diverges, a
+        /// larger iteration limit would not help.
+        diverged: bool,
     },
     #[error("singular operating-point Jacobian: {0}")]
     Singular(String),
     #[error("{field}: a steady rotating operating point needs constant-direction loads and gravity parallel to the spin axis (perpendicular part {value:.3e})")]
     UnsteadyLoad { field: String, value: f64 },
-    #[error("non-finite value in the operating point ({0})")]
+    #[error("non-finite value in the operating point ({0}): a force or stiffness of the model overflows")]
     NonFinite(String),
+    #[error("the operating point stretches beam element {element} (between {bodies}) by {strain} (axial strain), more than the small-strain beam allows ({limit}): the speed or the loads are too large for the blade's axial stiffness")]
+    LargeStrain {
+        element: usize,
+        bodies: String,
+        strain: String,
+        limit: f64,
+    },
     #[error("joint `{joint}` (component {component}) is redundant with or conflicts with the joints before it{context}: the first {rows} rows of the constraint Jacobian C_q have rank {rank}, so the multipliers are not unique and the descriptor pencil is singular")]
     RedundantJoints {
         joint: String,
@@ -73,6 +87,9 @@ pub struct NewtonReport {
     /// Load increments used (1: Newton from the reference with the full loads; see
     /// [`solve`]).
     pub load_steps: usize,
+    /// The point was reached from the state with every joint fixed
+    /// ([`solve`]'s first fallback).
+    pub from_fixed_joints: bool,
 }
 
 /// A reaction of a released root-joint component at the operating point.
@@ -131,7 +148,7 @@ fn solve_sparse(
     let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
     let singular = |detail: String| {
         OperatingPointError::Singular(format!(
-            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail}); a body is neither constrained nor elastically connected, or joints are redundant"
+            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail})"
         ))
     };
     if !a.entries.iter().all(|e| e.2.is_finite()) {
@@ -194,6 +211,86 @@ fn solve_sparse(
     Ok((x, g))
 }
 
+/// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
+/// nor constraint, named by body), a badly scaled model (the ratio of the largest
+/// to the smallest stiffness on the diagonal), or else redundant joints or a
+/// stiffness that cancels at this state.
+fn diagnose(
+    model: &Model,
+    k: &Triplets,
+    cq: &Triplets,
+    e: OperatingPointError,
+) -> OperatingPointError {
+    let OperatingPointError::Singular(what) = e else {
+        return e;
+    };
+    let n = k.nrows;
+    let mut row_abs = vec![0.0_f64; n];
+    let mut diag = vec![0.0_f64; n];
+    for &(i, j, v) in &k.entries {
+        row_abs[i] += v.abs();
+        if i == j {
+            diag[i] += v;
+        }
+    }
+    let mut constrained = vec![false; n];
+    for &(_, j, v) in &cq.entries {
+        if v != 0.0 {
+            constrained[j] = true;
+        }
+    }
+    let label = |i: usize| {
+        let b = i / 6;
+        format!(
+            "`{}` {}",
+            model.bodies.get(b).map_or("?", |x| x.name.as_str()),
+            COMPONENT_LABELS[i % 6]
+        )
+    };
+    let free: Vec<usize> = (0..n)
+        .filter(|&i| row_abs[i] == 0.0 && !constrained[i])
+        .collect();
+    let cause = if !free.is_empty() {
+        format!(
+            "a mechanism: {} has neither stiffness nor a joint (an unconstrained body or DOF){}",
+            free.iter()
+                .take(3)
+                .map(|&i| label(i))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if free.len() > 3 {
+                format!(" and {} more", free.len() - 3)
+            } else {
+                String::new()
+            }
+        )
+    } else {
+        let (mut hi, mut lo) = ((0usize, 0.0_f64), (0usize, f64::INFINITY));
+        for (i, d) in diag.iter().map(|d| d.abs()).enumerate() {
+            if d > hi.1 {
+                hi = (i, d);
+            }
+            if d > 0.0 && d < lo.1 {
+                lo = (i, d);
+            }
+        }
+        let ratio = hi.1 / lo.1;
+        if ratio > 1e12 {
+            format!(
+                "a badly scaled model: the largest stiffness on the diagonal ({} N/m or N·m/rad at {}) is {} times the smallest ({} at {}); give stiffnesses and loads of physical magnitude",
+                crate::math::short(hi.1),
+                label(hi.0),
+                crate::math::short(ratio),
+                crate::math::short(lo.1),
+                label(lo.0)
+            )
+        } else {
+            "redundant or conflicting joints, or stiffnesses that cancel at this state (e.g. compressive loads at buckling)".into()
+        }
+    };
+    OperatingPointError::Singular(format!("{what}: likely {cause}"))
+}
+
 /// ∞-norm; NaN if any entry is NaN (`f64::max` would silently drop it).
 fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a: f64, b| {
@@ -209,8 +306,11 @@ fn norm_inf(v: &[f64]) -> f64 {
 pub const COMPONENT_LABELS: [&str; 6] = ["tx", "ty", "tz", "rx", "ry", "rz"];
 
 /// Checks that the rows of the constraint Jacobian of `cons` at `state` are linearly
-/// independent (Gram–Schmidt in joint order, relative tolerance 1e-9); the first
-/// dependent row names the joint and component that make the set redundant.
+/// independent (sparse elimination in joint order, [`crate::linalg::row_basis`],
+/// relative tolerance 1e-9; cost linear in the number of blades); the first
+/// dependent row names the joint and component that make the set redundant, and
+/// says which joints it duplicates where that is known (the root joint, or the
+/// temporary hub lock of a model without one).
 pub fn check_independent(
     model: &Model,
     cons: &Constraints,
@@ -218,47 +318,117 @@ pub fn check_independent(
 ) -> Result<(), OperatingPointError> {
     let n = model.dof_count();
     let ff = FloatingFrame::new(model, state, true);
-    let cq = cons.jacobian(&ff, state, n).to_dense();
-    let mut basis: Vec<Vec<f64>> = vec![];
+    let cq = cons.jacobian(&ff, state, n);
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![vec![]; cq.nrows];
+    for &(r, c, v) in &cq.entries {
+        rows[r].push((c, v));
+    }
+    let hub: Vec<usize> = (6 * model.hub..6 * model.hub + 6).collect();
+    let mut basis = RowBasis::new(n, &hub);
     for aj in &cons.list {
         for (i, comp) in aj.mask.components().iter().enumerate() {
             let r = aj.offset + i;
-            let mut v: Vec<f64> = (0..n).map(|j| cq[(r, j)]).collect();
-            let norm0 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !norm0.is_finite() {
-                return Err(OperatingPointError::NonFinite(format!(
-                    "constraint Jacobian of joint `{}`",
-                    aj.joint.name
-                )));
-            }
-            for _ in 0..2 {
-                for b in &basis {
-                    let d: f64 = v.iter().zip(b).map(|(x, y)| x * y).sum();
-                    for (x, y) in v.iter_mut().zip(b) {
-                        *x -= d * y;
-                    }
+            match basis.add(&rows[r]) {
+                Added::Independent => {}
+                Added::NonFinite => {
+                    return Err(OperatingPointError::NonFinite(format!(
+                        "constraint Jacobian of joint `{}`",
+                        aj.joint.name
+                    )))
+                }
+                Added::Dependent { .. } => {
+                    return Err(OperatingPointError::RedundantJoints {
+                        joint: aj.joint.name.clone(),
+                        component: COMPONENT_LABELS[*comp].into(),
+                        context: redundancy_context(model, cons, aj),
+                        rank: basis.rank(),
+                        rows: basis.rank() + 1,
+                    });
                 }
             }
-            let nr = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !(nr > 1e-9 * norm0) {
-                return Err(OperatingPointError::RedundantJoints {
-                    joint: aj.joint.name.clone(),
-                    component: COMPONENT_LABELS[*comp].into(),
-                    context: if aj.temporary {
-                        " (the operating point locks the hub of a model without root joint; a joint from the hub to ground duplicates that lock)".into()
-                    } else if model.root_joint.is_some() {
-                        " (the root joint is locked while the operating point is solved)".into()
-                    } else {
-                        String::new()
-                    },
-                    rank: basis.len(),
-                    rows: basis.len() + 1,
-                });
-            }
-            basis.push(v.into_iter().map(|x| x / nr).collect());
         }
     }
     Ok(())
+}
+
+/// What a redundant joint duplicates, for the message.
+fn redundancy_context(model: &Model, cons: &Constraints, aj: &ActiveJoint) -> String {
+    if aj.temporary {
+        return " (the operating point holds the hub of a model without root joint at its steady spin; the model's own joints already fix this hub component, which the solve accounts for, so this is a joint set that fixes the hub twice)".into();
+    }
+    match model.root_joint {
+        Some(r) if cons.list.iter().any(|a| a.joint.name == model.joints[r].name) => format!(
+            " (it duplicates a component the root joint `{}` already constrains; the root joint is also locked while the operating point is solved)",
+            model.joints[r].name
+        ),
+        _ => String::new(),
+    }
+}
+
+/// Largest axial strain of a beam element at the operating point.
+pub const MAX_STRAIN: f64 = 0.1;
+
+/// The converged operating point must stay within the small-strain beam: every
+/// element's chord stretched by at most [`MAX_STRAIN`] (a Newton "solution" of an
+/// overflowing model — a density of 1e300 kg/m³ — fails here instead of giving
+/// results).
+fn check_strain(model: &Model, state: &State) -> Result<(), OperatingPointError> {
+    for (k, e) in model.beams.iter().enumerate() {
+        let strain = state.chord(model, e.a, e.b).norm() / e.length - 1.0;
+        if !(strain.abs() <= MAX_STRAIN) {
+            return Err(OperatingPointError::LargeStrain {
+                element: k,
+                bodies: format!("{} and {}", model.bodies[e.a].name, model.bodies[e.b].name),
+                strain: crate::math::short(strain),
+                limit: MAX_STRAIN,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The temporary hub lock of a model without root joint fixes only the hub
+/// components the model's own joints leave free (its rows independent of theirs, in
+/// the order tx … rz): a joint between the hub and ground then constrains the
+/// operating point once, not twice.
+fn reduced_lock(model: &Model, locked: Constraints, state: &State) -> Constraints {
+    let Some(lock) = locked.list.iter().position(|a| a.temporary) else {
+        return locked;
+    };
+    let n = model.dof_count();
+    let ff = FloatingFrame::new(model, state, true);
+    let cq = locked.jacobian(&ff, state, n);
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![vec![]; cq.nrows];
+    for &(r, c, v) in &cq.entries {
+        rows[r].push((c, v));
+    }
+    let hub: Vec<usize> = (6 * model.hub..6 * model.hub + 6).collect();
+    let mut basis = RowBasis::new(n, &hub);
+    for (k, aj) in locked.list.iter().enumerate() {
+        if k != lock {
+            for i in 0..aj.mask.count() {
+                basis.add(&rows[aj.offset + i]);
+            }
+        }
+    }
+    let aj = &locked.list[lock];
+    let mut mask = DofMask {
+        translation: [false; 3],
+        rotation: [false; 3],
+    };
+    for (i, comp) in aj.mask.components().into_iter().enumerate() {
+        if basis.add(&rows[aj.offset + i]) == Added::Independent {
+            if comp < 3 {
+                mask.translation[comp] = true;
+            } else {
+                mask.rotation[comp - 3] = true;
+            }
+        }
+    }
+    if mask == aj.mask {
+        return locked;
+    }
+    locked.with_mask(lock, mask)
 }
 
 /// Force scale of the convergence test: `1 + max(‖inertial‖∞, ‖load‖∞)` at the
@@ -276,6 +446,94 @@ fn force_scale(model: &Model, locked: &Constraints) -> f64 {
         &gamma,
     );
     1.0 + norm_inf(&r.inertial).max(norm_inf(&r.load))
+}
+
+/// Newton on `setup` with the loads, gravity and centrifugal field applied in `steps`
+/// equal increments from `(start, gamma)`, each solved by Newton from the previous
+/// one; the last increment uses the force scale of the full model.
+fn stepped(
+    model: &Model,
+    setup: &Setup,
+    start: &State,
+    gamma: &[f64],
+    scale: f64,
+    steps: usize,
+) -> Result<(State, Vec<f64>, NewtonReport), OperatingPointError> {
+    let (mut state, mut gamma, mut total) = (start.clone(), gamma.to_vec(), 0);
+    for k in 1..=steps {
+        let f = k as f64 / steps as f64;
+        let mk = with_load_factor(model, f);
+        let sk = if k == steps {
+            scale
+        } else {
+            force_scale(&mk, setup.locked)
+        };
+        let (s, g, rep) =
+            newton(&mk, setup, state, gamma, sk, false, k == steps).map_err(|(e, _)| e)?;
+        total += rep.iterations;
+        if k == steps {
+            return Ok((
+                s,
+                g,
+                NewtonReport {
+                    iterations: total,
+                    load_steps: steps,
+                    ..rep
+                },
+            ));
+        }
+        state = s;
+        gamma = g;
+    }
+    unreachable!("the loop returns at k == steps ≥ 1")
+}
+
+/// The first path of [`solve`] for models with joints that free rotations (hinges,
+/// bearings): the operating point with every joint fixed (directly, else by
+/// increments), then, from that state — the blades stretched, so that their
+/// centrifugal stiffening is in the tangent — and its reactions, Newton with the
+/// joints as they are. At the reference state a hinged blade's tangent lacks the
+/// geometric stiffness of its not yet present axial force (and the joints' reactions),
+/// so a Newton step about the hinge overshoots at any load increment (moment and
+/// stiffness both scale with Ω²) and may run to another equilibrium (a coned blade
+/// swinging to the rotor axis instead of back into the plane). `None` if the model
+/// has no such joints or either stage fails (then [`solve`] tries the direct Newton
+/// and the increments).
+fn released_from_fixed(
+    model: &Model,
+    setup: &Setup,
+    start: &State,
+    scale: f64,
+) -> Option<(State, Vec<f64>, NewtonReport)> {
+    let fixed = Constraints::all_fixed(model);
+    if fixed.count == setup.locked.count {
+        return None;
+    }
+    let stage1 = Setup {
+        locked: &fixed,
+        ..*setup
+    };
+    let zero = vec![0.0; fixed.count];
+    let (s1, g1, r1) = [1, LOAD_STEPS[0], LOAD_STEPS[1]]
+        .into_iter()
+        .find_map(|steps| stepped(model, &stage1, start, &zero, scale, steps).ok())?;
+    // the reactions of the components that stay constrained
+    let mut g = vec![0.0; setup.locked.count];
+    for (af, al) in fixed.list.iter().zip(&setup.locked.list) {
+        for (i, comp) in al.mask.components().iter().enumerate() {
+            g[al.offset + i] = g1[af.offset + comp];
+        }
+    }
+    let (s, g, r) = newton(model, setup, s1, g, scale, true, true).ok()?;
+    Some((
+        s,
+        g,
+        NewtonReport {
+            iterations: r1.iterations + r.iterations,
+            from_fixed_joints: true,
+            ..r
+        },
+    ))
 }
 
 /// What stays fixed over the Newton iterations (and load steps) of one solve.
@@ -315,6 +573,7 @@ fn newton(
     // iteration (an upper bound: the largest entries are bending terms 12EI/L³).
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
+    let mut history: Vec<f64> = vec![];
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
@@ -341,18 +600,23 @@ fn newton(
                 relative_residual: rn / scale,
                 constraint_violation: cn,
                 load_steps: 1,
+                from_fixed_joints: false,
             };
             return Ok((state, gamma, report));
         }
         let diverging = abort_on_growth && it >= 2 && rn > DIVERGENCE_GROWTH * previous;
         previous = rn;
+        history.push(rn / scale);
         if it == params.max_iterations || diverging {
+            let smallest = history.iter().copied().fold(f64::INFINITY, f64::min);
             return Err((
                 OperatingPointError::NotConverged {
                     iterations: it,
                     residual: rn,
                     relative: rn / scale,
                     tolerance: params.tolerance,
+                    history: history_text(&history),
+                    diverged: diverging || rn / scale > 10.0 * smallest,
                 },
                 it,
             ));
@@ -383,7 +647,8 @@ fn newton(
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) = solve_sparse(&k, &cq, &r, &c).map_err(|e| (e, it))?;
+        let (dq, dg) =
+            solve_sparse(&k, &cq, &r, &c).map_err(|e| (diagnose(model, &k, &cq, e), it))?;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;
@@ -392,7 +657,8 @@ fn newton(
     unreachable!("the loop returns at it == max_iterations")
 }
 
-/// The model with its external loads and gravity scaled by `f`.
+/// The model with its external loads and gravity scaled by `f`, and its spin by
+/// `√f` (the centrifugal loads by `f`).
 fn with_load_factor(model: &Model, f: f64) -> Model {
     let mut m = model.clone();
     for l in &mut m.loads {
@@ -400,7 +666,23 @@ fn with_load_factor(model: &Model, f: f64) -> Model {
         l.torque *= f;
     }
     m.gravity *= f;
+    m.spin *= f.sqrt();
     m
+}
+
+/// The first three and the last three values of a residual history, short.
+fn history_text(h: &[f64]) -> String {
+    let f = |v: &[f64]| {
+        v.iter()
+            .map(|&x| crate::math::short(x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if h.len() <= 6 {
+        f(h)
+    } else {
+        format!("{}, …, {}", f(&h[..3]), f(&h[h.len() - 3..]))
+    }
 }
 
 /// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
@@ -415,10 +697,15 @@ const LOAD_STEPS: [usize; 2] = [4, 16];
 
 /// Solves the quasi-static operating point (hub locked) and releases the root joint.
 ///
-/// Newton's method from the reference configuration with the full loads. If that
+/// A model whose joints free rotations (hinges, a generator bearing) is solved first
+/// with every joint fixed and then released ([`released_from_fixed`]). Otherwise, or
+/// if that fails: Newton's method from the reference configuration with the full
+/// loads. If that
 /// diverges after a first successful step (large follower loads on finely meshed
-/// blades: the first full step overshoots), the loads and gravity are applied in
-/// `k` equal increments (k = 4, then 16), each solved by Newton from the previous
+/// blades, or flexible blades whose centrifugal stiffening is absent from the first
+/// tangent: the first full step overshoots), the loads, gravity and the centrifugal
+/// field (Ω²) are applied in `k` equal increments (k = 4, then 16), each solved by
+/// Newton from the previous
 /// one with the same tolerance; the last increment uses the force scale of the full
 /// model, so the converged point satisfies the same test as a direct solve.
 /// [`NewtonReport::load_steps`] records which was used, `iterations` the total.
@@ -437,67 +724,46 @@ pub fn solve_spinning_up(
     if let Some((field, value)) = load::unsteady_load(model) {
         return Err(OperatingPointError::UnsteadyLoad { field, value });
     }
-    let locked = Constraints::locked(model);
     let start = State::reference(model);
+    let locked = reduced_lock(model, Constraints::locked(model), &start);
     check_independent(model, &locked, &start)?;
     let scale = force_scale(model, &locked);
     let zero = vec![0.0; locked.count];
-    let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0;
+    // loads, gravity or the centrifugal field: a fallback by increments exists
+    let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0 || model.spin.norm() > 0.0;
     let setup = Setup {
         locked: &locked,
         params,
         spin_up,
     };
-    let (state, gamma, newton) = match newton(
-        model,
-        &setup,
-        start.clone(),
-        zero.clone(),
-        scale,
-        loaded,
-        true,
-    ) {
+    // Joints that free rotations (hinges, bearings): from the state with every joint
+    // fixed first (see `released_from_fixed`: the direct Newton's first step about a
+    // hinge may run to another equilibrium, e.g. a coned blade swinging to the axis).
+    let from_fixed = if loaded {
+        released_from_fixed(model, &setup, &start, scale)
+    } else {
+        None
+    };
+    let direct = match from_fixed {
+        Some(x) => Ok(x),
+        None => newton(
+            model,
+            &setup,
+            start.clone(),
+            zero.clone(),
+            scale,
+            loaded,
+            true,
+        ),
+    };
+    let (state, gamma, newton) = match direct {
         Ok(x) => x,
         Err((e, it)) if it == 0 || !loaded => return Err(e),
         Err((first, _)) => {
             let mut out = Err(first);
             for steps in LOAD_STEPS {
-                let (mut state, mut gamma, mut total) = (start.clone(), zero.clone(), 0);
-                let mut ok = true;
-                for k in 1..=steps {
-                    let f = k as f64 / steps as f64;
-                    let mk = with_load_factor(model, f);
-                    let sk = if k == steps {
-                        scale
-                    } else {
-                        force_scale(&mk, &locked)
-                    };
-                    match newton(&mk, &setup, state, gamma, sk, false, k == steps) {
-                        Ok((s, g, rep)) => {
-                            total += rep.iterations;
-                            if k == steps {
-                                out = Ok((
-                                    s,
-                                    g,
-                                    NewtonReport {
-                                        iterations: total,
-                                        load_steps: steps,
-                                        ..rep
-                                    },
-                                ));
-                                break;
-                            }
-                            state = s;
-                            gamma = g;
-                        }
-                        Err((e, _)) => {
-                            out = Err(e);
-                            ok = false;
-                            break;
-                        }
-                    }
-                }
-                if ok {
+                out = stepped(model, &setup, &start, &zero, scale, steps);
+                if out.is_ok() {
                     break;
                 }
             }
@@ -533,7 +799,7 @@ pub fn solve_spinning_up(
             });
         }
     }
-    let _ = DofMask::FIXED;
+    check_strain(model, &state)?;
     Ok(OperatingPoint {
         state,
         gamma: g,
