@@ -110,6 +110,11 @@ for (const file of pages) {
     count = figs.length;
     fs.mkdirSync(shots, { recursive: true });
     await page.screenshot({ path: path.join(shots, `${name}-${width}.png`) });
+    // the first table, table figure and sweep figure of the page, as a reviewer sees them
+    for (const [what, sel] of [['table', '.scroll'], ['table-figure', 'figure[data-kind="table"]'], ['sweep-figure', 'figure[data-kind="sweep"]']]) {
+      const el = await page.$(sel);
+      if (el) await el.screenshot({ path: path.join(shots, `${name}-${what}-${width}.png`) });
+    }
     await page.close();
   }
   // the page alone in an empty directory

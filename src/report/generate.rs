@@ -4,7 +4,7 @@
 //! (run-dependent).
 
 use super::context::build;
-use super::render::{render, table_figure, RenderError};
+use super::render::{table_figure, RenderError};
 use crate::analysis::AnalysisOptions;
 use crate::run::paper::{run_paper_studies, run_paper_sweeps, PaperRunError};
 use crate::run::RunError;
@@ -30,6 +30,8 @@ pub enum GenerateError {
     },
     #[error(transparent)]
     Render(#[from] RenderError),
+    #[error("page: {0}")]
+    Html(#[from] super::document::HtmlError),
     #[error("json: {0}")]
     Json(#[from] serde_json::Error),
     #[error(transparent)]
@@ -128,26 +130,36 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     ));
     let bench = super::benchmarks::load(root)?;
     ctx.performance = Some(super::benchmarks::context(bench.as_ref()));
-    let (md, html) = render(&ctx)?;
-    let write = |name: &str, text: String| {
-        let p = out.join(name);
-        io(std::fs::write(&p, text), &p)
-    };
-    write("report.md", md)?;
-    write("index.html", html)?;
+    let mut figures = std::collections::BTreeMap::new();
     for o in &outcomes {
-        write(
-            &format!("figures/table{}.svg", o.spec.table.unwrap_or(0)),
+        figures.insert(
+            format!("figures/table{}.svg", o.spec.table.unwrap_or(0)),
             table_figure(o)?,
-        )?;
+        );
     }
     for s in &sweeps {
         let (locus, parts) = super::render::sweep_figures(&s.spec, &s.results)?;
         let figure = s.spec.figure.unwrap_or(0);
-        write(&format!("figures/figure{figure}_root_locus.svg"), locus)?;
-        write(&format!("figures/figure{figure}_parts.svg"), parts)?;
+        figures.insert(format!("figures/figure{figure}_root_locus.svg"), locus);
+        figures.insert(format!("figures/figure{figure}_parts.svg"), parts);
     }
     for (name, svg) in super::benchmarks::figures(bench.as_ref())? {
+        figures.insert(name, svg);
+    }
+    let doc = super::paper::document(&super::paper::PaperReport {
+        ctx: &ctx,
+        outcomes: &outcomes,
+        sweeps: &sweeps,
+        poles: &poles,
+        figures: &figures,
+    });
+    let write = |name: &str, text: String| {
+        let p = out.join(name);
+        io(std::fs::write(&p, text), &p)
+    };
+    write("report.md", super::document::to_markdown(&doc) + "\n")?;
+    write("index.html", super::document::to_html(&doc)?)?;
+    for (name, svg) in figures {
         write(&name, svg)?;
     }
     let cases: Vec<_> = outcomes.iter().flat_map(|o| o.results.iter()).collect();

@@ -6,6 +6,7 @@ pub mod context;
 pub mod document;
 pub mod format;
 pub mod generate;
+pub mod paper;
 pub mod plots;
 pub mod render;
 pub mod study;

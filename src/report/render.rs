@@ -1,12 +1,13 @@
-//! Renders the context with the minijinja templates of `templates/` (strict
-//! undefined behaviour) and writes the figures.
+//! The figures of the paper report (tables, sweeps) from the study outcomes.
 
-use super::context::{ReportContext, StudyOutcome};
-use super::plots::{complex_plane, root_locus, xy_plot, Axes, Marker, PlotStyle, Series};
+use super::context::StudyOutcome;
+use super::plots::{
+    complex_plane, computed_series, reference_series, root_locus, xy_plot, Axes, Marker, PlotStyle,
+    Series,
+};
 use crate::results::{SweepResult, SweepVariant};
 use crate::study::description::{ModelSpec, StudySpec};
 use crate::study::sweep::SweepParameter;
-use minijinja::{Environment, UndefinedBehavior};
 
 /// Rendering errors.
 #[derive(Debug, thiserror::Error)]
@@ -17,48 +18,50 @@ pub enum RenderError {
     Plot(#[from] super::plots::PlotError),
 }
 
-const MD: &str = include_str!("../../templates/report.md.j2");
-const HTML: &str = include_str!("../../templates/index.html.j2");
-const CSS: &str = include_str!("../../templates/style.css");
-
-/// `(report.md, index.html)`.
-pub fn render(ctx: &ReportContext) -> Result<(String, String), RenderError> {
-    let mut env = Environment::new();
-    env.set_undefined_behavior(UndefinedBehavior::Strict);
-    env.add_template("report.md", MD)?;
-    env.add_template("index.html", HTML)?;
-    let value = minijinja::Value::from(minijinja::value::Serde(ctx));
-    let md = env
-        .get_template("report.md")?
-        .render(minijinja::context! { r => value.clone() })?;
-    let html = env
-        .get_template("index.html")?
-        .render(minijinja::context! { r => value, css => CSS })?;
-    Ok((md, html))
+/// A row's label in figure legends: its number in the table, its terms and speed.
+pub fn row_label(k: usize, r: &crate::results::CaseResult) -> String {
+    let terms = if r.include.is_empty() {
+        "K_m only".to_string()
+    } else {
+        r.include.join(" + ")
+    };
+    let w = r.omega[0];
+    let speed = if r.model == "rigid-body" {
+        String::new()
+    } else if w == 0.0 {
+        ", at rest".into()
+    } else {
+        format!(", ω = {}", super::format::real(w, 4))
+    };
+    format!("{}. {terms}{speed}", k + 1)
 }
 
-/// The complex-plane figure of one table: computed free-rotation values and the
-/// paper's values.
+/// The complex-plane figure of one table: per row (one colour each) the paper's
+/// values as filled dots under our values as open rings; axes floored at the
+/// table's zero threshold.
 pub fn table_figure(o: &StudyOutcome) -> Result<String, RenderError> {
-    let mut ours = vec![];
-    let mut paper = vec![];
-    for r in &o.results {
-        ours.extend(r.eigenvalues.iter().map(|v| (v.0[0], v.0[1])));
-        paper.extend(r.paper.iter().map(|v| (v.0[0], v.0[1])));
+    let mut series = vec![];
+    let pt = |v: &crate::results::Complex2| (v.0[0], v.0[1]);
+    for (k, r) in o.results.iter().enumerate() {
+        series.push(reference_series("", r.paper.iter().map(pt).collect(), k));
     }
-    let series = vec![
-        Series::new("computed", ours)
-            .with_marker(Some(Marker::Circle))
-            .with_color(0),
-        Series::new("paper", paper)
-            .with_marker(Some(Marker::Cross))
-            .with_color(1),
-    ];
+    for (k, r) in o.results.iter().enumerate() {
+        series.push(computed_series(
+            row_label(k, r).replace('_', ""),
+            r.eigenvalues.iter().map(pt).collect(),
+            k,
+        ));
+    }
+    series.push(reference_series("paper (filled dot)", vec![], 6));
     let title = format!(
-        "Table {} — free rotation eigenvalues",
+        "Table {}: computed (rings) and published (dots)",
         o.spec.table.unwrap_or(0)
     );
-    Ok(complex_plane(&PlotStyle::default(), &title, &series)?)
+    let rows = o.results.len().div_ceil(2) as u32 + 1;
+    let style = PlotStyle::report()
+        .with_floor(o.spec.tolerance.zero)
+        .with_size(760, 420 + 22 * rows);
+    Ok(complex_plane(&style, &title, &series)?)
 }
 
 /// The axis label of a sweep's parameter, "quantity (unit)".
@@ -84,20 +87,34 @@ fn param_label(spec: &StudySpec, p: SweepParameter) -> String {
 
 fn variant_label(r: &SweepResult) -> &'static str {
     match r.variant {
-        SweepVariant::Reference => "Kg on unstretched length (paper)",
-        SweepVariant::Current => "Kg on current length",
-        SweepVariant::Consistent => "consistent, balanced",
+        SweepVariant::Reference => "paper formulation, Kg on the unstretched length",
+        SweepVariant::Current => "paper formulation, Kg on the current length",
+        SweepVariant::Consistent => "consistent formulation, torque balanced",
     }
 }
 
-/// The sweep figures: root locus of the first variant coloured by the parameter,
-/// with the paper's points; and Re λ, Im λ of every variant against the parameter.
-/// Returns `(root locus SVG, parts SVG)`.
+/// The full out-of-plane follower force per blade [N] of a load-fraction sweep.
+fn full_force(spec: &StudySpec) -> Option<f64> {
+    match spec.case_model(0) {
+        Ok(ModelSpec::Rotor(r)) => match r.loads {
+            crate::study::description::LoadSpec::Follower { out_of_plane, .. } => {
+                out_of_plane.filter(|f| *f > 0.0)
+            }
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// The sweep figures: the root locus of the first variant coloured by the parameter,
+/// with the paper's points as filled dots; and log |λ| of the free-rotation pair of
+/// every variant against the parameter (a load fraction shown as force in kN, the
+/// fraction on a top axis), crossings marked. Returns `(root locus SVG, |λ| SVG)`.
 pub fn sweep_figures(
     spec: &StudySpec,
     results: &[SweepResult],
 ) -> Result<(String, String), RenderError> {
-    let style = PlotStyle::default();
+    let style = PlotStyle::report();
     let Some(sweep) = &spec.sweep else {
         unreachable!("sweep figures come from studies with a [sweep]")
     };
@@ -115,53 +132,80 @@ pub fn sweep_figures(
         .iter()
         .flat_map(|p| [(p.re, p.im), (-p.re, -p.im)])
         .collect();
-    let overlays = vec![Series::new("paper", paper)
-        .with_marker(Some(Marker::Cross))
-        .with_color(1)];
-    let title = format!("Figure {figure} — root locus, {}", variant_label(first));
-    let locus = root_locus(&style, &title, &pts, &label, &overlays)?;
+    let overlays = vec![reference_series("paper", paper, 1)];
+    let title = format!("Figure {figure}: root locus, {}", variant_label(first));
+    let locus = root_locus(
+        &style.clone().with_size(760, 560),
+        &title,
+        &pts,
+        &label,
+        &overlays,
+    )?;
+    // force in kN for a load-fraction sweep, the fraction on the top axis
+    let force = (sweep.parameter == SweepParameter::LoadFraction)
+        .then(|| full_force(spec))
+        .flatten();
+    let (scale, x_label) = match force {
+        Some(f) => (
+            f / 1e3,
+            "out-of-plane follower force per blade (kN)".to_string(),
+        ),
+        None => (1.0, label.clone()),
+    };
     let mut series = vec![];
+    let mut axes = Axes::new(
+        format!("Figure {figure}: |λ| of the free-rotation pair (log scale)"),
+        x_label,
+        "|λ| (1/s)",
+    )
+    .with_log(false, true);
+    if force.is_some() {
+        axes = axes.with_top_axis(1.0 / scale, "fraction of the full load");
+    }
     for (k, r) in results.iter().enumerate() {
-        let re: Vec<(f64, f64)> = r
+        let mag: Vec<(f64, f64)> = r
             .values
             .iter()
             .zip(&r.eigenvalues)
-            .map(|(x, p)| (*x, p[0].0[0].abs().max(p[1].0[0].abs())))
+            .map(|(x, p)| {
+                let m = p[0].0[0].hypot(p[0].0[1]).max(p[1].0[0].hypot(p[1].0[1]));
+                (x * scale, m)
+            })
             .collect();
-        let im: Vec<(f64, f64)> = r
-            .values
-            .iter()
-            .zip(&r.eigenvalues)
-            .map(|(x, p)| (*x, p[0].0[1].abs().max(p[1].0[1].abs())))
-            .collect();
-        series.push(Series::line(format!("|Re λ|, {}", variant_label(r)), re).with_color(2 * k));
         series.push(
-            Series::line(format!("|Im λ|, {}", variant_label(r)), im)
-                .with_color(2 * k + 1)
-                .with_marker(Some(Marker::Circle)),
+            Series::line(variant_label(r), mag)
+                .with_color(k)
+                .with_marker(Some(Marker::Circle))
+                .with_size(2),
         );
+        if let Some(x) = r.crossing {
+            let unit = if sweep.parameter == SweepParameter::SpeedRpm {
+                " rpm"
+            } else {
+                ""
+            };
+            axes = axes.with_mark(
+                x * scale,
+                format!("crossing {}{unit}", super::format::real(x, 4)),
+            );
+        }
     }
     let pp: Vec<(f64, f64)> = sweep
         .paper
         .iter()
-        .map(|p| (p.value, p.re.abs().max(p.im.abs())))
+        .map(|p| (p.value * scale, p.re.hypot(p.im)))
+        .filter(|p| p.1 > 0.0)
         .collect();
-    series.push(
-        Series::new("paper |λ|", pp)
-            .with_marker(Some(Marker::Cross))
-            .with_color(6),
-    );
-    let axes = Axes::new(
-        format!("Figure {figure} — free rotation pair"),
-        label,
-        "|Re λ|, |Im λ| (1/s)",
-    );
-    let parts = xy_plot(
-        &style
-            .with_legend(super::plots::LegendPosition::OutsideRight)
-            .with_size(900, 480),
-        &axes,
-        &series,
-    )?;
+    series.push(reference_series("paper", pp, 6));
+    // exact zeros (round-off, below 1e-9 of the largest value) are not drawn on the
+    // log axis: they would stretch it over twenty decades
+    let top = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .fold(0.0_f64, f64::max);
+    for s in &mut series {
+        s.points.retain(|p| p.1 > 1e-9 * top);
+    }
+    let parts = xy_plot(&style.with_size(760, 540), &axes, &series)?;
     Ok((locus, parts))
 }

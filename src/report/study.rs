@@ -411,8 +411,20 @@ pub fn render(run: &StudyRun, figure: &str) -> Result<(String, String), RenderEr
         .render(minijinja::context! { s => value.clone() })?;
     let html = env
         .get_template("study.html")?
-        .render(minijinja::context! { s => value, css => CSS })?;
+        .render(minijinja::context! {
+            s => value,
+            // verbatim: an escaped style sheet is dropped by the browser
+            css => minijinja::Value::from_safe_string(CSS.to_string()),
+            // the figure inlined, so that index.html is self-contained
+            svg => minijinja::Value::from_safe_string(inline_svg(&self::figure(run)?)),
+        })?;
     Ok((md, html))
+}
+
+/// An SVG document without its XML prolog, for inlining into HTML.
+fn inline_svg(svg: &str) -> String {
+    svg.find("<svg")
+        .map_or(String::new(), |i| svg[i..].trim_end().to_string())
 }
 
 /// One item of a JSON array, as a value (or the error making it).

@@ -58,9 +58,9 @@ fn committed_files_parse() {
         "{}",
         ctx.targets[1]
     );
-    let (md, html) = crate::report::render::render(&with_performance(ctx)).unwrap();
-    assert!(html.contains("<h2 id=\"performance\">Solver performance (scaling and peers)</h2>"));
-    assert!(md.contains("## Solver performance (scaling and peers)"));
+    let (md, html) = crate::report::paper::render_context(&with_performance(ctx)).unwrap();
+    assert!(html.contains("<h2 id=\"solver-performance\">Solver performance</h2>"));
+    assert!(md.contains("## Solver performance\n"));
     for text in [&md, &html] {
         assert!(text.contains(&s.machine) && !text.contains("has not been run"));
         assert!(text.contains("scaling.svg") && text.contains("peers.svg"));
@@ -176,7 +176,7 @@ fn missing_files_give_none_and_the_commands() {
     assert_eq!(ctx.missing[0].command, SCALING_COMMAND);
     assert_eq!(ctx.missing[1].command, PEERS_COMMAND);
     // the rendered section says so, with the commands
-    let (md, html) = crate::report::render::render(&with_performance(ctx)).unwrap();
+    let (md, html) = crate::report::paper::render_context(&with_performance(ctx)).unwrap();
     for text in [&md, &html] {
         assert!(text.contains("has not been run"));
         assert!(text.contains(SCALING_COMMAND) && text.contains(PEERS_COMMAND));

@@ -64,15 +64,19 @@ fn sub_char(c: char) -> bool {
 }
 
 /// `K_g` → `K<sub>g</sub>`, `Q_Ω̇` → `Q<sub>Ω̇</sub>`, `J_total` → `J<sub>total</sub>`
-/// (an underscore after a letter or digit, before subscript characters); the rest
-/// HTML-escaped.
+/// (an underscore after a one-letter symbol, before subscript characters; `mumps_qamd`
+/// stays as written); the rest HTML-escaped.
 pub fn subscripts(text: &str) -> String {
     let chars: Vec<char> = text.chars().collect();
     let mut out = String::with_capacity(text.len());
     let mut i = 0;
     while i < chars.len() {
         let c = chars[i];
-        let after_word = i > 0 && (chars[i - 1].is_alphanumeric() || is_mark(chars[i - 1]));
+        // a one-letter symbol (K_g, Q_Ω̇, J_total), not an identifier (mumps_qamd)
+        let base = i.checked_sub(1).map(|j| chars[j]);
+        let before = i.checked_sub(2).map(|j| chars[j]);
+        let after_word = base.is_some_and(|c| c.is_alphanumeric())
+            && before.is_none_or(|c| !(c.is_alphanumeric() || is_mark(c)));
         if c == '_' && after_word && i + 1 < chars.len() && sub_char(chars[i + 1]) {
             let mut j = i + 1;
             while j < chars.len() && sub_char(chars[j]) {

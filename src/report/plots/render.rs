@@ -89,10 +89,7 @@ fn attr(s: &str) -> String {
 }
 
 /// The elements one drawing pass writes (the document without its `<svg>` wrapper).
-fn pass(
-    style: &PlotStyle,
-    draw: LayerDraw,
-) -> Result<String, PlotError> {
+fn pass(style: &PlotStyle, draw: LayerDraw) -> Result<String, PlotError> {
     let mut buf = String::new();
     {
         let root =
