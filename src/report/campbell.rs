@@ -4,7 +4,7 @@
 //! shape figures (flap, edge and torsion against the span, one line per blade).
 
 use super::format;
-use super::plots::{stacked, Marker, Note, Panel, PlotError, PlotStyle, Series};
+use super::plots::{stacked, Marker, Panel, PanelNote as Note, PlotError, PlotStyle, Series};
 use crate::results::campbell::Campbell;
 use crate::results::modes::{Complex1, ModeResult};
 use serde::Serialize;

@@ -4,8 +4,10 @@
 pub mod benchmarks;
 pub mod campbell;
 pub mod context;
+pub mod document;
 pub mod format;
 pub mod generate;
+pub mod paper;
 pub mod plots;
 pub mod render;
 pub mod study;

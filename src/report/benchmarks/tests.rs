@@ -58,9 +58,9 @@ fn committed_files_parse() {
         "{}",
         ctx.targets[1]
     );
-    let (md, html) = crate::report::render::render(&with_performance(ctx)).unwrap();
-    assert!(html.contains("<h2 id=\"performance\">Solver performance (scaling and peers)</h2>"));
-    assert!(md.contains("## Solver performance (scaling and peers)"));
+    let (md, html) = crate::report::paper::render_context(&with_performance(ctx)).unwrap();
+    assert!(html.contains("<h2 id=\"solver-performance\">Solver performance</h2>"));
+    assert!(md.contains("## Solver performance\n"));
     for text in [&md, &html] {
         assert!(text.contains(&s.machine) && !text.contains("has not been run"));
         assert!(text.contains("scaling.svg") && text.contains("peers.svg"));
@@ -176,7 +176,7 @@ fn missing_files_give_none_and_the_commands() {
     assert_eq!(ctx.missing[0].command, SCALING_COMMAND);
     assert_eq!(ctx.missing[1].command, PEERS_COMMAND);
     // the rendered section says so, with the commands
-    let (md, html) = crate::report::render::render(&with_performance(ctx)).unwrap();
+    let (md, html) = crate::report::paper::render_context(&with_performance(ctx)).unwrap();
     for text in [&md, &html] {
         assert!(text.contains("has not been run"));
         assert!(text.contains(SCALING_COMMAND) && text.contains(PEERS_COMMAND));
@@ -241,14 +241,16 @@ fn figures_have_one_series_per_path() {
     let s = b.scaling.as_ref().unwrap();
     let svg = &figs[0].1;
     for label in SCALING_SERIES {
-        assert_eq!(svg.matches(label).count(), 1, "{label}");
+        // once in the legend (the marker group carries it as data-label too)
+        assert_eq!(svg.matches(&format!(">\n{label}\n<")).count(), 1, "{label}");
     }
     // one circle per Krylov–Schur point plus the legend sample
     assert_eq!(svg.matches("<circle").count(), s.cases.len() + 1);
     assert!(svg.contains("time (s)") && svg.contains("pencil order"));
     let svg = &figs[1].1;
     for label in PEERS_SERIES {
-        assert_eq!(svg.matches(label).count(), 1, "{label}");
+        // once in the legend (the marker group carries it as data-label too)
+        assert_eq!(svg.matches(&format!(">\n{label}\n<")).count(), 1, "{label}");
     }
     assert_eq!(figures(Some(&b)).unwrap(), figs, "deterministic");
 }

@@ -69,10 +69,10 @@ pub fn stacked(
         })
         .collect::<Result<_, _>>()?;
     let legend_style = style.clone().with_legend(LegendPosition::OutsideRight);
-    render(style, |root| {
+    render(style, |root, layers| {
         let body = titled(root, style, title)?;
         let entries = legend_entries(style, legend);
-        let (main, edge) = keep_right(&body, legend_reserve(&legend_style, &entries))?;
+        let (main, _, outside) = legend_area(&body, &legend_style, &entries, 0)?;
         let (_, h) = area_size(&main);
         let each = h / panels.len() as u32;
         let mut areas = vec![];
@@ -91,7 +91,7 @@ pub fn stacked(
         let mut layouts = vec![];
         for (k, (area, yr)) in areas.iter().zip(&ranges).enumerate() {
             let (w, ah) = area_size(area);
-            let mut l = Layout::compute(style, w, ah, (false, false), &|_, _| (xr, *yr))?;
+            let mut l = Layout::compute(style, w, ah, (false, false), false, &|_, _| (xr, *yr))?;
             if k + 1 < panels.len() {
                 l.x_area = 2 * TICK + style.font_size + style.font_size / 3;
             }
@@ -104,7 +104,7 @@ pub fn stacked(
             layout.y_area = y_area;
             let label = if k + 1 == panels.len() { x_label } else { " " };
             let chart = build_chart(area, style, layout, label, &panel.y_label)?;
-            draw_series(root, &chart, style, layout, &panel.series)?;
+            draw_series(root, &chart, style, layout, &panel.series, layers)?;
             let rect = plot_rect(&chart);
             draw_frame(root, rect)?;
             let (x0, y0, x1, y1) = rect;
@@ -127,7 +127,7 @@ pub fn stacked(
             first_rect.get_or_insert(rect);
         }
         if let Some(rect) = first_rect {
-            draw_legend(root, &legend_style, rect, &entries, &[], edge)?;
+            queue_legend(layers, &legend_style, rect, entries, vec![], outside);
         }
         Ok(())
     })
