@@ -98,6 +98,64 @@ fn results_json_follows_the_contract() {
         assert!(s["eigenvalues"][0].as_array().unwrap().len() == 2);
         assert!(s.get("crossing").is_some());
     }
+    // the time-domain checks (issue 19): every prediction against the simulation
+    let td = generated()["time_domain"].as_array().unwrap();
+    assert!(td.len() >= 17, "{} time-domain checks", td.len());
+    for c in td {
+        for k in ["table", "case", "quantity"] {
+            assert!(!c[k].as_str().unwrap().is_empty(), "{k}: {c}");
+        }
+        assert!(["paper", "consistent"].contains(&c["formulation"].as_str().unwrap()));
+        for k in ["predicted", "measured"] {
+            assert_eq!(c[k].as_array().unwrap().len(), 2, "{k}: {c}");
+        }
+        assert!(c["relative_error"].is_null() || c["relative_error"].as_f64().unwrap() >= 0.0);
+        assert!(c["time_step"].as_f64().unwrap() > 0.0);
+        assert!(c["duration"].as_f64().unwrap() >= 20.0 * c["time_step"].as_f64().unwrap());
+        assert!(c["agrees"].is_boolean());
+    }
+    // the balanced Table 5 runs last at least 20 s
+    assert!(td
+        .iter()
+        .filter(|c| c["table"] == "5" && c["case"].as_str().unwrap().contains("torque balanced"))
+        .all(|c| c["duration"].as_f64().unwrap() >= 20.0));
+}
+
+/// The time-domain entries against `tests/golden/time_domain.json`: the predictions
+/// to 1e-6 relative, the measured values to 1e-5 relative plus 1e-9 absolute (the
+/// contradicted pairs are measured near 1e-6 1/s), the verdicts exactly.
+#[test]
+fn time_domain_values_match_the_golden_file() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden/time_domain.json");
+    let now: Vec<Value> = generated()["time_domain"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| serde_json::json!({ "table": c["table"], "formulation": c["formulation"], "quantity": c["quantity"], "predicted": c["predicted"], "measured": c["measured"], "agrees": c["agrees"] }))
+        .collect();
+    if std::env::var("UPDATE_GOLDEN").is_ok() {
+        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
+        return;
+    }
+    let golden: Vec<Value> = serde_json::from_str(
+        &std::fs::read_to_string(&path)
+            .expect("tests/golden/time_domain.json (UPDATE_GOLDEN=1 to create)"),
+    )
+    .unwrap();
+    assert_eq!(golden.len(), now.len());
+    let v = |x: &Value| [x[0].as_f64().unwrap(), x[1].as_f64().unwrap()];
+    for (g, n) in golden.iter().zip(&now) {
+        assert_eq!(
+            (&g["table"], &g["formulation"], &g["quantity"], &g["agrees"]),
+            (&n["table"], &n["formulation"], &n["quantity"], &n["agrees"])
+        );
+        let (gp, np) = (v(&g["predicted"]), v(&n["predicted"]));
+        let d = (gp[0] - np[0]).hypot(gp[1] - np[1]);
+        assert!(d <= 1e-6 * gp[0].hypot(gp[1]) + 1e-12, "{g} now {n}");
+        let (gm, nm) = (v(&g["measured"]), v(&n["measured"]));
+        let d = (gm[0] - nm[0]).hypot(gm[1] - nm[1]);
+        assert!(d <= 1e-5 * gm[0].hypot(gm[1]) + 1e-9, "{g} now {n}");
+    }
 }
 
 #[test]

@@ -134,3 +134,40 @@ fn figure6_points_on_either_side_of_the_crossing() {
         assert!(c[2].agrees, "{:?}", c[2]);
     }
 }
+
+/// The report's free-rotation settings (h = 10 ms, 20 s; ρ∞ = 0.5) are converged: the
+/// speed-controller pole moves by less than 1e-4 of itself with twice the step or half
+/// the duration. Table 4's measured pair (≈ 1e-5 1/s) is the identification's
+/// resolution, not a converged value (4.3e-6i at h = 20 ms, 7.4e-6i at 10 ms); what is
+/// converged is the verdict: at every setting it stays below 1e-3 of the predicted
+/// 0.0072i.
+#[test]
+fn free_rotation_measurements_converge_in_step_and_duration() {
+    let base = FreeRotationSettings::default();
+    let coarse = FreeRotationSettings {
+        step: 2.0 * base.step,
+        ..base
+    };
+    let short = FreeRotationSettings {
+        duration: 0.5 * base.duration,
+        ..base
+    };
+    let d =
+        |a: &Check, b: &Check| (a.measured[0] - b.measured[0]).hypot(a.measured[1] - b.measured[1]);
+    let c = speed_controller(-2e4, &base).unwrap();
+    for s in [coarse, short] {
+        let o = speed_controller(-2e4, &s).unwrap();
+        show(&o);
+        assert!(
+            d(&c, &o) < 1e-4 * c.predicted[0].abs(),
+            "{s:?}: {c:?} vs {o:?}"
+        );
+    }
+    for s in [coarse, short] {
+        let o = table4(&s).unwrap();
+        show(&o);
+        assert!(!o.agrees);
+        let m = o.measured[0].hypot(o.measured[1]);
+        assert!(m < 1e-3 * o.predicted[1].abs(), "{s:?}: {o:?}");
+    }
+}

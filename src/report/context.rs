@@ -212,6 +212,8 @@ pub struct ReportContext {
     pub open: Option<OpenQuestion>,
     /// Solver performance from the committed benchmark files (`bench/*.json`).
     pub performance: Option<super::benchmarks::PerformanceContext>,
+    /// "What the nonlinear model does" (the time-domain checks).
+    pub time_domain: Option<super::time_domain::TimeDomainContext>,
     /// The Krylov–Schur shift σ [1/s] the report's analyses use.
     pub shift: String,
     /// The tolerance of the rotation-symmetry check that decides the deflation.
@@ -500,6 +502,7 @@ pub fn build(
         crossing,
         open: None,
         performance: None,
+        time_domain: None,
         shift: format::real(crate::eigen::sparse::FreeRotationParams::default().shift, 1),
         symmetry_tol: format::real(crate::transform::rotation_symmetry::SYMMETRY_TOL, 1),
     }

@@ -32,6 +32,8 @@ pub enum GenerateError {
     Render(#[from] RenderError),
     #[error("json: {0}")]
     Json(#[from] serde_json::Error),
+    #[error("time-domain checks: {0}")]
+    TimeDomain(#[from] super::time_domain::SectionError),
     #[error(transparent)]
     Benchmarks(#[from] super::benchmarks::BenchmarkError),
 }
@@ -132,6 +134,8 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     ));
     let bench = super::benchmarks::load(root)?;
     ctx.performance = Some(super::benchmarks::context(bench.as_ref()));
+    let td = super::time_domain::section(&crate::run::time_domain::suite::SuiteSettings::report())?;
+    ctx.time_domain = Some(td.context);
     let (md, html) = render(&ctx)?;
     let write = |name: &str, text: String| {
         let p = out.join(name);
@@ -151,13 +155,17 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         write(&format!("figures/figure{figure}_root_locus.svg"), locus)?;
         write(&format!("figures/figure{figure}_parts.svg"), parts)?;
     }
-    for (name, svg) in super::benchmarks::figures(bench.as_ref())? {
+    for (name, svg) in td
+        .figures
+        .into_iter()
+        .chain(super::benchmarks::figures(bench.as_ref())?)
+    {
         write(&name, svg)?;
     }
     let cases: Vec<_> = outcomes.iter().flat_map(|o| o.results.iter()).collect();
     let sweep_rows: Vec<_> = sweeps.iter().flat_map(|s| s.results.iter()).collect();
     let cases: Vec<_> = cases.into_iter().chain(consistent.iter()).collect();
-    let json = serde_json::json!({ "cases": cases, "sweeps": sweep_rows, "torque_poles": poles });
+    let json = serde_json::json!({ "cases": cases, "sweeps": sweep_rows, "torque_poles": poles, "time_domain": td.checks });
     write("results.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let commit = std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])
@@ -182,6 +190,8 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         "studies_s": t_studies,
         "sweeps_s": t_sweeps,
         "open_question_s": t_open,
+        "time_domain_s": td.seconds,
+        "time_domain_checks_s": td.times,
         "cases": case_times.len(),
         "case_s_max": case_times.iter().copied().fold(0.0, f64::max),
         "slowest_cases": slowest,

@@ -8,3 +8,4 @@ pub mod generate;
 pub mod plots;
 pub mod render;
 pub mod study;
+pub mod time_domain;

@@ -20,6 +20,8 @@ pub enum RenderError {
 const MD: &str = include_str!("../../templates/report.md.j2");
 const HTML: &str = include_str!("../../templates/index.html.j2");
 const CSS: &str = include_str!("../../templates/style.css");
+const TIME_DOMAIN_MD: &str = include_str!("../../templates/time_domain.md.j2");
+const TIME_DOMAIN_HTML: &str = include_str!("../../templates/time_domain.html.j2");
 
 /// `(report.md, index.html)`.
 pub fn render(ctx: &ReportContext) -> Result<(String, String), RenderError> {
@@ -27,6 +29,8 @@ pub fn render(ctx: &ReportContext) -> Result<(String, String), RenderError> {
     env.set_undefined_behavior(UndefinedBehavior::Strict);
     env.add_template("report.md", MD)?;
     env.add_template("index.html", HTML)?;
+    env.add_template("time_domain.md", TIME_DOMAIN_MD)?;
+    env.add_template("time_domain.html", TIME_DOMAIN_HTML)?;
     let value = minijinja::Value::from(minijinja::value::Serde(ctx));
     let md = env
         .get_template("report.md")?

@@ -282,12 +282,28 @@ fn angle_history(m: &Measured, predictions: &[(String, [c64; 2])], log_scale: bo
     }
 }
 
+/// A pair for a legend: four decimals, small parts in scientific notation, parts
+/// below 1e-6 of the value left out.
 fn fmt_pair(l: [c64; 2]) -> String {
-    let one = |z: c64| {
-        if z.im.abs() > 1e-12 {
-            format!("{:.4}{:+.4}i", z.re, z.im)
+    let r = |x: f64| {
+        if x.abs() >= 0.01 {
+            format!("{x:.4}")
         } else {
-            format!("{:.4e}", z.re)
+            format!("{x:.3e}")
+        }
+    };
+    let one = |z: c64| {
+        let tiny = 1e-6 * z.norm();
+        match (z.re.abs() <= tiny, z.im.abs() <= tiny) {
+            (true, true) => "0".to_string(),
+            (false, true) => r(z.re),
+            (true, false) => format!("{}i", r(z.im)),
+            (false, false) => format!(
+                "{}{}{}i",
+                r(z.re),
+                if z.im < 0.0 { "−" } else { "+" },
+                r(z.im.abs())
+            ),
         }
     };
     format!("{}, {}", one(l[0]), one(l[1]))

@@ -8,6 +8,7 @@
 
 pub mod free_rotation;
 pub mod single_mode;
+pub mod suite;
 
 use crate::analysis::{analyze, model_for, Analysis, AnalysisError, AnalysisOptions};
 use crate::eigen::sparse::Solver;

@@ -1,0 +1,119 @@
+//! Every time-domain check in one call, as the report runs them: the rigid body of
+//! Table 1 (three spin axes), the lowest flap and edge modes, Tables 4–5, the
+//! speed-controller pole and the Fig. 6 points at 270 and 310 rpm. The checks are
+//! independent simulations and run in parallel; their order (and every number) does
+//! not depend on the thread count.
+
+use super::free_rotation::FreeRotationSettings;
+use super::free_rotation::{figure6_point, speed_controller, table4, table5};
+use super::single_mode::{blade_mode_check, rigid_body_check, BladeMode};
+use super::{Check, CheckError};
+use crate::linearize::Formulation;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Settings of the whole suite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SuiteSettings {
+    /// Tables 4–5 and the speed controller.
+    pub free_rotation: FreeRotationSettings,
+    /// The Fig. 6 points (a shorter run resolves their ~0.5 1/s predictions).
+    pub figure6: FreeRotationSettings,
+    /// Slope dQ/dΩ of the speed controller's torque law [N·m·s/rad].
+    pub controller_slope: f64,
+}
+
+impl Default for SuiteSettings {
+    /// The settings of `tests/integrate_linear_predictions.rs`.
+    fn default() -> Self {
+        let free_rotation = FreeRotationSettings::default();
+        Self {
+            free_rotation,
+            figure6: FreeRotationSettings {
+                duration: 10.0,
+                ..free_rotation
+            },
+            controller_slope: -2e4,
+        }
+    }
+}
+
+impl SuiteSettings {
+    /// The report's settings: those of the tests (they take ~4.5 s of CPU in all,
+    /// ~2.5 s on two cores; Table 5's 20 s runs are the longest piece).
+    pub fn report() -> Self {
+        Self::default()
+    }
+}
+
+/// One independent piece of the suite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Job {
+    RigidBody(usize),
+    Blade(BladeMode),
+    Table5,
+    Table4,
+    Controller,
+    Figure6(f64),
+}
+
+impl Job {
+    fn name(&self) -> String {
+        match self {
+            Job::RigidBody(a) => format!("table 1, spin about {}", ["x", "y", "z"][*a]),
+            Job::Blade(m) => format!("blade {m:?} mode"),
+            Job::Table5 => "table 5".into(),
+            Job::Table4 => "table 4".into(),
+            Job::Controller => "speed controller".into(),
+            Job::Figure6(rpm) => format!("fig. 6, {rpm} rpm"),
+        }
+    }
+
+    fn run(&self, s: &SuiteSettings) -> Result<Vec<Check>, CheckError> {
+        Ok(match *self {
+            Job::RigidBody(a) => vec![rigid_body_check(a)?],
+            Job::Blade(m) => vec![blade_mode_check(m, Formulation::Consistent)?],
+            Job::Table5 => table5(&s.free_rotation)?,
+            Job::Table4 => vec![table4(&s.free_rotation)?],
+            Job::Controller => vec![speed_controller(s.controller_slope, &s.free_rotation)?],
+            Job::Figure6(rpm) => figure6_point(rpm, &s.figure6)?,
+        })
+    }
+}
+
+/// `(piece, wall time [s])` of each piece of the suite.
+pub type Timings = Vec<(String, f64)>;
+
+/// The suite's checks, in a fixed order, with the wall time [s] of each piece
+/// (run-dependent: for `timing.json` only).
+pub fn run_all(s: &SuiteSettings) -> Result<(Vec<Check>, Timings), CheckError> {
+    // the longest pieces first, so that the parallel schedule ends together
+    let jobs = [
+        Job::Table5,
+        Job::Table4,
+        Job::Controller,
+        Job::Figure6(270.0),
+        Job::Figure6(310.0),
+        Job::Blade(BladeMode::Flap),
+        Job::Blade(BladeMode::Edge),
+        Job::RigidBody(0),
+        Job::RigidBody(1),
+        Job::RigidBody(2),
+    ];
+    let done: Vec<(Vec<Check>, f64)> = jobs
+        .par_iter()
+        .map(|j| {
+            let t0 = Instant::now();
+            j.run(s).map(|c| (c, t0.elapsed().as_secs_f64()))
+        })
+        .collect::<Result<_, _>>()?;
+    // the report's order: Table 1, blade modes, Table 4, Table 5, controller, Fig. 6
+    let order = [7, 8, 9, 5, 6, 1, 0, 2, 3, 4];
+    let mut checks = vec![];
+    let mut times = vec![];
+    for k in order {
+        checks.extend(done[k].0.iter().cloned());
+        times.push((jobs[k].name(), done[k].1));
+    }
+    Ok((checks, times))
+}
