@@ -89,6 +89,37 @@ impl Constraints {
         Self::from(list)
     }
 
+    /// [`Constraints::locked`] with every joint fixed (hinges and bearings too): the
+    /// first stage of releasing an operating point ([`crate::operating_point`]).
+    pub fn all_fixed(model: &Model) -> Self {
+        let mut c = Self::locked(model);
+        let mut off = 0;
+        for aj in &mut c.list {
+            aj.mask = DofMask::FIXED;
+            aj.offset = off;
+            off += 6;
+        }
+        c.count = off;
+        c
+    }
+
+    /// The same set with the mask of joint `k` replaced (multiplier rows renumbered).
+    pub fn with_mask(&self, k: usize, mask: DofMask) -> Self {
+        Self::from(
+            self.list
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    (
+                        a.joint.clone(),
+                        if i == k { mask } else { a.mask },
+                        a.temporary,
+                    )
+                })
+                .collect(),
+        )
+    }
+
     /// Bodies of a joint (ground excluded).
     pub fn bodies(j: &Joint) -> Vec<usize> {
         [j.a, j.b]
