@@ -6,6 +6,7 @@ use rotorfrm::report::study::{write, write_pencil};
 use rotorfrm::results::output_set::{OutputDir, OutputSet};
 use rotorfrm::run::pool::Pool;
 use rotorfrm::run::study::{parse, read_study_file, run_with, StudyRun};
+use rotorfrm::run::time_domain::simulate::{csv, csv_name, simulate_study};
 use rotorfrm::run::{CaseRun, PointOutputs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -18,7 +19,9 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
   FILE.toml               the study file (a regular file of at most 1 MiB)
   --out DIR               output directory (default: study-out/<file stem>); receives
                           results.json (the report/ row contract plus a `modes` array
-                          per row), report.md, index.html and figures/free_rotation.svg
+                          per row), report.md, index.html and figures/free_rotation.svg;
+                          with [simulate], simulation_case<i>.csv per case (time
+                          histories)
   --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,
                           <row>_E.mtx (MatrixMarket coordinate) and <row>_map.json
                           (which index is which body DOF or joint multiplier)
@@ -149,6 +152,10 @@ fn run_into(
     )
     .map_err(|e| e.to_string())?;
     write(&run, set, out).map_err(|e| e.to_string())?;
+    for s in simulate_study(&run.spec).map_err(|e| e.to_string())? {
+        set.write(out, &csv_name(s.case), csv(&s))
+            .map_err(|e| e.to_string())?;
+    }
     Ok(run)
 }
 

@@ -6,7 +6,6 @@
 
 use super::format;
 use super::plots::{xy_plot, Axes, LegendPosition, PlotError, PlotStyle, Series};
-use crate::linearize::Formulation;
 use crate::run::time_domain::suite::{run_all, SuiteSettings};
 use crate::run::time_domain::{Check, CheckError};
 use faer::c64;
@@ -51,13 +50,6 @@ pub struct TimeDomainContext {
     pub conclusion: Vec<String>,
 }
 
-fn formulation(f: Formulation) -> &'static str {
-    match f {
-        Formulation::Paper => "paper",
-        Formulation::Consistent => "consistent",
-    }
-}
-
 fn value(v: [f64; 2]) -> String {
     let z = c64::new(v[0], v[1]);
     format::complex(z, 7, (1e-9 * z.norm()).max(1e-300))
@@ -88,7 +80,7 @@ pub fn context(checks: &[Check]) -> TimeDomainContext {
         .map(|(c, &f)| TimeDomainRow {
             table: c.table.clone(),
             case: c.case.clone(),
-            formulation: formulation(c.formulation),
+            formulation: c.formulation_name(),
             quantity: c.quantity.clone(),
             predicted: value(c.predicted),
             measured: value(c.measured),
@@ -161,7 +153,7 @@ fn conclusion(checks: &[Check]) -> Vec<String> {
             format!(
                 "{} ({}, {}): predicted {}, measured {}",
                 c.table,
-                formulation(c.formulation),
+                c.formulation_name(),
                 c.quantity,
                 value(c.predicted),
                 value(c.measured)
@@ -176,10 +168,10 @@ fn conclusion(checks: &[Check]) -> Vec<String> {
     let free_rotation = |c: &Check| c.quantity.contains("free-rotation pair");
     let only_paper_pairs = bad
         .iter()
-        .all(|c| c.formulation == Formulation::Paper && free_rotation(c));
+        .all(|c| c.formulation_name() == "paper" && free_rotation(c));
     let consistent_pairs: Vec<&Check> = checks
         .iter()
-        .filter(|c| c.formulation == Formulation::Consistent && free_rotation(c))
+        .filter(|c| c.formulation_name() == "consistent" && free_rotation(c))
         .collect();
     if only_paper_pairs && !consistent_pairs.is_empty() && consistent_pairs.iter().all(|c| c.agrees)
     {

@@ -195,6 +195,9 @@ pub struct StudySpec {
     /// Optional parameter sweep applied to every case.
     #[serde(default)]
     pub sweep: Option<SweepSpec>,
+    /// Optional time-domain simulation of every case (`[simulate]`).
+    #[serde(default)]
+    pub simulate: Option<super::simulate::SimulateSpec>,
     pub model: toml::Table,
     #[serde(rename = "case")]
     pub cases: Vec<CaseSpec>,
@@ -280,6 +283,9 @@ impl StudySpec {
         self.solver.validate("solver")?;
         if let Some(sw) = &self.sweep {
             sw.validate()?;
+        }
+        if let Some(sim) = &self.simulate {
+            sim.validate(self.sweep.is_some())?;
         }
         for (i, c) in self.cases.iter().enumerate() {
             if c.paper.is_some() && c.reference.is_some() {

@@ -30,6 +30,7 @@ pub mod loads;
 pub mod model;
 pub mod paper_value;
 pub mod rotor_parts;
+pub mod simulate;
 pub mod solver;
 pub mod sweep;
 

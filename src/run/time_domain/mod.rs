@@ -7,6 +7,7 @@
 //! the free-rotation checks (Tables 4–5, the speed controller, Fig. 6).
 
 pub mod free_rotation;
+pub mod simulate;
 pub mod single_mode;
 pub mod suite;
 
@@ -118,6 +119,14 @@ pub struct Check {
 }
 
 impl Check {
+    /// `"paper"` or `"consistent"`.
+    pub fn formulation_name(&self) -> &'static str {
+        match self.formulation {
+            Formulation::Paper => "paper",
+            Formulation::Consistent => "consistent",
+        }
+    }
+
     /// Fills the errors and the verdict.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
