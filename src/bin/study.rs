@@ -6,6 +6,7 @@ use rotorfrm::report::study::{write, write_pencil};
 use rotorfrm::results::output_set::{OutputDir, OutputSet};
 use rotorfrm::run::pool::Pool;
 use rotorfrm::run::study::{parse, read_study_file, run_with, StudyRun};
+use rotorfrm::run::time_domain::simulate::{csv, csv_name, simulate_study};
 use rotorfrm::run::{CaseRun, PointOutputs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -21,7 +22,9 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
                           per row), modes.csv, report.md, index.html, figures/ (the
                           free rotation figure, mode shapes) and, for a sweep over the
                           rotor speed, campbell.csv, campbell.cmb, campbell_rotating.cmb
-                          and the Campbell figures (campbell_case<k>.* with several cases)
+                          and the Campbell figures (campbell_case<k>.* with several cases);
+                          with [simulate], simulation_case<i>.csv per case (time
+                          histories)
   --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,
                           <row>_E.mtx (MatrixMarket coordinate) and <row>_map.json
                           (which index is which body DOF or joint multiplier)
@@ -161,6 +164,10 @@ fn run_into(
     )
     .map_err(|e| e.to_string())?;
     write(&run, set, out).map_err(|e| e.to_string())?;
+    for s in simulate_study(&run.spec).map_err(|e| e.to_string())? {
+        set.write(out, &csv_name(s.case), csv(&s))
+            .map_err(|e| e.to_string())?;
+    }
     Ok(run)
 }
 

@@ -12,3 +12,4 @@ pub mod plots;
 pub mod render;
 pub mod study;
 pub mod study_modes;
+pub mod time_domain;

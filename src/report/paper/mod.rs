@@ -6,11 +6,13 @@
 //!
 //! - [`tables`]: the paper-shaped tables;
 //! - [`prose`]: method, corrections, the open question;
-//! - [`perf`]: the layout of the performance section.
+//! - [`perf`]: the layout of the performance section;
+//! - [`time_domain`]: the nonlinear simulation's checks of the linear predictions.
 
 mod perf;
 mod prose;
 mod tables;
+mod time_domain;
 
 use super::context::{ReportContext, StudyOutcome, SweepOutcome};
 use super::document::{anchors, Block, Document, Figure, Section};
@@ -77,6 +79,9 @@ pub fn document(p: &PaperReport) -> Document {
     }
     if let Some(o) = &ctx.open {
         sections.push(prose::open_question(o));
+    }
+    if let Some(t) = &ctx.time_domain {
+        sections.push(time_domain::section(t, p.figures));
     }
     if let Some(perf) = &ctx.performance {
         sections.extend(perf::sections(perf, &figure));
