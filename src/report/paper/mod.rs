@@ -115,6 +115,12 @@ fn with_summary(mut doc: Document, p: &PaperReport) -> Document {
     if let Some(l) = consistent(p, &find("The paper's open question")) {
         lines.push(l);
     }
+    if let Some(t) = &p.ctx.time_domain {
+        lines.push(time_domain::finding(
+            t,
+            &find("What the nonlinear model does"),
+        ));
+    }
     if let Some(perf) = &p.ctx.performance {
         if let Some(f) = perf
             .findings
@@ -170,11 +176,10 @@ fn reproduced(p: &PaperReport, link: &str) -> String {
                         format::real(ours, 4)
                     )
                 };
-                within.push(format!(
-                    "Table {} row {} ({why})",
-                    o.spec.table.unwrap_or(0),
-                    i + 1
-                ));
+                let entry = format!("Table {} row {} ({why})", o.spec.table.unwrap_or(0), i + 1);
+                if !within.contains(&entry) {
+                    within.push(entry);
+                }
             }
         }
     }

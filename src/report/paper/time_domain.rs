@@ -85,3 +85,43 @@ pub(super) fn section(t: &TimeDomainContext, figures: &BTreeMap<String, String>)
     }
     sec
 }
+
+/// The summary's sentence: how many predictions the simulation confirms, and which
+/// formulation the contradicted ones belong to (from the verdicts).
+pub(super) fn finding(t: &TimeDomainContext, link: &str) -> String {
+    let bad: Vec<_> = t.rows.iter().filter(|r| r.verdict != "agrees").collect();
+    let consistent: Vec<_> = t
+        .rows
+        .iter()
+        .filter(|r| r.formulation == "consistent")
+        .collect();
+    let consistent_ok = consistent.iter().filter(|r| r.verdict == "agrees").count();
+    let mut line = format!(
+        "**The nonlinear model, integrated in time from the same operating points, checks every prediction:** {} of {} agree",
+        t.agree, t.total
+    );
+    if !bad.is_empty() && bad.iter().all(|r| r.formulation == "paper") {
+        let mut what: Vec<String> = vec![];
+        for r in &bad {
+            let name = match r.table.strip_prefix("fig") {
+                Some(n) => format!("Fig. {n}"),
+                None => format!("Table {}", r.table),
+            };
+            if !what.contains(&name) {
+                what.push(name);
+            }
+        }
+        line.push_str(&format!(
+            "; all {} it contradicts are predictions of the paper formulation ({}): the simulated rotor does not show them",
+            bad.len(),
+            what.join(", ")
+        ));
+    } else if !bad.is_empty() {
+        line.push_str(&format!("; it contradicts {}", bad.len()));
+    }
+    line.push_str(&format!(
+        ", and {consistent_ok} of the consistent formulation's {} agree. ([simulation]({link}))",
+        consistent.len()
+    ));
+    line
+}
