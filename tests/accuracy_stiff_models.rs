@@ -34,11 +34,16 @@ fn check_file(name: &str) {
     assert_eq!(r.runs.len(), 2);
     for (_, case) in &r.runs {
         let row = &case.result;
-        let modes = row.modes.as_ref().unwrap();
-        let lam: Vec<c64> = modes
-            .iter()
-            .map(|m| c64::new(m.lambda.0[0], m.lambda.0[1]))
-            .collect();
+        // every mode of the point (one row per conjugate pair, Im λ ≥ 0): both values
+        let modal = case.modal.as_ref().expect("modes requested");
+        let mut lam: Vec<c64> = vec![];
+        for m in &modal.modes {
+            lam.push(m.lambda);
+            if m.spectrum_index.len() > 1 {
+                lam.push(m.lambda.conj());
+            }
+        }
+        lam.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
         assert!(
             row.max_residual <= BACKWARD_ERROR_TOL,
             "{}: max residual {:e}",

@@ -9,26 +9,13 @@ use crate::model::Model;
 use crate::transform::mbc::DofMbc;
 use faer::c64;
 
-/// The dense path's accuracy of eigenvalue `l` [1/s]: the state matrix
-/// `S = [0 I; −M⁻¹K −M⁻¹R]` (not scaled) is solved to a backward error ε‖S‖ with
-/// ‖S‖ ≈ max(1, ρ²), ρ the largest |λ| of the spectrum, and an undamped mode's
-/// eigenvalue of S has the condition number (1 + |λ|²)/(2|λ|) (its right and left
-/// eigenvectors `[φ; λφ]`, `[λ̄φ; φ]`).
-fn dense_bound(l: c64, rho: f64) -> f64 {
-    let m = l.norm().max(1e-12 * rho.max(1.0));
-    f64::EPSILON * rho.max(1.0).powi(2) * (1.0 + m * m) / (2.0 * m)
-}
-
 /// The accuracy bound |δλ| [1/s] of every eigenvalue of `a`: the Krylov–Schur
-/// estimate where it computed one, else the larger of [`accuracy_bound`] from the
-/// residual and, on the dense path, the state matrix's [`dense_bound`].
+/// estimate where it computed one, else [`accuracy_bound`] from the pair's backward
+/// error on the full pencil (the dense path solves the balanced, shift-inverted
+/// reduced pencil and checks and refines every pair's backward error, so the old
+/// state-matrix bound ε‖S‖ no longer applies).
 pub fn accuracies(a: &Analysis) -> Vec<f64> {
     let s = &a.spectrum;
-    let rho = if a.krylov.is_none() {
-        s.eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max)
-    } else {
-        0.0
-    };
     s.eigenvalues
         .iter()
         .enumerate()
@@ -44,7 +31,7 @@ pub fn accuracies(a: &Analysis) -> Vec<f64> {
                     .attainable_accuracy
                     .get(i)
                     .map_or(from_residual, |&x| x.max(from_residual)),
-                None => from_residual.max(dense_bound(*l, rho)),
+                None => from_residual,
             }
         })
         .collect()
