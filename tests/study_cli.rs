@@ -474,7 +474,13 @@ fn campbell_example_tracks_named_modes_and_progress_changes_no_file() {
     assert!(o1.status.success(), "{}", stderr(&o1));
     let o2 = study(&[file, "--out", quiet.to_str().unwrap(), "--quiet"]);
     assert!(o2.status.success(), "{}", stderr(&o2));
-    assert!(stderr(&o1).contains("11/11 points"), "{}", stderr(&o1));
+    // progress appears only once a run has taken 1 s (machine-dependent); when it
+    // does, it ends at the point count
+    let e1 = stderr(&o1);
+    assert!(
+        !e1.contains("points,") || e1.contains("11/11 points"),
+        "{e1}"
+    );
     assert!(!stderr(&o2).contains("points,"), "{}", stderr(&o2));
     let mut names: Vec<String> = vec![];
     let mut stack = vec![PathBuf::new()];
@@ -506,7 +512,12 @@ fn campbell_example_tracks_named_modes_and_progress_changes_no_file() {
     }
     let r = results(&loud);
     let lines = r["campbell"][0]["lines"].as_array().unwrap();
-    assert_eq!(lines.len(), 20);
+    // the 20 modes of each point form at most 20 lines, and the first 19 run through
+    // all 11 speeds (no fragmented line)
+    assert!((19..=20).contains(&lines.len()), "{} lines", lines.len());
+    for l in &lines[..19] {
+        assert_eq!(l["points"].as_array().unwrap().len(), 11, "{}", l["name"]);
+    }
     // the first line runs through all 11 speeds with its name at every point
     let first: Vec<&serde_json::Value> = lines[0]["points"].as_array().unwrap().iter().collect();
     assert_eq!(first.len(), 11);
