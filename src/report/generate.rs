@@ -134,19 +134,7 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     ctx.performance = Some(super::benchmarks::context(bench.as_ref()));
     let td = super::time_domain::section(&crate::run::time_domain::suite::SuiteSettings::report())?;
     ctx.time_domain = Some(td.context);
-    let mut figures = std::collections::BTreeMap::new();
-    for o in &outcomes {
-        figures.insert(
-            format!("figures/table{}.svg", o.spec.table.unwrap_or(0)),
-            table_figure(o)?,
-        );
-    }
-    for s in &sweeps {
-        let (locus, parts) = super::render::sweep_figures(&s.spec, &s.results)?;
-        let figure = s.spec.figure.unwrap_or(0);
-        figures.insert(format!("figures/figure{figure}_root_locus.svg"), locus);
-        figures.insert(format!("figures/figure{figure}_parts.svg"), parts);
-    }
+    let mut figures = paper_figures(&outcomes, &sweeps)?;
     for (name, svg) in td
         .figures
         .into_iter()
@@ -208,4 +196,26 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     });
     write("timing.json", serde_json::to_string_pretty(&timing)? + "\n")?;
     Ok(ctx.summary)
+}
+
+/// The SVG of each table's complex-plane figure and of each sweep's root locus and
+/// parts figure, by file name relative to the report directory.
+fn paper_figures(
+    outcomes: &[super::context::StudyOutcome],
+    sweeps: &[super::context::SweepOutcome],
+) -> Result<std::collections::BTreeMap<String, String>, GenerateError> {
+    let mut figures = std::collections::BTreeMap::new();
+    for o in outcomes {
+        figures.insert(
+            format!("figures/table{}.svg", o.spec.table.unwrap_or(0)),
+            table_figure(o)?,
+        );
+    }
+    for s in sweeps {
+        let (locus, parts) = super::render::sweep_figures(&s.spec, &s.results)?;
+        let figure = s.spec.figure.unwrap_or(0);
+        figures.insert(format!("figures/figure{figure}_root_locus.svg"), locus);
+        figures.insert(format!("figures/figure{figure}_parts.svg"), parts);
+    }
+    Ok(figures)
 }
