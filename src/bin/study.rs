@@ -18,7 +18,7 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
 
   FILE.toml               the study file (a regular file of at most 1 MiB)
   --out DIR               output directory (default: study-out/<file stem>); receives
-                          results.json (the report/ row contract plus a `modes` array
+                          results.json (the report/ row format plus a `modes` array
                           per row), modes.csv, report.md, index.html, figures/ (the
                           free rotation figure, mode shapes) and, for a sweep over the
                           rotor speed, campbell.csv, campbell.cmb, campbell_rotating.cmb
