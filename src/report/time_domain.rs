@@ -25,7 +25,8 @@ pub struct TimeDomainRow {
     /// Relative error, or the absolute one where the prediction is 0.
     pub error: String,
     pub tolerance: String,
-    pub verdict: &'static str,
+    /// The simulation agrees with the prediction within the check's tolerance.
+    pub agrees: bool,
     pub step: String,
     pub duration: String,
     /// The row's figure (relative path), shared by rows with the same history.
@@ -37,6 +38,17 @@ pub struct TimeDomainRow {
 pub struct TimeDomainFigure {
     pub file: String,
     pub caption: String,
+}
+
+impl TimeDomainRow {
+    /// The verdict column's word.
+    pub fn verdict(&self) -> &'static str {
+        if self.agrees {
+            "agrees"
+        } else {
+            "contradicted"
+        }
+    }
 }
 
 /// The section's context.
@@ -93,7 +105,7 @@ pub fn context(checks: &[Check]) -> TimeDomainContext {
                 Some(_) => format::real(c.tolerance, 2),
                 None => format!("{} (absolute)", format::real(c.tolerance, 2)),
             },
-            verdict: if c.agrees { "agrees" } else { "contradicted" },
+            agrees: c.agrees,
             step: format::real(c.time_step, 3),
             duration: format::real(c.duration, 3),
             figure: figure_name(f),

@@ -37,11 +37,7 @@ pub(super) fn section(t: &TimeDomainContext, figures: &BTreeMap<String, String>)
         .rows
         .iter()
         .map(|r| {
-            let tone = if r.verdict == "agrees" {
-                Tone::Good
-            } else {
-                Tone::Bad
-            };
+            let tone = if r.agrees { Tone::Good } else { Tone::Bad };
             Row::Cells(vec![
                 Cell::new(r.table.clone()),
                 Cell::new(r.case.clone()),
@@ -52,7 +48,7 @@ pub(super) fn section(t: &TimeDomainContext, figures: &BTreeMap<String, String>)
                 Cell::new(r.std_error.clone()),
                 Cell::new(r.error.clone()),
                 Cell::new(r.tolerance.clone()),
-                Cell::new(r.verdict).with_tone(tone),
+                Cell::new(r.verdict()).with_tone(tone),
                 Cell::new(r.step.clone()),
                 Cell::new(r.duration.clone()),
             ])
@@ -89,13 +85,13 @@ pub(super) fn section(t: &TimeDomainContext, figures: &BTreeMap<String, String>)
 /// The summary's sentence: how many predictions the simulation confirms, and which
 /// formulation the contradicted ones belong to (from the verdicts).
 pub(super) fn finding(t: &TimeDomainContext, link: &str) -> String {
-    let bad: Vec<_> = t.rows.iter().filter(|r| r.verdict != "agrees").collect();
+    let bad: Vec<_> = t.rows.iter().filter(|r| !r.agrees).collect();
     let consistent: Vec<_> = t
         .rows
         .iter()
         .filter(|r| r.formulation == "consistent")
         .collect();
-    let consistent_ok = consistent.iter().filter(|r| r.verdict == "agrees").count();
+    let consistent_ok = consistent.iter().filter(|r| r.agrees).count();
     let mut line = format!(
         "**The nonlinear model, integrated in time from the same operating points, checks every prediction:** {} of {} agree",
         t.agree, t.total

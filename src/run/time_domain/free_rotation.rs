@@ -246,36 +246,46 @@ fn pair_curves(l: [c64; 2], theta0: f64, omega0: f64, time: &[f64]) -> (Vec<f64>
 
 /// The speed history with each labelled pair's prediction.
 fn speed_history(m: &Measured, predictions: &[(String, [c64; 2])], log_scale: bool) -> History {
-    let time = m.run.time.clone();
-    History {
-        label: "rotor speed deviation Ω − Ω₀ (rad/s, hub frame)".into(),
-        measured: m
-            .run
-            .signal(&Signal::RotorSpeed)
-            .expect("recorded")
-            .to_vec(),
-        predicted: predictions
-            .iter()
-            .map(|(name, l)| (name.clone(), pair_curves(*l, m.theta0, m.omega0, &time).1))
-            .collect(),
+    pair_history(
+        m,
+        predictions,
         log_scale,
-        time,
-    }
+        Signal::RotorSpeed,
+        "rotor speed deviation Ω − Ω₀ (rad/s, hub frame)",
+    )
 }
 
 /// The rotor-angle history with each labelled pair's prediction.
 fn angle_history(m: &Measured, predictions: &[(String, [c64; 2])], log_scale: bool) -> History {
+    pair_history(
+        m,
+        predictions,
+        log_scale,
+        Signal::RotorAngle,
+        "rotor angle deviation ψ − Ω₀t (rad, hub frame)",
+    )
+}
+
+/// The recorded `signal` (rotor angle or speed) with the same quantity of each
+/// labelled pair's prediction ([`pair_curves`]).
+fn pair_history(
+    m: &Measured,
+    predictions: &[(String, [c64; 2])],
+    log_scale: bool,
+    signal: Signal,
+    label: &str,
+) -> History {
     let time = m.run.time.clone();
+    let speed = matches!(signal, Signal::RotorSpeed);
     History {
-        label: "rotor angle deviation ψ − Ω₀t (rad, hub frame)".into(),
-        measured: m
-            .run
-            .signal(&Signal::RotorAngle)
-            .expect("recorded")
-            .to_vec(),
+        label: label.into(),
+        measured: m.run.signal(&signal).expect("recorded").to_vec(),
         predicted: predictions
             .iter()
-            .map(|(name, l)| (name.clone(), pair_curves(*l, m.theta0, m.omega0, &time).0))
+            .map(|(name, l)| {
+                let (angle, omega) = pair_curves(*l, m.theta0, m.omega0, &time);
+                (name.clone(), if speed { omega } else { angle })
+            })
             .collect(),
         log_scale,
         time,
