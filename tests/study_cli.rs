@@ -249,6 +249,7 @@ fn five_bladed_rotor_sweep_runs_end_to_end() {
             format!("campbell_case{k}.csv"),
             format!("campbell_case{k}.cmb"),
             format!("campbell_case{k}_rotating.cmb"),
+            format!("campbell_case{k}.amp"),
             format!("figures/campbell_case{k}_rotating.svg"),
             format!("figures/campbell_case{k}_ground.svg"),
         ] {

@@ -21,8 +21,8 @@ USAGE: cargo run --release --bin study -- FILE.toml [--out DIR] [--export-matric
                           results.json (the report/ row format plus a `modes` array
                           per row), modes.csv, report.md, index.html, figures/ (the
                           free rotation figure, mode shapes) and, for a sweep over the
-                          rotor speed, campbell.csv, campbell.cmb, campbell_rotating.cmb
-                          and the Campbell figures (campbell_case<k>.* with several cases);
+                          rotor speed, campbell.csv, campbell.cmb, campbell_rotating.cmb,
+                          campbell.amp and the Campbell figures (campbell_case<k>.* with several cases);
                           with [simulate], simulation_case<i>.csv per case (time
                           histories)
   --export-matrices DIR   also write the descriptor pencil of every row: <row>_A.mtx,

@@ -19,8 +19,15 @@ use super::layout::Layout;
 use faer::c64;
 use faer::Mat;
 
-/// Relative fit residual above which the rotor is not treated as isotropic.
-const FIT_TOL: f64 = 1e-6;
+/// Relative fit residual above which the rotor is not treated as isotropic. The fit
+/// of an isotropic rotor's cluster is limited by the accuracy of the solver's
+/// vectors, not by the physics: measured 2e-7 … 2.6e-4 on the degenerate
+/// backward / forward flap pair of the NREL 5-MW blades from Krylov–Schur (0 … 5
+/// rpm; a tolerance of 1e-6 left most of them as arbitrary mixtures, named BW and FW
+/// at random along a sweep). A real anisotropy (a blade 0.1 % heavier) fits to no
+/// better than its own size, and its clusters split anyway. The rewritten basis stays
+/// inside the computed eigenspace whatever the tolerance.
+const FIT_TOL: f64 = 1e-3;
 
 /// `Σ_b w_b conj(a_b) c_b` over the blade DOFs.
 fn blade_dot(l: &Layout, w: &[f64], a: &[c64], c: &[c64]) -> c64 {

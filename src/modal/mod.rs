@@ -8,7 +8,8 @@
 //!   bodies with their span stations and coned frames, mass weights);
 //! - [`shape`]: blade flap / edge / torsion / axial deflection against the span;
 //! - [`track`]: modes followed along a sweep by MAC and the Hungarian assignment
-//!   ([`assign`]), with a confidence and bisection of uncertain steps.
+//!   ([`assign`]), with a confidence and bisection of uncertain steps; (nearly)
+//!   degenerate clusters compared per subspace ([`subspace`]).
 //!
 //! Everything works on eigenvectors in physical floating-frame coordinates
 //! ([`crate::kinematics::floating_frame`]), whatever solver produced them.
@@ -20,6 +21,7 @@ pub mod modes;
 pub mod name;
 pub mod participation;
 pub mod shape;
+pub mod subspace;
 pub mod track;
 
 pub use layout::Layout;

@@ -267,7 +267,11 @@ fn clusters(rows: &[Row]) -> Vec<Vec<usize>> {
     for r in order {
         let joins = out.last().and_then(|g| g.last()).is_some_and(|&p| {
             let (a, b) = (&rows[p], &rows[r]);
-            let tol = (4.0 * a.accuracy.max(b.accuracy)).max(1e-8 * b.lambda.norm());
+            // the tracking's cluster tolerance: a degenerate pair from Krylov–Schur can
+            // be split by ~1e-6 relative (NREL 5-MW flap pair); the fit of
+            // `canonicalize` decides whether the cluster is a rotor symmetry's
+            let tol = (4.0 * a.accuracy.max(b.accuracy))
+                .max(super::subspace::CLUSTER_REL * b.lambda.norm());
             (a.lambda - b.lambda).norm() <= tol
         });
         match (joins, out.last_mut()) {

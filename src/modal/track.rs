@@ -26,6 +26,7 @@
 
 use super::assign::assign;
 use super::modes::ModalSet;
+use super::subspace::{clusters, mac_matrices};
 use faer::c64;
 
 /// The weighted MAC `|aᴴWb|² / ((aᴴWa)(bᴴWb))` ∈ [0, 1] (0 if either vector is
@@ -109,20 +110,28 @@ pub struct Tracking {
 /// A link from a mode at one point to the next: `(row at b, mac, confidence)`.
 type Link = Option<(usize, f64, f64)>;
 
-/// The assignment of `rows` (modes of `a`) to `cand` (modes of `b`).
+/// Weight of the vector-by-vector MAC in the assignment cost, `1 − MAC_sub +
+/// TIE_BREAK · (1 − MAC_raw)`: small, so that it only orders the pairings inside a
+/// cluster (where the subspace MAC ties), never overrides the subspace MAC.
+const TIE_BREAK: f64 = 1e-3;
+
+/// The assignment of `rows` (modes of `a`) to `cand` (modes of `b`) on the
+/// subspace MAC ([`super::subspace`]); the confidence of a link is its MAC minus the
+/// best MAC of either mode with a candidate *outside* the other's cluster (members
+/// of one cluster are interchangeable, not rivals).
 fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> Vec<Link> {
-    let w = &a.weights;
-    let m: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|&r| {
-            cand.iter()
-                .map(|&c| mac(&a.modes[r].vector, &b.modes[c].vector, w))
-                .collect()
-        })
-        .collect();
+    let ca = clusters(a, rows);
+    let cb = clusters(b, cand);
+    let (raw, m) = mac_matrices(a, rows, &ca, b, cand, &cb);
     let cost: Vec<Vec<f64>> = m
         .iter()
-        .map(|row| row.iter().map(|x| 1.0 - x).collect())
+        .zip(&raw)
+        .map(|(row, r)| {
+            row.iter()
+                .zip(r)
+                .map(|(x, y)| 1.0 - x + TIE_BREAK * (1.0 - y))
+                .collect()
+        })
         .collect();
     let pick = assign(&cost);
     pick.iter()
@@ -131,11 +140,11 @@ fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> Ve
             let j = (*j)?;
             let v = m[i][j];
             let other_row = (0..cand.len())
-                .filter(|&k| k != j)
+                .filter(|&k| cb[k] != cb[j])
                 .map(|k| m[i][k])
                 .fold(0.0, f64::max);
             let other_col = (0..rows.len())
-                .filter(|&k| k != i)
+                .filter(|&k| ca[k] != ca[i])
                 .map(|k| m[k][j])
                 .fold(0.0, f64::max);
             Some((cand[j], v, (v - other_row.max(other_col)).max(0.0)))

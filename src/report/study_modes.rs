@@ -160,6 +160,7 @@ pub fn prepare(run: &StudyRun) -> Result<ModalOutputs, RenderError> {
                 (format!("{stem}.csv"), csv(c)),
                 (format!("{stem}.cmb"), cmb::write(c, "ground")),
                 (format!("{stem}_rotating.cmb"), cmb::write(c, "rotating")),
+                (format!("{stem}.amp"), crate::results::amp::write(c)),
             ],
             table: table(c, TABLE_COLUMNS),
         });

@@ -1,7 +1,7 @@
 //! The Campbell diagram of a rotor-speed sweep: the tracked modes of one case
 //! ([`crate::modal::track`]) as lines of frequency and damping against the rotor
 //! speed, in the rotating and the ground frame, and their interchange files:
-//! `campbell.csv` and a HAWCStab2-style `.cmb` ([`cmb`]).
+//! `campbell.csv`, a HAWCStab2-style `.cmb` ([`cmb`]) and `.amp` ([`super::amp`]).
 
 use crate::modal::{ModalSet, ModeLimit, Tracking};
 use serde::Serialize;
@@ -28,6 +28,10 @@ pub struct CampbellPoint {
     pub mac: Option<f64>,
     /// Confidence of that link ([`crate::modal::track`]).
     pub confidence: Option<f64>,
+    /// Blade-tip amplitudes and phases [deg] of the 15 `.amp` sensors
+    /// ([`super::amp`]); not in results.json.
+    #[serde(skip)]
+    pub amplitudes: Option<[(f64, f64); 15]>,
 }
 
 /// One tracked mode along the sweep.
@@ -82,6 +86,7 @@ fn point(set: &ModalSet, row: usize, lp: &crate::modal::LinePoint) -> CampbellPo
         index: m.index,
         mac: lp.mac,
         confidence: lp.confidence,
+        amplitudes: super::amp::amplitudes(m, set),
     }
 }
 
@@ -292,6 +297,7 @@ mod tests {
             index: 3,
             mac,
             confidence: mac,
+            amplitudes: Some(std::array::from_fn(|j| (j as f64, -(j as f64)))),
         })
     }
 
@@ -351,6 +357,44 @@ mod tests {
             let f2 = if frame == "ground" { 3.5 } else { 3.0 };
             assert!(rows[2][1].is_nan() && rows[2][2] == f2 && rows[0][2].is_nan());
         }
+    }
+
+    /// The layout CampbellViewer's HAWCStab2 `.amp` reader takes: five header lines
+    /// skipped, then all numbers, the speed and 15 × 2 columns per mode, mode i's
+    /// sensor j amplitude at column `30 i + 1 + 2 j`, its phase at the next.
+    #[test]
+    fn amp_has_the_hawcstab2_layout() {
+        let c = sample();
+        let text = super::super::amp::write(&c);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 5 + 3);
+        assert!(lines[..5].iter().all(|l| l.starts_with('#')));
+        assert!(lines[3].contains("Sym edge [m]; phase [deg]; BW edge [m]"));
+        let rows: Vec<Vec<f64>> = lines[5..]
+            .iter()
+            .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+            .collect();
+        for r in &rows {
+            assert_eq!(r.len(), 1 + 2 * 15 * 2);
+        }
+        assert_eq!(rows[1][0], 10.0);
+        // line 1 at 10 rpm: sensor j's amplitude j, phase −j
+        for j in 0..15 {
+            assert_eq!(rows[1][1 + 2 * j], j as f64);
+            assert_eq!(rows[1][2 + 2 * j], -(j as f64));
+        }
+        // line 2 absent at 0 and 10 rpm, present at 20; line 1 absent at 20
+        assert!(rows[0][31].is_nan() && rows[1][31].is_nan());
+        assert_eq!(rows[2][31 + 2 * 9], 9.0);
+        assert!(rows[2][1].is_nan());
+        // the column numbers of the header match the layout (1-based, speed = 1)
+        let cols: Vec<usize> = lines[2]
+            .split_whitespace()
+            .skip(3)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(cols.len(), 60);
+        assert_eq!((cols[0], cols[1], cols[30]), (2, 3, 32));
     }
 
     #[test]

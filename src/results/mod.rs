@@ -3,6 +3,7 @@
 //! [`crate::analysis::Analysis`] by [`row::case_result`]; the comparison with printed
 //! values ([`compare()`]); per-mode tables ([`modes`]); the pencil export ([`export`]).
 
+pub mod amp;
 pub mod campbell;
 pub mod compare;
 pub mod export;
