@@ -38,7 +38,7 @@ use crate::eigen::modes::free_rotation;
 use crate::eigen::sparse::{KrylovResult, SparseEigenError};
 use crate::linearize::{linearize, Include, Terms};
 use crate::model::{HubTorque, Model, ModelError};
-use crate::operating_point::{solve, OperatingPoint, OperatingPointError};
+use crate::operating_point::{OperatingPoint, OperatingPointCache, OperatingPointError};
 use crate::system::SecondOrder;
 use crate::transform::mbc::{Harmonic, MbcError};
 use crate::transform::rotation_symmetry::RotationSymmetry;
@@ -227,13 +227,24 @@ pub fn analyze(
     include: &Include,
     opts: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
+    analyze_cached(model, include, opts, None)
+}
+
+/// [`analyze`] with the operating point from `cache` when given (the same
+/// analysis, bitwise: see [`crate::operating_point::OperatingPointCache`]).
+pub fn analyze_cached(
+    model: &Model,
+    include: &Include,
+    opts: &AnalysisOptions,
+    cache: Option<&OperatingPointCache>,
+) -> Result<Analysis, AnalysisError> {
     model.validate()?;
     let model = &model_for(model, opts);
     if opts.balance_hub_torque {
-        let (balanced, op, _) = balance_hub_torque(model, opts)?;
+        let (balanced, op, _) = operating::balance_hub_torque_with(model, opts, cache)?;
         return analyze_at(&balanced, op, include, opts);
     }
-    let op = solve(model, &opts.newton)?;
+    let op = operating::solve_with(model, opts, cache)?;
     analyze_at(model, op, include, opts)
 }
 

@@ -6,7 +6,7 @@ use super::{AnalysisError, AnalysisOptions};
 use crate::linearize::Formulation;
 use crate::model::beam_euler::BeamForce;
 use crate::model::Model;
-use crate::operating_point::{solve, OperatingPoint};
+use crate::operating_point::{solve, OperatingPoint, OperatingPointCache};
 use std::borrow::Cow;
 
 /// The model as the formulation of `opts` sees it: the consistent formulation uses
@@ -44,12 +44,34 @@ pub fn balance_hub_torque(
     model: &Model,
     opts: &AnalysisOptions,
 ) -> Result<(Model, OperatingPoint, f64), AnalysisError> {
+    balance_hub_torque_with(model, opts, None)
+}
+
+/// [`balance_hub_torque`], its two operating points from `cache` when given.
+pub fn balance_hub_torque_with(
+    model: &Model,
+    opts: &AnalysisOptions,
+    cache: Option<&OperatingPointCache>,
+) -> Result<(Model, OperatingPoint, f64), AnalysisError> {
     let mut m = model_for(model, opts).into_owned();
-    let op = solve(&m, &opts.newton)?;
+    let op = solve_with(&m, opts, cache)?;
     let q = driving_torque(&op);
     m.hub_torque.torque -= q;
-    let op = solve(&m, &opts.newton)?;
+    let op = solve_with(&m, opts, cache)?;
     Ok((m, op, q))
+}
+
+/// The operating point of `model` (already [`model_for`] the options), from
+/// `cache` when given (bitwise the same point: see [`OperatingPointCache`]).
+pub fn solve_with(
+    model: &Model,
+    opts: &AnalysisOptions,
+    cache: Option<&OperatingPointCache>,
+) -> Result<OperatingPoint, AnalysisError> {
+    Ok(match cache {
+        Some(c) => c.solve(model, &opts.newton)?,
+        None => solve(model, &opts.newton)?,
+    })
 }
 
 /// Rigid-body DOFs d of the hub left free by its root joint.

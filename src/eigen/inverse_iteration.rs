@@ -16,6 +16,7 @@
 use super::dense::EigenError;
 use faer::c64;
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::SparseColMatRef;
 use faer::sparse::{SparseColMat, Triplet};
 
@@ -45,10 +46,17 @@ pub const REFINE_STEPS: usize = 8;
 /// can be nearly singular, and the Schur complement then loses the accuracy inverse
 /// iteration needs (measured: refined stiff pairs drifted to low modes). The dense
 /// path only handles small models, where the plain LU's fill does not matter.
+///
+/// `symbolic` keeps the symbolic analysis (ordering and structure) of the last
+/// matrix: every shift of one pencil has the same sparsity, so it is analysed once
+/// and only refactored numerically (the same factorization as a fresh `sp_lu`,
+/// bitwise: the analysis uses the structure alone). A different structure is
+/// analysed again.
 fn shifted_lu(
     a: SparseColMatRef<'_, usize, f64>,
     e: SparseColMatRef<'_, usize, f64>,
     sigma: c64,
+    symbolic: &mut Option<SymbolicShift>,
 ) -> Result<faer::sparse::linalg::solvers::Lu<usize, c64>, String> {
     let n = a.nrows();
     let mut trip = Vec::with_capacity(a.compute_nnz() + e.compute_nnz());
@@ -62,8 +70,27 @@ fn shifted_lu(
     }
     let m = SparseColMat::<usize, c64>::try_new_from_triplets(n, n, &trip)
         .map_err(|err| format!("assembling A − σE: {err:?}"))?;
-    m.sp_lu()
-        .map_err(|err| format!("sparse LU of A − σE: {err:?}"))
+    let fail = |err: faer::sparse::linalg::LuError| format!("sparse LU of A − σE: {err:?}");
+    let structure = m.symbolic();
+    let same = symbolic
+        .as_ref()
+        .is_some_and(|s| s.col_ptr == structure.col_ptr() && s.row_idx == structure.row_idx());
+    if !same {
+        *symbolic = Some(SymbolicShift {
+            col_ptr: structure.col_ptr().to_vec(),
+            row_idx: structure.row_idx().to_vec(),
+            lu: SymbolicLu::try_new(structure).map_err(|err| fail(err.into()))?,
+        });
+    }
+    let lu = symbolic.as_ref().map(|s| s.lu.clone()).expect("set above");
+    Lu::try_new_with_symbolic(lu, m.as_ref()).map_err(fail)
+}
+
+/// The symbolic LU of one structure of `A − σE` (see [`shifted_lu`]).
+struct SymbolicShift {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    lu: SymbolicLu<usize>,
 }
 
 /// `y = A x` for a real sparse `A` and a complex `x`.
@@ -111,6 +138,19 @@ pub fn refine(
     lambda: c64,
     x: &mut Vec<c64>,
 ) -> Result<(c64, f64), EigenError> {
+    refine_with(a, e, norm_a, norm_e, lambda, x, &mut None)
+}
+
+/// [`refine`] reusing (and updating) the symbolic LU of `A − σE` in `symbolic`.
+fn refine_with(
+    a: SparseColMatRef<'_, usize, f64>,
+    e: SparseColMatRef<'_, usize, f64>,
+    norm_a: f64,
+    norm_e: f64,
+    lambda: c64,
+    x: &mut Vec<c64>,
+    symbolic: &mut Option<SymbolicShift>,
+) -> Result<(c64, f64), EigenError> {
     let mut best = (lambda, backward_error(a, e, norm_a, norm_e, lambda, x));
     let mut best_x = x.clone();
     // Rayleigh-quotient iteration: σ next to the current λ (not on it: an exactly
@@ -120,7 +160,7 @@ pub fn refine(
     let mut y = vec![c64::new(0.0, 0.0); x.len()];
     for _ in 0..REFINE_STEPS {
         let sigma = lam + c64::new(0.6, 0.8) * (1e-12 * lam.norm().max(1e-8));
-        let lu = shifted_lu(a, e, sigma)
+        let lu = shifted_lu(a, e, sigma, symbolic)
             .map_err(|err| EigenError::Decomposition(format!("refining λ = {lambda}: {err}")))?;
         y = spmv(e, x);
         lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(
@@ -195,13 +235,23 @@ pub fn refine_dense_pairs(
             .map(|(v, d)| v / d)
             .collect()
     };
+    // one symbolic analysis of A − σE for every refined pair
+    let mut symbolic = None;
     for (lam, z, eta, gamma) in pairs.iter_mut() {
         let mut xb = state(*lam, z, gamma);
         let eta_b = backward_error(ab.as_ref(), eb.as_ref(), nab, neb, *lam, &xb);
         if *eta <= REFINE_ABOVE && eta_b <= BALANCED_REFINE_ABOVE {
             continue;
         }
-        let (l, rb) = refine(ab.as_ref(), eb.as_ref(), nab, neb, *lam, &mut xb)?;
+        let (l, rb) = refine_with(
+            ab.as_ref(),
+            eb.as_ref(),
+            nab,
+            neb,
+            *lam,
+            &mut xb,
+            &mut symbolic,
+        )?;
         let x: Vec<c64> = xb.iter().zip(&dc).map(|(v, d)| v * d).collect();
         let r = backward_error(a.as_ref(), e.as_ref(), norm_a, norm_e, l, &x);
         // a refinement that lands elsewhere (another eigenvalue of a stiff cluster,

@@ -16,7 +16,9 @@ use crate::linalg::Triplets;
 use crate::model::joint::DofMask;
 use crate::model::Model;
 
+pub mod cache;
 mod checks;
+pub use cache::OperatingPointCache;
 use checks::check_strain;
 pub use checks::{check_independent, COMPONENT_LABELS, MAX_STRAIN};
 

@@ -19,11 +19,12 @@ pub mod study;
 pub mod sweep;
 pub mod time_domain;
 
-use crate::analysis::{analyze, free_hub_dofs, speed_mode, speed_pole, Analysis};
+use crate::analysis::{analyze_cached, free_hub_dofs, speed_mode, speed_pole, Analysis};
 use crate::analysis::{AnalysisError, AnalysisOptions};
 use crate::linearize::Formulation;
 use crate::modal::{ModalSet, ModeLimit};
 use crate::model::{Model, ModelError};
+use crate::operating_point::OperatingPointCache;
 use crate::results::export::PencilExport;
 use crate::results::row::{case_result, RowSource};
 use crate::results::{CaseResult, SpeedModeCheck};
@@ -166,6 +167,19 @@ pub fn run_point(
     opts: &AnalysisOptions,
     outputs: PointOutputs,
 ) -> Result<CaseRun, RunError> {
+    run_point_cached(study, index, sweep, opts, outputs, None)
+}
+
+/// [`run_point`] with the operating point from `cache` when given (the same row,
+/// bitwise: see [`OperatingPointCache`]).
+pub fn run_point_cached(
+    study: &StudySpec,
+    index: usize,
+    sweep: Option<f64>,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+    cache: Option<&OperatingPointCache>,
+) -> Result<CaseRun, RunError> {
     let case = study.cases.get(index).ok_or_else(|| StudyError::Invalid {
         field: format!("case[{index}]"),
         rule: format!("the study has {} cases", study.cases.len()),
@@ -174,7 +188,8 @@ pub fn run_point(
     let model = build_model(&spec)?;
     let include = include_of(&case.include);
     let o = options_for_case(study, index, opts);
-    let a = analyze(&model, &include, &o).map_err(|e| likely_cause(study, index, sweep, e))?;
+    let a = analyze_cached(&model, &include, &o, cache)
+        .map_err(|e| likely_cause(study, index, sweep, e))?;
     let modal = outputs
         .modes
         .then(|| crate::analysis::modes::modal_set(&a, &model, o.linearize.blade_frames));

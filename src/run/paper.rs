@@ -3,8 +3,9 @@
 //! results in file/case order.
 
 use super::study::{run, StudyRunError};
-use super::{run_case, PointOutputs, RunError};
+use super::{run_point_cached, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
+use crate::operating_point::OperatingPointCache;
 use crate::results::{CaseResult, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
@@ -101,11 +102,22 @@ pub fn run_paper_studies(
         .enumerate()
         .flat_map(|(s, (_, sp))| (0..sp.cases.len()).map(move |c| (s, c)))
         .collect();
+    // the cases of a table at one speed share its Newton solve
+    let cache = OperatingPointCache::new();
     let results: Vec<_> = jobs
         .par_iter()
         .map(|&(s, c)| {
             let t = Instant::now();
-            let r = run_case(&specs[s].1, c, opts).map_err(|source| PaperRunError::Run {
+            let r = run_point_cached(
+                &specs[s].1,
+                c,
+                None,
+                opts,
+                PointOutputs::default(),
+                Some(&cache),
+            )
+            .map(|r| r.result)
+            .map_err(|source| PaperRunError::Run {
                 file: specs[s].0.clone(),
                 case: c,
                 source,

@@ -12,10 +12,11 @@
 use super::campbell::campbells;
 use super::progress::Progress;
 use super::sweep::curves;
-use super::{run_point, CaseRun, PointOutputs, RunError};
+use super::{run_point_cached, CaseRun, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
 use crate::host::{read_text_capped, ReadError};
 use crate::math::Short;
+use crate::operating_point::OperatingPointCache;
 use crate::results::campbell::Campbell;
 use crate::results::{FailedRow, SweepPoint, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
@@ -200,6 +201,8 @@ pub fn run_with(
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
         .collect();
     let stop = AtomicBool::new(false);
+    // cases that differ only in their linearization share each point's Newton solve
+    let cache = OperatingPointCache::new();
     let progress = Progress::new(file, "points", jobs.len(), outputs.quiet);
     type Outcome = Result<Result<CaseRun, FailedRow>, String>;
     let outcomes: Vec<Outcome> = jobs
@@ -209,7 +212,7 @@ pub fn run_with(
             if stop.load(Ordering::Relaxed) {
                 return Err(String::new());
             }
-            let r = run_point(&spec, c, p, opts, outputs);
+            let r = run_point_cached(&spec, c, p, opts, outputs, Some(&cache));
             progress.tick();
             match r {
                 Ok(mut run) => {

@@ -19,7 +19,7 @@
 //! the 2×2 responses `θ = A e^{λ₁t} + B e^{λ₂t}` of each formulation's pair from the
 //! same initial (θ, Ω).
 
-use super::{options, prepare, Check, CheckError, History, Identified, Prepared};
+use super::{options, prepare, prepare_cached, Check, CheckError, History, Identified, Prepared};
 use crate::analysis::{driving_torque, hub_stiffness};
 use crate::integrate::experiment::{steady, Amplitude, Kinematics, Record, Run};
 use crate::integrate::fit;
@@ -30,6 +30,7 @@ use crate::model::beam_euler::KgLength;
 use crate::model::rotor::RootFreedom;
 use crate::model::samples::{paper_flexible_rotor, PaperLoads};
 use crate::model::Model;
+use crate::operating_point::OperatingPointCache;
 use crate::transform::rotation_symmetry::rigid_rotation_mode;
 use faer::c64;
 
@@ -552,15 +553,19 @@ pub fn figure6_point(rpm: f64, s: &FreeRotationSettings) -> Result<Vec<Check>, C
         PaperLoads::Follower.blade_loads(1.0),
     )?;
     let inc = Include::ALL_PAPER;
-    let reference = prepare(
+    // the two K_g lengths linearize the same operating points
+    let cache = OperatingPointCache::new();
+    let reference = prepare_cached(
         &model,
         &inc,
         &options(Formulation::Paper, KgLength::Reference, true),
+        Some(&cache),
     )?;
-    let current = prepare(
+    let current = prepare_cached(
         &model,
         &inc,
         &options(Formulation::Paper, KgLength::Current, true),
+        Some(&cache),
     )?;
     let consistent = prepare(
         &model,

@@ -11,7 +11,7 @@ pub mod simulate;
 pub mod single_mode;
 pub mod suite;
 
-use crate::analysis::{analyze, model_for, Analysis, AnalysisError, AnalysisOptions};
+use crate::analysis::{analyze_cached, model_for, Analysis, AnalysisError, AnalysisOptions};
 use crate::eigen::sparse::Solver;
 use crate::integrate::experiment::{
     mode_perturbation, perturbed_start, simulate, steady, Amplitude, Kinematics, ModePerturbation,
@@ -23,6 +23,7 @@ use crate::integrate::{Equations, IntegrateError, StepParams};
 use crate::linearize::{Formulation, Include};
 use crate::model::beam_euler::KgLength;
 use crate::model::Model;
+use crate::operating_point::OperatingPointCache;
 use faer::c64;
 
 /// Errors of a check.
@@ -195,7 +196,18 @@ pub fn prepare(
     include: &Include,
     opts: &AnalysisOptions,
 ) -> Result<Prepared, CheckError> {
-    let analysis = analyze(model, include, opts)?;
+    prepare_cached(model, include, opts, None)
+}
+
+/// [`prepare`] with the operating points from `cache` when given (the same
+/// analysis, bitwise: see [`OperatingPointCache`]).
+pub fn prepare_cached(
+    model: &Model,
+    include: &Include,
+    opts: &AnalysisOptions,
+    cache: Option<&OperatingPointCache>,
+) -> Result<Prepared, CheckError> {
+    let analysis = analyze_cached(model, include, opts, cache)?;
     let mut m = model_for(model, opts).into_owned();
     m.hub_torque = analysis.hub_torque;
     Ok(Prepared { model: m, analysis })
