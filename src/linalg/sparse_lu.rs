@@ -25,7 +25,7 @@
 //! used instead.
 
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Lu;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{c64, Mat, MatMut};
 
@@ -162,11 +162,24 @@ const MAX_BORDER: usize = 400;
 impl<T: Scalar> SparseLu<T> {
     /// Factors `a` (square).
     pub fn new(a: SparseColMatRef<'_, usize, T>) -> Result<Self, SparseLuError> {
+        Self::new_reusing(a, &mut SymbolicReuse::default())
+    }
+
+    /// [`SparseLu::new`], reusing the symbolic analysis (fill-reducing ordering and
+    /// elimination structure) kept in `reuse` when the sparse block to factor has the
+    /// structure of the last one (a Newton iteration, a sweep: the same model at
+    /// other values), and keeping the new one otherwise. The factorization is the
+    /// one [`SparseLu::new`] computes, bitwise: faer's symbolic analysis reads the
+    /// structure only.
+    pub fn new_reusing(
+        a: SparseColMatRef<'_, usize, T>,
+        reuse: &mut SymbolicReuse,
+    ) -> Result<Self, SparseLuError> {
         let n = a.nrows();
         assert_eq!(a.ncols(), n, "SparseLu: the matrix must be square");
         let border = dense_border(a);
         if !border.is_empty() && border.len() <= MAX_BORDER && border.len() < n / 4 {
-            if let Some(b) = Self::bordered(a, &border) {
+            if let Some(b) = Self::bordered(a, &border, reuse) {
                 let lu = Self {
                     n,
                     inner: Inner::Bordered(Box::new(b)),
@@ -178,7 +191,7 @@ impl<T: Scalar> SparseLu<T> {
         }
         Ok(Self {
             n,
-            inner: Inner::Plain(Box::new(a.sp_lu().map_err(map_lu)?)),
+            inner: Inner::Plain(Box::new(reuse.lu(a).map_err(map_lu)?)),
         })
     }
 
@@ -195,7 +208,11 @@ impl<T: Scalar> SparseLu<T> {
         }
     }
 
-    fn bordered(a: SparseColMatRef<'_, usize, T>, border: &[usize]) -> Option<Bordered<T>> {
+    fn bordered(
+        a: SparseColMatRef<'_, usize, T>,
+        border: &[usize],
+        reuse: &mut SymbolicReuse,
+    ) -> Option<Bordered<T>> {
         let n = a.nrows();
         // position of every index inside S or D
         const NONE: usize = usize::MAX;
@@ -221,7 +238,7 @@ impl<T: Scalar> SparseLu<T> {
             }
         }
         let bm = SparseColMat::try_new_from_triplets(ns, ns, &tb).ok()?;
-        let b = bm.sp_lu().ok()?;
+        let b = reuse.lu(bm.as_ref()).ok()?;
         let g = SparseColMat::try_new_from_triplets(nd, ns, &tg).ok()?;
         let mut x = Mat::<T>::zeros(ns, nd);
         for &(i, k, v) in &tf {
@@ -319,6 +336,50 @@ impl<T: Scalar> SparseLu<T> {
     }
 }
 
+/// The symbolic LU of the last structure factored through it (see
+/// [`SparseLu::new_reusing`]).
+#[derive(Default)]
+pub struct SymbolicReuse {
+    /// Dimensions, column pointers and row indices of the analysed structure.
+    structure: Option<(usize, usize, Vec<usize>, Vec<usize>)>,
+    symbolic: Option<SymbolicLu<usize>>,
+    /// Analyses reused / computed.
+    pub reused: usize,
+    pub analysed: usize,
+}
+
+impl SymbolicReuse {
+    /// faer's sparse LU of `m`, from the kept analysis when `m` has its structure.
+    fn lu<T: Scalar>(
+        &mut self,
+        m: SparseColMatRef<'_, usize, T>,
+    ) -> Result<Lu<usize, T>, faer::sparse::linalg::LuError> {
+        let st = m.symbolic();
+        let same = self.structure.as_ref().is_some_and(|(r, c, p, i)| {
+            (*r, *c) == (st.nrows(), st.ncols()) && p == st.col_ptr() && i == st.row_idx()
+        });
+        let symbolic = match (&self.symbolic, same) {
+            (Some(s), true) => {
+                self.reused += 1;
+                s.clone()
+            }
+            _ => {
+                let s = SymbolicLu::try_new(st)?;
+                self.analysed += 1;
+                self.structure = Some((
+                    st.nrows(),
+                    st.ncols(),
+                    st.col_ptr().to_vec(),
+                    st.row_idx().to_vec(),
+                ));
+                self.symbolic = Some(s.clone());
+                s
+            }
+        };
+        Lu::try_new_with_symbolic(symbolic, m)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -363,6 +424,49 @@ mod tests {
             .map(|(p, q)| (p - q).abs())
             .fold(0.0, f64::max);
         assert!(err < 1e-12, "{err}");
+    }
+
+    /// A factorization from a reused analysis solves bitwise as a fresh one, for the
+    /// bordered and the plain path, and a changed structure is analysed again.
+    #[test]
+    fn reused_symbolic_analysis_gives_the_fresh_factorization() {
+        let n = 600;
+        let b: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+        let solve = |lu: &SparseLu<f64>| {
+            let mut x = b.clone();
+            lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut x, n, 1));
+            x
+        };
+        let mut reuse = SymbolicReuse::default();
+        for scale in [1.0, 1.5, -0.25] {
+            let mut a = arrow(n);
+            for v in a.val_mut() {
+                *v *= scale;
+            }
+            let fresh = SparseLu::new(a.as_ref()).unwrap();
+            let reused = SparseLu::new_reusing(a.as_ref(), &mut reuse).unwrap();
+            assert_eq!(reused.border_size(), 2);
+            assert_eq!(solve(&fresh), solve(&reused));
+        }
+        assert_eq!((reuse.analysed, reuse.reused), (1, 2));
+        // no border (plain LU), another structure: analysed again, then reused
+        let t: Vec<_> = (0..n)
+            .flat_map(|i| {
+                let mut v = vec![Triplet::new(i, i, 3.0 + (i % 5) as f64)];
+                if i + 1 < n {
+                    v.push(Triplet::new(i, i + 1, -1.0));
+                    v.push(Triplet::new(i + 1, i, 0.5));
+                }
+                v
+            })
+            .collect();
+        let a = SparseColMat::try_new_from_triplets(n, n, &t).unwrap();
+        for _ in 0..2 {
+            let reused = SparseLu::new_reusing(a.as_ref(), &mut reuse).unwrap();
+            assert_eq!(reused.border_size(), 0);
+            assert_eq!(solve(&SparseLu::new(a.as_ref()).unwrap()), solve(&reused));
+        }
+        assert_eq!((reuse.analysed, reuse.reused), (2, 3));
     }
 
     #[test]

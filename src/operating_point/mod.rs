@@ -11,7 +11,7 @@ use crate::dynamics::{beam, inertia, load, spring};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::row_basis::{Added, RowBasis};
-use crate::linalg::sparse_lu::SparseLu;
+use crate::linalg::sparse_lu::{SparseLu, SymbolicReuse};
 use crate::linalg::Triplets;
 use crate::model::joint::DofMask;
 use crate::model::Model;
@@ -135,11 +135,16 @@ pub struct OperatingPoint {
 /// singular matrix, non-finite values, or a normwise backward error above 1e-9 (after
 /// up to three steps of iterative refinement) all give
 /// [`OperatingPointError::Singular`].
+///
+/// `reuse` keeps the symbolic analysis of the LU between the iterations of one
+/// solve (the sparsity of the Newton matrix does not change; the numbers are those
+/// of a fresh factorization).
 fn solve_sparse(
     k: &Triplets,
     cq: &Triplets,
     r: &[f64],
     c: &[f64],
+    reuse: &mut SymbolicReuse,
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
@@ -163,7 +168,8 @@ fn solve_sparse(
     // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
     let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
     let sp = a.scaled(&dr, &dc).to_sparse();
-    let lu = SparseLu::new(sp.as_ref()).map_err(|e| singular(format!("sparse LU: {e}")))?;
+    let lu = SparseLu::new_reusing(sp.as_ref(), reuse)
+        .map_err(|e| singular(format!("sparse LU: {e}")))?;
     let solve = |rhs: &[f64]| -> Vec<f64> {
         let mut y: Vec<f64> = rhs.iter().zip(&dr).map(|(v, d)| v * d).collect();
         lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut y, n + m, 1));
@@ -494,6 +500,7 @@ fn newton(
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
     let mut history: Vec<f64> = vec![];
+    let mut reuse = SymbolicReuse::default();
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
@@ -567,8 +574,8 @@ fn newton(
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) =
-            solve_sparse(&k, &cq, &r, &c).map_err(|e| (diagnose(model, &k, &cq, e), it))?;
+        let (dq, dg) = solve_sparse(&k, &cq, &r, &c, &mut reuse)
+            .map_err(|e| (diagnose(model, &k, &cq, e), it))?;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;
