@@ -319,6 +319,45 @@ impl<T: Scalar> SparseLu<T> {
     }
 }
 
+impl<T: Scalar> SparseLu<T> {
+    /// `rhs ← A⁻ᵀ rhs` (every column) with the factors of `A` (no conjugation):
+    /// the left solves of a two-sided eigensolver reuse the right factorization.
+    /// Bordered: `Σᵀ x_D = b_D − Xᵀ b_S`, `x_S = B⁻ᵀ (b_S − Gᵀ x_D)` (module docs).
+    pub fn solve_transpose_in_place(&self, mut rhs: MatMut<'_, T>) {
+        assert_eq!(rhs.nrows(), self.n);
+        match &self.inner {
+            Inner::Plain(lu) => lu.solve_transpose_in_place(rhs),
+            Inner::Bordered(bd) => {
+                let (ns, nd, k) = (bd.s_idx.len(), bd.d_idx.len(), rhs.ncols());
+                let bs = Mat::<T>::from_fn(ns, k, |i, c| rhs[(bd.s_idx[i], c)]);
+                let bdv = Mat::<T>::from_fn(nd, k, |i, c| rhs[(bd.d_idx[i], c)]);
+                // x_D = Σ⁻ᵀ (b_D − Xᵀ b_S)
+                let mut xd = &bdv - bd.x.transpose() * &bs;
+                bd.schur.solve_transpose_in_place(xd.as_mut());
+                // x_S = B⁻ᵀ (b_S − Gᵀ x_D): column j of G dotted with x_D
+                let mut xs = bs;
+                for j in 0..ns {
+                    for (&i, &v) in bd.g.row_idx_of_col_raw(j).iter().zip(bd.g.val_of_col(j)) {
+                        for c in 0..k {
+                            let p = v * xd[(i, c)];
+                            xs[(j, c)] -= p;
+                        }
+                    }
+                }
+                bd.b.solve_transpose_in_place(xs.as_mut());
+                for c in 0..k {
+                    for (i, &p) in bd.s_idx.iter().enumerate() {
+                        rhs[(p, c)] = xs[(i, c)];
+                    }
+                    for (i, &p) in bd.d_idx.iter().enumerate() {
+                        rhs[(p, c)] = xd[(i, c)];
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -363,6 +402,36 @@ mod tests {
             .map(|(p, q)| (p - q).abs())
             .fold(0.0, f64::max);
         assert!(err < 1e-12, "{err}");
+    }
+
+    /// `Aᵀ x = b` through the factors of `A`, bordered and plain, against the
+    /// residual of the transposed system.
+    #[test]
+    fn transposed_solve_inverts_the_transpose() {
+        for n in [3000usize, 40] {
+            let a = arrow(n);
+            let lu = SparseLu::new(a.as_ref()).unwrap();
+            assert_eq!(lu.border_size() > 0, n == 3000);
+            let b: Vec<f64> = (0..2 * n).map(|i| ((i * 29) % 13) as f64 - 6.0).collect();
+            let mut x = b.clone();
+            lu.solve_transpose_in_place(MatMut::from_column_major_slice_mut(&mut x, n, 2));
+            for c in 0..2 {
+                // r = b − Aᵀx: (Aᵀx)_j = column j of A dotted with x
+                let xc = &x[c * n..(c + 1) * n];
+                let err = (0..n)
+                    .map(|j| {
+                        let ax: f64 = a
+                            .row_idx_of_col_raw(j)
+                            .iter()
+                            .zip(a.val_of_col(j))
+                            .map(|(&i, &v)| v * xc[i])
+                            .sum();
+                        (b[c * n + j] - ax).abs()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(err < 1e-11, "n = {n}, column {c}: {err}");
+            }
+        }
     }
 
     #[test]

@@ -247,6 +247,72 @@ pub fn krylov_schur(
     e: &SparseColMat<usize, f64>,
     params: &KrylovSchurParams,
 ) -> Result<KrylovSchurResult, KrylovSchurError> {
+    let (m, norm_a, norm_e) = validate(a.as_ref(), e.as_ref(), params)?;
+    let op = ShiftInvertOperator::new(a.as_ref(), e.as_ref(), params.shift)?;
+    dispatch(a.as_ref(), e.as_ref(), op, m, norm_a, norm_e, params).0
+}
+
+/// [`krylov_schur`] with the operator `op` already factored, which is handed back
+/// for further solves: the left eigenvectors of a two-sided method run on
+/// `(Aᵀ, Eᵀ)` with [`ShiftInvertOperator::into_transposed`] (the same LU solved
+/// transposed), and a second solve at the same shift skips the factorization.
+///
+/// `op` must be the operator of `(a, e)` at `params.shift`: built by
+/// [`ShiftInvertOperator::new`] from `a`, `e`, or the transpose of the operator of
+/// `(aᵀ, eᵀ)`. Same results and errors as [`krylov_schur`] on `(a, e)`, plus
+/// [`KrylovSchurError::InvalidInput`] if the operator's order or shift differ.
+pub fn krylov_schur_with_operator<'a>(
+    a: SparseColMatRef<'a, usize, f64>,
+    e: SparseColMatRef<'a, usize, f64>,
+    op: ShiftInvertOperator<'a>,
+    params: &KrylovSchurParams,
+) -> (
+    Result<KrylovSchurResult, KrylovSchurError>,
+    ShiftInvertOperator<'a>,
+) {
+    let checked = validate(a, e, params).and_then(|v| {
+        if op.dim() != a.nrows() || op.shift() != params.shift {
+            Err(KrylovSchurError::InvalidInput {
+                what: format!(
+                    "the operator (order {}, shift {}) is not that of the pencil (order {}) at shift {}",
+                    op.dim(),
+                    op.shift(),
+                    a.nrows(),
+                    params.shift
+                ),
+            })
+        } else {
+            Ok(v)
+        }
+    });
+    match checked {
+        Ok((m, norm_a, norm_e)) => dispatch(a, e, op, m, norm_a, norm_e, params),
+        Err(err) => (Err(err), op),
+    }
+}
+
+/// Checks `(a, e, params)` as [`krylov_schur`] does and factors the operator
+/// `(A − σE)⁻¹E` at `params.shift`, for [`krylov_schur_with_operator`].
+///
+/// # Errors
+/// As [`krylov_schur`] before its iteration: [`KrylovSchurError::InvalidInput`],
+/// [`KrylovSchurError::SingularShift`] (structurally singular `A − σE`),
+/// [`KrylovSchurError::Factorization`].
+pub fn shift_invert_operator<'a>(
+    a: SparseColMatRef<'a, usize, f64>,
+    e: SparseColMatRef<'a, usize, f64>,
+    params: &KrylovSchurParams,
+) -> Result<ShiftInvertOperator<'a>, KrylovSchurError> {
+    validate(a, e, params)?;
+    ShiftInvertOperator::new(a, e, params.shift)
+}
+
+/// Checks the input of [`krylov_schur`]; returns `(ncv, ‖A‖₁, ‖E‖₁)`.
+fn validate(
+    a: SparseColMatRef<'_, usize, f64>,
+    e: SparseColMatRef<'_, usize, f64>,
+    params: &KrylovSchurParams,
+) -> Result<(usize, f64, f64), KrylovSchurError> {
     let invalid = |what: String| Err(KrylovSchurError::InvalidInput { what });
     let n = a.nrows();
     if a.ncols() != n || e.nrows() != n || e.ncols() != n {
@@ -276,19 +342,37 @@ pub fn krylov_schur(
     if !(sigma.re.is_finite() && sigma.im.is_finite()) {
         return invalid(format!("shift {sigma} is not finite"));
     }
-    if !a.val().iter().chain(e.val()).all(|v| v.is_finite()) {
+    let values = |m: SparseColMatRef<'_, usize, f64>| {
+        (0..m.ncols()).all(|j| m.val_of_col(j).iter().all(|v| v.is_finite()))
+    };
+    if !(values(a) && values(e)) {
         return invalid("A or E has non-finite entries".into());
     }
-    let norm_a = norm1(a.as_ref());
-    let norm_e = norm1(e.as_ref());
+    let norm_a = norm1(a);
+    let norm_e = norm1(e);
     if norm_e == 0.0 {
         return invalid("E = 0: the pencil has no finite eigenvalues".into());
     }
-    let op = ShiftInvertOperator::new(a.as_ref(), e.as_ref(), sigma)?;
+    Ok((m, norm_a, norm_e))
+}
+
+/// Real or complex basis, as the operator's factorization.
+fn dispatch<'a>(
+    a: SparseColMatRef<'a, usize, f64>,
+    e: SparseColMatRef<'a, usize, f64>,
+    op: ShiftInvertOperator<'a>,
+    m: usize,
+    norm_a: f64,
+    norm_e: f64,
+    params: &KrylovSchurParams,
+) -> (
+    Result<KrylovSchurResult, KrylovSchurError>,
+    ShiftInvertOperator<'a>,
+) {
     if op.is_real() {
-        solve_with::<f64>(a.as_ref(), e.as_ref(), op, m, norm_a, norm_e, params)
+        solve_with::<f64>(a, e, op, m, norm_a, norm_e, params)
     } else {
-        solve_with::<C>(a.as_ref(), e.as_ref(), op, m, norm_a, norm_e, params)
+        solve_with::<C>(a, e, op, m, norm_a, norm_e, params)
     }
 }
 
@@ -300,9 +384,11 @@ fn solve_with<'a, T: Field>(
     norm_a: f64,
     norm_e: f64,
     params: &KrylovSchurParams,
-) -> Result<KrylovSchurResult, KrylovSchurError> {
+) -> (
+    Result<KrylovSchurResult, KrylovSchurError>,
+    ShiftInvertOperator<'a>,
+) {
     let n = a.nrows();
-    let sigma = params.shift;
     let zero = T::from_f64(0.0);
     let mut ks = Krylov::<T> {
         a,
@@ -310,7 +396,7 @@ fn solve_with<'a, T: Field>(
         op,
         n,
         m,
-        sigma,
+        sigma: params.shift,
         norm_a,
         norm_e,
         v: Mat::zeros(n, m + 1),
@@ -329,6 +415,16 @@ fn solve_with<'a, T: Field>(
         opapps: 0,
     };
 
+    let res = start_and_run(&mut ks, params);
+    (res, ks.op)
+}
+
+/// The start vector, the condition estimate of `A − σE` and the iteration.
+fn start_and_run<T: Field>(
+    ks: &mut Krylov<'_, T>,
+    params: &KrylovSchurParams,
+) -> Result<KrylovSchurResult, KrylovSchurError> {
+    let (sigma, norm_a, norm_e) = (ks.sigma, ks.norm_a, ks.norm_e);
     // start vector v₀ = OP r / ‖OP r‖ (purges ker E); the same solve gives a
     // one-sided estimate of cond₁(A − σE)
     for ri in ks.r.iter_mut() {

@@ -19,10 +19,26 @@ pub(super) enum Factor {
 /// two real columns; for complex σ the shifted matrix is assembled and
 /// factored in complex arithmetic.
 pub struct ShiftInvertOperator<'a> {
+    /// `E`, or `Eᵀ` for the transposed operator.
     e: SparseColMatRef<'a, usize, f64>,
     sigma: C,
     factor: Factor,
     rhs_real: Mat<f64>,
+    /// `true`: the operator is `(A − σE)⁻ᵀ Eᵀ` (solves with the transposed factors).
+    transposed: bool,
+}
+
+/// `rhs ← M⁻¹ rhs` or `M⁻ᵀ rhs` with the factors of `M`.
+fn solve_with_factor<T: crate::linalg::sparse_lu::Scalar>(
+    lu: &SparseLu<T>,
+    transposed: bool,
+    rhs: MatMut<'_, T>,
+) {
+    if transposed {
+        lu.solve_transpose_in_place(rhs);
+    } else {
+        lu.solve_in_place(rhs);
+    }
 }
 
 impl<'a> ShiftInvertOperator<'a> {
@@ -72,7 +88,43 @@ impl<'a> ShiftInvertOperator<'a> {
             sigma,
             factor,
             rhs_real,
+            transposed: false,
         })
+    }
+
+    /// The transposed operator `(Aᵀ − σEᵀ)⁻¹ Eᵀ = ((A − σE)⁻ᵀ) Eᵀ` with the same
+    /// factorization (no second LU): its eigenvectors are the left eigenvectors of
+    /// the pencil `(A, E)`, with the same `θ = 1/(λ − σ)`. `et` must be `Eᵀ`;
+    /// applied to a transposed operator, this gives back the plain one (`et = E`).
+    ///
+    /// # Errors
+    /// [`KrylovSchurError::InvalidInput`] if `et` is not of the operator's order.
+    pub fn into_transposed<'b>(
+        self,
+        et: SparseColMatRef<'b, usize, f64>,
+    ) -> Result<ShiftInvertOperator<'b>, KrylovSchurError> {
+        let n = self.dim();
+        if et.nrows() != n || et.ncols() != n {
+            return Err(KrylovSchurError::InvalidInput {
+                what: format!(
+                    "E^T is {}x{}, the operator is of order {n}",
+                    et.nrows(),
+                    et.ncols()
+                ),
+            });
+        }
+        Ok(ShiftInvertOperator {
+            e: et,
+            sigma: self.sigma,
+            factor: self.factor,
+            rhs_real: self.rhs_real,
+            transposed: !self.transposed,
+        })
+    }
+
+    /// `true` for the transposed operator ([`Self::into_transposed`]).
+    pub fn is_transposed(&self) -> bool {
+        self.transposed
     }
 
     /// Order `n` of the operator.
@@ -90,10 +142,11 @@ impl<'a> ShiftInvertOperator<'a> {
         matches!(self.factor, Factor::Real(_))
     }
 
-    /// `y ← (A − σE)⁻¹ y` in place.
+    /// `y ← (A − σE)⁻¹ y` in place (`(A − σE)⁻ᵀ y` for the transposed operator).
     pub fn solve_in_place(&mut self, y: &mut [Complex64]) {
         let n = self.dim();
         assert_eq!(y.len(), n);
+        let tr = self.transposed;
         match &self.factor {
             Factor::Real(lu) => {
                 for (i, yi) in y.iter().enumerate() {
@@ -101,27 +154,28 @@ impl<'a> ShiftInvertOperator<'a> {
                     self.rhs_real[(i, 1)] = yi.im;
                 }
                 if y.iter().all(|v| v.im == 0.0) {
-                    lu.solve_in_place(self.rhs_real.as_mut().subcols_mut(0, 1));
+                    solve_with_factor(lu, tr, self.rhs_real.as_mut().subcols_mut(0, 1));
                 } else {
-                    lu.solve_in_place(self.rhs_real.as_mut());
+                    solve_with_factor(lu, tr, self.rhs_real.as_mut());
                 }
                 for (i, yi) in y.iter_mut().enumerate() {
                     *yi = C::new(self.rhs_real[(i, 0)], self.rhs_real[(i, 1)]);
                 }
             }
             Factor::Complex(lu) => {
-                lu.solve_in_place(MatMut::from_column_major_slice_mut(y, n, 1));
+                solve_with_factor(lu, tr, MatMut::from_column_major_slice_mut(y, n, 1));
             }
         }
     }
 
-    /// `y ← OP x = (A − σE)⁻¹ E x`.
+    /// `y ← OP x = (A − σE)⁻¹ E x` (`(A − σE)⁻ᵀ Eᵀ x` for the transposed operator).
     pub fn apply(&mut self, x: &[Complex64], y: &mut [Complex64]) {
         spmv(self.e, x, y);
         self.solve_in_place(y);
     }
 
-    /// `y ← (A − σE)⁻¹ y` in place for a real `y`.
+    /// `y ← (A − σE)⁻¹ y` in place for a real `y` (`(A − σE)⁻ᵀ y` for the
+    /// transposed operator).
     ///
     /// # Panics
     /// If σ is not real.
@@ -129,7 +183,11 @@ impl<'a> ShiftInvertOperator<'a> {
         let n = self.dim();
         assert_eq!(y.len(), n);
         match &self.factor {
-            Factor::Real(lu) => lu.solve_in_place(MatMut::from_column_major_slice_mut(y, n, 1)),
+            Factor::Real(lu) => solve_with_factor(
+                lu,
+                self.transposed,
+                MatMut::from_column_major_slice_mut(y, n, 1),
+            ),
             Factor::Complex(_) => panic!("solve_in_place_real requires a real shift"),
         }
     }

@@ -110,7 +110,9 @@ pub use ops::constraint_rank;
 
 use super::by_magnitude;
 use super::dense::Spectrum;
-use super::krylov_schur::{krylov_schur, KrylovSchurError, KrylovSchurParams};
+use super::krylov_schur::{
+    krylov_schur_with_operator, shift_invert_operator, KrylovSchurError, KrylovSchurParams,
+};
 use crate::system::SecondOrder;
 use faer::c64;
 use prepare::prepare;
@@ -438,8 +440,14 @@ fn krylov_core(
             max_restarts: params.max_restarts,
             seed: params.seed,
         };
-        let res = match krylov_schur(&prep.ab_sp, &prep.eb_sp, &ks) {
-            Ok(r) => r,
+        // one factorization of A − σE serves the right solve and (transposed) the left
+        let (ab, eb) = (prep.ab_sp.as_ref(), prep.eb_sp.as_ref());
+        let solved = shift_invert_operator(ab, eb, &ks).and_then(|op| {
+            let (res, op) = krylov_schur_with_operator(ab, eb, op, &ks);
+            res.map(|r| (r, op))
+        });
+        let (res, op) = match solved {
+            Ok(pair) => pair,
             Err(KrylovSchurError::SingularShift { detail, .. }) => {
                 last = format!("shift {sigma:e}: {detail}");
                 sigma *= SHIFT_GROWTH;
@@ -477,7 +485,7 @@ fn krylov_core(
         // back to the original coordinates, residuals on the original pencil
         let b = back_map(&prep, cyclic, &res, &idx);
         // left eigenvectors: Krylov–Schur on the transposed pencil, same shift
-        let left = left_refinement(&prep, &ks, res.eigenvalues.len(), &b, count);
+        let left = left_refinement(&prep, &ks, op, res.eigenvalues.len(), &b, count);
         let mut acc = accuracy(&prep, cyclic, &b, &left, count);
         pair_conjugates(&b.values, &mut acc, count);
         // final order by (|λ|, Im, Re)

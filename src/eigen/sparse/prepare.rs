@@ -7,7 +7,7 @@ use super::{FreeRotationParams, SparseEigenError};
 use crate::linalg::Triplets;
 use crate::system::SecondOrder;
 use faer::c64;
-use faer::sparse::SparseColMat;
+use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
 
 /// The transposed balanced pencil and `|A|`, `|E|` (over the stored summands).
 pub(super) struct LeftData {
@@ -62,14 +62,114 @@ impl Prepared {
     }
 }
 
-fn transposed(t: &SparseColMat<usize, f64>) -> Triplets {
-    let mut c = Triplets::new(t.nrows(), t.ncols());
-    for j in 0..t.ncols() {
-        for (&i, &v) in t.row_idx_of_col_raw(j).iter().zip(t.val_of_col(j)) {
-            c.push(j, i, v);
+/// One triplet list assembled once: the sorted pattern is shared by the matrix
+/// (duplicates summed, exactly as [`Triplets::to_sparse`]: same order of the sums),
+/// `|M|` over the summands (for κ_c) and the largest `|summand|` per entry (the
+/// Ruiz balancing is driven by the summands).
+struct Assembled {
+    sum: SparseColMat<usize, f64>,
+    abs: Option<SparseColMat<usize, f64>>,
+    max_abs: Vec<f64>,
+}
+
+fn assemble(t: &Triplets, with_abs: bool) -> Assembled {
+    let idx: Vec<Pair<usize, usize>> = t
+        .entries
+        .iter()
+        .map(|&(row, col, _)| Pair { row, col })
+        .collect();
+    let (sym, argsort) = SymbolicSparseColMat::try_new_from_indices(t.nrows, t.ncols, &idx)
+        .expect("triplet indices are in range by construction");
+    let vals: Vec<f64> = t.entries.iter().map(|e| e.2).collect();
+    let abs = with_abs.then(|| {
+        let a: Vec<f64> = vals.iter().map(|v| v.abs()).collect();
+        SparseColMat::new_from_argsort(sym.clone(), &argsort, &a).expect("allocation")
+    });
+    // the largest |summand| of every stored entry: its position by binary search
+    // in its (sorted) column
+    let (cp, ri) = (sym.col_ptr(), sym.row_idx());
+    let mut max_abs = vec![0.0f64; ri.len()];
+    for &(r, c, v) in &t.entries {
+        let col = &ri[cp[c]..cp[c + 1]];
+        if let Ok(k) = col.binary_search(&r) {
+            let slot = &mut max_abs[cp[c] + k];
+            *slot = slot.max(v.abs());
         }
     }
-    c
+    let sum = SparseColMat::new_from_argsort(sym, &argsort, &vals).expect("allocation");
+    Assembled { sum, abs, max_abs }
+}
+
+/// `‖M‖∞` of an assembled matrix (as [`Triplets::norm_inf`]).
+fn norm_inf(m: &SparseColMat<usize, f64>) -> f64 {
+    let mut rows = vec![0.0; m.nrows()];
+    for j in 0..m.ncols() {
+        for (&i, &v) in m.row_idx_of_col_raw(j).iter().zip(m.val_of_col(j)) {
+            rows[i] += v.abs();
+        }
+    }
+    rows.into_iter().fold(0.0, f64::max)
+}
+
+/// Ruiz equilibration of `|A| + |E|` over the summands, as [`Triplets::ruiz`]
+/// (power-of-two factors, so `max_k |v_k d| = d max_k |v_k|` exactly): from the
+/// largest summand of every stored entry instead of every summand.
+fn ruiz(a: &Assembled, e: &Assembled, sweeps: usize) -> (Vec<f64>, Vec<f64>) {
+    let (nr, nc) = (a.sum.nrows(), a.sum.ncols());
+    let mut dr = vec![1.0; nr];
+    let mut dc = vec![1.0; nc];
+    let pow2 = |x: f64| {
+        if x > 0.0 && x.is_finite() {
+            2f64.powi(x.log2().round() as i32)
+        } else {
+            1.0
+        }
+    };
+    for _ in 0..sweeps {
+        let mut rmax = vec![0.0_f64; nr];
+        let mut cmax = vec![0.0_f64; nc];
+        for m in [a, e] {
+            let (cp, ri) = (m.sum.symbolic().col_ptr(), m.sum.symbolic().row_idx());
+            for j in 0..nc {
+                let range = cp[j]..cp[j + 1];
+                for (&i, &v) in ri[range.clone()].iter().zip(&m.max_abs[range]) {
+                    let s = (v * dr[i] * dc[j]).abs();
+                    rmax[i] = rmax[i].max(s);
+                    cmax[j] = cmax[j].max(s);
+                }
+            }
+        }
+        for (d, m) in dr.iter_mut().zip(&rmax) {
+            *d *= pow2(1.0 / m.sqrt());
+        }
+        for (d, m) in dc.iter_mut().zip(&cmax) {
+            *d *= pow2(1.0 / m.sqrt());
+        }
+    }
+    (dr, dc)
+}
+
+/// `D_r M D_c` on the pattern of `m` (exact for power-of-two scalings: the same
+/// values as scaling every summand, then summing).
+fn scaled(m: &SparseColMat<usize, f64>, dr: &[f64], dc: &[f64]) -> SparseColMat<usize, f64> {
+    let mut out = m.clone();
+    let cp = m.symbolic().col_ptr().to_vec();
+    let ri = m.symbolic().row_idx().to_vec();
+    let val = out.val_mut();
+    for j in 0..m.ncols() {
+        for k in cp[j]..cp[j + 1] {
+            val[k] = val[k] * dr[ri[k]] * dc[j];
+        }
+    }
+    out
+}
+
+/// `Mᵀ` in compressed columns (no re-assembly).
+fn transposed(m: &SparseColMat<usize, f64>) -> SparseColMat<usize, f64> {
+    m.as_ref()
+        .to_row_major()
+        .expect("allocation")
+        .into_transpose()
 }
 
 /// Checks the request (`count` values of the pencil of `p` without the position
@@ -124,40 +224,35 @@ pub(super) fn prepare(
             nev: nev0,
         });
     }
-    let (a_sp, e_sp) = (a.to_sparse(), e.to_sparse());
-    let (norm_a, norm_e) = (a.norm_inf(), e.norm_inf());
+    // one sort per matrix: the matrix, |summands| and the largest summand share it
+    let (aa, ea) = (
+        assemble(&a, params.condition),
+        assemble(&e, params.condition),
+    );
+    let (norm_a, norm_e) = (norm_inf(&aa.sum), norm_inf(&ea.sum));
     let (dr, dc) = if params.balance {
-        a.ruiz(&e, 8)
+        ruiz(&aa, &ea, 8)
     } else {
         (vec![1.0; order], vec![1.0; order])
     };
     let (ab_sp, eb_sp) = if params.balance {
-        (
-            a.scaled(&dr, &dc).to_sparse(),
-            e.scaled(&dr, &dc).to_sparse(),
-        )
+        (scaled(&aa.sum, &dr, &dc), scaled(&ea.sum, &dr, &dc))
     } else {
-        (a_sp.clone(), e_sp.clone())
+        (aa.sum.clone(), ea.sum.clone())
     };
-    // for the left eigenvectors: the transposed (balanced) pencil and |A|, |E|
-    let left = if params.condition {
-        let (abt, ebt) = (transposed(&ab_sp), transposed(&eb_sp));
-        // |A|, |E| over the stored summands (duplicates not yet summed): the rounding
-        // of assembly is relative to every summand, so cancellation (the hub rows)
-        // shows up in κ_c
-        let mut a_abs = a.clone();
-        let mut e_abs = e.clone();
-        a_abs.entries.iter_mut().for_each(|t| t.2 = t.2.abs());
-        e_abs.entries.iter_mut().for_each(|t| t.2 = t.2.abs());
-        Some(LeftData {
-            ab_t: abt.to_sparse(),
-            eb_t: ebt.to_sparse(),
-            a_abs: a_abs.to_sparse(),
-            e_abs: e_abs.to_sparse(),
-        })
-    } else {
-        None
+    // for the left eigenvectors: the transposed (balanced) pencil and |A|, |E| over
+    // the stored summands (duplicates not yet summed): the rounding of assembly is
+    // relative to every summand, so cancellation (the hub rows) shows up in κ_c
+    let left = match (aa.abs, ea.abs) {
+        (Some(a_abs), Some(e_abs)) => Some(LeftData {
+            ab_t: transposed(&ab_sp),
+            eb_t: transposed(&eb_sp),
+            a_abs,
+            e_abs,
+        }),
+        _ => None,
     };
+    let (a_sp, e_sp) = (aa.sum, ea.sum);
     Ok(Prepared {
         n,
         full_order,

@@ -7,7 +7,9 @@
 use super::ops::{dot_t, norm2, pencil_residual, spmv_abs, spmv_c};
 use super::prepare::Prepared;
 use super::{jordan_bound, JORDAN_FACTOR};
-use crate::eigen::krylov_schur::{krylov_schur, KrylovSchurParams, KrylovSchurResult};
+use crate::eigen::krylov_schur::{
+    krylov_schur_with_operator, KrylovSchurParams, KrylovSchurResult, ShiftInvertOperator,
+};
 use faer::c64;
 
 /// The computed pairs in the original coordinates, sorted by |λ|.
@@ -74,10 +76,12 @@ pub(super) struct Left {
 }
 
 /// Left eigenvectors by Krylov–Schur on the transposed balanced pencil with the
-/// right solve's parameters `ks`, matched to the `count` first values of `b`.
-pub(super) fn left_refinement(
-    prep: &Prepared,
+/// right solve's parameters `ks` and its factorization `op` (solved transposed: no
+/// second LU), matched to the `count` first values of `b`.
+pub(super) fn left_refinement<'a>(
+    prep: &'a Prepared,
     ks: &KrylovSchurParams,
+    op: ShiftInvertOperator<'a>,
     computed: usize,
     b: &BackMapped,
     count: usize,
@@ -95,7 +99,11 @@ pub(super) fn left_refinement(
         nev: computed,
         ..ks.clone()
     };
-    let Ok(left) = krylov_schur(&ld.ab_t, &ld.eb_t, &ks_t) else {
+    let Ok(op_t) = op.into_transposed(ld.eb_t.as_ref()) else {
+        return out;
+    };
+    let (left, _) = krylov_schur_with_operator(ld.ab_t.as_ref(), ld.eb_t.as_ref(), op_t, &ks_t);
+    let Ok(left) = left else {
         return out;
     };
     out.operator_applications = left.operator_applications;
