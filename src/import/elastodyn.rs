@@ -35,8 +35,10 @@
 //! | `GBRatio`, `GBoxEff` (%), `GenIner` (HSS), `DTTorSpr`, `DTTorDmp`, `GenDOF`, `DrTrDOF` | | `drivetrain` |
 //! | `TipMass(i)` | kg | the blade's point tip mass |
 //! | `BldFile(i)` | path | the blade file, relative to the main file; all blades equal |
+//! | `FlapDOF1` … `PtfmYDOF` | flag | `dofs`: applied, ignored or refused by a rotor-level import, see [`super::elastodyn_dofs`] |
 
 use super::bmodes;
+use super::elastodyn_dofs::DofSwitches;
 use super::text::{unit_key, Entry, Keywords, Table, TextFile};
 use super::{checked, sibling, DrivetrainDeck, HubDeck, ImportError, RotorDeck, DEG, RPM};
 use crate::model::blade_structure::{BladeStructure, Station, TipMass};
@@ -120,6 +122,7 @@ pub fn read(
         generator_free: kw.flag(&["GenDOF"])?,
         shaft_flexible: kw.flag(&["DrTrDOF"])?,
     });
+    deck.dofs = Some(DofSwitches::read(&kw)?);
     for name in ["PBrIner", "BlPIner"] {
         // Optional: newer ElastoDyn versions dropped them.
         if kw.entry(&[&format!("{name}(1)")])?.is_none() {

@@ -21,6 +21,7 @@
 
 pub mod bmodes;
 pub mod elastodyn;
+pub mod elastodyn_dofs;
 mod section6;
 mod text;
 pub mod windio;
@@ -30,6 +31,7 @@ use crate::model::ModelError;
 use std::path::{Path, PathBuf};
 
 pub use elastodyn::{ElastoDynOptions, TorsionAxial};
+pub use elastodyn_dofs::{AppliedDofs, DofSwitches, Refusal};
 pub use section6::{reduce_section, ReducedSection, SectionCouplings};
 
 /// Errors of the readers. Each names the file, the 1-based line where it applies and
@@ -154,6 +156,9 @@ pub struct RotorDeck {
     pub rotor_speed: Option<f64>,
     pub hub: Option<HubDeck>,
     pub drivetrain: Option<DrivetrainDeck>,
+    /// ElastoDyn's degree-of-freedom switches (ElastoDyn main files only), applied by a
+    /// rotor-level import ([`elastodyn_dofs`]).
+    pub dofs: Option<DofSwitches>,
     /// Finite-element boundaries suggested by the file as span fractions (BModes
     /// `el_loc`), if any.
     pub element_boundaries: Option<Vec<f64>>,
@@ -173,6 +178,7 @@ impl RotorDeck {
             rotor_speed: None,
             hub: None,
             drivetrain: None,
+            dofs: None,
             element_boundaries: None,
             notes: Vec::new(),
         }

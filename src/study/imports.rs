@@ -18,10 +18,17 @@
 //! root = "x-axis"
 //! blade = { elements = 30, torsion_axial = "pybmodes" }
 //! drivetrain = { brake = true }          # merged over the deck's drivetrain
+//! elastodyn_dofs = { DrTrDOF = false }   # overrides the deck's switch
 //! ```
+//!
+//! ElastoDyn's degree-of-freedom switches are applied by a rotor-level import
+//! ([`crate::import::elastodyn_dofs`]): `DrTrDOF False` drops the shaft spring (a rigid
+//! shaft), `GenDOF False` sets `drivetrain.brake`; `elastodyn_dofs` overrides the deck's
+//! switches, and the study's own `drivetrain` fields win over both.
 
 use super::fields::{merge, type_name, FieldError};
-use crate::import::{DeckSource, ElastoDynOptions, RotorDeck, TorsionAxial};
+use crate::import::elastodyn_dofs::{switch_name, switch_names};
+use crate::import::{AppliedDofs, DeckSource, ElastoDynOptions, RotorDeck, TorsionAxial};
 use crate::model::blade_structure::BladeStructure;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -201,6 +208,74 @@ fn read_deck(
         .map_err(|rule| fe(&join(rel, key), rule))
 }
 
+/// The study's overrides of ElastoDyn's degree-of-freedom switches.
+const DOFS: &str = "elastodyn_dofs";
+
+/// `elastodyn_dofs = { GenDOF = false, … }`: switch names in ElastoDyn's spelling (any
+/// letter case), boolean values.
+fn dof_overrides(v: Option<&Value>) -> Result<Vec<(&'static str, bool)>, FieldError> {
+    let Some(v) = v else {
+        return Ok(Vec::new());
+    };
+    let Value::Table(t) = v else {
+        return Err(fe(
+            DOFS,
+            format!(
+                "must be a table of ElastoDyn switches such as `{{ GenDOF = false }}`, got a {}",
+                type_name(v)
+            ),
+        ));
+    };
+    let mut out: Vec<(&'static str, bool)> = Vec::new();
+    for (k, v) in t {
+        let rel = join(DOFS, k);
+        let Some(name) = switch_name(k) else {
+            return Err(fe(
+                &rel,
+                format!("unknown ElastoDyn switch; give one of {}", switch_names()),
+            ));
+        };
+        if out.iter().any(|(n, _)| *n == name) {
+            return Err(fe(&rel, format!("`{name}` is given twice")));
+        }
+        match v {
+            Value::Boolean(b) => out.push((name, *b)),
+            other => return Err(fe(&rel, format!("must be true or false, got {other}"))),
+        }
+    }
+    Ok(out)
+}
+
+/// The deck's switches (if it has any: ElastoDyn) after the study's overrides `v`.
+/// A refused switch names the deck's line, or the study's override.
+fn applied_dofs(
+    d: &RotorDeck,
+    shaft_stiffness: f64,
+    v: Option<&Value>,
+) -> Result<AppliedDofs, FieldError> {
+    let overrides = dof_overrides(v)?;
+    let switches = d.dofs.clone().unwrap_or_default();
+    let blades = d.blades.unwrap_or(3);
+    switches
+        .apply(blades, shaft_stiffness, &overrides)
+        .map_err(|r| match r.line {
+            Some(_) if d.dofs.is_some() => {
+                let (name, flip) = (r.name, !r.value);
+                fe(
+                    "elastodyn",
+                    format!(
+                        "cannot apply the deck's degree-of-freedom switches: {} (or override it here: `elastodyn_dofs = {{ {name} = {flip} }}`)",
+                        r.into_import_error(&d.source)
+                    ),
+                )
+            }
+            _ => fe(
+                &join(DOFS, r.name),
+                format!("{} = {}: {}", r.name, r.value, r.reason),
+            ),
+        })
+}
+
 /// A value as a TOML value (the deck's data are finite numbers and plain structs).
 fn value<T: serde::Serialize>(v: &T) -> Value {
     Value::try_from(v).unwrap_or(Value::Table(Table::new()))
@@ -209,7 +284,14 @@ fn value<T: serde::Serialize>(v: &T) -> Value {
 /// Expands the imports of a rotor's model table `t` (see the module docs). `base` is
 /// the study file's directory. Errors are relative to the model table.
 pub(super) fn expand(t: &mut Table, base: &Path, cache: &DeckCache) -> Result<(), FieldError> {
-    if let Some((key, path)) = import_key(t, "")? {
+    let rotor_import = import_key(t, "")?;
+    if t.contains_key(DOFS) && !matches!(rotor_import, Some(("elastodyn", _))) {
+        return Err(fe(
+            DOFS,
+            "applies to a rotor imported from an ElastoDyn main file (`elastodyn = \"…_ElastoDyn.dat\"` in this table)",
+        ));
+    }
+    if let Some((key, path)) = rotor_import {
         expand_rotor(t, key, &path, base, cache)?;
     }
     let Some(blade) = t.get("blade") else {
@@ -314,11 +396,15 @@ fn expand_rotor(
         defaults.insert("speed".into(), Value::Float(w));
     }
     if let Some(dt) = &d.drivetrain {
+        let dofs = applied_dofs(d, dt.shaft_stiffness, t.get(DOFS))?;
         let mut m = Table::new();
-        // a zero spring is a rigid shaft (and then no damper)
-        if dt.shaft_stiffness > 0.0 {
+        // a rigid shaft (DrTrDOF False, or a zero spring without switches) has no damper
+        if dofs.shaft_flexible {
             m.insert("shaft_stiffness".into(), Value::Float(dt.shaft_stiffness));
             m.insert("shaft_damping".into(), Value::Float(dt.shaft_damping));
+        }
+        if !dofs.generator_free {
+            m.insert("brake".into(), Value::Boolean(true));
         }
         m.insert("gearbox_ratio".into(), Value::Float(dt.gearbox_ratio));
         m.insert(
@@ -343,6 +429,7 @@ fn expand_rotor(
     }
     let mut own = t.clone();
     own.remove(key);
+    own.remove(DOFS);
     *t = merge(&defaults, &own);
     Ok(())
 }
