@@ -7,8 +7,11 @@
 //  - at 1400 px and at 390 px nothing overflows the window horizontally except
 //    inside a scroll container (`scrollWidth <= innerWidth`, and no element wider
 //    than the window outside `.scroll`);
-//  - every figure renders with non-zero size, and every table figure shows both the
-//    computed and the published markers;
+//  - every figure renders with non-zero size (with every <details> opened, as a
+//    reader unfolds them), and every table figure shows both the computed and the
+//    published markers;
+//  - the smallest text of every inline SVG figure renders at >= 10 px at both
+//    widths (a narrow screen scrolls a figure in its frame rather than shrink it);
 //  - the page copied alone into an empty directory still shows every figure (it is
 //    self-contained);
 //  - report.md and index.html have the same headings in the same order.
@@ -50,8 +53,17 @@ function mdHeadings(md) {
   return out;
 }
 
-// Figures on the page: size and the marker groups inside.
+// Figures on the page, with every <details> opened: size, the marker groups
+// inside and the rendered size of their smallest text (px).
 async function figures(page) {
+  await page.$$eval('details', ds => ds.forEach(d => { d.open = true; }));
+  // lazy images load once they are near the viewport: scroll through the page
+  await page.evaluate(async () => {
+    for (let y = 0; y < document.documentElement.scrollHeight; y += 800) { window.scrollTo(0, y); await new Promise(r => setTimeout(r, 20)); }
+    window.scrollTo(0, 0);
+  });
+  await page.waitForLoadState('load');
+  await page.evaluate(() => Promise.all([...document.images].map(i => i.complete ? 0 : new Promise(r => { i.onload = i.onerror = r; }))));
   return page.$$eval('figure svg, figure img, img', els => els.map(e => {
     const r = e.getBoundingClientRect();
     const fig = e.closest('figure');
@@ -62,8 +74,29 @@ async function figures(page) {
       ok: r.width > 0 && r.height > 0 && (e.tagName.toLowerCase() !== 'img' || (e.complete && e.naturalWidth > 0)),
       computed: e.querySelectorAll ? e.querySelectorAll('g.computed *').length : 0,
       reference: e.querySelectorAll ? e.querySelectorAll('g.reference *').length : 0,
+      // inline SVG: smallest font-size attribute times the rendered scale; an <img>'s
+      // text scales with its rendered width against its natural width
+      src: e.tagName.toLowerCase() === 'img' ? e.getAttribute('src') : null,
+      shown: r.width,
+      font: (() => {
+        if (e.tagName.toLowerCase() === 'img') return Infinity;
+        const vb = e.viewBox && e.viewBox.baseVal && e.viewBox.baseVal.width ? e.viewBox.baseVal.width : parseFloat(e.getAttribute('width')) || r.width;
+        const sizes = [...e.querySelectorAll('[font-size]')].map(t => parseFloat(t.getAttribute('font-size'))).filter(v => v > 0);
+        return sizes.length ? Math.min(...sizes) * r.width / vb : Infinity;
+      })(),
     };
   }));
+}
+
+// The smallest text of an SVG file shown by an <img> (rendered width `shown`), read
+// from disk beside the page: smallest font-size times the rendered scale.
+function imgFont(pageFile, src, shown) {
+  const f = path.resolve(path.dirname(pageFile), src);
+  if (!src || !fs.existsSync(f)) return Infinity;
+  const svg = fs.readFileSync(f, 'utf8');
+  const w = parseFloat((svg.match(/<svg[^>]*\swidth="([\d.]+)/) || [])[1]);
+  const sizes = [...svg.matchAll(/font-size="([\d.]+)/g)].map(m => parseFloat(m[1])).filter(v => v > 0);
+  return w > 0 && sizes.length ? Math.min(...sizes) * shown / w : Infinity;
 }
 
 async function open(url, width, label) {
@@ -85,6 +118,8 @@ for (const file of pages) {
     const page = await open(url, width, label);
     const font = await page.evaluate(() => getComputedStyle(document.body).fontFamily);
     if (SERIF.test(font) || !/sans-serif/.test(font)) problems.push(`${label}: body font is "${font}", not the sans-serif stack`);
+    const figs = await figures(page);
+    for (const f of figs) if (f.src) f.font = imgFont(file, f.src, f.shown);
     const overflow = await page.evaluate(() => {
       const w = window.innerWidth;
       const doc = document.documentElement.scrollWidth;
@@ -98,10 +133,10 @@ for (const file of pages) {
     });
     if (overflow.doc > overflow.w) problems.push(`${label}: page scrolls sideways (scrollWidth ${overflow.doc} > innerWidth ${overflow.w})`);
     if (overflow.n) problems.push(`${label}: ${overflow.n} elements wider than the window outside a scroll container, e.g. ${overflow.wide.join(', ')}`);
-    const figs = await figures(page);
     if (figs.length === 0) problems.push(`${label}: no figures on the page`);
     for (const f of figs) {
       if (!f.ok) problems.push(`${label}: figure ${f.what} does not render (zero size or not loaded)`);
+      else if (f.font < 9.95) problems.push(`${label}: figure ${f.what}: smallest text renders at ${f.font.toFixed(1)} px (< 10 px)`);
       if (f.kind === 'table' && (f.computed === 0 || f.reference === 0))
         problems.push(`${label}: table figure ${f.what} lacks computed or published markers (${f.computed} / ${f.reference})`);
     }
@@ -111,7 +146,8 @@ for (const file of pages) {
     fs.mkdirSync(shots, { recursive: true });
     await page.screenshot({ path: path.join(shots, `${name}-${width}.png`) });
     // the first table, table figure and sweep figure of the page, as a reviewer sees them
-    for (const [what, sel] of [['table', '.scroll'], ['table-figure', 'figure[data-kind="table"]'], ['sweep-figure', 'figure[data-kind="sweep"]']]) {
+    for (const [what, sel] of [['table', 'div.scroll:not(.plot-frame)'], ['table-figure', 'figure[data-kind="table"]'], ['sweep-figure', 'figure[data-kind="sweep"]'],
+                               ['campbell-figure', 'figure[data-kind="campbell"]'], ['shape-figure', 'figure[data-kind="shape"]']]) {
       const el = await page.$(sel);
       if (el) await el.screenshot({ path: path.join(shots, `${name}-${what}-${width}.png`) });
     }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Real-browser check of the report pages: the paper report (report/index.html) and
-# the report of an example study (written to target/). Installs Debian's chromium
+# the page of an example study with a Campbell diagram and mode shapes
+# (studies/examples/campbell_4_blades.toml, written to target/browser-check/). Installs Debian's chromium
 # and playwright-core (no browser download) if missing, then runs
 # browser_check.mjs (see its header for the assertions). Screenshots at 1400 px and
 # 390 px go to report/screenshots/.
@@ -21,8 +22,9 @@ if [ "$#" -gt 0 ]; then
   node "$dir/browser_check.mjs" "$root/target/browser-check/shots" "$@"
   exit
 fi
-# The study pages are not checked here yet: their mode-shape and Campbell figures are
-# linked SVG files inside folded <details>, not inlined, so "copied alone" and "every
-# figure renders" fail on them (known gap, see the issue notes). Check one with
-#   bash .ci/browser_check.sh target/browser-check/rotor_4_blades/index.html
-node "$dir/browser_check.mjs" "$root/report/screenshots" "$root/report/index.html"
+# the page of an example study with a Campbell diagram and mode shapes, written by
+# the current study binary
+study="$dir/campbell_4_blades"
+(cd "$root" && cargo build -q --release --bin study)
+"$root/target/release/study" "$root/studies/examples/campbell_4_blades.toml" --out "$study" --quiet
+node "$dir/browser_check.mjs" "$root/report/screenshots" "$root/report/index.html" "$study/index.html"

@@ -33,6 +33,23 @@ fn generated() -> &'static Value {
         ] {
             assert!(out.join(f).exists(), "{f} missing");
         }
+        // every row of a table figure has a legend label of its own (Table 1's six
+        // rows were all labelled "Ri")
+        for t in 1..=6 {
+            let svg = std::fs::read_to_string(out.join(format!("figures/table{t}.svg"))).unwrap();
+            let labels: Vec<&str> = svg
+                .split("</text>")
+                .filter_map(|chunk| chunk.rsplit('>').next())
+                .map(str::trim)
+                .filter(|l| {
+                    l.split_once(". ")
+                        .is_some_and(|(n, _)| n.parse::<usize>().is_ok())
+                })
+                .collect();
+            let distinct: std::collections::BTreeSet<&str> = labels.iter().copied().collect();
+            assert!(labels.len() >= 2, "table {t}: legend {labels:?}");
+            assert_eq!(distinct.len(), labels.len(), "table {t}: legend {labels:?}");
+        }
         // a second run gives byte-identical files (all but timing.json)
         let out2 = std::env::temp_dir().join(format!("rotorfrm-golden-{}-b", std::process::id()));
         rotorfrm::report::generate::generate(&root, &out2).unwrap();

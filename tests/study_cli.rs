@@ -213,6 +213,57 @@ fn four_bladed_rotor_runs_end_to_end_with_matrices() {
         <= 2 * n));
 }
 
+/// The page of a study is one document in two formats: the same headings in the same
+/// order in report.md and index.html (a table of contents in both), every figure file
+/// linked from report.md and inlined in index.html (no `<img>`: the page is
+/// self-contained).
+fn check_page(dir: &Path) {
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let md_heads: Vec<String> = md
+        .lines()
+        .filter(|l| l.starts_with('#'))
+        .map(|l| l.trim_start_matches('#').trim().replace('\\', ""))
+        .collect();
+    let mut html_heads = vec![];
+    let mut rest = html.as_str();
+    while let Some(i) = rest.find("<h") {
+        rest = &rest[i + 2..];
+        let level = rest.chars().next().unwrap();
+        if !('1'..='6').contains(&level) {
+            continue;
+        }
+        let open = rest.find('>').unwrap();
+        let close = rest.find(&format!("</h{level}>")).unwrap();
+        html_heads.push(
+            rest[open + 1..close]
+                .replace("&amp;", "&")
+                .replace("&gt;", ">"),
+        );
+        rest = &rest[close..];
+    }
+    assert_eq!(md_heads, html_heads, "headings of report.md and index.html");
+    assert_eq!(md_heads[1], "Contents");
+    assert!(!html.contains("<img"), "index.html links a figure");
+    let figures: Vec<String> = std::fs::read_dir(dir.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(figures.len() > 3, "{figures:?}");
+    for f in &figures {
+        let svg = std::fs::read_to_string(dir.join("figures").join(f)).unwrap();
+        let body = &svg[svg.find("<svg").unwrap() + 4..];
+        assert!(
+            md.contains(&format!("](figures/{f})")),
+            "{f} not linked from report.md"
+        );
+        assert!(
+            html.contains(&format!("data-file=\"figures/{f}\"")) && html.contains(body.trim_end()),
+            "{f} not inlined in index.html"
+        );
+    }
+}
+
 #[test]
 fn five_bladed_rotor_sweep_runs_end_to_end() {
     let out = tmp("rotor5");
@@ -260,6 +311,7 @@ fn five_bladed_rotor_sweep_runs_end_to_end() {
     assert!(csv.contains(",rotating,") && csv.contains(",ground,"));
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("## Campbell diagram"), "{md}");
+    check_page(&out);
 }
 
 #[test]

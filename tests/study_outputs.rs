@@ -102,7 +102,7 @@ fn a_failing_case_leaves_the_others_written_and_exits_2() {
         "the failed row keeps its place"
     );
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(html.contains("id=\"failed\""));
+    assert!(html.contains("id=\"failed-rows\""));
 }
 
 #[test]

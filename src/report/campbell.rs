@@ -161,13 +161,29 @@ pub fn figure(c: &Campbell, frame: Frame, title: &str) -> Result<String, PlotErr
             },
             Panel {
                 y_label: "damping ratio (%)".into(),
+                y_range: damping_range(&damp),
                 series: damp,
-                y_range: None,
                 notes: vec![],
             },
         ],
         &legend,
     )
+}
+
+/// The smallest half-range of the damping panel [%]: damping ratios all below it
+/// (an undamped model's round-off, |ζ| ~ 1e-10 %) show on ±0.01 %, flat at 0, instead
+/// of magnified into lines that look like damping.
+const DAMPING_FLOOR_PERCENT: f64 = 0.01;
+
+/// The damping panel's range: the data's own (`None`) unless every value is within
+/// ±[`DAMPING_FLOOR_PERCENT`].
+fn damping_range(series: &[Series]) -> Option<(f64, f64)> {
+    let largest = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .filter(|d| d.is_finite())
+        .fold(0.0_f64, |a, d| a.max(d.abs()));
+    (largest < DAMPING_FLOOR_PERCENT).then_some((-DAMPING_FLOOR_PERCENT, DAMPING_FLOOR_PERCENT))
 }
 
 /// One row of the compact table of a Campbell diagram.
@@ -322,4 +338,18 @@ pub fn shape_figure(m: &ModeResult, title: &str) -> Option<Result<String, PlotEr
         &panels,
         &legend,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_off_damping_shows_flat_on_the_floor_range_real_damping_on_its_own() {
+        let s = |v: f64| vec![Series::line("", vec![(0.0, v), (1.0, -v / 2.0)])];
+        assert_eq!(damping_range(&s(1.7e-10)), Some((-0.01, 0.01)));
+        assert_eq!(damping_range(&s(0.5)), None);
+        let gap = vec![Series::line("", vec![(0.0, f64::NAN), (1.0, 0.0)])];
+        assert_eq!(damping_range(&gap), Some((-0.01, 0.01)));
+    }
 }

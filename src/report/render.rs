@@ -16,24 +16,44 @@ pub enum RenderError {
     Template(#[from] minijinja::Error),
     #[error("plot: {0}")]
     Plot(#[from] super::plots::PlotError),
+    #[error("page: {0}")]
+    Html(#[from] super::document::HtmlError),
 }
 
-/// A row's label in figure legends: its number in the table, its terms and speed.
-pub fn row_label(k: usize, r: &crate::results::CaseResult) -> String {
+/// A row's label in figure legends: its number in the table and what sets it apart
+/// from the other rows. A rigid body (Tables 1–2, every row with the same terms):
+/// its terms, inertia case and the axis it spins about. A rotor: its terms and speed, and
+/// its free axes when the table has rows with different ones (`tag_free`).
+pub fn row_label(k: usize, r: &crate::results::CaseResult, tag_free: bool) -> String {
     let terms = if r.include.is_empty() {
         "K_m only".to_string()
     } else {
         r.include.join(" + ")
     };
+    if r.model == "rigid-body" {
+        let axis = (0..3)
+            .max_by(|&a, &b| r.omega[a].abs().total_cmp(&r.omega[b].abs()))
+            .unwrap_or(0);
+        return format!(
+            "{}. {terms}, {}, spin about {}",
+            k + 1,
+            r.subcase,
+            ["X", "Y", "Z"][axis]
+        );
+    }
     let w = r.omega[0];
-    let speed = if r.model == "rigid-body" {
-        String::new()
-    } else if w == 0.0 {
+    let speed = if w == 0.0 {
         ", at rest".into()
     } else {
         format!(", ω = {}", super::format::real(w, 4))
     };
-    format!("{}. {terms}{speed}", k + 1)
+    let free = match (tag_free, r.free.as_str()) {
+        (false, _) => String::new(),
+        (true, "three-axes") => " (3 axes free)".into(),
+        (true, "x-axis") => " (X free)".into(),
+        (true, other) => format!(" ({other})"),
+    };
+    format!("{}. {terms}{speed}{free}", k + 1)
 }
 
 /// The complex-plane figure of one table: per row (one colour each) the paper's
@@ -45,9 +65,10 @@ pub fn table_figure(o: &StudyOutcome) -> Result<String, RenderError> {
     for (k, r) in o.results.iter().enumerate() {
         series.push(reference_series("", r.paper.iter().map(pt).collect(), k));
     }
+    let tag_free = o.results.iter().any(|r| r.free != o.results[0].free);
     for (k, r) in o.results.iter().enumerate() {
         series.push(computed_series(
-            row_label(k, r).replace('_', ""),
+            row_label(k, r, tag_free).replace('_', ""),
             r.eigenvalues.iter().map(pt).collect(),
             k,
         ));

@@ -1,22 +1,15 @@
 //! The report of one user study (the `study` binary) from its run
-//! ([`crate::run::study::StudyRun`]): `results.json` (the `report/` row contract plus
-//! a `modes` array per row), `report.md`, `index.html` and a figure, and optionally
-//! the pencils of every case.
+//! ([`crate::run::study::StudyRun`]): `results.json` (the `report/` row format plus
+//! a `modes` array per row), `report.md` and `index.html` (one document,
+//! [`super::study_page`]), the figures, and optionally the pencils of every case.
 
+use super::document::{to_html, to_markdown, Figure};
 use super::format;
 use super::plots::{complex_plane, root_locus, Marker, PlotStyle, Series};
 use super::render::RenderError;
 use super::study_modes::{prepare, ModalOutputs};
 use crate::results::output_set::{OutputDir, OutputError, OutputSet};
-use crate::results::{CaseResult, FailedRow, ModeResult, Status};
-use crate::run::study::{RowRef, StudyRun};
-use faer::c64;
-use minijinja::{Environment, UndefinedBehavior};
-use serde::Serialize;
-
-const MD: &str = include_str!("../../templates/study.md.j2");
-const HTML: &str = include_str!("../../templates/study.html.j2");
-const CSS: &str = include_str!("../../templates/style.css");
+use crate::run::study::StudyRun;
 
 /// Errors writing a study's outputs.
 #[derive(Debug, thiserror::Error)]
@@ -27,250 +20,6 @@ pub enum WriteError {
     Render(#[from] RenderError),
     #[error("json: {0}")]
     Json(#[from] serde_json::Error),
-}
-
-#[derive(Serialize)]
-struct ModeRow {
-    index: usize,
-    name: String,
-    frequency: String,
-    per_rev: String,
-    ground: String,
-    damping: String,
-    residual: String,
-    /// The figure of the mode's shape (relative path), if drawn.
-    shape: String,
-}
-
-/// The modes table of a case (modes within the limit) and its figures' paths.
-#[derive(Serialize)]
-struct ModesContext {
-    rows: Vec<ModeRow>,
-    /// Number of modes of the case (all rows, `modes.csv`).
-    total: usize,
-}
-
-#[derive(Serialize)]
-struct CaseContext {
-    number: usize,
-    subcase: String,
-    sweep: String,
-    include: String,
-    omega: String,
-    loads: String,
-    listed: String,
-    reference: String,
-    deviation: String,
-    status: &'static str,
-    status_class: &'static str,
-    newton: String,
-    counts: String,
-    residual: String,
-    accuracy: String,
-    /// `--check-speed-mode`: the computed speed pole against its closed form.
-    speed_mode: String,
-    /// The mode table (rows without a sweep, and the last point of each case of a
-    /// sweep; at most the study's mode limit); `None` elsewhere.
-    modes: Option<ModesContext>,
-}
-
-#[derive(Serialize)]
-struct StudyContext {
-    title: String,
-    description: String,
-    file: String,
-    version: &'static str,
-    sweep: String,
-    rows: usize,
-    compared: usize,
-    deviations: usize,
-    figure: String,
-    /// What the sweep's crossing searches and line fits found, one line per case.
-    curves: Vec<String>,
-    cases: Vec<CaseContext>,
-    /// The failed rows and sweep curves, one message each.
-    failed: Vec<String>,
-    /// Rotor-speed sweeps: per case, the Campbell figures and the compact table.
-    campbell: Vec<CampbellContext>,
-    /// The limit of the mode tables, in words.
-    mode_limit: String,
-}
-
-#[derive(Serialize)]
-struct CampbellContext {
-    rotating: String,
-    ground: String,
-    table: super::campbell::Table,
-}
-
-fn c(v: &[f64; 2]) -> c64 {
-    c64::new(v[0], v[1])
-}
-
-/// A mode's damping ratio as shown: the value in %, or 0 with the bound below which
-/// it is not resolved; "—" for λ = 0.
-fn damping_text(m: &ModeResult) -> String {
-    match (m.damping_ratio, m.damping_bound) {
-        (None, _) => "—".into(),
-        (Some(z), _) if m.damping_resolved => format::real(100.0 * z, 3),
-        (Some(_), Some(b)) => format!("0 (|ζ| < {} %)", format::real(100.0 * b, 1)),
-        (Some(_), None) => "0".into(),
-    }
-}
-
-/// The rows of a mode table; `shapes` maps a mode index to its figure, `total` is
-/// the number of modes of the case.
-fn mode_rows(
-    modes: &[ModeResult],
-    total: usize,
-    shapes: &[(usize, String)],
-    zero: f64,
-) -> ModesContext {
-    let rows = modes
-        .iter()
-        .map(|m| ModeRow {
-            index: m.index,
-            name: m.name.clone(),
-            frequency: if m.real {
-                format!("real (λ = {})", format::real(m.lambda.0[0], 6))
-            } else {
-                format::real(m.frequency_hz, 5)
-            },
-            per_rev: m
-                .per_rev
-                .filter(|_| !m.real)
-                .map(|x| format::real(x, 4))
-                .unwrap_or_default(),
-            ground: if m.real || (m.ground_frequency_hz - m.frequency_hz).abs() <= zero {
-                String::new()
-            } else {
-                format::real(m.ground_frequency_hz, 5)
-            },
-            damping: damping_text(m),
-            residual: format::real(m.residual, 2),
-            shape: shapes
-                .iter()
-                .find(|(i, _)| *i == m.index)
-                .map(|(_, p)| p.clone())
-                .unwrap_or_default(),
-        })
-        .collect();
-    ModesContext { rows, total }
-}
-
-fn case_context(k: usize, r: &CaseResult, zero: f64, modes: Option<ModesContext>) -> CaseContext {
-    let ours: Vec<c64> = r
-        .comparison
-        .as_ref()
-        .map(|cm| cm.matched.iter().map(|v| c(&v.0)).collect())
-        .unwrap_or_else(|| r.eigenvalues.iter().map(|v| c(&v.0)).collect());
-    let refs: Vec<c64> = r
-        .paper
-        .iter()
-        .chain(r.reference.iter())
-        .map(|v| c(&v.0))
-        .collect();
-    let (status, status_class, deviation) = match &r.comparison {
-        Some(cm) => (
-            cm.row_status.mark(),
-            match cm.row_status {
-                Status::Exact | Status::Noise => "ok",
-                Status::Within => "near",
-                Status::Deviation => "bad",
-            },
-            format::real(cm.deviation.iter().copied().fold(0.0, f64::max), 2),
-        ),
-        None => ("", "", String::new()),
-    };
-    let omega = if r.model == "rigid-body" {
-        format!(
-            "({}, {}, {})",
-            format::real(r.omega[0], 5),
-            format::real(r.omega[1], 5),
-            format::real(r.omega[2], 5)
-        )
-    } else {
-        format::real(r.omega[0], 6)
-    };
-    let speed_mode = r
-        .speed_mode
-        .as_ref()
-        .map(|s| {
-            let m = &s.closed_form;
-            format!(
-                "computed {} 1/s; closed form {} 1/s (relative deviation {}): Q_Ω = {} N·m·s/rad (law slope {}), H_Ω = J + Ω dJ/dΩ = {} kg·m², Q_Ω̇ = {} kg·m², first order Q_Ω/(H_Ω − Q_Ω̇) = {} 1/s",
-                format::real(s.pole, 8),
-                format::real(m.pole, 8),
-                s.relative_deviation
-                    .map(|d| format::real(d, 2))
-                    .unwrap_or_else(|| "— (the closed form is 0)".into()),
-                format::real(m.slope + m.load_torque_slope, 6),
-                format::real(m.slope, 6),
-                format::real(m.momentum_slope, 8),
-                format::real(m.lag_torque_slope, 4),
-                format::real(m.first_order_pole, 8),
-            )
-        })
-        .unwrap_or_default();
-    CaseContext {
-        number: k,
-        subcase: r.subcase.clone(),
-        speed_mode,
-        sweep: r
-            .sweep
-            .as_ref()
-            .map(|s| format!("{} = {}", s.parameter, s.value))
-            .unwrap_or_default(),
-        include: r.include.join(", "),
-        omega,
-        loads: r.loads.clone(),
-        listed: format::values(&ours, 5, zero),
-        reference: if refs.is_empty() {
-            String::new()
-        } else {
-            format::values(&refs, 5, 0.0)
-        },
-        deviation,
-        status,
-        status_class,
-        newton: format!(
-            "{} it., rel. residual {}",
-            r.newton_iterations,
-            format::real(r.newton_relative_residual, 2)
-        ),
-        counts: format!("{} / {}", r.finite_eigenvalues, r.infinite_eigenvalues),
-        residual: format::real(r.max_residual, 2),
-        accuracy: format::real(r.attainable_accuracy, 2),
-        modes,
-    }
-}
-
-/// The table row of a failed row: its labels and "failed" (the error is listed
-/// under the table).
-fn failed_context(k: usize, f: &FailedRow) -> CaseContext {
-    CaseContext {
-        number: k,
-        subcase: f.subcase.clone(),
-        sweep: f
-            .sweep
-            .as_ref()
-            .map(|s| format!("{} = {}", s.parameter, crate::math::short(s.value)))
-            .unwrap_or_default(),
-        include: String::new(),
-        omega: String::new(),
-        loads: String::new(),
-        listed: "failed (see Failed rows)".into(),
-        reference: String::new(),
-        deviation: String::new(),
-        status: "✗ failed",
-        status_class: "bad",
-        newton: String::new(),
-        counts: String::new(),
-        residual: String::new(),
-        accuracy: String::new(),
-        speed_mode: String::new(),
-        modes: None,
-    }
 }
 
 /// The figure of a study: free-rotation eigenvalues in the complex plane (a root
@@ -328,7 +77,7 @@ pub fn figure(run: &StudyRun) -> Result<String, RenderError> {
 }
 
 /// One line per sweep curve with a crossing search or a line fit.
-fn curve_lines(run: &StudyRun) -> Vec<String> {
+pub(super) fn curve_lines(run: &StudyRun) -> Vec<String> {
     let Some(sw) = &run.spec.sweep else {
         return vec![];
     };
@@ -377,126 +126,29 @@ fn curve_lines(run: &StudyRun) -> Vec<String> {
     out
 }
 
-/// Escapes a string for a Markdown table cell.
-fn md_cell(s: String) -> String {
-    s.replace('|', "\\|").replace(['\n', '\r'], " ")
-}
-
-/// The limit of the mode tables (`count`, `max_frequency_hz`), in words.
-fn limit_text(count: Option<usize>, max_frequency_hz: Option<f64>) -> String {
-    match (count, max_frequency_hz) {
-        (Some(c), Some(f)) => format!("the first {c} modes up to {f} Hz"),
-        (Some(c), None) => format!("the first {c} modes"),
-        (None, Some(f)) => format!("every mode up to {f} Hz"),
-        (None, None) => "the first modes".into(),
-    }
-}
-
-/// `(report.md, index.html)` of a study run; `figure` is the figure's relative path,
-/// `modal` its prepared modal outputs ([`super::study_modes::prepare`]).
+/// `(report.md, index.html)` of a study run; `figure` is the free-rotation figure's
+/// relative path, `modal` its prepared modal outputs ([`super::study_modes::prepare`]).
 pub fn render(
     run: &StudyRun,
     figure: &str,
     modal: &ModalOutputs,
 ) -> Result<(String, String), RenderError> {
-    let zero = 1e-12;
-    let cases: Vec<CaseContext> = run
-        .rows()
-        .into_iter()
-        .map(|(k, r)| match r {
-            RowRef::Done { run: r, .. } => {
-                let pos = run.row_numbers.iter().position(|&n| n == k);
-                let modes = pos
-                    .and_then(|p| modal.rows.get(p))
-                    .and_then(|m| m.as_ref())
-                    .map(|m| {
-                        let shapes: Vec<(usize, String)> =
-                            m.figures.iter().map(|f| (f.0, f.1.clone())).collect();
-                        let total = r.result.mode_count.unwrap_or(m.modes.len());
-                        mode_rows(&m.modes, total, &shapes, zero)
-                    });
-                case_context(k, &r.result, zero, modes)
+    let fig = Figure {
+        file: figure.into(),
+        svg: self::figure(run)?,
+        alt: "free rotation eigenvalues".into(),
+        caption: format!(
+            "Free-rotation eigenvalues of every row{}; reference values as crosses.",
+            if run.spec.sweep.is_some() {
+                ", coloured by the swept parameter"
+            } else {
+                ""
             }
-            RowRef::Failed(f) => failed_context(k, f),
-        })
-        .collect();
-    let compared = run
-        .runs
-        .iter()
-        .filter(|(_, r)| r.result.comparison.is_some())
-        .count();
-    let deviations = run
-        .runs
-        .iter()
-        .filter(|(_, r)| {
-            r.result
-                .comparison
-                .as_ref()
-                .is_some_and(|c| c.row_status == Status::Deviation)
-        })
-        .count();
-    let ctx = StudyContext {
-        title: run.spec.title.clone(),
-        description: run.spec.description.clone(),
-        file: run.file.clone(),
-        version: env!("CARGO_PKG_VERSION"),
-        sweep: run
-            .spec
-            .sweep
-            .as_ref()
-            .map(|s| {
-                format!(
-                    "{} from {} to {} ({} values)",
-                    s.parameter.label(),
-                    s.from,
-                    s.to,
-                    s.count
-                )
-            })
-            .unwrap_or_default(),
-        rows: cases.len(),
-        compared,
-        deviations,
-        figure: figure.into(),
-        curves: curve_lines(run),
-        cases,
-        failed: run.failed.iter().map(|f| f.error.clone()).collect(),
-        campbell: modal
-            .campbell
-            .iter()
-            .map(|c| CampbellContext {
-                rotating: c.rotating.0.clone(),
-                ground: c.ground.0.clone(),
-                table: c.table.clone(),
-            })
-            .collect(),
-        mode_limit: limit_text(run.mode_limit.count, run.mode_limit.max_frequency_hz),
+        ),
+        kind: "study",
     };
-    let mut env = Environment::new();
-    env.set_undefined_behavior(UndefinedBehavior::Strict);
-    env.add_filter("md", md_cell);
-    env.add_template("study.md", MD)?;
-    env.add_template("study.html", HTML)?;
-    let value = minijinja::Value::from(minijinja::value::Serde(&ctx));
-    let md = env
-        .get_template("study.md")?
-        .render(minijinja::context! { s => value.clone() })?;
-    let html = env
-        .get_template("study.html")?
-        .render(minijinja::context! {
-            s => value,
-            // verbatim: an escaped style sheet is dropped by the browser
-            css => minijinja::Value::from_safe_string(CSS.to_string()),
-            // the figure inlined, so that index.html is self-contained
-            svg => minijinja::Value::from_safe_string(inline_svg(&self::figure(run)?)),
-        })?;
-    Ok((md, html))
-}
-
-/// An SVG document without its XML prolog, for inlining into HTML.
-fn inline_svg(svg: &str) -> String {
-    svg.find("<svg")
-        .map_or(String::new(), |i| svg[i..].trim_end().to_string())
+    let doc = super::study_page::document(run, fig, modal);
+    Ok((to_markdown(&doc), to_html(&doc)?))
 }
 
 /// One item of a JSON array, as a value (or the error making it).

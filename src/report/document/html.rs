@@ -195,16 +195,53 @@ fn figure(out: &mut String, f: &Figure) -> Result<(), HtmlError> {
             file: f.file.clone(),
         });
     }
+    let min_width = min_width(svg)
+        .map(|w| format!(" style=\"min-width: {w}px\""))
+        .unwrap_or_default();
     let svg = format!(
-        "<svg role=\"img\" aria-label=\"{}\"{}",
+        "<svg role=\"img\" aria-label=\"{}\"{min_width}{}",
         escape_html(&f.alt),
         &svg["<svg".len()..]
     );
     out.push_str(&format!(
-        "<figure class=\"plot\" data-kind=\"{}\" data-file=\"{}\">\n{svg}\n<figcaption>{}</figcaption>\n</figure>\n",
+        "<figure class=\"plot\" data-kind=\"{}\" data-file=\"{}\">\n<div class=\"scroll plot-frame\">\n{svg}\n</div>\n<figcaption>{}</figcaption>\n</figure>\n",
         escape_html(f.kind),
         escape_html(&f.file),
         inline_html(&f.caption)
     ));
     Ok(())
+}
+
+/// The smallest text of a figure as rendered [CSS px]: below it, a figure stops
+/// shrinking with the page and scrolls sideways in its frame instead.
+pub const MIN_FIGURE_FONT_PX: f64 = 10.0;
+
+/// The value of attribute `name` in the tag starting `tag` (e.g. `width="760"`).
+fn attribute(tag: &str, name: &str) -> Option<f64> {
+    let key = format!(" {name}=\"");
+    let i = tag.find(&key)? + key.len();
+    let rest = &tag[i..];
+    rest[..rest.find('"')?].trim_end_matches("px").parse().ok()
+}
+
+/// The narrowest width [CSS px] at which the smallest text of `svg` (its smallest
+/// `font-size`, in the units of its `width`) still renders at
+/// [`MIN_FIGURE_FONT_PX`]; `None` when the SVG states no width or no font size, or
+/// its text is that small at full size already.
+fn min_width(svg: &str) -> Option<u32> {
+    let tag = &svg[..svg.find('>')?];
+    let width = attribute(tag, "width")?;
+    let mut smallest = f64::INFINITY;
+    let mut rest = svg;
+    while let Some(i) = rest.find("font-size=\"") {
+        rest = &rest[i + "font-size=\"".len()..];
+        let end = rest.find('"').unwrap_or(rest.len());
+        if let Ok(v) = rest[..end].trim_end_matches("px").parse::<f64>() {
+            if v > 0.0 {
+                smallest = smallest.min(v);
+            }
+        }
+    }
+    (smallest.is_finite() && smallest > MIN_FIGURE_FONT_PX)
+        .then(|| (width * MIN_FIGURE_FONT_PX / smallest).ceil() as u32)
 }

@@ -116,3 +116,33 @@ fn slugs_follow_github() {
         "solver-performance-scaling-and-peers"
     );
 }
+
+/// A figure `width` px wide whose smallest text is `font` px.
+fn figure_doc(width: u32, font: &str) -> Document {
+    let mut doc = sample();
+    if let Block::Figure(f) = &mut doc.sections[1].blocks[1] {
+        f.svg = format!(
+            "<svg width=\"{width}\" height=\"100\" viewBox=\"0 0 {width} 100\"><text font-size=\"19\">t</text><text font-size=\"{font}\">x</text></svg>"
+        );
+    }
+    doc
+}
+
+#[test]
+fn figures_stop_shrinking_where_their_text_would_fall_below_10_px() {
+    // 760 px wide, smallest text 15 px: at 10 px text the figure is 760·10/15 px wide
+    let html = to_html(&figure_doc(760, "15")).unwrap();
+    assert!(
+        html.contains("<div class=\"scroll plot-frame\">\n<svg role=\"img\" aria-label=\"Table 1\" style=\"min-width: 507px\" width=\"760\""),
+        "{html}"
+    );
+    // 1000 px wide with 14 px text
+    let html = to_html(&figure_doc(1000, "14")).unwrap();
+    assert!(html.contains("style=\"min-width: 715px\""));
+    // text already at or below 10 px: no minimum (it could only make it wider)
+    let html = to_html(&figure_doc(760, "9")).unwrap();
+    assert!(!html.contains("min-width"));
+    // no font size or no width: no minimum
+    let html = to_html(&sample()).unwrap();
+    assert!(!html.contains("min-width"));
+}
