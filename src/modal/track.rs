@@ -23,6 +23,13 @@
 //! [`TrackParams::accept_mac`] even after refinement is not linked: the line ends
 //! and a new one starts. A mode reported for a step is the weakest link: the smallest
 //! MAC and confidence over the sub-steps.
+//!
+//! Modes with (nearly) the same eigenvalue form clusters whose basis the solver
+//! chooses freely (an isotropic rotor's backward / forward pair in the rotating
+//! frame, a locked hub's N-fold modes): they are compared per subspace
+//! ([`super::subspace`]), the vector MAC only orders the pairing inside a cluster, a
+//! link's confidence is taken against rivals outside its cluster and members of one
+//! cluster never count as a suspicious crossing.
 
 use super::assign::assign;
 use super::modes::ModalSet;
@@ -161,19 +168,29 @@ fn suspicious_crossing(
     links: &[Link],
     crossing_mac: f64,
 ) -> bool {
-    let ends: Vec<(f64, f64, f64)> = rows
+    let linked: Vec<(usize, usize, f64)> = rows
         .iter()
         .zip(links)
         .filter_map(|(&r, l)| {
             let (c, m, _) = (*l)?;
-            Some((a.modes[r].lambda.im, b.modes[c].lambda.im, m))
+            Some((r, c, m))
         })
         .collect();
-    // equal frequencies (repeated eigenvalues) have no order to swap
+    // members of one cluster (at either end) have no order to swap
+    let ra: Vec<usize> = linked.iter().map(|x| x.0).collect();
+    let rb: Vec<usize> = linked.iter().map(|x| x.1).collect();
+    let (ca, cb) = (clusters(a, &ra), clusters(b, &rb));
+    let ends: Vec<(f64, f64, f64, usize, usize)> = linked
+        .iter()
+        .enumerate()
+        .map(|(k, &(r, c, m))| (a.modes[r].lambda.im, b.modes[c].lambda.im, m, ca[k], cb[k]))
+        .collect();
     let apart = |p: f64, q: f64| (p - q).abs() > 1e-9 * p.abs().max(q.abs());
     ends.iter().enumerate().any(|(i, x)| {
         ends[i + 1..].iter().any(|y| {
             (x.0 - y.0) * (x.1 - y.1) < 0.0
+                && x.3 != y.3
+                && x.4 != y.4
                 && apart(x.0, y.0)
                 && apart(x.1, y.1)
                 && x.2.min(y.2) < crossing_mac
@@ -184,6 +201,7 @@ fn suspicious_crossing(
 /// What a tracking run needs at every step.
 struct Ctx<'a> {
     candidates: &'a dyn Fn(&ModalSet) -> Vec<usize>,
+    watched: &'a dyn Fn(&ModalSet, usize) -> bool,
     refine: &'a mut dyn FnMut(f64, f64) -> Option<ModalSet>,
     params: &'a TrackParams,
     refinements: usize,
@@ -196,11 +214,18 @@ impl Ctx<'_> {
     fn link(&mut self, a: &ModalSet, rows: &[usize], b: &ModalSet, depth: usize) -> Vec<Link> {
         let p = *self.params;
         let direct = assign_step(a, rows, b, &(self.candidates)(b));
-        let uncertain = direct
+        // only links of watched modes (at either end) are worth a midpoint
+        let watched = |k: usize| {
+            (self.watched)(a, rows[k]) || direct[k].is_some_and(|l| (self.watched)(b, l.0))
+        };
+        let keep: Vec<usize> = (0..rows.len()).filter(|&k| watched(k)).collect();
+        let w_rows: Vec<usize> = keep.iter().map(|&k| rows[k]).collect();
+        let w_links: Vec<Link> = keep.iter().map(|&k| direct[k]).collect();
+        let uncertain = w_links
             .iter()
             .flatten()
             .any(|&(_, m, c)| m < p.refine_mac || c < p.refine_confidence)
-            || suspicious_crossing(a, rows, b, &direct, p.crossing_mac);
+            || suspicious_crossing(a, &w_rows, b, &w_links, p.crossing_mac);
         if !(uncertain && depth < p.max_depth && self.refinements < self.budget) {
             return direct;
         }
@@ -234,11 +259,26 @@ pub fn track(
     refine: &mut dyn FnMut(f64, f64) -> Option<ModalSet>,
     params: &TrackParams,
 ) -> Tracking {
+    track_watched(points, candidates, &|_, _| true, refine, params)
+}
+
+/// [`track`] refining only uncertain links of *watched* modes: `watched(set, row)`
+/// (e.g. the modes shown; the wider set of candidates is tracked only to catch the
+/// modes that enter the shown window). A mode that leaves the candidates (beyond
+/// the tracked window) ends its line without costing midpoints.
+pub fn track_watched(
+    points: &[&ModalSet],
+    candidates: &dyn Fn(&ModalSet) -> Vec<usize>,
+    watched: &dyn Fn(&ModalSet, usize) -> bool,
+    refine: &mut dyn FnMut(f64, f64) -> Option<ModalSet>,
+    params: &TrackParams,
+) -> Tracking {
     let np = points.len();
     let mut lines: Vec<Line> = vec![];
     let mut active: Vec<usize> = vec![]; // lines present at the previous point
     let mut ctx = Ctx {
         candidates,
+        watched,
         refine,
         params,
         refinements: 0,

@@ -5,7 +5,7 @@
 
 use super::{run_point, CaseRun, PointOutputs};
 use crate::analysis::AnalysisOptions;
-use crate::modal::{track, ModalSet, TrackParams};
+use crate::modal::{track_watched, ModalSet, TrackParams};
 use crate::results::campbell::{campbell, Campbell};
 use crate::study::description::StudySpec;
 use crate::study::sweep::SweepParameter;
@@ -81,7 +81,19 @@ pub fn campbells(
                     .ok()
                     .and_then(|r| r.modal)
             };
-            let tr = track(&present, &candidates, &mut refine, &TrackParams::default());
+            // midpoints only for the modes shown (the wider window catches entries)
+            let limit = outputs.mode_limit;
+            let shown = |s: &ModalSet, row: usize| {
+                let m = &s.modes[row];
+                limit.admits(m.index, m.frequency_hz())
+            };
+            let tr = track_watched(
+                &present,
+                &candidates,
+                &shown,
+                &mut refine,
+                &TrackParams::default(),
+            );
             // back to all sweep values: the tracked points are the present ones
             let mut full = tr.clone();
             for l in &mut full.lines {
