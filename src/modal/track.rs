@@ -122,6 +122,12 @@ type Link = Option<(usize, f64, f64)>;
 /// cluster (where the subspace MAC ties), never overrides the subspace MAC.
 const TIE_BREAK: f64 = 1e-3;
 
+/// A link MAC at or above this is not refined for a low confidence alone (measured:
+/// the 4-bladed example's hub-coupled collective edge mode links with MAC
+/// 1 − 1e-10 and confidence 0.07 at every step; bisection spent the sweep's whole
+/// budget on it without changing either).
+const SURE_MAC: f64 = 0.9999;
+
 /// The assignment of `rows` (modes of `a`) to `cand` (modes of `b`) on the
 /// subspace MAC ([`super::subspace`]); the confidence of a link is its MAC minus the
 /// best MAC of either mode with a candidate *outside* the other's cluster (members
@@ -221,10 +227,12 @@ impl Ctx<'_> {
         let keep: Vec<usize> = (0..rows.len()).filter(|&k| watched(k)).collect();
         let w_rows: Vec<usize> = keep.iter().map(|&k| rows[k]).collect();
         let w_links: Vec<Link> = keep.iter().map(|&k| direct[k]).collect();
+        // a near-perfect MAC is not made surer by a midpoint: a low confidence there
+        // is a rival that stays similar (e.g. two hub-coupled modes), not a doubt
         let uncertain = w_links
             .iter()
             .flatten()
-            .any(|&(_, m, c)| m < p.refine_mac || c < p.refine_confidence)
+            .any(|&(_, m, c)| m < p.refine_mac || (c < p.refine_confidence && m < SURE_MAC))
             || suspicious_crossing(a, &w_rows, b, &w_links, p.crossing_mac);
         if !(uncertain && depth < p.max_depth && self.refinements < self.budget) {
             return direct;
