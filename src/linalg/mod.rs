@@ -63,6 +63,44 @@ impl Triplets {
         faer::sparse::SparseColMat::try_new_from_triplets(self.nrows, self.ncols, &t)
             .expect("triplet indices are in range by construction")
     }
+    /// [`Triplets::to_sparse`] reusing the structure and the value order kept in
+    /// `pattern` when this list has the (row, column) sequence of the last one
+    /// converted through it (the Newton matrix of one model at every iteration): the
+    /// values are only gathered, not sorted again; bitwise the matrix
+    /// [`Triplets::to_sparse`] gives (faer's own conversion, split in two).
+    pub fn to_sparse_reusing(
+        &self,
+        pattern: &mut CscPattern,
+    ) -> faer::sparse::SparseColMat<usize, f64> {
+        use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
+        let same = pattern.csc.is_some()
+            && pattern.shape == (self.nrows, self.ncols)
+            && pattern.index.len() == self.entries.len()
+            && pattern
+                .index
+                .iter()
+                .zip(&self.entries)
+                .all(|(&(r, c), e)| (r, c) == (e.0, e.1));
+        if !same {
+            let pairs: Vec<Pair<usize, usize>> = self
+                .entries
+                .iter()
+                .map(|&(row, col, _)| Pair { row, col })
+                .collect();
+            let csc = SymbolicSparseColMat::try_new_from_indices(self.nrows, self.ncols, &pairs)
+                .expect("triplet indices are in range by construction");
+            pattern.index = self.entries.iter().map(|&(r, c, _)| (r, c)).collect();
+            pattern.shape = (self.nrows, self.ncols);
+            pattern.csc = Some(csc);
+            pattern.analysed += 1;
+        } else {
+            pattern.reused += 1;
+        }
+        let (symbolic, order) = pattern.csc.as_ref().expect("set above");
+        let values: Vec<f64> = self.entries.iter().map(|e| e.2).collect();
+        SparseColMat::new_from_argsort(symbolic.clone(), order, &values)
+            .expect("the values match the kept structure")
+    }
     /// The same matrix with duplicates summed and exact zeros dropped, entries in
     /// column-major order (column, then row ascending). No dense storage: the work
     /// is that of a sparse assembly, O(nnz log nnz) at worst.
@@ -243,6 +281,21 @@ pub fn congruence(t: &Mat<f64>, x: &Mat<f64>) -> Mat<f64> {
     t.transpose() * x * t
 }
 
+/// The CSC structure of the last triplet list converted by
+/// [`Triplets::to_sparse_reusing`], with the order its values are summed in.
+#[derive(Default)]
+pub struct CscPattern {
+    index: Vec<(usize, usize)>,
+    shape: (usize, usize),
+    csc: Option<(
+        faer::sparse::SymbolicSparseColMat<usize>,
+        faer::sparse::Argsort<usize>,
+    )>,
+    /// Conversions that sorted / that reused the kept order.
+    pub analysed: usize,
+    pub reused: usize,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -271,6 +324,37 @@ mod tests {
         assert_eq!(c.entries, vec![(0, 0, 3.0), (2, 1, 1.5), (2, 3, -4.0)]);
         assert_eq!(c.to_dense(), d);
         assert_eq!(t.nnz(), 3);
+    }
+
+    /// The reusing conversion gives bitwise faer's conversion, sorts once per
+    /// (row, column) sequence, and notices a changed sequence.
+    #[test]
+    fn reused_csc_structure_gives_the_fresh_conversion() {
+        let mut pattern = CscPattern::default();
+        let same = |a: &faer::sparse::SparseColMat<usize, f64>,
+                    b: &faer::sparse::SparseColMat<usize, f64>| {
+            a.symbolic().col_ptr() == b.symbolic().col_ptr()
+                && a.symbolic().row_idx() == b.symbolic().row_idx()
+                && a.val()
+                    .iter()
+                    .zip(b.val())
+                    .all(|(p, q)| p.to_bits() == q.to_bits())
+        };
+        let mut t = sample();
+        // three duplicates of one entry: their summation order shows in the bits
+        t.entries
+            .extend([(0, 0, 1e-17), (0, 0, 0.1), (2, 3, 1e-16)]);
+        for k in 0..3 {
+            let mut u = t.clone();
+            u.entries
+                .iter_mut()
+                .for_each(|e| e.2 *= 1.0 + 0.3 * k as f64);
+            assert!(same(&u.to_sparse_reusing(&mut pattern), &u.to_sparse()));
+        }
+        assert_eq!((pattern.analysed, pattern.reused), (1, 2));
+        t.entries.swap(0, 3);
+        assert!(same(&t.to_sparse_reusing(&mut pattern), &t.to_sparse()));
+        assert_eq!((pattern.analysed, pattern.reused), (2, 2));
     }
 
     #[test]

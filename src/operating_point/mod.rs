@@ -12,7 +12,7 @@ use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::row_basis::{Added, RowBasis};
 use crate::linalg::sparse_lu::{SparseLu, SymbolicReuse};
-use crate::linalg::Triplets;
+use crate::linalg::{CscPattern, Triplets};
 use crate::model::joint::DofMask;
 use crate::model::Model;
 
@@ -136,15 +136,15 @@ pub struct OperatingPoint {
 /// up to three steps of iterative refinement) all give
 /// [`OperatingPointError::Singular`].
 ///
-/// `reuse` keeps the symbolic analysis of the LU between the iterations of one
-/// solve (the sparsity of the Newton matrix does not change; the numbers are those
-/// of a fresh factorization).
+/// `reuse` keeps the CSC structure and the symbolic analysis of the LU between the
+/// iterations of one solve (the sparsity of the Newton matrix does not change; the
+/// numbers are those of a fresh conversion and factorization, bitwise).
 fn solve_sparse(
     k: &Triplets,
     cq: &Triplets,
     r: &[f64],
     c: &[f64],
-    reuse: &mut SymbolicReuse,
+    reuse: &mut NewtonReuse,
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
@@ -167,8 +167,8 @@ fn solve_sparse(
     }
     // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
     let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
-    let sp = a.scaled(&dr, &dc).to_sparse();
-    let lu = SparseLu::new_reusing(sp.as_ref(), reuse)
+    let sp = a.scaled(&dr, &dc).to_sparse_reusing(&mut reuse.csc);
+    let lu = SparseLu::new_reusing(sp.as_ref(), &mut reuse.lu)
         .map_err(|e| singular(format!("sparse LU: {e}")))?;
     let solve = |rhs: &[f64]| -> Vec<f64> {
         let mut y: Vec<f64> = rhs.iter().zip(&dr).map(|(v, d)| v * d).collect();
@@ -220,6 +220,13 @@ fn solve_sparse(
     }
     let g = x.split_off(n);
     Ok((x, g))
+}
+
+/// What the Newton iterations of one solve keep of each other's sparse work.
+#[derive(Default)]
+struct NewtonReuse {
+    csc: CscPattern,
+    lu: SymbolicReuse,
 }
 
 /// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
@@ -500,7 +507,7 @@ fn newton(
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
     let mut history: Vec<f64> = vec![];
-    let mut reuse = SymbolicReuse::default();
+    let mut reuse = NewtonReuse::default();
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
