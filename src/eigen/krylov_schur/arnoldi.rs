@@ -69,7 +69,10 @@ impl<T: Field> Krylov<'_, T> {
         if j == 0 {
             return (norm0, norm0, true);
         }
-        let par = faer::get_global_parallelism();
+        // sequential: a product with a vector is memory-bound (threads buy little, and
+        // on a loaded machine each parallel call waits for a time slice), and the
+        // sums must not depend on the thread count
+        let par = faer::Par::Seq;
         let mut prev = norm0;
         let mut norm = norm0;
         let mut ok = false;

@@ -82,7 +82,8 @@ impl Field for f64 {
             v,
             y2.as_ref(),
             1.0,
-            faer::get_global_parallelism(),
+            // sequential, as the Gram–Schmidt products (arnoldi.rs)
+            faer::Par::Seq,
         );
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = C::new(x2[(i, 0)], x2[(i, 1)]);
@@ -118,7 +119,8 @@ impl Field for C {
             v,
             MatRef::from_column_major_slice(y, y.len(), 1),
             ONE,
-            faer::get_global_parallelism(),
+            // sequential, as the Gram–Schmidt products (arnoldi.rs)
+            faer::Par::Seq,
         );
     }
 }
