@@ -161,7 +161,7 @@ pub fn figure(c: &Campbell, frame: Frame, title: &str) -> Result<String, PlotErr
             },
             Panel {
                 y_label: "damping ratio (%)".into(),
-                y_range: damping_range(&damp),
+                y_range: floored_range(&damp, DAMPING_FLOOR_PERCENT),
                 series: damp,
                 notes: vec![],
             },
@@ -175,15 +175,20 @@ pub fn figure(c: &Campbell, frame: Frame, title: &str) -> Result<String, PlotErr
 /// of magnified into lines that look like damping.
 const DAMPING_FLOOR_PERCENT: f64 = 0.01;
 
-/// The damping panel's range: the data's own (`None`) unless every value is within
-/// ±[`DAMPING_FLOOR_PERCENT`].
-fn damping_range(series: &[Series]) -> Option<(f64, f64)> {
+/// The smallest half-range of a mode-shape panel (flap and edge of the normalized
+/// shape, torsion in rad per unit of it): a component that is round-off (~1e-14)
+/// shows flat at 0 instead of magnified into a shape.
+const SHAPE_FLOOR: f64 = 0.01;
+
+/// A panel's y range: the data's own (`None`) unless every value is within
+/// ±`floor`, then ±`floor`.
+fn floored_range(series: &[Series], floor: f64) -> Option<(f64, f64)> {
     let largest = series
         .iter()
         .flat_map(|s| s.points.iter().map(|p| p.1))
         .filter(|d| d.is_finite())
         .fold(0.0_f64, |a, d| a.max(d.abs()));
-    (largest < DAMPING_FLOOR_PERCENT).then_some((-DAMPING_FLOOR_PERCENT, DAMPING_FLOOR_PERCENT))
+    (largest < floor).then_some((-floor, floor))
 }
 
 /// One row of the compact table of a Campbell diagram.
@@ -322,6 +327,9 @@ pub fn shape_figure(m: &ModeResult, title: &str) -> Option<Result<String, PlotEr
                 .with_color(color),
         );
     }
+    for panel in &mut panels {
+        panel.y_range = floored_range(&panel.series, SHAPE_FLOOR);
+    }
     let style = PlotStyle::default().with_size(760, 640).with_marker_size(2);
     let x = span
         .iter()
@@ -345,11 +353,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn round_off_damping_shows_flat_on_the_floor_range_real_damping_on_its_own() {
+    fn round_off_damping_and_shapes_show_flat_on_the_floor_range_real_ones_on_their_own() {
         let s = |v: f64| vec![Series::line("", vec![(0.0, v), (1.0, -v / 2.0)])];
-        assert_eq!(damping_range(&s(1.7e-10)), Some((-0.01, 0.01)));
-        assert_eq!(damping_range(&s(0.5)), None);
+        let floor = DAMPING_FLOOR_PERCENT;
+        assert_eq!(floored_range(&s(1.7e-10), floor), Some((-0.01, 0.01)));
+        assert_eq!(floored_range(&s(0.5), floor), None);
         let gap = vec![Series::line("", vec![(0.0, f64::NAN), (1.0, 0.0)])];
-        assert_eq!(damping_range(&gap), Some((-0.01, 0.01)));
+        assert_eq!(floored_range(&gap, floor), Some((-0.01, 0.01)));
+        // a torsion of round-off size in a shape: flat on ±0.01; a real one: its own
+        assert_eq!(floored_range(&s(-2e-14), SHAPE_FLOOR), Some((-0.01, 0.01)));
+        assert_eq!(floored_range(&s(0.3), SHAPE_FLOOR), None);
     }
 }

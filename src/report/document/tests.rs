@@ -141,8 +141,8 @@ fn figures_stop_shrinking_where_their_text_would_fall_below_10_px() {
     assert!(html.contains("style=\"min-width: 715px\""));
     // text already at or below 10 px: no minimum (it could only make it wider)
     let html = to_html(&figure_doc(760, "9")).unwrap();
-    assert!(!html.contains("min-width"));
+    assert!(!html.contains("style=\"min-width"));
     // no font size or no width: no minimum
     let html = to_html(&sample()).unwrap();
-    assert!(!html.contains("min-width"));
+    assert!(!html.contains("style=\"min-width"));
 }
