@@ -373,7 +373,7 @@ fn campbell(modal: &ModalOutputs) -> Vec<Section> {
         return vec![];
     }
     let mut head = Section::new(2, "Campbell diagram");
-    head.markdown("The modes of every point, tracked from speed to speed by MAC and an optimal one-to-one assignment (uncertain steps refined at midpoints), in the rotating frame (the frame of the analysis) and seen from the ground (backward / forward whirl of order k at f ∓ kΩ); numbered lines, the 1P, NP, 2NP … excitation lines dashed. Full data: `campbell*.csv`, `campbell*.cmb` (HAWCStab2 layout) and `results.json`.");
+    head.markdown("The modes of every point, tracked from speed to speed by MAC and an optimal one-to-one assignment (uncertain steps refined at midpoints), in the rotating frame (the frame of the analysis) and seen from the ground (backward / forward whirl of order k at f ∓ kΩ); numbered lines, the 1P, NP, 2NP … excitation lines dashed. Full data: `campbell*.csv`, `campbell*.cmb` and `campbell*.amp` (HAWCStab2 layouts: frequencies and damping; modal amplitudes) and `results.json`.");
     let mut out = vec![head];
     for c in &modal.campbell {
         let mut s = Section::new(3, format!("Case {}: {}", c.table.case, c.table.subcase));
