@@ -194,7 +194,7 @@ fn messages_name_the_field_and_the_real_cause() {
                 "model.hub.inertia[0] = 1e300",
                 "nothing is massless",
             ][..],
-            &["massless unconstrained"][..],
+            &["massless unconstrained", "model: eigen", "eigen: "][..],
         ),
         (
             "misleading_singular_load_1e300",
@@ -225,6 +225,48 @@ fn messages_name_the_field_and_the_real_cause() {
         let (o, _) = run_repro(name, &[]);
         assert_outcome(name, &o, 1, fragments, not);
     }
+}
+
+/// The worst offenders of issue 13 item 6, with the exact line they must give: no
+/// pipeline stage (`model: eigen: …`) in place of the cause, no `, got <joint name>`
+/// tail, short numbers, no doubled parentheses.
+#[test]
+fn worst_offenders_give_exact_messages() {
+    for (name, line) in [
+        (
+            "misleading_massless_inertia_1e300",
+            "  case[0] (\"c\"): badly scaled model: the mass matrix's largest diagonal entry (1e300 kg or kg·m² at `hub` rx) is 1.56288e300 times its smallest (0.639844 at `blade 1 node 0` ry); nothing is massless, but the dense eigensolver needs inertias within about 1e13 of each other; likely cause: model.hub.inertia[0] = 1e300, model.hub.inertia[1] = 1e300, model.hub.inertia[2] = 1e300 (far outside physical magnitudes)",
+        ),
+        (
+            "repro_heavy_hub_massless_msg",
+            "  case[0] (\"J_hub = 1e14\"): badly scaled model: the mass matrix's largest diagonal entry (1e14 kg or kg·m² at `hub` rx) is 1.06838e14 times its smallest (0.936 at `blade 1 node 0` ry); nothing is massless, but the dense eigensolver needs inertias within about 1e13 of each other",
+        ),
+        (
+            "err_rb_joint_free_fixed",
+            "  case[0] (\"a\"): model.joints[0]: joint `pivot`: the body turns at 1 rad/s about the spin axis and this joint holds it to ground at a point 1 m off that axis: the point moves, so there is no steady state to linearize about (place the joint on the axis, or set the speed to 0)",
+        ),
+        (
+            "err_lockhub",
+            "  case[0] (\"a\"): model.joints[0]: `hub` to `ground`: the hub is already joined to ground by its root joint C_R (`root`): to lock the hub (clamped blades) write `root = \"locked\"`; for three free rotations `root = \"three-axes\"`",
+        ),
+    ] {
+        let (o, _) = run_repro(name, &[]);
+        assert_eq!(o.code, 1, "{name}: {}", o.stderr);
+        assert!(
+            o.stderr.lines().any(|l| l == line),
+            "{name}: no line\n{line}\nin\n{}",
+            o.stderr
+        );
+    }
+    let (o, _) = run_repro("oom_elements_i64max", &[]);
+    let want = "model.blade.elements: the model would have a number of structural DOFs that overflows 64 bits (6·(1 + N·(elements + 2)) with N = 4 and elements = 9223372036854775807); the dense eigensolver path supports at most 3000 (fewer blades or elements per blade, or `solver.eigensolver = \"krylov-schur\"` for up to 200000)";
+    assert!(
+        o.stderr
+            .lines()
+            .any(|l| l.ends_with(&format!(".toml: {want}"))),
+        "{}",
+        o.stderr
+    );
 }
 
 #[test]

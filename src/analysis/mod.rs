@@ -53,15 +53,17 @@ pub enum AnalysisError {
     OperatingPoint(#[from] OperatingPointError),
     #[error("MBC: {0}")]
     Mbc(#[from] MbcError),
-    #[error("eigen: {0}")]
+    #[error(transparent)]
     Eigen(#[from] EigenError),
     #[error("non-finite entries in the linearized matrices ({0}): the model data overflow")]
     NonFinite(String),
-    #[error("sparse eigen: {0}")]
+    #[error(transparent)]
     SparseEigen(#[from] SparseEigenError),
     #[error("failed QZ cross-check: a free rotation value is {deviation:.3e} 1/s from the nearest QZ eigenvalue, above the tolerance {tolerance:.3e} 1/s (10 × the Jordan accuracy √(ε‖A‖/‖E‖) + 1e-10·|λ|); the eigenvalues of this model cannot be trusted")]
     QzDeviation { deviation: f64, tolerance: f64 },
-    #[error("eigen: the reduced mass matrix is singular{}: {detail}", if *ratio > 0.0 { format!(" (smallest/largest eigenvalue {})", crate::math::short(*ratio)) } else { String::new() })]
+    /// `detail` starts with the cause: "massless unconstrained DOFs" (a mechanism
+    /// without inertia) or "badly scaled model".
+    #[error("{detail}{}", if *ratio > 0.0 { format!(" (the reduced mass matrix is singular: smallest/largest eigenvalue {})", crate::math::short(*ratio)) } else { String::new() })]
     Mass { ratio: f64, detail: String },
     #[error("{stage}: non-finite value ({what}); a physical input of extreme magnitude overflows")]
     NotFinite { stage: &'static str, what: String },
@@ -177,7 +179,7 @@ fn mass_diagnosis(model: &Model, terms: &Terms) -> Result<String, String> {
         }
     }
     Err(format!(
-        "nothing is massless, the mass matrix is badly scaled: its largest diagonal entry ({} kg or kg·m² at {}) is {} times its smallest ({} at {}); the dense eigensolver needs inertias within about 1e13 of each other",
+        "badly scaled model: the mass matrix's largest diagonal entry ({} kg or kg·m² at {}) is {} times its smallest ({} at {}); nothing is massless, but the dense eigensolver needs inertias within about 1e13 of each other",
         crate::math::short(hi.1),
         label(hi.0),
         crate::math::short(hi.1 / lo.1),

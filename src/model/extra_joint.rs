@@ -11,6 +11,7 @@
 use super::joint::{Endpoint, Joint, JointFrame};
 use super::rigid_body::BodyRole;
 use super::{Model, ModelError};
+use crate::math::Short;
 use nalgebra::Vector3;
 
 /// A place a joint can attach to.
@@ -134,12 +135,15 @@ fn steady_on_ground(
     let off = axis.cross(&arm).norm();
     if off > 1e-9 * (1.0 + arm.norm()) {
         return Err(format!(
-            "the body turns at {speed} rad/s about the spin axis and this joint holds it to ground at a point {off:.3e} m off that axis: the point moves, so there is no steady state to linearize about (place the joint on the axis, or set the speed to 0)"
+            "the body turns at {} rad/s about the spin axis and this joint holds it to ground at a point {} m off that axis: the point moves, so there is no steady state to linearize about (place the joint on the axis, or set the speed to 0)",
+            Short(speed),
+            Short(off)
         ));
     }
     match kind {
         JointKind::Fixed => Err(format!(
-            "a fixed joint to ground stops the spin ({speed} rad/s): use `spherical`, or `revolute-x` along the spin axis"
+            "a fixed joint to ground stops the spin ({} rad/s): use `spherical`, or `revolute-x` along the spin axis",
+            Short(speed)
         )),
         JointKind::RevoluteX => {
             let hinge = model.bodies[a].orientation * Vector3::x();
@@ -160,8 +164,8 @@ fn steady_on_ground(
         // translations). Measured: J = (5.7, 3.3, 1.9) kg·m², m = 1.3 kg, pin 0.5 m
         // along the axis, Ω = π: ±3.3406i against the pinned top's ±2.9704i.
         JointKind::Spherical if arm.norm() > 1e-9 * (1.0 + hub.position.norm()) => Err(format!(
-            "a spherical joint to ground {:.3e} m from the body's reference point (its mass centre) along the spin axis: a tilt about it moves the mass centre, and the linearization of a spinning body pinned there is not available in this formulation (its equations would be time-periodic; the eigenvalues would be wrong); pin the body at its reference point (offset [0, 0, 0]), use `revolute-x` along the axis, or set the speed to 0",
-            arm.norm()
+            "a spherical joint to ground {} m from the body's reference point (its mass centre) along the spin axis: a tilt about it moves the mass centre, and the linearization of a spinning body pinned there is not available in this formulation (its equations would be time-periodic; the eigenvalues would be wrong); pin the body at its reference point (offset [0, 0, 0]), use `revolute-x` along the axis, or set the speed to 0",
+            Short(arm.norm())
         )),
         JointKind::Spherical => Ok(()),
     }
@@ -195,7 +199,8 @@ pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(
             ));
         }
         if let Some(rule) = built_in(model, j.body, j.to) {
-            return Err(bad(rule, format!("{} to {}", j.body.label(), j.to.label())));
+            let pair = format!("`{}` to `{}`", j.body.label(), j.to.label());
+            return Err(bad(format!("{pair}: {rule}"), String::new()));
         }
         let per_blade = j.body.per_blade() || j.to.per_blade();
         let copies = if per_blade { model.blade_count } else { 1 };
@@ -257,7 +262,8 @@ pub fn attach(model: &mut Model, joints: &[ExtraJoint], field: &str) -> Result<(
                 j.name.clone()
             };
             if end_b == Endpoint::Ground {
-                steady_on_ground(model, a, &origin, j.kind).map_err(|r| bad(r, name.clone()))?;
+                steady_on_ground(model, a, &origin, j.kind)
+                    .map_err(|r| bad(format!("joint `{name}`: {r}"), String::new()))?;
             }
             let make = match j.kind {
                 JointKind::Fixed => Joint::fixed,

@@ -29,7 +29,8 @@ use spring_damper::SpringDamper;
 /// Errors found while validating a model.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ModelError {
-    #[error("{field}: {rule}, got {value}")]
+    /// An empty `value` is left out (the rule then says what was given).
+    #[error("{field}: {rule}{}", if value.is_empty() { String::new() } else { format!(", got {value}") })]
     Invalid {
         field: String,
         rule: String,

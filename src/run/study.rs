@@ -82,9 +82,10 @@ fn case_message(
         Some((stage, rest)) if rest.starts_with(&format!("{stage}.")) => rest.to_string(),
         _ => text,
     };
-    // the field is a prefix unless the message already starts with it
+    // the field is a prefix unless the message already starts with it; a bare
+    // `model` names no field the user wrote (the message says the cause)
     let prefix = match field {
-        Some(f) if !text.starts_with(f) => format!("{f}: "),
+        Some(f) if f != "model" && !text.starts_with(f) => format!("{f}: "),
         _ => String::new(),
     };
     format!("case[{case}] (\"{subcase}\"){at}: {prefix}{text}")

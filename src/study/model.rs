@@ -152,9 +152,7 @@ fn validate_size(r: &RotorSpec, max_dofs: usize) -> Result<(), FieldError> {
     }
     let count = match dofs {
         Some(d) => format!("{d} structural DOFs"),
-        None => {
-            "more structural DOFs than a computer can count (the count overflows 64 bits)".into()
-        }
+        None => "a number of structural DOFs that overflows 64 bits".into(),
     };
     let formula = match elements {
         Some(e) => format!(
