@@ -281,7 +281,7 @@ fn zero_elements() {
 #[test]
 fn negative_elements() {
     let m = parse_err(&edit("elements = 2", "elements = -3"));
-    assert_names(&m, "model.blade.elements", "expected usize");
+    assert_names(&m, "model.blade.elements", "expected a whole number ≥ 0");
 }
 
 #[test]
@@ -691,4 +691,26 @@ fn case_solver_overrides_are_checked_like_the_study_solver() {
         "subcase = \"spinning\"\nkg_length = \"stretched\"\n",
     ));
     assert_names(&m, "case[1].kg_length", "unknown variant");
+}
+
+/// Issue 13 item 6: serde's wording in the user's terms (a float spelled out in 300
+/// digits, Rust type names) and articles that fit the kind.
+#[test]
+fn type_errors_use_short_numbers_and_toml_kinds() {
+    assert_eq!(
+        parse_err(&edit("title = \"error test rotor\"", "title = 1e300")),
+        "title: invalid type: number 1e300, expected a string"
+    );
+    assert_eq!(
+        parse_err(&edit("hub = { mass = 629.0 }", "hub = true")),
+        "model.hub: invalid type: boolean `true`, expected a table"
+    );
+    assert_eq!(
+        parse_err(&edit("elements = 2", "elements = 2.5")),
+        "model.blade.elements: invalid type: number 2.5, expected a whole number ≥ 0"
+    );
+    assert_eq!(
+        parse_err(&edit("kind = \"rotor\"", "kind = 7")),
+        "model.kind: must be a string, `rigid-body` or `rotor`, got an integer"
+    );
 }

@@ -87,6 +87,8 @@ impl AnalysisError {
             AnalysisError::OperatingPoint(_) => Some("model"),
             AnalysisError::Mbc(_) => Some("solver.mbc"),
             AnalysisError::Eigen(EigenError::SingularMass { .. }) => Some("model"),
+            // the residual check fails on the model's data, not on a solver setting
+            AnalysisError::Eigen(EigenError::Inaccurate { .. }) => Some("model"),
             AnalysisError::Eigen(_) => Some("solver"),
             AnalysisError::NonFinite(_) => Some("model"),
             AnalysisError::SparseEigen(_) => Some("solver"),

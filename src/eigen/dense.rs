@@ -20,6 +20,16 @@ use super::shift_invert::reduced_pencil_eigen;
 use crate::system::SecondOrder;
 use faer::{c64, Mat};
 
+/// `re ± im i` with [`crate::math::short`] parts, for messages.
+fn short_c(z: c64) -> String {
+    let sign = if z.im < 0.0 { '−' } else { '+' };
+    format!(
+        "{} {sign} {}i",
+        crate::math::short(z.re),
+        crate::math::short(z.im.abs())
+    )
+}
+
 /// Errors of the dense eigensolvers.
 #[derive(Debug, thiserror::Error)]
 pub enum EigenError {
@@ -39,7 +49,7 @@ pub enum EigenError {
     SingularMass { ratio: f64 },
     #[error("massless DOFs: {0}")]
     Massless(#[from] super::massless::MasslessError),
-    #[error("failed residual check: the eigenpair λ = {lambda} has backward error {backward_error:.2e} > {tol:.0e} ({balanced_backward_error:.2e} on the balanced pencil), after {refined}; the eigenvalues of this model cannot be trusted", tol = super::inverse_iteration::BACKWARD_ERROR_TOL)]
+    #[error("failed residual check: the eigenpair λ = {} has backward error {} > {} ({} on the balanced pencil), after {refined}; the eigenvalues of this model cannot be trusted", short_c(*lambda), crate::math::short(*backward_error), crate::math::short(super::inverse_iteration::BACKWARD_ERROR_TOL), crate::math::short(*balanced_backward_error))]
     Inaccurate {
         lambda: c64,
         backward_error: f64,

@@ -59,7 +59,7 @@ pub enum OperatingPointError {
     Singular(String),
     #[error("{field}: a steady rotating operating point needs constant-direction loads and gravity parallel to the spin axis (perpendicular part {value:.3e})")]
     UnsteadyLoad { field: String, value: f64 },
-    #[error("non-finite value in the operating point ({0}): a force or stiffness of the model overflows")]
+    #[error("non-finite value ({0}): a force or stiffness of the model overflows")]
     NonFinite(String),
     #[error("the operating point stretches beam element {element} (between {bodies}) by {strain} (axial strain), more than the small-strain beam allows ({limit}): the speed or the loads are too large for the blade's axial stiffness")]
     LargeStrain {

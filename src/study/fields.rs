@@ -82,12 +82,55 @@ pub(super) fn serde_error(e: &toml::de::Error) -> FieldError {
     }
     FieldError {
         rel: keys,
-        rule: shorten_lines(&msg),
+        rule: shorten_lines(&plain_serde(&msg)),
     }
 }
 
+/// The kind of a TOML value with its article, for messages: "an integer", "a table".
 pub(super) fn type_name(v: &Value) -> &'static str {
-    v.type_str()
+    match v {
+        Value::String(_) => "a string",
+        Value::Integer(_) => "an integer",
+        Value::Float(_) => "a number",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a date",
+        Value::Array(_) => "an array",
+        Value::Table(_) => "a table",
+    }
+}
+
+/// serde's wording in the user's terms: Rust type names as TOML kinds, and a float
+/// that serde spells out in full (`1e300` as 301 digits) in short notation.
+fn plain_serde(msg: &str) -> String {
+    let mut out = msg.to_string();
+    if let Some(start) = out.find("floating point `") {
+        let from = start + "floating point `".len();
+        if let Some(len) = out[from..].find('`') {
+            if let Ok(x) = out[from..from + len].parse::<f64>() {
+                out.replace_range(start..from + len + 1, &format!("number {}", Short(x)));
+            }
+        }
+    }
+    for (rust, toml) in [
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected f64", "expected a number"),
+        ("expected string only", "expected a string"),
+        (
+            "expected variant identifier",
+            "expected a string naming one of the choices",
+        ),
+        (
+            "invalid type: unit variant",
+            "invalid type: a value without a name",
+        ),
+    ] {
+        out = out.replace(rust, toml);
+    }
+    if let Some(i) = out.find("expected struct ") {
+        out.replace_range(i.., "expected a table");
+    }
+    out
 }
 
 /// Rejects NaN and ±inf anywhere in the document (TOML allows `nan` and `inf`).
@@ -210,6 +253,26 @@ mod tests {
 
     fn table(s: &str) -> toml::Table {
         toml::from_str(s).unwrap()
+    }
+
+    #[test]
+    fn serde_wording_in_the_users_terms() {
+        let huge = format!(
+            "invalid type: floating point `1{}.0`, expected a string",
+            "0".repeat(300)
+        );
+        assert_eq!(
+            plain_serde(&huge),
+            "invalid type: number 1e300, expected a string"
+        );
+        assert_eq!(
+            plain_serde("invalid type: boolean `true`, expected struct BodySpec"),
+            "invalid type: boolean `true`, expected a table"
+        );
+        assert_eq!(
+            plain_serde("invalid type: floating point `10.0`, expected usize"),
+            "invalid type: number 10, expected a whole number ≥ 0"
+        );
     }
 
     #[test]

@@ -233,7 +233,7 @@ impl StudySpec {
                 return Err(StudyError::Invalid {
                     field: "case".into(),
                     rule: format!(
-                        "must be an array of tables (`[[case]]`), got a {}",
+                        "must be an array of tables (`[[case]]`), got {}",
                         type_name(&v)
                     ),
                 })

@@ -93,7 +93,7 @@ fn import_key(t: &Table, prefix: &str) -> Result<Option<(&'static str, String)>,
             Value::String(_) => Err(fe(&join(prefix, k), "the path is empty")),
             v => Err(fe(
                 &join(prefix, k),
-                format!("must be a path (a string), got a {}", type_name(v)),
+                format!("must be a path (a string), got {}", type_name(v)),
             )),
         },
         [a, b, ..] => Err(fe(
@@ -149,7 +149,7 @@ fn torsion_axial(v: Option<&Value>, base: &Path) -> Result<TorsionAxial, FieldEr
         }
         other => Err(fe(
             REL,
-            format!("must be {FORMS}, got a {}", type_name(other)),
+            format!("must be {FORMS}, got {}", type_name(other)),
         )),
     }
 }
@@ -221,7 +221,7 @@ fn dof_overrides(v: Option<&Value>) -> Result<Vec<(&'static str, bool)>, FieldEr
         return Err(fe(
             DOFS,
             format!(
-                "must be a table of ElastoDyn switches such as `{{ GenDOF = false }}`, got a {}",
+                "must be a table of ElastoDyn switches such as `{{ GenDOF = false }}`, got {}",
                 type_name(v)
             ),
         ));

@@ -337,7 +337,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
             return Err(fe(
                 "kind",
                 format!(
-                    "must be a string, `rigid-body` or `rotor`, got a {}",
+                    "must be a string, `rigid-body` or `rotor`, got {}",
                     type_name(v)
                 ),
             ))
@@ -364,7 +364,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
             return Err(fe(
                 "joints",
                 format!(
-                    "must be an array of joint tables (`[[model.joints]]`), got a {}",
+                    "must be an array of joint tables (`[[model.joints]]`), got {}",
                     type_name(&v)
                 ),
             ))
