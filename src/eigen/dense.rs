@@ -20,14 +20,34 @@ use super::shift_invert::reduced_pencil_eigen;
 use crate::system::SecondOrder;
 use faer::{c64, Mat};
 
-/// `re ± im i` with [`crate::math::short`] parts, for messages.
+/// `x` in four significant digits, scientific outside [1e-3, 1e6), no trailing
+/// zeros (the eigen layer does not use `crate::math`), for messages.
+fn short(x: f64) -> String {
+    let trim = |m: &str| {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            m.to_string()
+        }
+    };
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    if (1e-3..1e6).contains(&x.abs()) {
+        let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        return trim(&format!("{x:.digits$}"));
+    }
+    let s = format!("{x:.3e}");
+    match s.split_once('e') {
+        Some((m, e)) => format!("{}e{e}", trim(m)),
+        None => s,
+    }
+}
+
+/// `re ± im i` with [`short`] parts, for messages.
 fn short_c(z: c64) -> String {
     let sign = if z.im < 0.0 { '−' } else { '+' };
-    format!(
-        "{} {sign} {}i",
-        crate::math::short(z.re),
-        crate::math::short(z.im.abs())
-    )
+    format!("{} {sign} {}i", short(z.re), short(z.im.abs()))
 }
 
 /// Errors of the dense eigensolvers.
@@ -49,7 +69,7 @@ pub enum EigenError {
     SingularMass { ratio: f64 },
     #[error("massless DOFs: {0}")]
     Massless(#[from] super::massless::MasslessError),
-    #[error("failed residual check: the eigenpair λ = {} has backward error {} > {} ({} on the balanced pencil), after {refined}; the eigenvalues of this model cannot be trusted", short_c(*lambda), crate::math::short(*backward_error), crate::math::short(super::inverse_iteration::BACKWARD_ERROR_TOL), crate::math::short(*balanced_backward_error))]
+    #[error("failed residual check: the eigenpair λ = {} has backward error {} > {} ({} on the balanced pencil), after {refined}; the eigenvalues of this model cannot be trusted", short_c(*lambda), short(*backward_error), short(super::inverse_iteration::BACKWARD_ERROR_TOL), short(*balanced_backward_error))]
     Inaccurate {
         lambda: c64,
         backward_error: f64,
