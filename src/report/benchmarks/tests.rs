@@ -31,24 +31,39 @@ fn committed_files_parse() {
     assert!(p.pencils.iter().any(|c| c.scipy_eig_lapack.is_none()));
     for c in &p.pencils {
         // every pencil has both peers' best configuration, recorded by name, and the
-        // naive configurations among those tried
+        // naive configurations among those tried — or no best, when no configuration
+        // of that peer agreed with ours (every one then says why)
         for (best, cs) in [
             (&c.arpack_best_config, &c.configurations.arpack),
             (&c.slepc_best_config, &c.configurations.slepc),
         ] {
-            let best = cs.get(best.as_ref().expect("best config")).unwrap();
+            assert!(cs.values().any(|r| r.naive));
+            let Some(best) = best.as_ref() else {
+                assert!(cs.values().all(|r| r.status != "ok"), "{}", c.order);
+                continue;
+            };
+            let best = cs.get(best).unwrap();
             assert_eq!(best.status, "ok");
             assert!(best.fill.is_some() && best.ordering_used.is_some());
-            assert!(cs.values().any(|r| r.naive));
         }
     }
     let ctx = context(Some(&b));
     assert!(ctx.missing.is_empty());
-    // the committed run was taken on a loaded machine, and the findings say so
-    assert!(ctx
-        .findings
+    // the findings say so exactly when the committed run shared the machine (a
+    // 1-minute load average above the CPU count)
+    let peak = p
+        .pencils
         .iter()
-        .any(|f| f.contains("shared the machine")));
+        .flat_map(|c| c.load_average_during.iter())
+        .filter_map(|l| l.as_ref().and_then(|l| l.first().copied()))
+        .fold(0.0_f64, f64::max);
+    assert_eq!(
+        ctx.findings
+            .iter()
+            .any(|f| f.contains("shared the machine")),
+        peak > p.nproc.unwrap() as f64,
+        "peak load {peak}"
+    );
     assert_eq!(ctx.scaling.as_ref().unwrap().rows.len(), 6);
     assert_eq!(ctx.scaling.as_ref().unwrap().rows[5].dense_total, DASH);
     assert_eq!(ctx.targets.len(), 4);
