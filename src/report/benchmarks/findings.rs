@@ -306,6 +306,48 @@ fn agreement_finding(p: &Peers, out: &mut Vec<String>) {
             fr.join(", ")
         ));
     }
+    for c in &p.pencils {
+        disagreement_finding(c, out);
+    }
+}
+
+/// A pencil on which no configuration of a peer agreed with ours on every one of
+/// the nev values: said, with the closest agreements, instead of a ratio.
+fn disagreement_finding(c: &Pencil, out: &mut Vec<String>) {
+    let runs = [
+        ("ARPACK", &c.arpack_best_config, &c.configurations.arpack),
+        ("SLEPc", &c.slepc_best_config, &c.configurations.slepc),
+    ];
+    let mut parts = vec![];
+    for (peer, best, cs) in runs {
+        let other: Vec<_> = cs
+            .values()
+            .filter(|r| r.status == "other eigenvalues")
+            .collect();
+        if best.is_some() || other.is_empty() {
+            continue;
+        }
+        let min = |f: fn(&super::data::ConfigRun) -> Option<f64>| {
+            other.iter().filter_map(|r| f(r)).reduce(f64::min)
+        };
+        if let (Some(all), Some(fr)) = (min(|r| r.agreement), min(|r| r.agreement_free_rotation)) {
+            parts.push(format!(
+                "{peer} ({} configurations; closest agreement on all {} values {}, on the free rotation pair {})",
+                other.len(),
+                c.nev,
+                format::real(all, 2),
+                format::real(fr, 2),
+            ));
+        }
+    }
+    if !parts.is_empty() {
+        out.push(format!(
+            "At order {} no configuration of a peer agreed with ours on every value within the agreement limit {} (relative): {}. They agree on the free rotation pair but return other values for the rest, so no ratio is given for that pencil; the cause is not yet explained.",
+            order(c.order),
+            c.agreement_limit.map_or("—".into(), |a| format::real(a, 2)),
+            parts.join("; "),
+        ));
+    }
 }
 
 /// "order 485 (2.09×, 39 % above the target)" for a ratio that must stay ≤ `target`

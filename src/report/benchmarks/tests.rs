@@ -49,6 +49,16 @@ fn committed_files_parse() {
     }
     let ctx = context(Some(&b));
     assert!(ctx.missing.is_empty());
+    // a pencil without a best configuration is explained in the findings
+    for c in p.pencils.iter().filter(|c| c.arpack_best_config.is_none()) {
+        let o = super::context::order(c.order);
+        assert!(
+            ctx.findings
+                .iter()
+                .any(|f| f.starts_with(&format!("At order {o} no configuration of a peer agreed"))),
+            "{o}"
+        );
+    }
     // the findings say so exactly when the committed run shared the machine (a
     // 1-minute load average above the CPU count)
     let peak = p
