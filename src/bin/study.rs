@@ -217,16 +217,7 @@ fn main() -> ExitCode {
     });
     match result {
         Ok((run, files)) => {
-            let deviations = run
-                .runs
-                .iter()
-                .filter(|(_, r)| {
-                    r.result
-                        .comparison
-                        .as_ref()
-                        .is_some_and(|c| c.row_status == rotorfrm::results::Status::Deviation)
-                })
-                .count();
+            let deviations = run.deviations();
             for f in &run.failed {
                 eprintln!("study: failed: {}", f.error);
             }

@@ -206,32 +206,11 @@ impl Triplets {
     /// driving every row and column max-norm of `D_r(|A| + |B|)D_c` towards 1.
     /// Powers of two make the scaling exact in floating point.
     pub fn ruiz(&self, other: &Triplets, sweeps: usize) -> (Vec<f64>, Vec<f64>) {
-        let (nr, nc) = (self.nrows, self.ncols);
-        let mut dr = vec![1.0; nr];
-        let mut dc = vec![1.0; nc];
-        let pow2 = |x: f64| {
-            if x > 0.0 && x.is_finite() {
-                2f64.powi(x.log2().round() as i32)
-            } else {
-                1.0
-            }
-        };
-        for _ in 0..sweeps {
-            let mut rmax = vec![0.0_f64; nr];
-            let mut cmax = vec![0.0_f64; nc];
+        ruiz_sweeps(self.nrows, self.ncols, sweeps, |visit| {
             for &(i, j, v) in self.entries.iter().chain(&other.entries) {
-                let s = (v * dr[i] * dc[j]).abs();
-                rmax[i] = rmax[i].max(s);
-                cmax[j] = cmax[j].max(s);
+                visit(i, j, v);
             }
-            for (d, m) in dr.iter_mut().zip(&rmax) {
-                *d *= pow2(1.0 / m.sqrt());
-            }
-            for (d, m) in dc.iter_mut().zip(&cmax) {
-                *d *= pow2(1.0 / m.sqrt());
-            }
-        }
-        (dr, dc)
+        })
     }
     /// `D_r A D_c` for diagonal scalings given as vectors.
     pub fn scaled(&self, dr: &[f64], dc: &[f64]) -> Triplets {
@@ -274,6 +253,43 @@ impl Triplets {
             entries: self.entries.iter().map(|&(r, c, v)| (c, r, v)).collect(),
         }
     }
+}
+
+/// Power-of-two Ruiz equilibration of an `nr × nc` matrix whose entries (any
+/// order, repeats allowed: only their maximum per row and column counts) `entries`
+/// hands to its visitor: `(D_r, D_c)` after `sweeps` sweeps driving every row and
+/// column max-norm of `D_r |M| D_c` towards 1. Powers of two keep it exact.
+pub fn ruiz_sweeps(
+    nr: usize,
+    nc: usize,
+    sweeps: usize,
+    entries: impl Fn(&mut dyn FnMut(usize, usize, f64)),
+) -> (Vec<f64>, Vec<f64>) {
+    let mut dr = vec![1.0; nr];
+    let mut dc = vec![1.0; nc];
+    let pow2 = |x: f64| {
+        if x > 0.0 && x.is_finite() {
+            2f64.powi(x.log2().round() as i32)
+        } else {
+            1.0
+        }
+    };
+    for _ in 0..sweeps {
+        let mut rmax = vec![0.0_f64; nr];
+        let mut cmax = vec![0.0_f64; nc];
+        entries(&mut |i, j, v| {
+            let s = (v * dr[i] * dc[j]).abs();
+            rmax[i] = rmax[i].max(s);
+            cmax[j] = cmax[j].max(s);
+        });
+        for (d, m) in dr.iter_mut().zip(&rmax) {
+            *d *= pow2(1.0 / m.sqrt());
+        }
+        for (d, m) in dc.iter_mut().zip(&cmax) {
+            *d *= pow2(1.0 / m.sqrt());
+        }
+    }
+    (dr, dc)
 }
 
 /// Dense `Aᵀ B A`-style congruence helper on faer matrices: returns `Tᵀ X T`.

@@ -209,16 +209,7 @@ fn summary(run: &StudyRun, modal: &ModalOutputs, curves: &[String]) -> Section {
         .iter()
         .filter(|(_, r)| r.result.comparison.is_some())
         .count();
-    let deviations = run
-        .runs
-        .iter()
-        .filter(|(_, r)| {
-            r.result
-                .comparison
-                .as_ref()
-                .is_some_and(|c| c.row_status == Status::Deviation)
-        })
-        .count();
+    let deviations = run.deviations();
     let rows = run.runs.len() + run.failed.len();
     let sweep = run
         .spec

@@ -122,6 +122,18 @@ pub enum RowRef<'a> {
 }
 
 impl StudyRun {
+    /// Rows whose comparison with reference values is a deviation.
+    pub fn deviations(&self) -> usize {
+        self.runs
+            .iter()
+            .filter(|(_, r)| {
+                r.result
+                    .comparison
+                    .as_ref()
+                    .is_some_and(|c| c.row_status == crate::results::Status::Deviation)
+            })
+            .count()
+    }
     /// Every row in row order, the failed ones included.
     pub fn rows(&self) -> Vec<(usize, RowRef<'_>)> {
         let mut out: Vec<(usize, RowRef<'_>)> = self

@@ -116,37 +116,17 @@ fn norm_inf(m: &SparseColMat<usize, f64>) -> f64 {
 /// largest summand of every stored entry instead of every summand.
 fn ruiz(a: &Assembled, e: &Assembled, sweeps: usize) -> (Vec<f64>, Vec<f64>) {
     let (nr, nc) = (a.sum.nrows(), a.sum.ncols());
-    let mut dr = vec![1.0; nr];
-    let mut dc = vec![1.0; nc];
-    let pow2 = |x: f64| {
-        if x > 0.0 && x.is_finite() {
-            2f64.powi(x.log2().round() as i32)
-        } else {
-            1.0
-        }
-    };
-    for _ in 0..sweeps {
-        let mut rmax = vec![0.0_f64; nr];
-        let mut cmax = vec![0.0_f64; nc];
+    crate::linalg::ruiz_sweeps(nr, nc, sweeps, |visit| {
         for m in [a, e] {
             let (cp, ri) = (m.sum.symbolic().col_ptr(), m.sum.symbolic().row_idx());
             for j in 0..nc {
                 let range = cp[j]..cp[j + 1];
                 for (&i, &v) in ri[range.clone()].iter().zip(&m.max_abs[range]) {
-                    let s = (v * dr[i] * dc[j]).abs();
-                    rmax[i] = rmax[i].max(s);
-                    cmax[j] = cmax[j].max(s);
+                    visit(i, j, v);
                 }
             }
         }
-        for (d, m) in dr.iter_mut().zip(&rmax) {
-            *d *= pow2(1.0 / m.sqrt());
-        }
-        for (d, m) in dc.iter_mut().zip(&cmax) {
-            *d *= pow2(1.0 / m.sqrt());
-        }
-    }
-    (dr, dc)
+    })
 }
 
 /// `D_r M D_c` on the pattern of `m` (exact for power-of-two scalings: the same
