@@ -179,7 +179,11 @@ fn unknown_model_kind() {
 #[test]
 fn wrong_type() {
     let m = parse_err(&edit("bearing_radius = 0.2", "bearing_radius = \"0.2\""));
-    assert_names(&m, "bearing_radius", "invalid type");
+    assert_names(
+        &m,
+        "bearing_radius",
+        "must be a number, got a string (\"0.2\")",
+    );
 }
 
 #[test]
@@ -281,7 +285,11 @@ fn zero_elements() {
 #[test]
 fn negative_elements() {
     let m = parse_err(&edit("elements = 2", "elements = -3"));
-    assert_names(&m, "model.blade.elements", "expected a whole number ≥ 0");
+    assert_names(
+        &m,
+        "model.blade.elements",
+        "must be a whole number ≥ 0, got an integer (-3)",
+    );
 }
 
 #[test]
@@ -306,9 +314,9 @@ fn krylov_schur_admits_large_models_but_not_unbounded_ones() {
 #[test]
 fn unknown_eigensolver_and_deflation_names() {
     let m = parse_err(&(BASE.to_string() + "\n[solver]\neigensolver = \"qr\"\n"));
-    assert_names(&m, "solver.eigensolver", "unknown variant");
+    assert_names(&m, "solver.eigensolver", "unknown choice \"");
     let m = parse_err(&(BASE.to_string() + "\n[solver]\nrotation_deflation = \"always\"\n"));
-    assert_names(&m, "solver.rotation_deflation", "unknown variant");
+    assert_names(&m, "solver.rotation_deflation", "unknown choice \"");
 }
 
 #[test]
@@ -400,7 +408,7 @@ fn sweep_of_an_unknown_parameter() {
     let m = parse_err(&with_table(
         "[sweep]\nparameter = \"colour\"\nfrom = 0.0\nto = 1.0\ncount = 2",
     ));
-    assert_names(&m, "sweep.parameter", "unknown variant");
+    assert_names(&m, "sweep.parameter", "unknown choice \"");
 }
 
 #[test]
@@ -581,7 +589,7 @@ fn paper_and_reference_together() {
 #[test]
 fn unknown_formulation() {
     let m = parse_err(&with_table("[solver]\nformulation = \"exact\""));
-    assert_names(&m, "solver.formulation", "unknown variant");
+    assert_names(&m, "solver.formulation", "unknown choice \"");
 }
 
 #[test]
@@ -690,7 +698,7 @@ fn case_solver_overrides_are_checked_like_the_study_solver() {
         "subcase = \"spinning\"\n",
         "subcase = \"spinning\"\nkg_length = \"stretched\"\n",
     ));
-    assert_names(&m, "case[1].kg_length", "unknown variant");
+    assert_names(&m, "case[1].kg_length", "unknown choice \"");
 }
 
 /// Issue 13 item 6: serde's wording in the user's terms (a float spelled out in 300
@@ -699,18 +707,18 @@ fn case_solver_overrides_are_checked_like_the_study_solver() {
 fn type_errors_use_short_numbers_and_toml_kinds() {
     assert_eq!(
         parse_err(&edit("title = \"error test rotor\"", "title = 1e300")),
-        "title: invalid type: number 1e300, expected a string"
+        "title: must be a string, got a number (1e300)"
     );
     assert_eq!(
         parse_err(&edit("hub = { mass = 629.0 }", "hub = true")),
-        "model.hub: invalid type: boolean `true`, expected a table"
+        "model.hub: must be a table, got a boolean (true)"
     );
     assert_eq!(
         parse_err(&edit("elements = 2", "elements = 2.5")),
-        "model.blade.elements: invalid type: number 2.5, expected a whole number ≥ 0"
+        "model.blade.elements: must be a whole number ≥ 0, got a number (2.5)"
     );
     assert_eq!(
         parse_err(&edit("kind = \"rotor\"", "kind = 7")),
-        "model.kind: must be a string, `rigid-body` or `rotor`, got an integer"
+        "model.kind: must be a string, \"rigid-body\" or \"rotor\", got an integer"
     );
 }

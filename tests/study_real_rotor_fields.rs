@@ -265,7 +265,7 @@ fn rotor_part_errors_name_the_field() {
             "kind = \"flap-lag\"",
             "kind = \"teeter\"",
             "model.hinge.kind",
-            "unknown variant",
+            "unknown choice \"teeter\"",
         ),
         (
             "kind = \"flap-lag\"",

@@ -214,51 +214,56 @@ pub fn run_with(
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
         .collect();
     let stop = AtomicBool::new(false);
-    // cases that differ only in their linearization share each point's Newton solve
+    // cases that differ only in their linearization share each point's Newton solve:
+    // the rows run point-major (the cases of one sweep value one after another), so
+    // the cache, which keeps only recent points, answers them
     let cache = OperatingPointCache::new();
+    let n_points = points.len();
+    let order: Vec<usize> = (0..n_points)
+        .flat_map(|p| (0..spec.cases.len()).map(move |c| c * n_points + p))
+        .collect();
     let progress = Progress::new(file, "points", jobs.len(), outputs.quiet);
     type Outcome = Result<Result<CaseRun, FailedRow>, String>;
-    let outcomes: Vec<Outcome> = jobs
-        .par_iter()
-        .enumerate()
-        .map(|(k, &(c, p))| {
-            if stop.load(Ordering::Relaxed) {
-                return Err(String::new());
-            }
-            let r = run_point_cached(&spec, c, p, opts, outputs, Some(&cache));
-            progress.tick();
-            match r {
-                Ok(mut run) => {
-                    if let Some(s) = sink {
-                        if let Err(e) = s(k, c, &mut run) {
-                            stop.store(true, Ordering::Relaxed);
-                            return Err(e);
-                        }
+    let row = |k: usize| -> Outcome {
+        let (c, p) = jobs[k];
+        if stop.load(Ordering::Relaxed) {
+            return Err(String::new());
+        }
+        let r = run_point_cached(&spec, c, p, opts, outputs, Some(&cache));
+        progress.tick();
+        match r {
+            Ok(mut run) => {
+                if let Some(s) = sink {
+                    if let Err(e) = s(k, c, &mut run) {
+                        stop.store(true, Ordering::Relaxed);
+                        return Err(e);
                     }
-                    Ok(Ok(run))
                 }
-                Err(source) => {
-                    let (sweep, at) = sweep_at(&spec, p);
-                    let subcase = spec.cases[c].subcase.clone();
-                    let field = source.field();
-                    Ok(Err(FailedRow {
-                        row: Some(k),
-                        case: c,
-                        error: case_message(c, &subcase, &at, field, &source),
-                        subcase,
-                        sweep,
-                        field,
-                    }))
-                }
+                Ok(Ok(run))
             }
-        })
-        .collect();
+            Err(source) => {
+                let (sweep, at) = sweep_at(&spec, p);
+                let subcase = spec.cases[c].subcase.clone();
+                let field = source.field();
+                Ok(Err(FailedRow {
+                    row: Some(k),
+                    case: c,
+                    error: case_message(c, &subcase, &at, field, &source),
+                    subcase,
+                    sweep,
+                    field,
+                }))
+            }
+        }
+    };
+    let mut outcomes: Vec<(usize, Outcome)> = order.par_iter().map(|&k| (k, row(k))).collect();
     progress.finish();
+    outcomes.sort_by_key(|(k, _)| *k);
     let mut runs = vec![];
     let mut row_numbers = vec![];
     let mut failed = vec![];
     let mut sink_error = None;
-    for (k, (o, &(c, _))) in outcomes.into_iter().zip(&jobs).enumerate() {
+    for ((k, o), &(c, _)) in outcomes.into_iter().zip(&jobs) {
         match o {
             Ok(Ok(r)) => {
                 runs.push((c, r));

@@ -99,38 +99,177 @@ pub(super) fn type_name(v: &Value) -> &'static str {
     }
 }
 
-/// serde's wording in the user's terms: Rust type names as TOML kinds, and a float
-/// that serde spells out in full (`1e300` as 301 digits) in short notation.
+/// serde's wording in the study file's terms: TOML kinds instead of Rust types
+/// ("an array", "a table", "a whole number ≥ 0"), choices as the strings the user
+/// writes (`one of "a", "b"`), the value given in short notation (`1e300`, not 301
+/// digits), as "must be …, got …".
 fn plain_serde(msg: &str) -> String {
-    let mut out = msg.to_string();
-    if let Some(start) = out.find("floating point `") {
-        let from = start + "floating point `".len();
-        if let Some(len) = out[from..].find('`') {
-            if let Ok(x) = out[from..from + len].parse::<f64>() {
-                out.replace_range(start..from + len + 1, &format!("number {}", Short(x)));
-            }
+    // toml's text for a value of another kind where a choice (a string) belongs
+    if msg == "invalid type: unit variant, expected string only" {
+        return "must be a string naming one of the choices, got a value that is not a string"
+            .into();
+    }
+    // toml's own wording: `expected table, found integer`
+    if let Some((want, got)) = msg
+        .strip_prefix("expected ")
+        .and_then(|r| r.split_once(", found "))
+    {
+        if let (Some(w), Some(g)) = (toml_kind(want), toml_kind(got)) {
+            return format!("must be {w}, got {g}");
         }
     }
-    for (rust, toml) in [
-        ("expected usize", "expected a whole number ≥ 0"),
-        ("expected u64", "expected a whole number ≥ 0"),
-        ("expected f64", "expected a number"),
-        ("expected string only", "expected a string"),
-        (
-            "expected variant identifier",
-            "expected a string naming one of the choices",
-        ),
-        (
-            "invalid type: unit variant",
-            "invalid type: a value without a name",
-        ),
-    ] {
-        out = out.replace(rust, toml);
+    for prefix in ["invalid type: ", "invalid value: "] {
+        if let Some((got, want)) = msg
+            .strip_prefix(prefix)
+            .and_then(|r| r.rsplit_once(", expected "))
+        {
+            return format!("must be {}, got {}", expected_kind(want), given_kind(got));
+        }
     }
-    if let Some(i) = out.find("expected struct ") {
-        out.replace_range(i.., "expected a table");
+    if let Some((n, want)) = msg
+        .strip_prefix("invalid length ")
+        .and_then(|r| r.split_once(", expected "))
+    {
+        let values = match n.trim() {
+            "1" => "1 value".to_string(),
+            n => format!("{n} values"),
+        };
+        return format!("must be {}, got an array of {values}", expected_kind(want));
     }
-    out
+    if let Some((name, tail)) = msg
+        .strip_prefix("unknown variant `")
+        .and_then(|r| r.split_once('`'))
+    {
+        return format!(
+            "unknown choice \"{name}\"; {}",
+            quoted_choices(tail.trim_start_matches(',').trim())
+        );
+    }
+    if let Some((name, _)) = msg
+        .strip_prefix("duplicate field `")
+        .and_then(|r| r.split_once('`'))
+    {
+        return format!("`{name}` is given twice");
+    }
+    if let Some(name) = msg.strip_prefix("data did not match any variant of untagged enum ") {
+        return untagged_forms(name.trim());
+    }
+    msg.to_string()
+}
+
+/// What serde expected, as a TOML kind.
+fn expected_kind(want: &str) -> String {
+    let want = want.trim();
+    match want {
+        "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number ≥ 0".into(),
+        "isize" | "i64" | "i32" | "i16" | "i8" => "a whole number".into(),
+        "f64" | "f32" => "a number".into(),
+        "a string" | "string only" | "a borrowed string" | "a character" | "char" => {
+            "a string".into()
+        }
+        "a sequence" => "an array".into(),
+        "a map" => "a table".into(),
+        "a boolean" | "bool" => "true or false".into(),
+        "variant identifier" | "field identifier" => "a string naming one of the choices".into(),
+        _ if want.starts_with("struct ") => "a table".into(),
+        _ if want.starts_with("enum ") => "one of the documented choices".into(),
+        _ if want.starts_with("tuple ") || want.starts_with("a tuple of size ") => {
+            "an array".into()
+        }
+        _ if want.starts_with("unknown variant") || want.starts_with("one of `") => {
+            quoted_choices(want)
+        }
+        _ => want.into(),
+    }
+}
+
+/// toml's bare kind names with their article.
+fn toml_kind(word: &str) -> Option<&'static str> {
+    Some(match word.trim() {
+        "table" => "a table",
+        "array" => "an array",
+        "string" => "a string",
+        "integer" => "an integer",
+        "float" => "a number",
+        "boolean" => "a boolean",
+        "datetime" => "a date",
+        _ => return None,
+    })
+}
+
+/// What the user gave, as a TOML kind with its value: `a number (1e300)`.
+fn given_kind(got: &str) -> String {
+    let got = got.trim();
+    let inner = |prefix: &str, close: char| {
+        got.strip_prefix(prefix)
+            .and_then(|r| r.strip_suffix(close))
+            .map(str::to_string)
+    };
+    if let Some(x) = inner("floating point `", '`') {
+        return match x.parse::<f64>() {
+            Ok(v) => format!("a number ({})", Short(v)),
+            Err(_) => format!("a number ({x})"),
+        };
+    }
+    if let Some(x) = inner("integer `", '`') {
+        return format!("an integer ({x})");
+    }
+    if let Some(x) = inner("boolean `", '`') {
+        return format!("a boolean ({x})");
+    }
+    if let Some(x) = inner("character `", '`') {
+        return format!("a string (\"{x}\")");
+    }
+    if got.starts_with("string \"") {
+        return format!("a string ({})", shorten(&got["string ".len()..], 60));
+    }
+    match got {
+        "sequence" => "an array".into(),
+        "map" => "a table".into(),
+        "unit value" => "an empty value".into(),
+        "unit variant" | "enum" | "newtype variant" | "tuple variant" | "struct variant" => {
+            "a choice".into()
+        }
+        "Option value" => "an optional value".into(),
+        other => other.into(),
+    }
+}
+
+/// serde's list of choices (`expected one of `a`, `b``, `expected `a` or `b``) with
+/// the choices as the TOML strings the user writes.
+fn quoted_choices(tail: &str) -> String {
+    let mut out = String::with_capacity(tail.len());
+    for (i, piece) in tail.split('`').enumerate() {
+        if i % 2 == 1 {
+            out.push('"');
+            out.push_str(piece);
+            out.push('"');
+        } else {
+            out.push_str(piece);
+        }
+    }
+    match out.as_str() {
+        "there are no variants" => "there are no choices".into(),
+        _ => out,
+    }
+}
+
+/// The forms an untagged value of the study file takes.
+fn untagged_forms(name: &str) -> String {
+    match name {
+        "ReferenceSpec" => "must be the paper's notation as a string (\"±0.7i, 0\") or an array of [real, imaginary] pairs ([[0.0, 0.7], [0.0, -0.7]])".into(),
+        _ => "has none of the accepted forms (see studies/README.md)".into(),
+    }
+}
+
+/// `text` cut to `max` characters (an ellipsis marks the cut).
+fn shorten(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(max).collect();
+        format!("{head}…")
+    }
 }
 
 /// Rejects NaN and ±inf anywhere in the document (TOML allows `nan` and `inf`).
@@ -255,23 +394,159 @@ mod tests {
         toml::from_str(s).unwrap()
     }
 
+    /// Every kind of serde message, exactly, in the study file's terms.
     #[test]
     fn serde_wording_in_the_users_terms() {
         let huge = format!(
             "invalid type: floating point `1{}.0`, expected a string",
             "0".repeat(300)
         );
+        let cases = [
+            (huge.as_str(), "must be a string, got a number (1e300)"),
+            (
+                "invalid type: boolean `true`, expected struct BodySpec",
+                "must be a table, got a boolean (true)",
+            ),
+            (
+                "invalid type: floating point `10.5`, expected usize",
+                "must be a whole number ≥ 0, got a number (10.5)",
+            ),
+            (
+                "invalid value: integer `-1`, expected usize",
+                "must be a whole number ≥ 0, got an integer (-1)",
+            ),
+            (
+                "invalid type: sequence, expected usize",
+                "must be a whole number ≥ 0, got an array",
+            ),
+            (
+                "invalid type: map, expected f64",
+                "must be a number, got a table",
+            ),
+            (
+                "invalid type: string \"Ri\", expected a sequence",
+                "must be an array, got a string (\"Ri\")",
+            ),
+            (
+                "invalid type: string \"x\", expected a map",
+                "must be a table, got a string (\"x\")",
+            ),
+            (
+                "invalid type: integer `5`, expected a boolean",
+                "must be true or false, got an integer (5)",
+            ),
+            (
+                "invalid type: string \"a, expected b\", expected f64",
+                "must be a number, got a string (\"a, expected b\")",
+            ),
+            (
+                "invalid type: unit variant, expected variant identifier",
+                "must be a string naming one of the choices, got a choice",
+            ),
+            (
+                "invalid length 2, expected an array of length 3",
+                "must be an array of length 3, got an array of 2 values",
+            ),
+            (
+                "invalid length 1, expected struct Tolerance with 2 elements",
+                "must be a table, got an array of 1 value",
+            ),
+            (
+                "unknown variant `Rx`, expected one of `Kg`, `Ki`, `Ri`",
+                "unknown choice \"Rx\"; expected one of \"Kg\", \"Ki\", \"Ri\"",
+            ),
+            (
+                "unknown variant `ellipse`, expected `rectangle` or `explicit`",
+                "unknown choice \"ellipse\"; expected \"rectangle\" or \"explicit\"",
+            ),
+            (
+                "unknown variant `a`, there are no variants",
+                "unknown choice \"a\"; there are no choices",
+            ),
+            ("duplicate field `mass`", "`mass` is given twice"),
+            (
+                "data did not match any variant of untagged enum ReferenceSpec",
+                "must be the paper's notation as a string (\"±0.7i, 0\") or an array of [real, imaginary] pairs ([[0.0, 0.7], [0.0, -0.7]])",
+            ),
+            (
+                "data did not match any variant of untagged enum Other",
+                "has none of the accepted forms (see studies/README.md)",
+            ),
+            (
+                "invalid type: unit variant, expected string only",
+                "must be a string naming one of the choices, got a value that is not a string",
+            ),
+            (
+                "expected table, found integer",
+                "must be a table, got an integer",
+            ),
+            ("expected spam, found eggs", "expected spam, found eggs"),
+            ("something else", "something else"),
+        ];
+        for (raw, plain) in cases {
+            assert_eq!(plain_serde(raw), plain, "{raw}");
+        }
+        let long = format!("invalid type: string \"{}\", expected f64", "y".repeat(500));
         assert_eq!(
-            plain_serde(&huge),
-            "invalid type: number 1e300, expected a string"
+            plain_serde(&long),
+            format!("must be a number, got a string (\"{}…)", "y".repeat(59))
+        );
+    }
+
+    /// The messages as a study file gives them (the real serde/TOML texts): the
+    /// raw wording never reaches the user.
+    #[test]
+    fn real_deserialization_errors_read_in_toml_terms() {
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct S {
+            n: usize,
+            v: [f64; 3],
+            list: Vec<String>,
+            #[serde(default)]
+            kind: Option<K>,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(rename_all = "kebab-case")]
+        enum K {
+            XAxis,
+            Locked,
+        }
+        let err = |text: &str| {
+            let v: toml::Value = toml::from_str(text).unwrap();
+            let e = v.try_into::<S>().unwrap_err();
+            let f = serde_error(&e);
+            format!("{}: {}", f.rel, f.rule)
+        };
+        let ok = "v = [1.0, 2.0, 3.0]\nlist = []\n";
+        assert_eq!(
+            err(&format!("n = [4]\n{ok}")),
+            "n: must be a whole number ≥ 0, got an array"
         );
         assert_eq!(
-            plain_serde("invalid type: boolean `true`, expected struct BodySpec"),
-            "invalid type: boolean `true`, expected a table"
+            err(&format!("n = -2\n{ok}")),
+            "n: must be a whole number ≥ 0, got an integer (-2)"
         );
         assert_eq!(
-            plain_serde("invalid type: floating point `10.0`, expected usize"),
-            "invalid type: number 10, expected a whole number ≥ 0"
+            err("n = 1\nv = [1.0, 2.0]\nlist = []\n"),
+            "v: must be an array of length 3, got an array of 2 values"
+        );
+        assert_eq!(
+            err("n = 1\nv = [1.0, 2.0, 3.0]\nlist = \"a\"\n"),
+            "list: must be an array, got a string (\"a\")"
+        );
+        assert_eq!(
+            err(&format!("n = 1\n{ok}kind = \"y-axis\"\n")),
+            "kind: unknown choice \"y-axis\"; expected \"x-axis\" or \"locked\""
+        );
+        assert_eq!(
+            err(&format!("n = 1\n{ok}kind = 3\n")),
+            "kind: must be a string naming one of the choices, got a value that is not a string"
+        );
+        assert_eq!(
+            err("v = [1.0, 2.0, 3.0]\nlist = []\n"),
+            "n: required field is missing"
         );
     }
 

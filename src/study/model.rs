@@ -337,7 +337,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
             return Err(fe(
                 "kind",
                 format!(
-                    "must be a string, `rigid-body` or `rotor`, got {}",
+                    "must be a string, \"rigid-body\" or \"rotor\", got {}",
                     type_name(v)
                 ),
             ))
@@ -384,7 +384,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
         }
         other => Err(fe(
             "kind",
-            format!("unknown model kind `{other}`, expected `rigid-body` or `rotor`"),
+            format!("unknown model kind \"{other}\"; expected \"rigid-body\" or \"rotor\""),
         )),
     }
 }
