@@ -9,7 +9,8 @@
 //! numbers (0, −1, ±1e300, 1e-300, 2^63 − 1, 2^62 − 2, 1e6), wrong types (a number
 //! for a string, a string for a number, a table for a number), duplicated tables
 //! (a `[section]` or `[[case]]` block repeated), swapped keys (the keys of two
-//! `key = value` lines exchanged). Seeded and deterministic; `FUZZ_PROC_RUNS`
+//! `key = value` lines exchanged). A message in serde's raw wording (`invalid type:`,
+//! `unknown variant`, Rust type names) fails the test too. Seeded and deterministic; `FUZZ_PROC_RUNS`
 //! (default 40) and `FUZZ_PROC_SEED` set the number of runs and the seed. Run by
 //! `.ci/run` (`-- --ignored`); a few seconds per hundred runs on small models.
 
@@ -44,6 +45,24 @@ const EXTREME: &[&str] = &[
 ];
 
 const WRONG: &[&str] = &["\"text\"", "7", "{ a = 1 }", "[1, 2]", "true"];
+
+/// serde's own wording, which `src/study/fields.rs` translates into the study
+/// file's terms: none of it may reach the user.
+const RAW_SERDE: &[&str] = &[
+    "invalid type:",
+    "invalid value:",
+    "invalid length",
+    "unknown variant",
+    "expected a sequence",
+    "expected a map",
+    "expected usize",
+    "expected f64",
+    "expected struct",
+    "untagged enum",
+    "tagged enum",
+    "string only",
+    "unit variant",
+];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -202,6 +221,12 @@ fn mutated_study_files_end_with_a_documented_exit_status() {
             assert!(
                 err.contains("error") || err.contains("failed"),
                 "exit {code} without a message on {}",
+                f.display()
+            );
+        }
+        if let Some(raw) = RAW_SERDE.iter().find(|r| err.contains(*r)) {
+            panic!(
+                "{kind}: serde's raw wording `{raw}` reached the user on {}:\n{err}",
                 f.display()
             );
         }

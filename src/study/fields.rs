@@ -80,9 +80,16 @@ pub(super) fn serde_error(e: &toml::de::Error) -> FieldError {
             };
         }
     }
+    // a translated message echoes at most 60 characters of the input (and lists the
+    // choices in full); serde's own text may quote a long input line
+    let plain = plain_serde(&msg);
     FieldError {
         rel: keys,
-        rule: shorten_lines(&plain_serde(&msg)),
+        rule: if plain == msg {
+            shorten_lines(&msg)
+        } else {
+            plain
+        },
     }
 }
 
@@ -141,7 +148,8 @@ fn plain_serde(msg: &str) -> String {
         .and_then(|r| r.split_once('`'))
     {
         return format!(
-            "unknown choice \"{name}\"; {}",
+            "unknown choice \"{}\"; {}",
+            shorten(name, 60),
             quoted_choices(tail.trim_start_matches(',').trim())
         );
     }
@@ -173,6 +181,7 @@ fn expected_kind(want: &str) -> String {
         "variant identifier" | "field identifier" => "a string naming one of the choices".into(),
         _ if want.starts_with("struct ") => "a table".into(),
         _ if want.starts_with("enum ") => "one of the documented choices".into(),
+        _ if want.contains("tagged enum ") => "a table with its `kind`".into(),
         _ if want.starts_with("tuple ") || want.starts_with("a tuple of size ") => {
             "an array".into()
         }
@@ -465,6 +474,10 @@ mod tests {
             ),
             ("duplicate field `mass`", "`mass` is given twice"),
             (
+                "invalid type: integer `7`, expected internally tagged enum SectionSpec",
+                "must be a table with its `kind`, got an integer (7)",
+            ),
+            (
                 "data did not match any variant of untagged enum ReferenceSpec",
                 "must be the paper's notation as a string (\"±0.7i, 0\") or an array of [real, imaginary] pairs ([[0.0, 0.7], [0.0, -0.7]])",
             ),
@@ -486,6 +499,23 @@ mod tests {
         for (raw, plain) in cases {
             assert_eq!(plain_serde(raw), plain, "{raw}");
         }
+        // the user's part is cut, the list of choices is not
+        let choices: Vec<String> = (0..30).map(|k| format!("`choice-{k}`")).collect();
+        let raw = format!(
+            "unknown variant `{}`, expected one of {}",
+            "z".repeat(300),
+            choices.join(", ")
+        );
+        let e = <toml::de::Error as serde::de::Error>::custom(&raw);
+        let rule = serde_error(&e).rule;
+        assert!(
+            rule.starts_with(&format!(
+                "unknown choice \"{}…\"; expected one of \"choice-0\"",
+                "z".repeat(60)
+            )),
+            "{rule}"
+        );
+        assert!(rule.ends_with("\"choice-28\", \"choice-29\""), "{rule}");
         let long = format!("invalid type: string \"{}\", expected f64", "y".repeat(500));
         assert_eq!(
             plain_serde(&long),

@@ -329,7 +329,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
         None => {
             return Err(fe(
                 "kind",
-                "required field is missing (`rigid-body` or `rotor`)".into(),
+                "required field is missing (\"rigid-body\" or \"rotor\")".into(),
             ))
         }
         Some(Value::String(s)) => s.clone(),
