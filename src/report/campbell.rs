@@ -1,6 +1,6 @@
 //! The Campbell content of a study report: the diagram of each case in the rotating
-//! and the ground frame (frequency and damping panels, numbered lines, the 1P, NP,
-//! 2NP … excitation lines), the compact table of the tracked modes, and the mode
+//! and the ground frame (frequency and damping panels, lines numbered in the legend,
+//! the 1P, NP, 2NP and 3NP excitation lines), the compact table of the tracked modes, and the mode
 //! shape figures (flap, edge and torsion against the span, one line per blade).
 
 use super::format;
@@ -39,18 +39,40 @@ fn look(mode: usize) -> (usize, Marker) {
     (k % 8, MARKERS[(k / 8) % MARKERS.len()])
 }
 
-/// The excitation orders drawn: 1P, NP, 2NP, 3NP, … up to the frequency range.
+/// The excitation orders drawn: 1P and the blade-passing multiples NP, 2NP and 3NP
+/// (the orders a rotor of N blades excites most: HAWCStab2 and the OpenFAST Campbell
+/// tools draw the same few), those of them that reach the frequency range of the
+/// panel within the speed range (a line whose top falls below half the plotted
+/// speeds is left out, it would only crowd the origin).
 fn excitation_orders(blades: usize, top_hz: f64, max_rpm: f64) -> Vec<usize> {
-    let mut out = vec![1];
+    if max_rpm <= 0.0 || !max_rpm.is_finite() {
+        return vec![1];
+    }
     let n = blades.max(1);
-    let mut k = n;
-    while (k as f64) * max_rpm / 60.0 <= 2.0 * top_hz.max(0.0) && out.len() < 12 && max_rpm > 0.0 {
-        if k > 1 {
+    let mut out = vec![1];
+    for k in [n, 2 * n, 3 * n] {
+        let reaches = (k as f64) * max_rpm / 60.0 <= 2.0 * top_hz.max(0.0);
+        if k > 1 && !out.contains(&k) && (reaches || out.len() < 2) {
             out.push(k);
         }
-        k += n;
     }
     out
+}
+
+/// Keeps the labels (x, y, text) at least `gap_x` / `gap_y` apart in both axes:
+/// a label that would overlap one already kept is dropped (the lines stay;
+/// the kept labels name every other one). Input in drawing order (1P first).
+fn spaced_labels(labels: Vec<Note>, gap_x: f64, gap_y: f64) -> Vec<Note> {
+    let mut kept: Vec<Note> = Vec::with_capacity(labels.len());
+    for l in labels {
+        let clear = kept
+            .iter()
+            .all(|k| (k.x - l.x).abs() >= gap_x || (k.y - l.y).abs() >= gap_y);
+        if clear {
+            kept.push(l);
+        }
+    }
+    kept
 }
 
 /// The Campbell diagram of one case in `frame`: frequency [Hz] and damping ratio
@@ -100,17 +122,10 @@ pub fn figure(c: &Campbell, frame: Frame, title: &str) -> Result<String, PlotErr
                 .with_marker(Some(marker))
                 .with_color(color),
         );
-        if let Some(&(x, f, _)) = pts.iter().rev().find(|p| p.1.is_finite()) {
-            notes.push(Note {
-                x,
-                y: f,
-                text: l.mode.to_string(),
-                color: Some(color),
-            });
-        }
     }
     let y_top = if top > 0.0 { 1.08 * top } else { 1.0 };
     let mut excitation = vec![];
+    let mut order_labels = vec![];
     if fmax_rpm.is_finite() && fmax_rpm > fmin_rpm {
         for k in excitation_orders(c.blades, y_top, fmax_rpm) {
             let line: Vec<(f64, f64)> = [fmin_rpm, fmax_rpm]
@@ -128,7 +143,7 @@ pub fn figure(c: &Campbell, frame: Frame, title: &str) -> Result<String, PlotErr
                     k as f64 * fmax_rpm / 60.0,
                 )
             };
-            notes.push(Note {
+            order_labels.push(Note {
                 x,
                 y,
                 text: format!("{}P", k),
@@ -136,9 +151,14 @@ pub fn figure(c: &Campbell, frame: Frame, title: &str) -> Result<String, PlotErr
             });
         }
     }
+    notes.extend(spaced_labels(
+        order_labels,
+        0.08 * (fmax_rpm - fmin_rpm).abs(),
+        0.045 * y_top,
+    ));
     if !excitation.is_empty() {
         legend.push(
-            Series::line("1P, NP, 2NP, … excitation", vec![])
+            Series::line("1P, NP, 2NP, 3NP excitation", vec![])
                 .with_dash(true)
                 .with_color(6),
         );
@@ -351,6 +371,42 @@ pub fn shape_figure(m: &ModeResult, title: &str) -> Option<Result<String, PlotEr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn excitation_lines_are_1p_and_the_first_three_blade_passing_orders() {
+        // a slow 4-blade rotor under high modes: 1P, 4P, 8P, 12P (no 44P fan)
+        assert_eq!(excitation_orders(4, 50.0, 60.0), vec![1, 4, 8, 12]);
+        // 3 blades: the wind-turbine set 1P, 3P, 6P, 9P
+        assert_eq!(excitation_orders(3, 2.0, 12.1), vec![1, 3, 6, 9]);
+        // a fast rotor: 12P would leave the panel before half the speed range
+        assert_eq!(excitation_orders(4, 20.0, 300.0), vec![1, 4, 8]);
+        // NP is drawn even when it leaves the panel early; one blade: 1P, 2P, 3P
+        assert_eq!(excitation_orders(4, 1.0, 600.0), vec![1, 4]);
+        assert_eq!(excitation_orders(1, 10.0, 60.0), vec![1, 2, 3]);
+        assert_eq!(excitation_orders(3, 10.0, 0.0), vec![1]);
+    }
+
+    #[test]
+    fn overlapping_order_labels_are_dropped_in_drawing_order() {
+        let n = |x: f64, y: f64, t: &str| Note {
+            x,
+            y,
+            text: t.into(),
+            color: None,
+        };
+        let kept = spaced_labels(
+            vec![
+                n(50.0, 1.0, "1P"),
+                n(50.0, 4.0, "4P"),
+                n(50.0, 4.2, "8P"),
+                n(10.0, 4.2, "12P"),
+            ],
+            5.0,
+            0.5,
+        );
+        let texts: Vec<&str> = kept.iter().map(|k| k.text.as_str()).collect();
+        assert_eq!(texts, vec!["1P", "4P", "12P"]);
+    }
 
     #[test]
     fn round_off_damping_and_shapes_show_flat_on_the_floor_range_real_ones_on_their_own() {
