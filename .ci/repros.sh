@@ -14,7 +14,7 @@
 # minutes) is recorded, not judged, unless REPROS_HEAVY=1: it cannot meet the 120 s
 # timeout on a dense solver (issue 15 brings the sparse lowest-modes path).
 #
-# Not in .ci/run: it takes ~6 min of wall time (2.7 min of CPU) on 2 shared cores,
+# Not in .ci/run: it takes ~5.5 min of wall time (3.5 min of CPU) on 2 shared cores,
 # 2 of them the heavy sweep's 120 s timeout; the 1000-blade Krylov–Schur repro
 # (40 s CPU) and the 300-row studies dominate the rest. Usage: bash .ci/repros.sh [table.md]
 set -uo pipefail
