@@ -9,6 +9,7 @@ use std::time::Instant;
 const HELP: &str = "report — regenerate every table and figure of the paper into report/
 
 USAGE: cargo run --release --bin report [-- --root DIR] [--out DIR] [--threads N]
+                                        [--timing-runs N]
 
   --root DIR   the checkout to read (its studies/, src/ and templates/); default:
                the current directory (`cargo run` keeps the directory it is
@@ -17,6 +18,10 @@ USAGE: cargo run --release --bin report [-- --root DIR] [--out DIR] [--threads N
   --out DIR    output directory (default: DIR/report, DIR the root)
   --threads N  analysis threads (default: RAYON_NUM_THREADS, else the number of
                CPUs; fewer under a tight `ulimit -v`); the outputs do not depend on it
+  --timing-runs N
+               regenerate N times (1 to 20; default 1) and record every run
+               and the medians of the wall and CPU times in timing.json (the
+               other files are the same every time)
   --help       this text";
 
 /// The checkout must hold the paper's study files.
@@ -40,6 +45,7 @@ fn main() -> Result<()> {
     let mut root = None;
     let mut out = None;
     let mut threads = None;
+    let mut runs = 1usize;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -60,6 +66,16 @@ fn main() -> Result<()> {
                         })?,
                 );
             }
+            "--timing-runs" => {
+                let v = it.next().context("--timing-runs needs a number")?;
+                runs = v
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| (1..=20).contains(&n))
+                    .with_context(|| {
+                        format!("--timing-runs must be a whole number from 1 to 20, got {v}")
+                    })?;
+            }
             other => anyhow::bail!("unknown argument {other}\n\n{HELP}"),
         }
     }
@@ -73,19 +89,26 @@ fn main() -> Result<()> {
     if let Some(note) = &pool.capped {
         eprintln!("report: {note}");
     }
-    let t0 = Instant::now();
-    let s = pool.install(|| {
-        rotorfrm::report::generate::generate(&root, &out).map_err(anyhow::Error::from)
-    })?;
-    eprintln!(
-        "report: {} rows in {:.2} s ({} values exact to the printed digits, {} noise, {} within tolerance, {} deviations) → {}",
-        s.rows,
-        t0.elapsed().as_secs_f64(),
-        s.exact,
-        s.noise,
-        s.within,
-        s.deviation,
-        out.display()
-    );
+    let mut timings = vec![];
+    for run in 1..=runs {
+        let t0 = Instant::now();
+        let (s, timing) = pool.install(|| {
+            rotorfrm::report::generate::generate_timed(&root, &out).map_err(anyhow::Error::from)
+        })?;
+        eprintln!(
+            "report{}: {} rows in {:.2} s, {:.2} s CPU ({} values exact to the printed digits, {} noise, {} within tolerance, {} deviations) → {}",
+            if runs > 1 { format!(" run {run}/{runs}") } else { String::new() },
+            s.rows,
+            t0.elapsed().as_secs_f64(),
+            timing.cpu_s,
+            s.exact,
+            s.noise,
+            s.within,
+            s.deviation,
+            out.display()
+        );
+        timings.push(timing);
+    }
+    rotorfrm::report::generate::write_timing(&root, &out, timings)?;
     Ok(())
 }

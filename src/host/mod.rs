@@ -165,3 +165,36 @@ mod tests {
         std::fs::remove_file(&f).unwrap();
     }
 }
+
+/// CPU time of this process so far, `(user, system)` [s], summed over its threads;
+/// `None` if unknown. From `/proc/self/stat` (fields 14 and 15, in the kernel's
+/// `USER_HZ` ticks of 1/100 s on every Linux architecture: a 10 ms resolution).
+pub fn process_cpu_seconds() -> Option<(f64, f64)> {
+    parse_cpu_seconds(&std::fs::read_to_string("/proc/self/stat").ok()?)
+}
+
+/// `/proc/<pid>/stat` ticks of user and system time, in seconds.
+fn parse_cpu_seconds(stat: &str) -> Option<(f64, f64)> {
+    // the command name (field 2) may hold spaces and parentheses: count from the
+    // last ')'; after it come field 3 (state) onwards
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| -> Option<f64> { Some(f.get(i)?.parse::<u64>().ok()? as f64 / 100.0) };
+    Some((tick(11)?, tick(12)?))
+}
+
+#[cfg(test)]
+mod cpu_tests {
+    use super::*;
+
+    #[test]
+    fn cpu_seconds_are_read_after_the_command_name() {
+        let stat = "1234 (a b) c) R 1 2 3 4 5 6 7 8 9 10 250 31 0 0 20 0 3 0";
+        assert_eq!(parse_cpu_seconds(stat), Some((2.5, 0.31)));
+        assert_eq!(parse_cpu_seconds("1234 (x) R 1 2"), None);
+        if cfg!(target_os = "linux") {
+            let (u, s) = process_cpu_seconds().expect("Linux has /proc/self/stat");
+            assert!(u >= 0.0 && s >= 0.0);
+        }
+    }
+}

@@ -5,12 +5,15 @@
 
 use super::context::build;
 use super::render::{table_figure, RenderError};
+use super::timing::{cpu_since, load_average, Clock, Phase, RunTiming, TimingFile};
 use crate::analysis::AnalysisOptions;
-use crate::run::paper::{run_paper_studies, run_paper_sweeps, PaperRunError};
+use crate::operating_point::OperatingPointCache;
+use crate::results::CaseResult;
+use crate::run::paper::{paper_studies, run_paper_studies_with, run_paper_sweeps, PaperRunError};
+use crate::run::time_domain::suite::SuiteSettings;
 use crate::run::RunError;
 use crate::study::description::StudySpec;
 use std::path::Path;
-use std::time::Instant;
 
 /// Errors of report generation.
 #[derive(Debug, thiserror::Error)]
@@ -81,9 +84,77 @@ pub fn source_digest(root: &Path, dirs: &[&str]) -> Result<String, GenerateError
 /// Counts of the comparison with the paper.
 pub type Summary = super::context::Summary;
 
-/// Regenerates the whole report into `out`; returns the summary.
+/// Regenerates the whole report into `out` (with `timing.json` of this run);
+/// returns the summary.
 pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
-    let t0 = Instant::now();
+    let (summary, timing) = generate_timed(root, out)?;
+    write_timing(root, out, vec![timing])?;
+    Ok(summary)
+}
+
+/// The commit of the checkout at `root`, if it is a git checkout.
+fn git_commit(root: &Path) -> Option<String> {
+    std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .current_dir(root)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
+/// Writes `out/timing.json` for `runs` of [`generate_timed`].
+pub fn write_timing(root: &Path, out: &Path, runs: Vec<RunTiming>) -> Result<(), GenerateError> {
+    let file = TimingFile::new(git_commit(root), runs);
+    let p = out.join("timing.json");
+    io(
+        std::fs::write(&p, serde_json::to_string_pretty(&file)? + "\n"),
+        &p,
+    )
+}
+
+/// The report's analyses, each phase's result with its timing.
+struct Phases {
+    studies: Result<(Vec<super::context::StudyOutcome>, Vec<f64>), PaperRunError>,
+    sweeps: Result<Vec<super::context::SweepOutcome>, PaperRunError>,
+    open: Result<(OpenRows, Vec<crate::results::TorquePole>), GenerateError>,
+    td: Result<super::time_domain::Section, super::time_domain::SectionError>,
+    phases: Vec<Phase>,
+    cache: crate::operating_point::cache::CacheStats,
+}
+
+/// The consistent reruns and the paper-formulation rows of the open question.
+type OpenRows = (Vec<CaseResult>, Vec<CaseResult>);
+
+/// The open question: the consistent reruns of the paper's tables and the Q(Ω)
+/// poles.
+fn open_question(
+    root: &Path,
+    opts: &AnalysisOptions,
+    cache: &OperatingPointCache,
+) -> Result<(OpenRows, Vec<crate::results::TorquePole>), GenerateError> {
+    let studies: Vec<(String, StudySpec)> = paper_studies(root)?;
+    let rows = crate::run::open_question::consistent_rows_with(&studies, opts, cache).map_err(
+        |source| GenerateError::Analysis {
+            file: "consistent reruns".into(),
+            case: 0,
+            source,
+        },
+    )?;
+    let poles =
+        crate::run::open_question::torque_poles().map_err(|source| GenerateError::Analysis {
+            file: "Q(Ω) poles".into(),
+            case: 0,
+            source,
+        })?;
+    Ok((rows, poles))
+}
+
+/// Runs the four phases concurrently (each in parallel inside; every result is
+/// independent of the schedule and the thread count). The tables, the open question
+/// and the time-domain checks share one operating-point cache (bitwise the same
+/// points, see [`OperatingPointCache`]).
+fn run_phases(root: &Path, clock: &Clock) -> Phases {
     // The free rotation mode of every paper case from Krylov–Schur (shift-invert,
     // sparse), cross-checked by QZ on the reduced pencil; the models too small for
     // Krylov–Schur (Table 1) fall back to the dense solver.
@@ -92,37 +163,64 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         solver: crate::eigen::sparse::Solver::KrylovSchur,
         ..AnalysisOptions::default()
     };
-    let (outcomes, case_times) = run_paper_studies(root, &opts)?;
-    let t_studies = t0.elapsed().as_secs_f64();
-    let sweeps = run_paper_sweeps(
-        root,
-        &AnalysisOptions {
-            solver: crate::eigen::sparse::Solver::KrylovSchur,
-            ..AnalysisOptions::default()
+    let sweep_opts = AnalysisOptions {
+        solver: crate::eigen::sparse::Solver::KrylovSchur,
+        ..AnalysisOptions::default()
+    };
+    let cache = OperatingPointCache::new();
+    let (((studies, p1), (sweeps, p2)), ((open, p3), (td, p4))) = rayon::join(
+        || {
+            rayon::join(
+                || {
+                    clock.phase("paper tables", || {
+                        run_paper_studies_with(root, &opts, &cache)
+                    })
+                },
+                || clock.phase("sweeps", || run_paper_sweeps(root, &sweep_opts)),
+            )
         },
-    )?;
-    let t_sweeps = t0.elapsed().as_secs_f64() - t_studies;
+        || {
+            rayon::join(
+                || clock.phase("open question", || open_question(root, &opts, &cache)),
+                || {
+                    clock.phase("time-domain checks", || {
+                        super::time_domain::section_with(&SuiteSettings::report(), &cache)
+                    })
+                },
+            )
+        },
+    );
+    let stats = cache.stats();
+    Phases {
+        studies,
+        sweeps,
+        open,
+        td,
+        phases: vec![p1, p2, p3, p4],
+        cache: stats,
+    }
+}
+
+/// [`generate`] without writing `timing.json`: the summary and this run's timing.
+pub fn generate_timed(root: &Path, out: &Path) -> Result<(Summary, RunTiming), GenerateError> {
+    let clock = Clock::start();
+    let cpu0 = crate::host::process_cpu_seconds().unwrap_or((0.0, 0.0));
+    let Phases {
+        studies,
+        sweeps,
+        open,
+        td,
+        phases,
+        cache,
+    } = run_phases(root, &clock);
+    let (outcomes, case_times) = studies?;
+    let sweeps = sweeps?;
+    let ((consistent, paper_all_terms), poles) = open?;
+    let td = td?;
+    let analyses_s = clock.now();
+    let analyses_cpu = cpu_since(cpu0);
     io(std::fs::create_dir_all(out.join("figures")), out)?;
     let digest = source_digest(root, &["src", "studies", "templates"])?;
-    let t_open = Instant::now();
-    // the specs already parsed for the tables (no second read of the study files)
-    let studies: Vec<(String, StudySpec)> = outcomes
-        .iter()
-        .map(|o| (o.file.clone(), o.spec.clone()))
-        .collect();
-    let (consistent, paper_all_terms) = crate::run::open_question::consistent_rows(&studies, &opts)
-        .map_err(|source| GenerateError::Analysis {
-            file: "consistent reruns".into(),
-            case: 0,
-            source,
-        })?;
-    let poles =
-        crate::run::open_question::torque_poles().map_err(|source| GenerateError::Analysis {
-            file: "Q(Ω) poles".into(),
-            case: 0,
-            source,
-        })?;
-    let t_open = t_open.elapsed().as_secs_f64();
     let mut ctx = build(&outcomes, &sweeps, digest);
     ctx.open = Some(super::context::open_question(
         &outcomes,
@@ -132,7 +230,6 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     ));
     let bench = super::benchmarks::load(root)?;
     ctx.performance = Some(super::benchmarks::context(bench.as_ref()));
-    let td = super::time_domain::section(&crate::run::time_domain::suite::SuiteSettings::report())?;
     ctx.time_domain = Some(td.context);
     let mut figures = paper_figures(&outcomes, &sweeps)?;
     for (name, svg) in td
@@ -163,13 +260,6 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
     let cases: Vec<_> = cases.into_iter().chain(consistent.iter()).collect();
     let json = serde_json::json!({ "cases": cases, "sweeps": sweep_rows, "torque_poles": poles, "time_domain": td.checks });
     write("results.json", serde_json::to_string_pretty(&json)? + "\n")?;
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .current_dir(root)
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     let mut slowest: Vec<(String, f64)> = outcomes
         .iter()
         .flat_map(|o| {
@@ -181,21 +271,27 @@ pub fn generate(root: &Path, out: &Path) -> Result<Summary, GenerateError> {
         .collect();
     slowest.sort_by(|a, b| b.1.total_cmp(&a.1));
     slowest.truncate(5);
-    let timing = serde_json::json!({
-        "total_s": t0.elapsed().as_secs_f64(),
-        "studies_s": t_studies,
-        "sweeps_s": t_sweeps,
-        "open_question_s": t_open,
-        "time_domain_s": td.seconds,
-        "time_domain_checks_s": td.times,
-        "cases": case_times.len(),
-        "case_s_max": case_times.iter().copied().fold(0.0, f64::max),
-        "slowest_cases": slowest,
-        "git_commit": commit,
-        "threads": rayon::current_num_threads(),
-    });
-    write("timing.json", serde_json::to_string_pretty(&timing)? + "\n")?;
-    Ok(ctx.summary)
+    let total_s = clock.now();
+    let (cpu_user_s, cpu_sys_s) = cpu_since(cpu0);
+    let timing = RunTiming {
+        total_s,
+        cpu_user_s,
+        cpu_sys_s,
+        cpu_s: cpu_user_s + cpu_sys_s,
+        analyses_s,
+        analyses_cpu_s: analyses_cpu.0 + analyses_cpu.1,
+        cpu_over_wall: (cpu_user_s + cpu_sys_s) / total_s.max(1e-9),
+        phases,
+        time_domain_checks_s: td.times,
+        cases: case_times.len(),
+        case_s_max: case_times.iter().copied().fold(0.0, f64::max),
+        slowest_cases: slowest,
+        operating_point_hits: cache.hits,
+        operating_point_solves: cache.solves,
+        threads: rayon::current_num_threads(),
+        load_average: load_average(),
+    };
+    Ok((ctx.summary, timing))
 }
 
 /// The SVG of each table's complex-plane figure and of each sweep's root locus and

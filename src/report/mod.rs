@@ -15,3 +15,4 @@ pub mod study;
 pub mod study_modes;
 pub mod study_page;
 pub mod time_domain;
+pub mod timing;

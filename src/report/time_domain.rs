@@ -6,7 +6,7 @@
 
 use super::format;
 use super::plots::{xy_plot, Axes, LegendPosition, PlotError, PlotStyle, Series};
-use crate::run::time_domain::suite::{run_all, SuiteSettings};
+use crate::run::time_domain::suite::{run_all_with, SuiteSettings};
 use crate::run::time_domain::{Check, CheckError};
 use faer::c64;
 use serde::Serialize;
@@ -320,8 +320,19 @@ pub struct Section {
 
 /// Runs the suite with `settings` and lays it out.
 pub fn section(settings: &SuiteSettings) -> Result<Section, SectionError> {
+    section_with(
+        settings,
+        &crate::operating_point::OperatingPointCache::new(),
+    )
+}
+
+/// [`section`] with the operating points from `cache` (bitwise the same section).
+pub fn section_with(
+    settings: &SuiteSettings,
+    cache: &crate::operating_point::OperatingPointCache,
+) -> Result<Section, SectionError> {
     let t0 = std::time::Instant::now();
-    let (checks, times) = run_all(settings)?;
+    let (checks, times) = run_all_with(settings, cache)?;
     let seconds = t0.elapsed().as_secs_f64();
     Ok(Section {
         context: context(&checks),

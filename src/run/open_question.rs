@@ -4,7 +4,7 @@
 //! is a relative equilibrium), and a speed-dependent hub torque Q(Ω) shows the pole a
 //! speed controller is tuned on, (dQ/dΩ)/J.
 
-use super::{run_case, RunError};
+use super::{run_point_cached, PointOutputs, RunError};
 use crate::analysis::{
     analyze, balance_hub_torque, hub_stiffness, speed_mode, speed_pole, AnalysisOptions,
 };
@@ -12,6 +12,7 @@ use crate::eigen::sparse::Solver;
 use crate::linearize::{Formulation, Include};
 use crate::model::rotor::RootFreedom;
 use crate::model::samples::{paper_flexible_rotor, PaperLoads};
+use crate::operating_point::OperatingPointCache;
 use crate::results::{CaseResult, TorquePole};
 use crate::study::description::{paper_terms, CaseSpec, StudySpec};
 use rayon::prelude::*;
@@ -26,6 +27,19 @@ pub fn consistent_rows(
     studies: &[(String, StudySpec)],
     opts: &AnalysisOptions,
 ) -> Result<(Vec<CaseResult>, Vec<CaseResult>), RunError> {
+    consistent_rows_with(studies, opts, &OperatingPointCache::new())
+}
+
+/// [`consistent_rows`] with the operating points from `cache` (shared with the other
+/// analyses of the report; bitwise the same rows).
+pub fn consistent_rows_with(
+    studies: &[(String, StudySpec)],
+    opts: &AnalysisOptions,
+    cache: &OperatingPointCache,
+) -> Result<(Vec<CaseResult>, Vec<CaseResult>), RunError> {
+    let case = |s: &StudySpec, i: usize, o: &AnalysisOptions| {
+        run_point_cached(s, i, None, o, PointOutputs::default(), Some(cache)).map(|r| r.result)
+    };
     // (spec to run, case index, also rerun the paper formulation)
     let mut jobs: Vec<(StudySpec, usize, bool)> = vec![];
     for (_, s) in studies
@@ -61,9 +75,9 @@ pub fn consistent_rows(
             let mut o = *opts;
             o.linearize.formulation = Formulation::Consistent;
             o.balance_hub_torque = true;
-            let consistent = run_case(s, *i, &o)?;
+            let consistent = case(s, *i, &o)?;
             let paper = if *paper_too {
-                Some(run_case(s, *i, opts)?)
+                Some(case(s, *i, opts)?)
             } else {
                 None
             };

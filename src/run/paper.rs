@@ -96,6 +96,16 @@ pub fn run_paper_studies(
     root: &Path,
     opts: &AnalysisOptions,
 ) -> Result<(Vec<StudyOutcome>, Vec<f64>), PaperRunError> {
+    run_paper_studies_with(root, opts, &OperatingPointCache::new())
+}
+
+/// [`run_paper_studies`] with the operating points from `cache` (shared with the
+/// other analyses of the report; bitwise the same results).
+pub fn run_paper_studies_with(
+    root: &Path,
+    opts: &AnalysisOptions,
+    cache: &OperatingPointCache,
+) -> Result<(Vec<StudyOutcome>, Vec<f64>), PaperRunError> {
     let specs = paper_studies(root)?;
     let jobs: Vec<(usize, usize)> = specs
         .iter()
@@ -103,7 +113,6 @@ pub fn run_paper_studies(
         .flat_map(|(s, (_, sp))| (0..sp.cases.len()).map(move |c| (s, c)))
         .collect();
     // the cases of a table at one speed share its Newton solve
-    let cache = OperatingPointCache::new();
     let results: Vec<_> = jobs
         .par_iter()
         .map(|&(s, c)| {
@@ -114,7 +123,7 @@ pub fn run_paper_studies(
                 None,
                 opts,
                 PointOutputs::default(),
-                Some(&cache),
+                Some(cache),
             )
             .map(|r| r.result)
             .map_err(|source| PaperRunError::Run {

@@ -19,7 +19,7 @@
 //! the 2×2 responses `θ = A e^{λ₁t} + B e^{λ₂t}` of each formulation's pair from the
 //! same initial (θ, Ω).
 
-use super::{options, prepare, prepare_cached, Check, CheckError, History, Identified, Prepared};
+use super::{options, prepare_cached, Check, CheckError, History, Identified, Prepared};
 use crate::analysis::{driving_torque, hub_stiffness};
 use crate::integrate::experiment::{steady, Amplitude, Kinematics, Record, Run};
 use crate::integrate::fit;
@@ -170,21 +170,24 @@ fn excite(
         rho_inf: s.rho_inf,
         ..StepParams::default()
     };
+    // the two runs are independent: in parallel (each on one worker, the same
+    // numbers for any thread count)
     let (plus, minus) = if remove_rotor_angle {
         // the consistent formulation: along its eigenvector (of the model's own
         // tangent: no release transient)
         let neg = |x: &[f64]| x.iter().map(|v| -v).collect::<Vec<f64>>();
-        (
-            p.run(&m.dq, &m.dv, params, &record)?,
-            p.run(&neg(&m.dq), &neg(&m.dv), params, &record)?,
-        )
+        let (a, b) = rayon::join(
+            || p.run(&m.dq, &m.dv, params, &record),
+            || p.run(&neg(&m.dq), &neg(&m.dv), params, &record),
+        );
+        (a?, b?)
     } else {
-        let (sp, vp) = neighbour_start(p, theta0, omega0)?;
-        let (sm, vm) = neighbour_start(p, -theta0, -omega0)?;
-        (
-            p.run_from(&sp, &vp, theta0, params, &record)?,
-            p.run_from(&sm, &vm, -theta0, params, &record)?,
-        )
+        let side = |sign: f64| -> Result<Run, CheckError> {
+            let (st, v) = neighbour_start(p, sign * theta0, sign * omega0)?;
+            p.run_from(&st, &v, sign * theta0, params, &record)
+        };
+        let (a, b) = rayon::join(|| side(1.0), || side(-1.0));
+        (a?, b?)
     };
     let mut run = plus.clone();
     for ((_, a), (_, b)) in run.signals.iter_mut().zip(&minus.signals) {
@@ -341,22 +344,39 @@ fn finish(mut c: Check, m: &Measured, s: &FreeRotationSettings, history: History
 /// against the balanced consistent model, and the unbalanced paper model's angular
 /// acceleration against Q/J.
 pub fn table5(s: &FreeRotationSettings) -> Result<Vec<Check>, CheckError> {
+    table5_with(s, &OperatingPointCache::new())
+}
+
+/// [`table5`] with its operating points from `cache` (bitwise the same checks).
+pub fn table5_with(
+    s: &FreeRotationSettings,
+    cache: &OperatingPointCache,
+) -> Result<Vec<Check>, CheckError> {
     let omega = std::f64::consts::PI;
     let model = paper_flexible_rotor(
         RootFreedom::XAxis,
         omega,
         PaperLoads::Follower.blade_loads(1.0),
     )?;
-    let paper = prepare(
-        &model,
-        &Include::ALL_PAPER,
-        &options(Formulation::Paper, KgLength::Reference, true),
-    )?;
-    let consistent = prepare(
-        &model,
-        &Include::ALL_PAPER,
-        &options(Formulation::Consistent, KgLength::Current, true),
-    )?;
+    let prep = |f: Formulation, kg: KgLength| {
+        prepare_cached(
+            &model,
+            &Include::ALL_PAPER,
+            &options(f, kg, true),
+            Some(cache),
+        )
+    };
+    // the unbalanced run is independent of the balanced ones
+    let ((paper, consistent), unbalanced) = rayon::join(
+        || {
+            rayon::join(
+                || prep(Formulation::Paper, KgLength::Reference),
+                || prep(Formulation::Consistent, KgLength::Current),
+            )
+        },
+        || unbalanced(&model, s, cache),
+    );
+    let (paper, consistent) = (paper?, consistent?);
     let (lp, lc) = (pair(&paper), pair(&consistent));
     let case =
         "Table 5, follower loads, π rad/s, free about X, all four terms, driving torque balanced";
@@ -367,8 +387,12 @@ pub fn table5(s: &FreeRotationSettings) -> Result<Vec<Check>, CheckError> {
         ]
     };
     let mut out = vec![];
+    let (mp, mc) = rayon::join(
+        || excite(&paper, lp[0], Formulation::Paper, false, s),
+        || excite(&consistent, lc[0], Formulation::Consistent, true, s),
+    );
+    let (mp, mc) = (mp?, mc?);
     // the paper's pair on the paper model
-    let mp = excite(&paper, lp[0], Formulation::Paper, false, s)?;
     let (meas, err) = mp.nearest(lp[0]);
     let c = Check::new(
         "5",
@@ -382,7 +406,6 @@ pub fn table5(s: &FreeRotationSettings) -> Result<Vec<Check>, CheckError> {
     );
     out.push(finish(c, &mp, s, angle_history(&mp, &preds(lp, lc), true)));
     // the consistent pair on the consistent model
-    let mc = excite(&consistent, lc[0], Formulation::Consistent, true, s)?;
     let (meas, err) = mc.nearest(lc[0]);
     let c = Check::new(
         "5",
@@ -408,18 +431,23 @@ pub fn table5(s: &FreeRotationSettings) -> Result<Vec<Check>, CheckError> {
         0.01 * lp[0].norm(),
     );
     out.push(finish(c, &mc, s, angle_history(&mc, &preds(lp, lc), false)));
-    out.push(unbalanced(&model, s)?);
+    out.push(unbalanced?);
     Ok(out)
 }
 
 /// The paper's procedure taken literally: the hub released without balancing the
 /// in-plane loads' driving torque Q; the rotor accelerates at Q/J (J = φᵀMφ about X),
 /// measured as the slope of a quadratic fit of the speed deviation.
-fn unbalanced(model: &Model, s: &FreeRotationSettings) -> Result<Check, CheckError> {
-    let p = prepare(
+fn unbalanced(
+    model: &Model,
+    s: &FreeRotationSettings,
+    cache: &OperatingPointCache,
+) -> Result<Check, CheckError> {
+    let p = prepare_cached(
         model,
         &Include::ALL_PAPER,
         &options(Formulation::Paper, KgLength::Reference, false),
+        Some(cache),
     )?;
     let q = driving_torque(&p.analysis.op);
     let j = hub_stiffness(&p.model, &p.analysis).inertia;
@@ -470,15 +498,24 @@ fn unbalanced(model: &Model, s: &FreeRotationSettings) -> Result<Check, CheckErr
 /// Table 4 at π rad/s (no loads): the paper formulation's ±0.0072i (all four terms,
 /// K_g on the reference length) against the paper model's rotor speed.
 pub fn table4(s: &FreeRotationSettings) -> Result<Check, CheckError> {
+    table4_with(s, &OperatingPointCache::new())
+}
+
+/// [`table4`] with its operating point from `cache` (bitwise the same check).
+pub fn table4_with(
+    s: &FreeRotationSettings,
+    cache: &OperatingPointCache,
+) -> Result<Check, CheckError> {
     let model = paper_flexible_rotor(
         RootFreedom::XAxis,
         std::f64::consts::PI,
         PaperLoads::None.blade_loads(1.0),
     )?;
-    let paper = prepare(
+    let paper = prepare_cached(
         &model,
         &Include::ALL_PAPER,
         &options(Formulation::Paper, KgLength::Reference, false),
+        Some(cache),
     )?;
     let lp = pair(&paper);
     let m = excite(&paper, lp[0], Formulation::Paper, false, s)?;
@@ -503,16 +540,27 @@ pub fn table4(s: &FreeRotationSettings) -> Result<Check, CheckError> {
 /// The speed-controller pole: the paper's unloaded rotor at π rad/s with a hub torque
 /// law of slope dQ/dΩ = `slope` [N·m·s/rad], consistent formulation.
 pub fn speed_controller(slope: f64, s: &FreeRotationSettings) -> Result<Check, CheckError> {
+    speed_controller_with(slope, s, &OperatingPointCache::new())
+}
+
+/// [`speed_controller`] with its operating point from `cache` (bitwise the same
+/// check).
+pub fn speed_controller_with(
+    slope: f64,
+    s: &FreeRotationSettings,
+    cache: &OperatingPointCache,
+) -> Result<Check, CheckError> {
     let mut model = paper_flexible_rotor(
         RootFreedom::XAxis,
         std::f64::consts::PI,
         PaperLoads::None.blade_loads(1.0),
     )?;
     model.hub_torque.slope = slope;
-    let p = prepare(
+    let p = prepare_cached(
         &model,
         &Include::ALL_PAPER,
         &options(Formulation::Consistent, KgLength::Current, false),
+        Some(cache),
     )?;
     let l = pair(&p);
     // the pole is the non-zero value
@@ -546,6 +594,16 @@ pub fn speed_controller(slope: f64, s: &FreeRotationSettings) -> Result<Check, C
 /// the current length, and the consistent model's speed pole against the consistent
 /// formulation. The driving torque is balanced in both models.
 pub fn figure6_point(rpm: f64, s: &FreeRotationSettings) -> Result<Vec<Check>, CheckError> {
+    figure6_point_with(rpm, s, &OperatingPointCache::new())
+}
+
+/// [`figure6_point`] with its operating points from `cache` (bitwise the same
+/// checks).
+pub fn figure6_point_with(
+    rpm: f64,
+    s: &FreeRotationSettings,
+    cache: &OperatingPointCache,
+) -> Result<Vec<Check>, CheckError> {
     let omega = rpm * std::f64::consts::PI / 30.0;
     let model = paper_flexible_rotor(
         RootFreedom::XAxis,
@@ -553,25 +611,21 @@ pub fn figure6_point(rpm: f64, s: &FreeRotationSettings) -> Result<Vec<Check>, C
         PaperLoads::Follower.blade_loads(1.0),
     )?;
     let inc = Include::ALL_PAPER;
-    // the two K_g lengths linearize the same operating points
-    let cache = OperatingPointCache::new();
-    let reference = prepare_cached(
-        &model,
-        &inc,
-        &options(Formulation::Paper, KgLength::Reference, true),
-        Some(&cache),
-    )?;
-    let current = prepare_cached(
-        &model,
-        &inc,
-        &options(Formulation::Paper, KgLength::Current, true),
-        Some(&cache),
-    )?;
-    let consistent = prepare(
-        &model,
-        &inc,
-        &options(Formulation::Consistent, KgLength::Current, true),
-    )?;
+    // the two K_g lengths linearize the same operating points (shared through the
+    // cache); the three analyses are independent and run in parallel
+    let prep = |f: Formulation, kg: KgLength| {
+        prepare_cached(&model, &inc, &options(f, kg, true), Some(cache))
+    };
+    let (reference, (current, consistent)) = rayon::join(
+        || prep(Formulation::Paper, KgLength::Reference),
+        || {
+            rayon::join(
+                || prep(Formulation::Paper, KgLength::Current),
+                || prep(Formulation::Consistent, KgLength::Current),
+            )
+        },
+    );
+    let (reference, current, consistent) = (reference?, current?, consistent?);
     let (lr, lcur, lc) = (pair(&reference), pair(&current), pair(&consistent));
     let case = format!(
         "Fig. 6 sweep point, {rpm} rpm, follower loads, all four terms, driving torque balanced"
@@ -581,7 +635,11 @@ pub fn figure6_point(rpm: f64, s: &FreeRotationSettings) -> Result<Vec<Check>, C
         (format!("paper, K_g on l: {}", fmt_pair(lcur)), lcur),
         (format!("consistent: {}", fmt_pair(lc)), lc),
     ];
-    let mp = excite(&reference, lr[0], Formulation::Paper, false, s)?;
+    let (mp, mc) = rayon::join(
+        || excite(&reference, lr[0], Formulation::Paper, false, s),
+        || excite(&consistent, lc[0], Formulation::Consistent, true, s),
+    );
+    let (mp, mc) = (mp?, mc?);
     let mut out = vec![];
     for (name, l) in [("reference length L₀", lr), ("current length l", lcur)] {
         let (meas, err) = mp.nearest(l[0]);
@@ -597,7 +655,6 @@ pub fn figure6_point(rpm: f64, s: &FreeRotationSettings) -> Result<Vec<Check>, C
         );
         out.push(finish(c, &mp, s, speed_history(&mp, &preds, true)));
     }
-    let mc = excite(&consistent, lc[0], Formulation::Consistent, true, s)?;
     let (meas, err) = mc.nearest(lc[0]);
     let c = Check::new(
         "fig6",

@@ -5,10 +5,11 @@
 //! not depend on the thread count.
 
 use super::free_rotation::FreeRotationSettings;
-use super::free_rotation::{figure6_point, speed_controller, table4, table5};
+use super::free_rotation::{figure6_point_with, speed_controller_with, table4_with, table5_with};
 use super::single_mode::{blade_mode_check, rigid_body_check, BladeMode};
 use super::{Check, CheckError};
 use crate::linearize::Formulation;
+use crate::operating_point::OperatingPointCache;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -69,14 +70,22 @@ impl Job {
         }
     }
 
-    fn run(&self, s: &SuiteSettings) -> Result<Vec<Check>, CheckError> {
+    fn run(
+        &self,
+        s: &SuiteSettings,
+        cache: &OperatingPointCache,
+    ) -> Result<Vec<Check>, CheckError> {
         Ok(match *self {
             Job::RigidBody(a) => vec![rigid_body_check(a)?],
             Job::Blade(m) => vec![blade_mode_check(m, Formulation::Consistent)?],
-            Job::Table5 => table5(&s.free_rotation)?,
-            Job::Table4 => vec![table4(&s.free_rotation)?],
-            Job::Controller => vec![speed_controller(s.controller_slope, &s.free_rotation)?],
-            Job::Figure6(rpm) => figure6_point(rpm, &s.figure6)?,
+            Job::Table5 => table5_with(&s.free_rotation, cache)?,
+            Job::Table4 => vec![table4_with(&s.free_rotation, cache)?],
+            Job::Controller => vec![speed_controller_with(
+                s.controller_slope,
+                &s.free_rotation,
+                cache,
+            )?],
+            Job::Figure6(rpm) => figure6_point_with(rpm, &s.figure6, cache)?,
         })
     }
 }
@@ -87,6 +96,15 @@ pub type Timings = Vec<(String, f64)>;
 /// The suite's checks, in a fixed order, with the wall time [s] of each piece
 /// (run-dependent: for `timing.json` only).
 pub fn run_all(s: &SuiteSettings) -> Result<(Vec<Check>, Timings), CheckError> {
+    run_all_with(s, &OperatingPointCache::new())
+}
+
+/// [`run_all`] with the operating points from `cache` (shared with the other
+/// analyses of a run: bitwise the same checks, see [`OperatingPointCache`]).
+pub fn run_all_with(
+    s: &SuiteSettings,
+    cache: &OperatingPointCache,
+) -> Result<(Vec<Check>, Timings), CheckError> {
     // the longest pieces first, so that the parallel schedule ends together
     let jobs = [
         Job::Table5,
@@ -104,7 +122,7 @@ pub fn run_all(s: &SuiteSettings) -> Result<(Vec<Check>, Timings), CheckError> {
         .par_iter()
         .map(|j| {
             let t0 = Instant::now();
-            j.run(s).map(|c| (c, t0.elapsed().as_secs_f64()))
+            j.run(s, cache).map(|c| (c, t0.elapsed().as_secs_f64()))
         })
         .collect::<Result<_, _>>()?;
     // the report's order: Table 1, blade modes, Table 4, Table 5, controller, Fig. 6
