@@ -187,12 +187,17 @@ struct Run {
 }
 
 /// One operating point: assembly → Newton → linearization → MBC → eigen.
-fn run(elements: usize, dense: bool, kp: &FreeRotationParams) -> anyhow::Result<Run> {
+fn run(
+    elements: usize,
+    dense: bool,
+    kp: &FreeRotationParams,
+    newton: &NewtonParams,
+) -> anyhow::Result<Run> {
     let t = Instant::now();
     let model = build_rotor(&params(elements))?;
     let assembly = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let op = solve(&model, &NewtonParams::default())?;
+    let op = solve(&model, newton)?;
     let newton = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let terms = linearize(&model, &op, &LinearizeOptions::default());
@@ -427,13 +432,17 @@ USAGE: cargo run --release --bin bench -- [OPTIONS]
   --dense-max N       largest mesh also solved densely (default 100)
   --export DIR        also write every pencil as MatrixMarket files for bench/peers.py
   --solve-pencil DIR  time our solver on exported pencils (with --repeats)
+  --modified-newton on|off
+                      modified-Newton steps in the load increments (default on;
+                      off: exact Newton throughout, for comparison)
   --help              this text
 
 Takes several minutes with the default meshes.";
 
 /// Options that take a value.
-const OPTIONS: [&str; 6] = [
+const OPTIONS: [&str; 7] = [
     "--out",
+    "--modified-newton",
     "--elements",
     "--repeats",
     "--dense-max",
@@ -468,6 +477,14 @@ fn main() -> anyhow::Result<()> {
     // pencils for bench/peers.py: `--export DIR` (MatrixMarket + meta.json per mesh)
     let export: Option<String> = arg(&args, "--export");
     let kp = FreeRotationParams::default();
+    let np = NewtonParams {
+        modified_steps: match arg::<String>(&args, "--modified-newton").as_deref() {
+            None | Some("on") => true,
+            Some("off") => false,
+            Some(v) => anyhow::bail!("--modified-newton must be on or off, got {v}"),
+        },
+        ..NewtonParams::default()
+    };
     let kp_nocond = FreeRotationParams {
         condition: false,
         ..kp
@@ -480,7 +497,7 @@ fn main() -> anyhow::Result<()> {
         let mut nocond = vec![];
         let mut last = None;
         for _ in 0..repeats {
-            let r = run(el, false, &kp)?;
+            let r = run(el, false, &kp, &np)?;
             ks_runs.push(r.stages.clone());
             let t = Instant::now();
             free_rotation_krylov(&r.so, 2, &kp_nocond)?;
@@ -527,7 +544,7 @@ fn main() -> anyhow::Result<()> {
             let mut vals = None;
             // the dense path is slow at 100 elements (minutes): once there
             for _ in 0..(if el >= 100 { 1 } else { repeats.min(3) }) {
-                let d = run(el, true, &kp)?;
+                let d = run(el, true, &kp, &np)?;
                 runs.push(d.stages.clone());
                 vals = d.dense;
             }

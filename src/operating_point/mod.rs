@@ -29,6 +29,11 @@ pub struct NewtonParams {
     /// inertial force component.
     pub tolerance: f64,
     pub max_iterations: usize,
+    /// Modified-Newton steps in the intermediate load increments of a continuation
+    /// ([`solve`]): the last factorized tangent is kept while each step contracts
+    /// the residual by more than 10×. The final increment and a direct solve always
+    /// take exact Newton steps, so the converged point meets the same test.
+    pub modified_steps: bool,
 }
 
 impl Default for NewtonParams {
@@ -36,6 +41,7 @@ impl Default for NewtonParams {
         Self {
             tolerance: 1e-10,
             max_iterations: 60,
+            modified_steps: true,
         }
     }
 }
@@ -146,6 +152,35 @@ fn solve_sparse(
     c: &[f64],
     reuse: &mut NewtonReuse,
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
+    let f = factor(k, cq, reuse)?;
+    let x = f.solve(r, c);
+    reuse.factored = Some(f);
+    x
+}
+
+/// The equilibrated, factorized Newton matrix `[K Cqᵀ; Cq 0]` of one iteration.
+struct Factored {
+    /// The matrix (unscaled) and its size split `n` (DOFs) + `m` (multipliers).
+    a: Triplets,
+    n: usize,
+    /// Row and column equilibration: the LU is of `D_r A D_c`.
+    dr: Vec<f64>,
+    dc: Vec<f64>,
+    lu: SparseLu<f64>,
+}
+
+fn singular(detail: String) -> OperatingPointError {
+    OperatingPointError::Singular(format!(
+        "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail})"
+    ))
+}
+
+/// Assembles, equilibrates and factorizes `[K Cqᵀ; Cq 0]` (see [`solve_sparse`]).
+fn factor(
+    k: &Triplets,
+    cq: &Triplets,
+    reuse: &mut NewtonReuse,
+) -> Result<Factored, OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
     let mut a = Triplets::new(n + m, n + m);
@@ -155,12 +190,6 @@ fn solve_sparse(
         a.push(n + i, j, v);
         a.push(j, n + i, v);
     }
-    let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
-    let singular = |detail: String| {
-        OperatingPointError::Singular(format!(
-            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail})"
-        ))
-    };
     if !a.entries.iter().all(|e| e.2.is_finite()) {
         // as with a dense LU, non-finite data shows up as a non-finite residual
         return Err(singular(format!("residual {:.2e}", f64::NAN)));
@@ -170,56 +199,67 @@ fn solve_sparse(
     let sp = a.scaled(&dr, &dc).to_sparse_reusing(&mut reuse.csc);
     let lu = SparseLu::new_reusing(sp.as_ref(), &mut reuse.lu)
         .map_err(|e| singular(format!("sparse LU: {e}")))?;
-    let solve = |rhs: &[f64]| -> Vec<f64> {
-        let mut y: Vec<f64> = rhs.iter().zip(&dr).map(|(v, d)| v * d).collect();
-        lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut y, n + m, 1));
-        y.iter_mut().zip(&dc).for_each(|(v, d)| *v *= d);
-        y
-    };
-    let residual_of = |x: &[f64]| -> (Vec<f64>, f64) {
-        let ax = a.mul_vec(x);
-        let d: Vec<f64> = b.iter().zip(&ax).map(|(q, p)| q - p).collect();
-        let rn = norm_inf(&d);
-        (d, rn)
-    };
-    let mut x = solve(&b);
-    let (mut d, mut rn) = residual_of(&x);
-    let bn = norm_inf(&b);
-    // Iterative refinement (at most 3 steps): fine meshes (mm-long elements,
-    // EA/L ~ 1e13) leave the first LU solve at ~1e-5 relative.
-    for _ in 0..3 {
-        if !(rn.is_finite() && rn > 1e-12 * bn) {
-            break;
+    Ok(Factored { a, n, dr, dc, lu })
+}
+
+impl Factored {
+    /// Solves `A [δq; δγ] = −[r; c]` with up to three steps of iterative refinement
+    /// and checks the normwise backward error (see [`solve_sparse`]).
+    fn solve(&self, r: &[f64], c: &[f64]) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
+        let (a, n, dr, dc, lu) = (&self.a, self.n, &self.dr, &self.dc, &self.lu);
+        let size = a.nrows;
+        let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
+        let solve = |rhs: &[f64]| -> Vec<f64> {
+            let mut y: Vec<f64> = rhs.iter().zip(dr).map(|(v, d)| v * d).collect();
+            lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut y, size, 1));
+            y.iter_mut().zip(dc).for_each(|(v, d)| *v *= d);
+            y
+        };
+        let residual_of = |x: &[f64]| -> (Vec<f64>, f64) {
+            let ax = a.mul_vec(x);
+            let d: Vec<f64> = b.iter().zip(&ax).map(|(q, p)| q - p).collect();
+            let rn = norm_inf(&d);
+            (d, rn)
+        };
+        let mut x = solve(&b);
+        let (mut d, mut rn) = residual_of(&x);
+        let bn = norm_inf(&b);
+        // Iterative refinement (at most 3 steps): fine meshes (mm-long elements,
+        // EA/L ~ 1e13) leave the first LU solve at ~1e-5 relative.
+        for _ in 0..3 {
+            if !(rn.is_finite() && rn > 1e-12 * bn) {
+                break;
+            }
+            let dx = solve(&d);
+            let x2: Vec<f64> = x.iter().zip(&dx).map(|(p, q)| p + q).collect();
+            let (d2, rn2) = residual_of(&x2);
+            if !(rn2 < rn) {
+                break;
+            }
+            x = x2;
+            d = d2;
+            rn = rn2;
         }
-        let dx = solve(&d);
-        let x2: Vec<f64> = x.iter().zip(&dx).map(|(p, q)| p + q).collect();
-        let (d2, rn2) = residual_of(&x2);
-        if !(rn2 < rn) {
-            break;
+        // Normwise backward error η = ‖b − Ax‖ / (‖A‖‖x‖ + ‖b‖): a backward-stable
+        // solve of a well-posed system gives η ≈ ε even when the system is
+        // ill-conditioned (mm-long elements: ‖A‖‖x‖ ≫ ‖b‖), a singular one gives a
+        // large η or a non-finite x.
+        let a_norm = {
+            let mut rows = vec![0.0; size];
+            for &(i, _, v) in &a.entries {
+                rows[i] += v.abs();
+            }
+            rows.into_iter().fold(0.0, f64::max)
+        };
+        let eta = rn / (a_norm * norm_inf(&x) + bn).max(f64::MIN_POSITIVE);
+        if !rn.is_finite() || !eta.is_finite() || eta > 1e-9 && bn > 0.0 {
+            return Err(singular(format!(
+                "residual {rn:.2e}, backward error {eta:.2e}"
+            )));
         }
-        x = x2;
-        d = d2;
-        rn = rn2;
+        let g = x.split_off(n);
+        Ok((x, g))
     }
-    // Normwise backward error η = ‖b − Ax‖ / (‖A‖‖x‖ + ‖b‖): a backward-stable solve
-    // of a well-posed system gives η ≈ ε even when the system is ill-conditioned
-    // (mm-long elements: ‖A‖‖x‖ ≫ ‖b‖), a singular one gives a large η or a
-    // non-finite x.
-    let a_norm = {
-        let mut rows = vec![0.0; n + m];
-        for &(i, _, v) in &a.entries {
-            rows[i] += v.abs();
-        }
-        rows.into_iter().fold(0.0, f64::max)
-    };
-    let eta = rn / (a_norm * norm_inf(&x) + bn).max(f64::MIN_POSITIVE);
-    if !rn.is_finite() || !eta.is_finite() || eta > 1e-9 && bn > 0.0 {
-        return Err(singular(format!(
-            "residual {rn:.2e}, backward error {eta:.2e}"
-        )));
-    }
-    let g = x.split_off(n);
-    Ok((x, g))
 }
 
 /// What the Newton iterations of one solve keep of each other's sparse work.
@@ -227,6 +267,8 @@ fn solve_sparse(
 struct NewtonReuse {
     csc: CscPattern,
     lu: SymbolicReuse,
+    /// The last iteration's factorized matrix (for modified-Newton steps).
+    factored: Option<Factored>,
 }
 
 /// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
@@ -539,6 +581,11 @@ fn newton(
             return Ok((state, gamma, report));
         }
         let diverging = abort_on_growth && it >= 2 && rn > DIVERGENCE_GROWTH * previous;
+        // modified Newton (intermediate load steps only): while each step contracts
+        // the residual by more than 1/MODIFIED_CONTRACTION, the last factorized
+        // tangent is kept (no assembly, no LU); otherwise the exact tangent again
+        let keep_tangent =
+            params.modified_steps && !polish && rn <= MODIFIED_CONTRACTION * previous;
         previous = rn;
         history.push(rn / scale);
         if it == params.max_iterations || diverging {
@@ -554,6 +601,15 @@ fn newton(
                 },
                 it,
             ));
+        }
+        if keep_tangent {
+            if let Some(Ok((dq, dg))) = reuse.factored.as_ref().map(|f| f.solve(&r, &c)) {
+                state = ff.apply_increment(&state, &dq);
+                for (g, d) in gamma.iter_mut().zip(dg) {
+                    *g += d;
+                }
+                continue;
+            }
         }
         // the exact tangent of the steady residual: every body's local angular
         // velocity R_kᵀ(R_H Ω_H) turns with its rotation increment (K_w)
@@ -618,6 +674,11 @@ fn history_text(h: &[f64]) -> String {
         format!("{}, …, {}", f(&h[..3]), f(&h[h.len() - 3..]))
     }
 }
+
+/// A modified-Newton step (the previous tangent kept, intermediate load steps of
+/// [`stepped`] only) is taken while the last step left at most this fraction of
+/// the residual (see [`newton`]).
+const MODIFIED_CONTRACTION: f64 = 0.1;
 
 /// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
 const DIVERGENCE_GROWTH: f64 = 100.0;
