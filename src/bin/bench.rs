@@ -432,9 +432,10 @@ USAGE: cargo run --release --bin bench -- [OPTIONS]
   --dense-max N       largest mesh also solved densely (default 100)
   --export DIR        also write every pencil as MatrixMarket files for bench/peers.py
   --solve-pencil DIR  time our solver on exported pencils (with --repeats)
-  --modified-newton on|off
-                      modified-Newton steps in the load increments (default on;
-                      off: exact Newton throughout, for comparison)
+  --fast-continuation on|off
+                      intermediate load increments to a loose tolerance with
+                      modified-Newton steps (default on; off: exact Newton to the
+                      full tolerance in every increment, for comparison)
   --help              this text
 
 Takes several minutes with the default meshes.";
@@ -442,7 +443,7 @@ Takes several minutes with the default meshes.";
 /// Options that take a value.
 const OPTIONS: [&str; 7] = [
     "--out",
-    "--modified-newton",
+    "--fast-continuation",
     "--elements",
     "--repeats",
     "--dense-max",
@@ -478,10 +479,10 @@ fn main() -> anyhow::Result<()> {
     let export: Option<String> = arg(&args, "--export");
     let kp = FreeRotationParams::default();
     let np = NewtonParams {
-        modified_steps: match arg::<String>(&args, "--modified-newton").as_deref() {
+        fast_continuation: match arg::<String>(&args, "--fast-continuation").as_deref() {
             None | Some("on") => true,
             Some("off") => false,
-            Some(v) => anyhow::bail!("--modified-newton must be on or off, got {v}"),
+            Some(v) => anyhow::bail!("--fast-continuation must be on or off, got {v}"),
         },
         ..NewtonParams::default()
     };

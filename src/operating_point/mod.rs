@@ -29,11 +29,13 @@ pub struct NewtonParams {
     /// inertial force component.
     pub tolerance: f64,
     pub max_iterations: usize,
-    /// Modified-Newton steps in the intermediate load increments of a continuation
-    /// ([`solve`]): the last factorized tangent is kept while each step contracts
-    /// the residual by more than 10×. The final increment and a direct solve always
-    /// take exact Newton steps, so the converged point meets the same test.
-    pub modified_steps: bool,
+    /// Cheaper intermediate load increments of a continuation ([`solve`]): each is
+    /// solved only to [`INTERMEDIATE_TOLERANCE`] (it is the next increment's start,
+    /// not a result) with modified-Newton steps (the last factorized tangent kept
+    /// while each step contracts the residual by more than 10×). The final
+    /// increment and a direct solve always take exact Newton steps to `tolerance`,
+    /// so the converged point meets the same test either way.
+    pub fast_continuation: bool,
 }
 
 impl Default for NewtonParams {
@@ -41,7 +43,7 @@ impl Default for NewtonParams {
         Self {
             tolerance: 1e-10,
             max_iterations: 60,
-            modified_steps: true,
+            fast_continuation: true,
         }
     }
 }
@@ -443,8 +445,20 @@ fn stepped(
         } else {
             force_scale(&mk, setup.locked)
         };
-        let (s, g, rep) =
-            newton(&mk, setup, state, gamma, sk, false, k == steps).map_err(|(e, _)| e)?;
+        let last = k == steps;
+        let loose = NewtonParams {
+            tolerance: setup.params.tolerance.max(INTERMEDIATE_TOLERANCE),
+            ..*setup.params
+        };
+        let sub = Setup {
+            params: if last || !setup.params.fast_continuation {
+                setup.params
+            } else {
+                &loose
+            },
+            ..*setup
+        };
+        let (s, g, rep) = newton(&mk, &sub, state, gamma, sk, false, last).map_err(|(e, _)| e)?;
         total += rep.iterations;
         if k == steps {
             return Ok((
@@ -585,7 +599,7 @@ fn newton(
         // the residual by more than 1/MODIFIED_CONTRACTION, the last factorized
         // tangent is kept (no assembly, no LU); otherwise the exact tangent again
         let keep_tangent =
-            params.modified_steps && !polish && rn <= MODIFIED_CONTRACTION * previous;
+            params.fast_continuation && !polish && rn <= MODIFIED_CONTRACTION * previous;
         previous = rn;
         history.push(rn / scale);
         if it == params.max_iterations || diverging {
@@ -679,6 +693,11 @@ fn history_text(h: &[f64]) -> String {
 /// [`stepped`] only) is taken while the last step left at most this fraction of
 /// the residual (see [`newton`]).
 const MODIFIED_CONTRACTION: f64 = 0.1;
+
+/// Relative residual to which [`NewtonParams::fast_continuation`] solves the
+/// intermediate load increments: well inside the next increment's region of
+/// quadratic convergence.
+pub const INTERMEDIATE_TOLERANCE: f64 = 1e-6;
 
 /// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
 const DIVERGENCE_GROWTH: f64 = 100.0;
