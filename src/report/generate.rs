@@ -7,9 +7,11 @@ use super::context::build;
 use super::render::{table_figure, RenderError};
 use super::timing::{cpu_since, load_average, Clock, Phase, RunTiming, TimingFile};
 use crate::analysis::AnalysisOptions;
-use crate::operating_point::OperatingPointCache;
 use crate::results::CaseResult;
-use crate::run::paper::{paper_studies, run_paper_studies_with, run_paper_sweeps, PaperRunError};
+use crate::run::paper::{
+    paper_studies, run_paper_studies_with, run_paper_sweeps, CacheStats, OperatingPointCache,
+    PaperRunError,
+};
 use crate::run::time_domain::suite::SuiteSettings;
 use crate::run::RunError;
 use crate::study::description::StudySpec;
@@ -120,7 +122,7 @@ struct Phases {
     open: Result<(OpenRows, Vec<crate::results::TorquePole>), GenerateError>,
     td: Result<super::time_domain::Section, super::time_domain::SectionError>,
     phases: Vec<Phase>,
-    cache: crate::operating_point::cache::CacheStats,
+    cache: CacheStats,
 }
 
 /// The consistent reruns and the paper-formulation rows of the open question.
@@ -204,7 +206,7 @@ fn run_phases(root: &Path, clock: &Clock) -> Phases {
 /// [`generate`] without writing `timing.json`: the summary and this run's timing.
 pub fn generate_timed(root: &Path, out: &Path) -> Result<(Summary, RunTiming), GenerateError> {
     let clock = Clock::start();
-    let cpu0 = crate::host::process_cpu_seconds().unwrap_or((0.0, 0.0));
+    let cpu0 = crate::run::paper::process_cpu_seconds().unwrap_or((0.0, 0.0));
     let Phases {
         studies,
         sweeps,

@@ -320,16 +320,13 @@ pub struct Section {
 
 /// Runs the suite with `settings` and lays it out.
 pub fn section(settings: &SuiteSettings) -> Result<Section, SectionError> {
-    section_with(
-        settings,
-        &crate::operating_point::OperatingPointCache::new(),
-    )
+    section_with(settings, &crate::run::paper::OperatingPointCache::new())
 }
 
 /// [`section`] with the operating points from `cache` (bitwise the same section).
 pub fn section_with(
     settings: &SuiteSettings,
-    cache: &crate::operating_point::OperatingPointCache,
+    cache: &crate::run::paper::OperatingPointCache,
 ) -> Result<Section, SectionError> {
     let t0 = std::time::Instant::now();
     let (checks, times) = run_all_with(settings, cache)?;

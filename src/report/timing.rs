@@ -56,7 +56,7 @@ impl Clock {
 /// CPU seconds (user, system) of the process since `base`; zeros where `/proc` is
 /// unavailable.
 pub fn cpu_since(base: (f64, f64)) -> (f64, f64) {
-    let (u, s) = crate::host::process_cpu_seconds().unwrap_or(base);
+    let (u, s) = crate::run::paper::process_cpu_seconds().unwrap_or(base);
     (u - base.0, s - base.1)
 }
 

@@ -5,7 +5,9 @@
 use super::study::{run, StudyRunError};
 use super::{run_point_cached, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
-use crate::operating_point::OperatingPointCache;
+pub use crate::host::process_cpu_seconds;
+pub use crate::operating_point::cache::CacheStats;
+pub use crate::operating_point::OperatingPointCache;
 use crate::results::{CaseResult, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
 use rayon::prelude::*;
