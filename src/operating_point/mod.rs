@@ -11,16 +11,18 @@ use crate::dynamics::{beam, inertia, load, spring};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::row_basis::{Added, RowBasis};
-use crate::linalg::sparse_lu::{SparseLu, SymbolicReuse};
+use crate::linalg::sparse_lu::SymbolicReuse;
 use crate::linalg::{CscPattern, Triplets};
 use crate::model::joint::DofMask;
 use crate::model::Model;
 
 pub mod cache;
 mod checks;
+mod newton_system;
 pub use cache::OperatingPointCache;
 use checks::check_strain;
 pub use checks::{check_independent, COMPONENT_LABELS, MAX_STRAIN};
+use newton_system::{factor, Factored};
 
 /// Newton parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +31,13 @@ pub struct NewtonParams {
     /// inertial force component.
     pub tolerance: f64,
     pub max_iterations: usize,
+    /// Cheaper intermediate load increments of a continuation ([`solve`]): each is
+    /// solved only to [`INTERMEDIATE_TOLERANCE`] (it is the next increment's start,
+    /// not a result) with modified-Newton steps (the last factorized tangent kept
+    /// while each step contracts the residual by more than 10×). The final
+    /// increment and a direct solve always take exact Newton steps to `tolerance`,
+    /// so the converged point meets the same test either way.
+    pub fast_continuation: bool,
 }
 
 impl Default for NewtonParams {
@@ -36,6 +45,7 @@ impl Default for NewtonParams {
         Self {
             tolerance: 1e-10,
             max_iterations: 60,
+            fast_continuation: true,
         }
     }
 }
@@ -146,80 +156,10 @@ fn solve_sparse(
     c: &[f64],
     reuse: &mut NewtonReuse,
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
-    let n = k.nrows;
-    let m = cq.nrows;
-    let mut a = Triplets::new(n + m, n + m);
-    a.entries.reserve(k.entries.len() + 2 * cq.entries.len());
-    a.entries.extend(k.entries.iter().copied());
-    for &(i, j, v) in &cq.entries {
-        a.push(n + i, j, v);
-        a.push(j, n + i, v);
-    }
-    let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
-    let singular = |detail: String| {
-        OperatingPointError::Singular(format!(
-            "the locked system [K Cqᵀ; Cq 0] cannot be solved ({detail})"
-        ))
-    };
-    if !a.entries.iter().all(|e| e.2.is_finite()) {
-        // as with a dense LU, non-finite data shows up as a non-finite residual
-        return Err(singular(format!("residual {:.2e}", f64::NAN)));
-    }
-    // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
-    let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
-    let sp = a.scaled(&dr, &dc).to_sparse_reusing(&mut reuse.csc);
-    let lu = SparseLu::new_reusing(sp.as_ref(), &mut reuse.lu)
-        .map_err(|e| singular(format!("sparse LU: {e}")))?;
-    let solve = |rhs: &[f64]| -> Vec<f64> {
-        let mut y: Vec<f64> = rhs.iter().zip(&dr).map(|(v, d)| v * d).collect();
-        lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut y, n + m, 1));
-        y.iter_mut().zip(&dc).for_each(|(v, d)| *v *= d);
-        y
-    };
-    let residual_of = |x: &[f64]| -> (Vec<f64>, f64) {
-        let ax = a.mul_vec(x);
-        let d: Vec<f64> = b.iter().zip(&ax).map(|(q, p)| q - p).collect();
-        let rn = norm_inf(&d);
-        (d, rn)
-    };
-    let mut x = solve(&b);
-    let (mut d, mut rn) = residual_of(&x);
-    let bn = norm_inf(&b);
-    // Iterative refinement (at most 3 steps): fine meshes (mm-long elements,
-    // EA/L ~ 1e13) leave the first LU solve at ~1e-5 relative.
-    for _ in 0..3 {
-        if !(rn.is_finite() && rn > 1e-12 * bn) {
-            break;
-        }
-        let dx = solve(&d);
-        let x2: Vec<f64> = x.iter().zip(&dx).map(|(p, q)| p + q).collect();
-        let (d2, rn2) = residual_of(&x2);
-        if !(rn2 < rn) {
-            break;
-        }
-        x = x2;
-        d = d2;
-        rn = rn2;
-    }
-    // Normwise backward error η = ‖b − Ax‖ / (‖A‖‖x‖ + ‖b‖): a backward-stable solve
-    // of a well-posed system gives η ≈ ε even when the system is ill-conditioned
-    // (mm-long elements: ‖A‖‖x‖ ≫ ‖b‖), a singular one gives a large η or a
-    // non-finite x.
-    let a_norm = {
-        let mut rows = vec![0.0; n + m];
-        for &(i, _, v) in &a.entries {
-            rows[i] += v.abs();
-        }
-        rows.into_iter().fold(0.0, f64::max)
-    };
-    let eta = rn / (a_norm * norm_inf(&x) + bn).max(f64::MIN_POSITIVE);
-    if !rn.is_finite() || !eta.is_finite() || eta > 1e-9 && bn > 0.0 {
-        return Err(singular(format!(
-            "residual {rn:.2e}, backward error {eta:.2e}"
-        )));
-    }
-    let g = x.split_off(n);
-    Ok((x, g))
+    let f = factor(k, cq, reuse)?;
+    let x = f.solve(r, c);
+    reuse.factored = Some(f);
+    x
 }
 
 /// What the Newton iterations of one solve keep of each other's sparse work.
@@ -227,6 +167,8 @@ fn solve_sparse(
 struct NewtonReuse {
     csc: CscPattern,
     lu: SymbolicReuse,
+    /// The last iteration's factorized matrix (for modified-Newton steps).
+    factored: Option<Factored>,
 }
 
 /// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
@@ -401,8 +343,20 @@ fn stepped(
         } else {
             force_scale(&mk, setup.locked)
         };
-        let (s, g, rep) =
-            newton(&mk, setup, state, gamma, sk, false, k == steps).map_err(|(e, _)| e)?;
+        let last = k == steps;
+        let loose = NewtonParams {
+            tolerance: setup.params.tolerance.max(INTERMEDIATE_TOLERANCE),
+            ..*setup.params
+        };
+        let sub = Setup {
+            params: if last || !setup.params.fast_continuation {
+                setup.params
+            } else {
+                &loose
+            },
+            ..*setup
+        };
+        let (s, g, rep) = newton(&mk, &sub, state, gamma, sk, false, last).map_err(|(e, _)| e)?;
         total += rep.iterations;
         if k == steps {
             return Ok((
@@ -539,6 +493,11 @@ fn newton(
             return Ok((state, gamma, report));
         }
         let diverging = abort_on_growth && it >= 2 && rn > DIVERGENCE_GROWTH * previous;
+        // modified Newton (intermediate load steps only): while each step contracts
+        // the residual by more than 1/MODIFIED_CONTRACTION, the last factorized
+        // tangent is kept (no assembly, no LU); otherwise the exact tangent again
+        let keep_tangent =
+            params.fast_continuation && !polish && rn <= MODIFIED_CONTRACTION * previous;
         previous = rn;
         history.push(rn / scale);
         if it == params.max_iterations || diverging {
@@ -554,6 +513,15 @@ fn newton(
                 },
                 it,
             ));
+        }
+        if keep_tangent {
+            if let Some(Ok((dq, dg))) = reuse.factored.as_ref().map(|f| f.solve(&r, &c)) {
+                state = ff.apply_increment(&state, &dq);
+                for (g, d) in gamma.iter_mut().zip(dg) {
+                    *g += d;
+                }
+                continue;
+            }
         }
         // the exact tangent of the steady residual: every body's local angular
         // velocity R_kᵀ(R_H Ω_H) turns with its rotation increment (K_w)
@@ -618,6 +586,16 @@ fn history_text(h: &[f64]) -> String {
         format!("{}, …, {}", f(&h[..3]), f(&h[h.len() - 3..]))
     }
 }
+
+/// A modified-Newton step (the previous tangent kept, intermediate load steps of
+/// [`stepped`] only) is taken while the last step left at most this fraction of
+/// the residual (see [`newton`]).
+const MODIFIED_CONTRACTION: f64 = 0.1;
+
+/// Relative residual to which [`NewtonParams::fast_continuation`] solves the
+/// intermediate load increments: well inside the next increment's region of
+/// quadratic convergence.
+pub const INTERMEDIATE_TOLERANCE: f64 = 1e-6;
 
 /// Growth of the residual in one Newton step taken as divergence (see [`newton`]).
 const DIVERGENCE_GROWTH: f64 = 100.0;
