@@ -115,7 +115,8 @@ impl<T: Field> Krylov<'_, T> {
     /// Convergence of the wanted window `0..wx` of the ordered Schur form `(t, q)`
     /// with coupling row `bt`: the locked pairs `0..nlock` count as converged; every
     /// other pair's residual is estimated from the Krylov relation and, if below
-    /// `tol`, confirmed on the true pencil residual. Returns (residual, Schur
+    /// `tol`, confirmed on the true pencil residual and on the Ritz residual of the
+    /// operator (both `≤ tol`). Returns (residual, Schur
     /// residual, converged) per pair of the window.
     #[allow(clippy::too_many_arguments)]
     fn convergence(
@@ -154,7 +155,12 @@ impl<T: Field> Krylov<'_, T> {
                 self.ritz_vector(t, q, i, z);
                 let r = self.residual_of_x(lambda);
                 resid[i] = r;
-                conv[i] = r <= tol;
+                // and the Ritz residual of OP itself, ‖OP y − θy‖ / (|θ| ‖y‖)
+                // (ARPACK's and SLEPc's test): the pencil residual alone cannot
+                // tell an eigenvalue from any λ where A − λE is nearly singular
+                // to within tol·(‖A‖₁ + |λ|‖E‖₁) (see the module docs)
+                let op_rel = bz.norm() / (theta.norm() * zn);
+                conv[i] = r <= tol && op_rel <= tol;
             }
         }
         (resid, schur_res, conv)

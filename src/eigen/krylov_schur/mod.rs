@@ -56,13 +56,27 @@
 //!     ‖(A − λE) x‖ / ((‖A‖₁ + |λ| ‖E‖₁) ‖x‖) ≤ tol ,
 //! ```
 //!
+//! which is first evaluated cheaply through the identity
+//! `(A − λE) x = −θ⁻¹ (bᴴ z) (A − σE) v_{m+1}` and then confirmed with two
+//! explicit sparse mat-vecs, **and** on the Ritz residual of the operator,
+//!
+//! ```text
+//!     ‖OP y − θ y‖ / (|θ| ‖y‖) = |bᴴ z| / (|θ| ‖z‖) ≤ tol
+//! ```
+//!
+//! (ARPACK's and SLEPc's relative criterion). The pencil residual alone is not
+//! enough: where `A − λE` is nearly singular relative to `‖A‖₁ + |λ|‖E‖₁` for
+//! *every* λ of a region, any unconverged Ritz pair there passes it. On the
+//! exported pencil of the flexible paper rotor at 1000 elements per blade
+//! (order 36 125) an arbitrary λ = 0.5 + 10i has a normwise backward error of
+//! 9e-11 < 1e-10, and the pencil test alone accepted two spurious conjugate
+//! pairs near ±19.4i (operator residuals 5e-6; the true values nearest σ have
+//! 1e-8 and less) — the values on which every peer "disagreed" with ours
+//! (bench/README.md).
+//!
 //! A pair is locked only once its Schur residual is below `tol / 100`, so
 //! that the deflation (zeroing its entry of `b`) cannot put a floor on the
 //! residuals of the pairs that are still converging.
-//!
-//! which is first evaluated cheaply through the identity
-//! `(A − λE) x = −θ⁻¹ (bᴴ z) (A − σE) v_{m+1}` and then confirmed with two
-//! explicit sparse mat-vecs.
 //!
 //! A single-vector Krylov space only ever contains one direction of a
 //! semi-simple multiple eigenvalue.  Once all wanted pairs have converged the

@@ -681,3 +681,38 @@ fn small_schur_is_accurate() {
         assert!((&back - &s).norm_max() < 1e-12 * n as f64);
     }
 }
+
+/// A pencil on which the normwise pencil residual cannot discriminate: one huge
+/// decoupled stiffness (1e12) makes ‖A‖₁ so large that every unconverged Ritz pair
+/// of the O(1) part has `‖(A − λE)x‖ / ((‖A‖₁ + |λ|‖E‖₁)‖x‖) < tol`. The operator
+/// residual test must still hold the solver to the true eigenvalues 1, 2, 3, 4.
+#[test]
+fn huge_norm_does_not_accept_unconverged_ritz_pairs() {
+    let n = 200;
+    let mut ta: Vec<(usize, usize, f64)> = (1..n).map(|i| (i, i, i as f64)).collect();
+    ta.push((0, 0, 1e12));
+    // a weak non-normal coupling, so that the spectrum is not just the diagonal
+    for i in 1..n - 1 {
+        ta.push((i, i + 1, 0.3));
+    }
+    let te: Vec<(usize, usize, f64)> = (0..n).map(|i| (i, i, 1.0)).collect();
+    let (a, e) = (sparse(n, &ta), sparse(n, &te));
+    let params = KrylovSchurParams {
+        nev: 4,
+        shift: C::new(0.0, 0.0),
+        ncv: Some(10),
+        tol: 1e-10,
+        ..Default::default()
+    };
+    let r = krylov_schur(&a, &e, &params).unwrap();
+    let mut got: Vec<f64> = r.eigenvalues.iter().map(|l| l.re).collect();
+    got.sort_by(f64::total_cmp);
+    for (g, want) in got.iter().zip([1.0, 2.0, 3.0, 4.0]) {
+        assert!((g - want).abs() <= 1e-8 * want, "got {got:?}");
+    }
+    assert!(
+        r.eigenvalues.iter().all(|l| l.im.abs() <= 1e-8),
+        "{:?}",
+        r.eigenvalues
+    );
+}
