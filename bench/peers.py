@@ -241,6 +241,8 @@ def pencil_row(sess, d, meta):
     ours = summarise(ours_runs, nev)
     ours["lower_bound"] = median([r["lower_bound"] for r in ours_runs])
     ours["solve_one"] = median([r["solve_one"] for r in ours_runs])
+    # our values of the last round, so that the agreement can be rechecked from the file
+    ours["eigenvalues"] = ours_runs[-1]["eigenvalues"]
     mine = [complex(*v) for v in ours_runs[-1]["eigenvalues"]]
     fr = [complex(*v) for v in meta["ours_free_rotation"]]
     row = {

@@ -144,6 +144,9 @@ pub struct ConfigRun {
     pub agreement: Option<f64>,
     #[serde(default)]
     pub agreement_free_rotation: Option<f64>,
+    /// The eigenvalues it returned, (re, im) [rad/s] (runs that finished).
+    #[serde(default)]
+    pub eigenvalues: Vec<[f64; 2]>,
     /// Time limit exceeded [s] (status "timeout").
     #[serde(default)]
     pub at_least: Option<f64>,

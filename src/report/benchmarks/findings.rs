@@ -342,11 +342,91 @@ fn disagreement_finding(c: &Pencil, out: &mut Vec<String>) {
     }
     if !parts.is_empty() {
         out.push(format!(
-            "At order {} no configuration of a peer agreed with ours on every value within the agreement limit {} (relative): {}. They agree on the free rotation pair but return other values for the rest, so no ratio is given for that pencil; the cause is not yet explained.",
+            "At order {} no configuration of a peer agreed with ours on every value within the agreement limit {} (relative): {}, so no ratio is given for that pencil. {}",
             order(c.order),
             c.agreement_limit.map_or("—".into(), |a| format::real(a, 2)),
             parts.join("; "),
+            odd_one_out(c),
         ));
+    }
+}
+
+/// Whose values are the odd ones on a pencil where the peers disagree with ours:
+/// the median agreement of the peers' configurations (both peers, every run that
+/// returned nev values) with one another, against their median agreement with ours.
+fn odd_one_out(c: &Pencil) -> String {
+    let nev = c.nev as usize;
+    // a run's nev values nearest the shift (SLEPc may return more)
+    let nearest = |v: &[[f64; 2]]| {
+        let mut v = v.to_vec();
+        v.sort_by(|a, b| {
+            (a[0] - c.shift)
+                .hypot(a[1])
+                .total_cmp(&(b[0] - c.shift).hypot(b[1]))
+        });
+        v.truncate(nev);
+        v
+    };
+    let runs: Vec<&super::data::ConfigRun> = [&c.configurations.arpack, &c.configurations.slepc]
+        .into_iter()
+        .flat_map(|cs| cs.values())
+        .filter(|r| r.eigenvalues.len() >= nev && r.agreement.is_some())
+        .collect();
+    let mut mutual = vec![];
+    for (i, x) in runs.iter().enumerate() {
+        for (j, y) in runs.iter().enumerate() {
+            if i != j {
+                mutual.push(agreement(&nearest(&x.eigenvalues), &y.eigenvalues));
+            }
+        }
+    }
+    let mut ours: Vec<f64> = runs.iter().filter_map(|r| r.agreement).collect();
+    let (Some(m), Some(o)) = (median(&mut mutual), median(&mut ours)) else {
+        return "Too few peer runs returned all values to tell whose are the odd ones.".into();
+    };
+    let limit = c.agreement_limit.unwrap_or(f64::INFINITY);
+    let verdict = if m <= limit && o > limit {
+        "the odd values are ours (bench/README.md, \"The order-36 125 anomaly\")"
+    } else {
+        "the peers disagree among themselves as well"
+    };
+    format!(
+        "Over the {} peer runs that returned all {} values, the median agreement with one another is {} and with ours {} (relative): {verdict}.",
+        runs.len(),
+        c.nev,
+        format::real(m, 2),
+        format::real(o, 2),
+    )
+}
+
+/// bench/peerlib/common.py's agreement: each of `ours` (by increasing modulus)
+/// matched greedily to the nearest unused value of `theirs`; the largest relative
+/// distance (infinite when `theirs` runs out).
+fn agreement(ours: &[[f64; 2]], theirs: &[[f64; 2]]) -> f64 {
+    let mut left: Vec<[f64; 2]> = theirs.to_vec();
+    let mut mine = ours.to_vec();
+    mine.sort_by(|a, b| a[0].hypot(a[1]).total_cmp(&b[0].hypot(b[1])));
+    let mut worst = 0.0f64;
+    for z in mine {
+        let dist = |w: &[f64; 2]| (w[0] - z[0]).hypot(w[1] - z[1]);
+        let Some(j) = (0..left.len()).min_by(|&a, &b| dist(&left[a]).total_cmp(&dist(&left[b])))
+        else {
+            return f64::INFINITY;
+        };
+        let d = dist(&left.swap_remove(j));
+        worst = worst.max(d / z[0].hypot(z[1]).max(1e-300));
+    }
+    worst
+}
+
+/// The median (the mean of the middle two for an even count); `None` when empty.
+fn median(xs: &mut [f64]) -> Option<f64> {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(xs[n / 2]),
+        _ => Some(0.5 * (xs[n / 2 - 1] + xs[n / 2])),
     }
 }
 

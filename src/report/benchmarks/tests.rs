@@ -59,6 +59,22 @@ fn committed_files_parse() {
             "{o}"
         );
     }
+    // and says whose values are the odd ones: in the committed run (order 36 125)
+    // the peers agree with one another, not with ours (bench/README.md)
+    let unmatched = |c: &&super::data::Pencil| {
+        c.order == 36_125 && c.arpack_best_config.is_none() && c.slepc_best_config.is_none()
+    };
+    for c in p.pencils.iter().filter(unmatched) {
+        let o = super::context::order(c.order);
+        let f = ctx
+            .findings
+            .iter()
+            .find(|f| f.starts_with(&format!("At order {o} no")));
+        assert!(
+            f.is_some_and(|f| f.contains("the odd values are ours")),
+            "{f:?}"
+        );
+    }
     // the findings say so exactly when the committed run shared the machine (a
     // 1-minute load average above the CPU count)
     let peak = p
