@@ -5,7 +5,9 @@
 use super::arnoldi::Krylov;
 use super::scalar::{norm2, Field, C, ONE, ZERO};
 use super::schur::{conj_closed, partition_front, schur_block, sort_desc, tri_eigvec};
-use super::{KrylovSchurError, KrylovSchurParams, KrylovSchurResult, LOCK_FACTOR, THETA_FLOOR};
+use super::{
+    KrylovSchurError, KrylovSchurParams, KrylovSchurResult, LOCK_FACTOR, OP_TOL_FACTOR, THETA_FLOOR,
+};
 use faer::Mat;
 
 impl<T: Field> Krylov<'_, T> {
@@ -160,7 +162,7 @@ impl<T: Field> Krylov<'_, T> {
                 // tell an eigenvalue from any λ where A − λE is nearly singular
                 // to within tol·(‖A‖₁ + |λ|‖E‖₁) (see the module docs)
                 let op_rel = bz.norm() / (theta.norm() * zn);
-                conv[i] = r <= tol && op_rel <= tol;
+                conv[i] = r <= tol && op_rel <= OP_TOL_FACTOR * tol;
             }
         }
         (resid, schur_res, conv)

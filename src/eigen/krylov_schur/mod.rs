@@ -61,10 +61,10 @@
 //! explicit sparse mat-vecs, **and** on the Ritz residual of the operator,
 //!
 //! ```text
-//!     ‖OP y − θ y‖ / (|θ| ‖y‖) = |bᴴ z| / (|θ| ‖z‖) ≤ tol
+//!     ‖OP y − θ y‖ / (|θ| ‖y‖) = |bᴴ z| / (|θ| ‖z‖) ≤ 10³ · tol
 //! ```
 //!
-//! (ARPACK's and SLEPc's relative criterion). The pencil residual alone is not
+//! (ARPACK's and SLEPc's relative criterion, looser by 10³). The pencil residual alone is not
 //! enough: where `A − λE` is nearly singular relative to `‖A‖₁ + |λ|‖E‖₁` for
 //! *every* λ of a region, any unconverged Ritz pair there passes it. On the
 //! exported pencil of the flexible paper rotor at 1000 elements per blade
@@ -129,6 +129,14 @@ const THETA_FLOOR: f64 = 1.4901161193847656e-8;
 /// A converged pair is locked (its coupling to the residual vector is set to
 /// zero) once its Schur residual is below `LOCK_FACTOR * tol`.
 const LOCK_FACTOR: f64 = 1e-2;
+
+/// A Ritz pair converges only when its operator residual
+/// `‖OP y − θy‖ / (|θ| ‖y‖)` is at most `OP_TOL_FACTOR * tol` (besides its pencil
+/// residual `≤ tol`). Spurious pairs that pass the pencil test on badly scaled
+/// pencils have operator residuals ≥ 2e-6 (bench/README.md); true ones reach the
+/// pencil tolerance with ≤ 2e-8. Requiring `≤ tol` itself cost accuracy on
+/// near-double pairs (tests/elastodyn_dofs.rs).
+const OP_TOL_FACTOR: f64 = 1e3;
 
 /// DGKS constant: a Gram–Schmidt pass that keeps more than this fraction of
 /// the norm leaves a vector orthogonal to working precision.
