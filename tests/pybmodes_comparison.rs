@@ -3,9 +3,11 @@
 //! `validation/pybmodes/pybmodes.json` (written by `validation/pybmodes/run.sh` with
 //! pyBModes 1.19.1 on the same vendored decks; no Python needed here).
 //!
-//! Sketch: a 3-bladed rotor with the hub locked (`RootFreedom::Locked`: each blade mode
-//! once in the collective MBC block), the blades built from the imported decks the way
-//! pyBModes builds its blade (validation/pybmodes/README.md):
+//! Sketch: one clamped blade (`blades = 1`, `RootFreedom::Locked`: the blade clamped
+//! in the hub frame turning at the rotor speed), as pyBModes solves one blade; the
+//! locked 3-bladed rotor has that blade's spectrum 3-fold (`locked_rotor_is_the_blade_three_fold`).
+//! The blades are built from the imported decks the way pyBModes builds its blade
+//! (validation/pybmodes/README.md, `pybmodes_blades/mod.rs`):
 //! - NREL 5-MW: `read_elastodyn` with `TorsionAxial::PYBMODES` (GJ = 100·max EI,
 //!   EA = 10⁶·max EI), element boundaries at the 49 deck stations (pyBModes' mesh),
 //!   HubRad 1.5 m, PreCone −2.5°, structural twist kept (`elastodyn_compatible=False`);
@@ -18,27 +20,17 @@
 //!
 //! Criterion (issue 16): the flap and edge modes within 1 %; every other difference is
 //! printed and explained in validation/pybmodes/README.md. Consistent formulation,
-//! Krylov–Schur on the collective block (the imported EA ≈ 10¹⁶ N is too stiff for the
+//! Krylov–Schur on the physical pencil (the imported EA ≈ 10¹⁶ N is too stiff for the
 //! dense path's absolute accuracy, issue 15).
 
+mod pybmodes_blades;
 mod rotating_beam;
 
+use pybmodes_blades::{blade_modes, iea15, iea15_with, nrel5mw, root, rotor, Blade};
 use rotating_beam::clamped_frequencies;
-use rotorfrm::import::{read_elastodyn, windio, ElastoDynOptions, TorsionAxial};
-use rotorfrm::linearize::{linearize, Formulation, Include, LinearizeOptions};
-use rotorfrm::model::beam_euler::BeamForce;
-use rotorfrm::model::blade_mesh::{CentreOffsets, Mesh, SpanwiseBlade};
-use rotorfrm::model::blade_structure::BladeStructure;
-use rotorfrm::model::rotor::{build_rotor, RootFreedom, RotorParams};
-use rotorfrm::model::Model;
-use rotorfrm::operating_point::{solve, NewtonParams};
+use rotorfrm::linearize::{Formulation, Include};
+use rotorfrm::model::blade_mesh::Mesh;
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
-}
 
 /// pyBModes' frequencies [Hz] and labels of `case` at `speed` (the JSON's key).
 fn reference(case: &str, speed: &str) -> (Vec<f64>, Vec<String>) {
@@ -60,107 +52,10 @@ fn reference(case: &str, speed: &str) -> (Vec<f64>, Vec<String>) {
     (f, l)
 }
 
-/// pyBModes' recorded minimum times [s] of one modal analysis and one 5-speed sweep.
-fn reference_times(case: &str) -> (f64, f64) {
-    let text = std::fs::read_to_string(root().join("validation/pybmodes/pybmodes.json")).unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let t = &v["cases"][case]["timing"];
-    (
-        t["modal_analysis_min_s"].as_f64().unwrap(),
-        t["campbell_sweep_min_s"].as_f64().unwrap(),
-    )
-}
-
-struct Blade {
-    structure: BladeStructure,
-    mesh: Mesh,
-    hub_radius: f64,
-    precone: f64,
-    pitch: f64,
-}
-
-fn nrel5mw() -> Blade {
-    let (structure, deck) = read_elastodyn(
-        &root().join("studies/turbines/nrel-5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"),
-        &ElastoDynOptions {
-            torsion_axial: TorsionAxial::PYBMODES,
-        },
-    )
-    .unwrap();
-    let nodes = structure.stations.iter().map(|s| s.span).collect();
-    Blade {
-        structure,
-        mesh: Mesh::Nodes(nodes),
-        hub_radius: deck.hub_radius,
-        precone: deck.precone,
-        pitch: deck.pitch,
-    }
-}
-
-/// The IEA-15 blade as our reader builds it: the principal bending axes at the
-/// structural twist plus the principal angle α of the 6×6 reduction, the length the
-/// arc length of the (prebent) reference axis.
-fn iea15() -> Blade {
-    iea15_with(false)
-}
-
-/// With `pybmodes_conventions`, the three modelling choices of pyBModes' windIO path
-/// (its `io/windio_blade.py`): principal stiffnesses oriented at the aerodynamic twist
-/// alone (α dropped), the blade length the straight z extent of the reference axis,
-/// and the c.g. offset taken from the out-of-plane column.
-fn iea15_with(pybmodes_conventions: bool) -> Blade {
-    let (mut structure, _, dropped) =
-        windio::read(&root().join("studies/turbines/iea-15-240-rwt/IEA-15-240-RWT.yaml")).unwrap();
-    if pybmodes_conventions {
-        for (s, a) in structure.stations.iter_mut().zip(&dropped.principal_angles) {
-            s.twist -= a;
-            // its c.g. offset: windIO's out-of-plane `cm_x` less the tension centre's,
-            // taken as the chordwise offset (ours: the data's chordwise `cm_y`)
-            s.mass_offset = [s.mass_offset[1] - s.tension_centre_offset[1], 0.0];
-        }
-        structure.length = dropped.z_length;
-    }
-    Blade {
-        structure,
-        mesh: Mesh::Elements(60),
-        hub_radius: 0.0,
-        precone: 0.0,
-        pitch: 0.0,
-    }
-}
-
-fn rotor(b: &Blade, rpm: f64) -> Model {
-    build_rotor(&RotorParams {
-        blades: 3,
-        hub_mass: 1.0,
-        bearing_mass: 0.0,
-        bearing_radius: b.hub_radius,
-        root: RootFreedom::Locked,
-        speed: rpm * PI / 30.0,
-        precone: b.precone,
-        pitch: b.pitch,
-        blade: Some(
-            SpanwiseBlade {
-                structure: b.structure.clone(),
-                mesh: b.mesh.clone(),
-                centre_offsets: CentreOffsets::Neglect,
-            }
-            .into(),
-        ),
-        ..RotorParams::default()
-    })
-    .unwrap()
-}
-
-/// Our first six clamped-blade frequencies [Hz].
+/// Our first six clamped-blade frequencies [Hz]: one blade, hub locked.
 fn ours(b: &Blade, rpm: f64) -> Vec<f64> {
-    let w = clamped_frequencies(
-        &rotor(b, rpm),
-        &Include::ALL_PAPER,
-        Formulation::Consistent,
-        6,
-    );
-    w.iter().take(6).map(|w| w / (2.0 * PI)).collect()
+    let (f, _) = blade_modes(b, rpm, 6);
+    f.into_iter().take(6).collect()
 }
 
 /// Compares ours with pyBModes' `case` at `speed`; the flap/edge modes within `bound`;
@@ -229,46 +124,70 @@ fn iea15_clamped_blade_matches_pybmodes() {
     }
 }
 
-/// Wall times of ours (printed, for the README's table; the assertions are pyBModes'
-/// recorded times as an upper bound, since a test machine may be loaded).
+/// The locked 3-bladed rotor is the blade, 3-fold: its collective MBC block carries
+/// the one clamped blade's spectrum once, its cyclic block (cosine and sine, coupled by
+/// Coriolis terms) twice (with the hub locked the blades are decoupled; MBC is an
+/// orthogonal congruence). NREL 5-MW at rated speed, the first six frequencies.
 #[test]
-fn timing_against_pybmodes() {
-    for (name, b, case, rated) in [
-        ("NREL 5-MW", nrel5mw(), "nrel5mw", 12.1),
-        ("IEA-15", iea15(), "iea15", 7.56),
-    ] {
-        let t0 = Instant::now();
-        let f = ours(&b, rated);
-        let modal = t0.elapsed().as_secs_f64();
-        let t1 = Instant::now();
-        for k in 0..5 {
-            let _ = ours(&b, rated * k as f64 / 4.0);
+fn locked_rotor_is_the_blade_three_fold() {
+    let b = nrel5mw();
+    let one = ours(&b, 12.1);
+    let three = rotor(&b, 3, 12.1);
+    let blocks = rotating_beam::harmonic_block_frequencies(
+        &three,
+        &Include::ALL_PAPER,
+        Formulation::Consistent,
+        12,
+    );
+    let labels: Vec<&str> = blocks.iter().map(|(h, _)| h.as_str()).collect();
+    assert_eq!(labels.len(), 2, "collective and cyclic blocks: {labels:?}");
+    let mut worst: f64 = 0.0;
+    for (h, f) in &blocks {
+        // the collective block once, the cyclic block twice
+        let copies = if h == "collective" { 1 } else { 2 };
+        for k in 0..6 {
+            for c in 0..copies {
+                let g = f[copies * k + c];
+                let e = (g - one[k]).abs() / one[k];
+                worst = worst.max(e);
+                println!(
+                    "{h:>10} mode {}: {g:.9} Hz, one blade {:.9} Hz",
+                    k + 1,
+                    one[k]
+                );
+                assert!(e < 1e-6, "{h} mode {}: {g} vs {} Hz", k + 1, one[k]);
+            }
         }
-        let sweep = t1.elapsed().as_secs_f64();
-        // where the time goes: the operating point and the linearization of one run
-        let m = rotor(&b, rated).with_beam_force(BeamForce::Equilibrated);
-        let t2 = Instant::now();
-        let op = solve(&m, &NewtonParams::default()).unwrap();
-        let t_op = t2.elapsed().as_secs_f64();
-        let t3 = Instant::now();
-        let opts = LinearizeOptions {
-            formulation: Formulation::Consistent,
-            ..LinearizeOptions::default()
-        };
-        let _ = linearize(&m, &op, &opts);
-        let t_lin = t3.elapsed().as_secs_f64();
-        println!(
-            "{name}: {} DOFs; operating point {t_op:.3} s, linearization {t_lin:.3} s of {modal:.3} s",
-            m.dof_count()
-        );
-        let (p_modal, p_sweep) = reference_times(case);
-        println!(
-            "{name}: ours modal {modal:.3} s (first {:.4} Hz), 5-speed sweep {sweep:.3} s; pyBModes (min) {p_modal:.3} s, {p_sweep:.3} s; ratio {:.1}×, {:.1}×",
-            f[0],
-            p_modal / modal,
-            p_sweep / sweep
-        );
-        assert!(f.len() == 6);
+    }
+    println!("locked 3-bladed rotor vs one blade: largest relative difference {worst:.1e}");
+    // and the route of the other rotating-blade tests (the collective block alone)
+    let c = clamped_frequencies(&three, &Include::ALL_PAPER, Formulation::Consistent, 6);
+    for k in 0..6 {
+        assert!((c[k] / (2.0 * PI) - one[k]).abs() < 1e-6 * one[k]);
+    }
+}
+
+/// The timing of ours against pyBModes, measured in the same run by
+/// `validation/pybmodes/run.sh` (`timing.json`): every case and figure present, and the
+/// ratios recomputed from the recorded times (the README's table quotes them).
+#[test]
+fn committed_timing_is_consistent() {
+    let text = std::fs::read_to_string(root().join("validation/pybmodes/timing.json"))
+        .expect("validation/pybmodes/timing.json (bash validation/pybmodes/run.sh)");
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for case in ["nrel5mw", "iea15"] {
+        let c = &v["cases"][case];
+        for what in ["modal_analysis", "campbell_sweep"] {
+            let ours = c["rotorfrm"][format!("{what}_min_s")].as_f64().unwrap();
+            let theirs = c["pybmodes"][format!("{what}_min_s")].as_f64().unwrap();
+            let ratio = c[format!("{what}_ratio")].as_f64().unwrap();
+            println!("{case} {what}: ours {ours:.4} s, pyBModes {theirs:.4} s, {ratio:.1}×");
+            assert!(ours > 0.0 && theirs > 0.0, "{case} {what}");
+            assert!(
+                (ratio - theirs / ours).abs() < 1e-9 * ratio,
+                "{case} {what}"
+            );
+        }
     }
 }
 

@@ -298,6 +298,25 @@ fn example_studies_run_coarse() {
         // two cases × two speeds; free generator: the free rotation pair is zero;
         // braked: it is the drivetrain torsion mode, an oscillation
         assert_eq!(r.runs.len(), 4);
+        // every row says what the deck readers did (results.json `import_notes`)
+        let want: &[&str] = if file.starts_with("nrel") {
+            &[
+                "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat: FlapDOF1 = True, FlapDOF2 = True, EdgeDOF = True ignored: they select ElastoDyn's assumed blade mode shapes; the finite-element blade has all its bending modes",
+                "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat: YawDOF, TwFADOF1, TwFADOF2, TwSSDOF1, TwSSDOF2 ignored: no nacelle, tower or platform is modelled; the rotor turns on a fixed support",
+                "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat: GenDOF = True (the deck): the generator turns freely (a study's `drivetrain.brake = true` still brakes it)",
+            ]
+        } else {
+            &["IEA-15-240-RWT.yaml: elastic couplings dropped"]
+        };
+        for (case, run) in &r.runs {
+            let notes = &run.result.import_notes;
+            for w in want {
+                assert!(
+                    notes.iter().any(|n| n.starts_with(w)),
+                    "{file} case {case}: no note `{w}` in {notes:#?}"
+                );
+            }
+        }
         for (case, run) in &r.runs {
             let fr = &run.result.free_rotation;
             assert_eq!(fr.len(), 2, "{file} case {case}");

@@ -222,9 +222,40 @@ impl DofSwitches {
                 support.join(", ")
             ));
         }
+        let (shaft_flexible, generator_free) = (value("DrTrDOF").0, value("GenDOF").0);
+        // the two switches that select a part of the model, as interpreted
+        let source = |name: &str| {
+            if overrides.iter().any(|(n, _)| *n == name) {
+                "the study's `elastodyn_dofs`"
+            } else if self.0.iter().any(|s| s.name == name) {
+                "the deck"
+            } else {
+                "absent from the deck"
+            }
+        };
+        notes.push(format!(
+            "DrTrDOF = {} ({}): {}",
+            label(shaft_flexible),
+            source("DrTrDOF"),
+            if shaft_flexible {
+                "the low-speed shaft is the torsional spring DTTorSpr and damper DTTorDmp"
+            } else {
+                "a rigid low-speed shaft (no spring, no damper)"
+            }
+        ));
+        notes.push(format!(
+            "GenDOF = {} ({}): {}",
+            label(generator_free),
+            source("GenDOF"),
+            if generator_free {
+                "the generator turns freely (a study's `drivetrain.brake = true` still brakes it)"
+            } else {
+                "the generator speed is held: the brake, `drivetrain.brake = true`"
+            }
+        ));
         Ok(AppliedDofs {
-            shaft_flexible: value("DrTrDOF").0,
-            generator_free: value("GenDOF").0,
+            shaft_flexible,
+            generator_free,
             notes,
         })
     }
@@ -274,6 +305,28 @@ mod tests {
         // absent switches: ElastoDyn's full model
         let a = DofSwitches::default().apply(3, 8.7e8, &[]).unwrap();
         assert!(a.shaft_flexible && a.generator_free);
+    }
+
+    #[test]
+    fn notes_say_what_is_ignored_and_how_the_drivetrain_is_read() {
+        let s = switches(&[("FlapDOF1", true), ("DrTrDOF", true), ("TwFADOF1", false)]);
+        let a = s.apply(3, 8.7e8, &[("GenDOF", false)]).unwrap();
+        assert_eq!(
+            a.notes,
+            [
+                "FlapDOF1 = True ignored: they select ElastoDyn's assumed blade mode shapes; the finite-element blade has all its bending modes",
+                "DrTrDOF = True (the deck): the low-speed shaft is the torsional spring DTTorSpr and damper DTTorDmp",
+                "GenDOF = False (the study's `elastodyn_dofs`): the generator speed is held: the brake, `drivetrain.brake = true`",
+            ]
+        );
+        let a = DofSwitches::default().apply(3, 0.0, &[]).unwrap();
+        assert_eq!(
+            a.notes,
+            [
+                "DrTrDOF = False (absent from the deck): a rigid low-speed shaft (no spring, no damper)",
+                "GenDOF = True (absent from the deck): the generator turns freely (a study's `drivetrain.brake = true` still brakes it)",
+            ]
+        );
     }
 
     #[test]

@@ -95,11 +95,8 @@ impl Layout {
     /// frames (the linearization option; else in hub-frame components).
     pub fn new(model: &Model, mass: &Triplets, blade_frames: bool) -> Self {
         let n = model.dof_count();
-        let nb = if model.blade_count >= 3 {
-            model.blade_count
-        } else {
-            0
-        };
+        // any N ≥ 1 (N < 3 only with a locked hub, where the blades are decoupled)
+        let nb = model.blade_count;
         let mb = blocks(mass, model.bodies.len());
         let diag = |k: usize| -> [f64; 6] { std::array::from_fn(|j| mb[k][(j, j)].max(0.0)) };
         let hub = model.hub;

@@ -1,4 +1,4 @@
-//! Rotor builder: hub H at the rotating centre, N ≥ 3 bearings P_i at radius r₀ fixed
+//! Rotor builder: hub H at the rotating centre, N ≥ 3 bearings (N ≥ 1 with the hub locked) P_i at radius r₀ fixed
 //! to the hub (joints C_i), optional flexible blades (Euler–Bernoulli elements) fixed
 //! or hinged ([`Hinge`]) to the bearings, an optional drivetrain ([`Drivetrain`]),
 //! and the hub–ground joint C_R.
@@ -109,7 +109,8 @@ impl From<SpanwiseBlade> for Blade {
 /// Rotor parameters; `Default` is the paper's rigid rotor (no blades).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RotorParams {
-    /// Number of blades N (≥ 3 for the MBC transformation).
+    /// Number of blades N (≥ 3 for the MBC transformation; ≥ 1 with
+    /// [`RootFreedom::Locked`], where the blades are decoupled: N = 1 is one clamped blade).
     pub blades: usize,
     /// Hub mass [kg] and principal inertias (Jxx, Jyy, Jzz) [kg·m²], hub frame.
     pub hub_mass: f64,
@@ -200,12 +201,23 @@ fn validate(p: &RotorParams) -> Result<(), ModelError> {
 
 /// The rotor's scalar parameters.
 fn validate_scalars(p: &RotorParams) -> Result<(), ModelError> {
-    check(
-        "rotor.blades",
-        p.blades >= 3,
-        "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor is periodic and needs a Floquet analysis, which this crate does not do)",
-        p.blades as f64,
-    )?;
+    // a locked hub decouples the blades (each is clamped in the steadily turning hub
+    // frame, time-invariant for any N): one blade is the engineer's blade modal analysis
+    if p.root == RootFreedom::Locked {
+        check(
+            "rotor.blades",
+            p.blades >= 1,
+            "number of blades must be ≥ 1",
+            p.blades as f64,
+        )?;
+    } else {
+        check(
+            "rotor.blades",
+            p.blades >= 3,
+            "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor with a free hub is periodic and needs a Floquet analysis, which this crate does not do; with `root = \"locked\"` any N ≥ 1 is allowed)",
+            p.blades as f64,
+        )?;
+    }
     check(
         "rotor.hub.mass",
         p.hub_mass.is_finite() && p.hub_mass >= 0.0,
@@ -787,5 +799,14 @@ mod tests {
         })
         .unwrap_err();
         assert!(e.to_string().contains("rotor.blades"), "{e}");
+        // with the hub locked the blades are decoupled: one blade is allowed, none not
+        for (n, ok) in [(1, true), (2, true), (0, false)] {
+            let r = build_rotor(&RotorParams {
+                blades: n,
+                root: RootFreedom::Locked,
+                ..RotorParams::default()
+            });
+            assert_eq!(r.is_ok(), ok, "{n} blades: {r:?}");
+        }
     }
 }

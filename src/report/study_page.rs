@@ -264,7 +264,50 @@ fn summary(run: &StudyRun, modal: &ModalOutputs, curves: &[String]) -> Section {
     }
     let mut s = Section::new(2, "Summary");
     s.push(Block::Callout(list(&items)));
+    let notes = import_notes(run);
+    if !notes.is_empty() {
+        s.markdown(format!(
+            "Deck import notes (what the readers converted, interpreted or ignored; `import_notes` in results.json):\n\n{}",
+            list(&notes)
+        ));
+    }
     s
+}
+
+/// The distinct import notes of the rows, in first-seen order, each followed by the
+/// subcases it applies to when that is not every case that ran.
+fn import_notes(run: &StudyRun) -> Vec<String> {
+    let mut notes: Vec<(&str, Vec<usize>)> = vec![];
+    for (case, r) in &run.runs {
+        for n in &r.result.import_notes {
+            match notes.iter_mut().find(|(m, _)| m == n) {
+                Some((_, cases)) if !cases.contains(case) => cases.push(*case),
+                Some(_) => {}
+                None => notes.push((n, vec![*case])),
+            }
+        }
+    }
+    let mut ran: Vec<usize> = run.runs.iter().map(|(c, _)| *c).collect();
+    ran.dedup();
+    notes
+        .into_iter()
+        .map(|(n, cases)| {
+            if cases.len() == ran.len() {
+                esc(n)
+            } else {
+                let names: Vec<String> = cases
+                    .iter()
+                    .map(|&c| {
+                        run.spec
+                            .cases
+                            .get(c)
+                            .map_or(String::new(), |k| esc(&k.subcase))
+                    })
+                    .collect();
+                format!("{} ({})", esc(n), names.join(", "))
+            }
+        })
+        .collect()
 }
 
 /// The free-rotation section: the key columns of every row in its place (failed

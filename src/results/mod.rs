@@ -104,6 +104,11 @@ pub struct CaseResult {
     /// Number of modes of the case (rows of the full mode table, `modes.csv`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mode_count: Option<usize>,
+    /// What the deck readers of an imported rotor or blade converted, interpreted or
+    /// ignored (`<deck file>: <note>`, e.g. the ElastoDyn switches without a
+    /// counterpart); empty without imports.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub import_notes: Vec<String>,
 }
 
 /// The computed speed pole of a row against its closed form from quasi-static

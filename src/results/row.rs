@@ -173,5 +173,6 @@ pub fn case_result(
         },
         modes,
         mode_count: None,
+        import_notes: Vec::new(),
     })
 }

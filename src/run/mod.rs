@@ -184,7 +184,7 @@ pub fn run_point_cached(
         field: format!("case[{index}]"),
         rule: format!("the study has {} cases", study.cases.len()),
     })?;
-    let spec = study.case_model_at(index, sweep)?;
+    let (spec, import_notes) = study.case_model_with_notes(index, sweep)?;
     let model = build_model(&spec)?;
     let include = include_of(&case.include);
     let o = options_for_case(study, index, opts);
@@ -215,6 +215,7 @@ pub fn run_point_cached(
     };
     let mut result = case_result(&src, &a, modes, speed_mode)?;
     result.mode_count = modal.as_ref().map(|m| m.modes.len());
+    result.import_notes = import_notes;
     let modal = modal.map(|mut m| {
         m.keep_vectors(&outputs.mode_limit.widened());
         m

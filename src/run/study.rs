@@ -280,6 +280,7 @@ pub fn run_with(
     }
     let mut kept_curves = vec![];
     for (c, curve) in curves(&spec, &runs, opts).into_iter().enumerate() {
+        let Some(curve) = curve else { continue };
         match curve {
             Ok(cv) => kept_curves.push(cv),
             Err(source) => {

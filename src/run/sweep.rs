@@ -100,12 +100,13 @@ fn curve(
 /// its runs (`(case index, run)`, case-major then sweep order, as
 /// [`super::study::run`] returns them: the rows that worked); empty without a sweep.
 /// A case with a failed row has no curve: its entry is an error naming the missing
-/// rows.
+/// rows. A case without a free rotation mode (a locked hub, `free = "locked"`: d = 0,
+/// e.g. the clamped-blade Campbell diagram) has no curve to draw: its entry is `None`.
 pub fn curves(
     study: &StudySpec,
     runs: &[(usize, CaseRun)],
     opts: &AnalysisOptions,
-) -> Vec<Result<SweepResult, RunError>> {
+) -> Vec<Option<Result<SweepResult, RunError>>> {
     let Some(sweep) = &study.sweep else {
         return vec![];
     };
@@ -117,17 +118,24 @@ pub fn curves(
                 .filter(|(c, _)| *c == i)
                 .map(|(_, r)| r)
                 .collect();
+            if !rows.is_empty()
+                && rows
+                    .iter()
+                    .all(|r| r.result.free == "locked" && r.result.free_rotation.is_empty())
+            {
+                return None;
+            }
             if rows.len() != sweep.count {
-                return Err(RunError::Study(StudyError::Invalid {
+                return Some(Err(RunError::Study(StudyError::Invalid {
                     field: format!("case[{i}]"),
                     rule: format!(
                         "no sweep curve: {} of its {} rows failed (see their errors)",
                         sweep.count - rows.len(),
                         sweep.count
                     ),
-                }));
+                })));
             }
-            curve(study, i, &rows, opts)
+            Some(curve(study, i, &rows, opts))
         })
         .collect()
 }

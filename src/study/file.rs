@@ -434,6 +434,17 @@ impl StudySpec {
 
     /// The merged, checked model spec of case `i` at sweep value `sweep`.
     pub fn case_model_at(&self, i: usize, sweep: Option<f64>) -> Result<ModelSpec, StudyError> {
+        self.case_model_with_notes(i, sweep).map(|(m, _)| m)
+    }
+
+    /// [`Self::case_model_at`] and the notes of the decks the case imports (what the
+    /// readers converted, interpreted or ignored; `imports::expand`): empty without
+    /// imports.
+    pub fn case_model_with_notes(
+        &self,
+        i: usize,
+        sweep: Option<f64>,
+    ) -> Result<(ModelSpec, Vec<String>), StudyError> {
         let case = self.cases.get(i).ok_or_else(|| StudyError::Invalid {
             field: format!("case[{i}]"),
             rule: format!("the study has {} cases", self.cases.len()),
@@ -465,8 +476,10 @@ impl StudySpec {
             shared: &self.model,
             sweep: sw,
         };
+        let mut notes = Vec::new();
         if t.get("kind").and_then(Value::as_str) == Some("rotor") {
-            imports::expand(&mut t, &self.base, &self.decks).map_err(|e| origin.error(e))?;
+            notes =
+                imports::expand(&mut t, &self.base, &self.decks).map_err(|e| origin.error(e))?;
         }
         let spec = model_from_table(&t).map_err(|e| origin.error(e))?;
         let max_dofs = match case.solver_over(&self.solver).eigensolver {
@@ -474,6 +487,6 @@ impl StudySpec {
             _ => MAX_DOFS,
         };
         spec.validate(max_dofs).map_err(|e| origin.error(e))?;
-        Ok(spec)
+        Ok((spec, notes))
     }
 }

@@ -282,8 +282,16 @@ fn value<T: serde::Serialize>(v: &T) -> Value {
 }
 
 /// Expands the imports of a rotor's model table `t` (see the module docs). `base` is
-/// the study file's directory. Errors are relative to the model table.
-pub(super) fn expand(t: &mut Table, base: &Path, cache: &DeckCache) -> Result<(), FieldError> {
+/// the study file's directory. Errors are relative to the model table. Returns the
+/// import notes: what the readers converted, interpreted or ignored (the decks'
+/// notes, and the ElastoDyn switches ignored by [`crate::import::elastodyn_dofs`]),
+/// each prefixed with its deck's file name, without repeats.
+pub(super) fn expand(
+    t: &mut Table,
+    base: &Path,
+    cache: &DeckCache,
+) -> Result<Vec<String>, FieldError> {
+    let mut notes = Vec::new();
     let rotor_import = import_key(t, "")?;
     if t.contains_key(DOFS) && !matches!(rotor_import, Some(("elastodyn", _))) {
         return Err(fe(
@@ -292,13 +300,13 @@ pub(super) fn expand(t: &mut Table, base: &Path, cache: &DeckCache) -> Result<()
         ));
     }
     if let Some((key, path)) = rotor_import {
-        expand_rotor(t, key, &path, base, cache)?;
+        notes = expand_rotor(t, key, &path, base, cache)?;
     }
     let Some(blade) = t.get("blade") else {
-        return Ok(());
+        return Ok(notes);
     };
     let Value::Table(b) = blade else {
-        return Ok(()); // the schema reports the type
+        return Ok(notes); // the schema reports the type
     };
     let Some((key, path)) = import_key(b, "blade")? else {
         if b.contains_key("torsion_axial") {
@@ -307,7 +315,7 @@ pub(super) fn expand(t: &mut Table, base: &Path, cache: &DeckCache) -> Result<()
                 "applies to an imported ElastoDyn blade (`blade.elastodyn` or the rotor's `elastodyn`)",
             ));
         }
-        return Ok(());
+        return Ok(notes);
     };
     for own in ["stations", "section"] {
         if b.contains_key(own) {
@@ -331,6 +339,7 @@ pub(super) fn expand(t: &mut Table, base: &Path, cache: &DeckCache) -> Result<()
     };
     let deck = read_deck(key, &path, length, &torsion, base, cache, "blade")?;
     let (structure, rotor) = (&deck.0, &deck.1);
+    add_notes(&mut notes, rotor, &rotor.notes);
     let mut b = b.clone();
     for k in KEYS.iter().chain(&["torsion_axial"]) {
         b.remove(*k);
@@ -348,18 +357,33 @@ pub(super) fn expand(t: &mut Table, base: &Path, cache: &DeckCache) -> Result<()
     if let Some(tip) = &structure.tip_mass {
         t.entry("tip_mass").or_insert(value(tip));
     }
-    Ok(())
+    Ok(notes)
+}
+
+/// Appends `new` to `notes`, each as `<deck file name>: <note>`, skipping repeats (a
+/// rotor-level import reads its blade from the same deck).
+fn add_notes(notes: &mut Vec<String>, deck: &RotorDeck, new: &[String]) {
+    let file = deck.source.file_name().map_or_else(
+        || deck.source.display().to_string(),
+        |f| f.to_string_lossy().into_owned(),
+    );
+    for n in new {
+        let line = format!("{file}: {n}");
+        if !notes.contains(&line) {
+            notes.push(line);
+        }
+    }
 }
 
 /// The rotor-level import: the deck's rotor data as defaults under `t`, and the deck
-/// as the default blade.
+/// as the default blade. Returns the import notes ([`expand`]).
 fn expand_rotor(
     t: &mut Table,
     key: &str,
     path: &str,
     base: &Path,
     cache: &DeckCache,
-) -> Result<(), FieldError> {
+) -> Result<Vec<String>, FieldError> {
     let torsion = match t.get("blade") {
         Some(Value::Table(b)) if !KEYS.iter().any(|k| b.contains_key(*k)) => {
             torsion_axial(b.get("torsion_axial"), base)?
@@ -368,6 +392,8 @@ fn expand_rotor(
     };
     let deck = read_deck(key, path, None, &torsion, base, cache, "")?;
     let d = &deck.1;
+    let mut notes = Vec::new();
+    add_notes(&mut notes, d, &d.notes);
     let mut defaults = Table::new();
     if let Some(n) = d.blades {
         defaults.insert("blades".into(), Value::Integer(n as i64));
@@ -397,6 +423,7 @@ fn expand_rotor(
     }
     if let Some(dt) = &d.drivetrain {
         let dofs = applied_dofs(d, dt.shaft_stiffness, t.get(DOFS))?;
+        add_notes(&mut notes, d, &dofs.notes);
         let mut m = Table::new();
         // a rigid shaft (DrTrDOF False, or a zero spring without switches) has no damper
         if dofs.shaft_flexible {
@@ -431,5 +458,5 @@ fn expand_rotor(
     own.remove(key);
     own.remove(DOFS);
     *t = merge(&defaults, &own);
-    Ok(())
+    Ok(notes)
 }

@@ -48,7 +48,7 @@ pub struct RigidBodySpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RotorSpec {
-    /// Number of blades N ≥ 3.
+    /// Number of blades N ≥ 3 (N ≥ 1 with `root = "locked"`).
     pub blades: usize,
     pub hub: BodySpec,
     pub bearing: BodySpec,
@@ -454,11 +454,13 @@ impl ModelSpec {
                 Ok(())
             }
             ModelSpec::Rotor(r) => {
-                if r.blades < 3 {
+                // a locked hub decouples the blades: N = 1 is one clamped blade
+                let locked = r.root == RootFreedom::Locked;
+                if r.blades < 3 && !(locked && r.blades >= 1) {
                     return err(
                         "blades",
                         format!(
-                            "number of blades N must be ≥ 3 (the rotor builder and the MBC transformation need N ≥ 3), got {}",
+                            "number of blades N must be ≥ 3 (the rotor builder and the MBC transformation need N ≥ 3; with `root = \"locked\"` any N ≥ 1), got {}",
                             r.blades
                         ),
                     );

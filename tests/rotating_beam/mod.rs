@@ -59,6 +59,81 @@ pub fn collective_eigenvalues(
     k.eigenvalues
 }
 
+/// Per blade harmonic (collective, cosine k, sine k, differential) of a rotor whose
+/// hub is locked, the lowest `count` frequencies [Hz] of the MBC blocks of that
+/// harmonic (all its independent components solved together, Krylov–Schur): with the
+/// blades decoupled each harmonic carries the one blade's spectrum.
+pub fn harmonic_block_frequencies(
+    model: &Model,
+    include: &Include,
+    formulation: Formulation,
+    count: usize,
+) -> Vec<(String, Vec<f64>)> {
+    let force = match formulation {
+        Formulation::Paper => BeamForce::Paper,
+        Formulation::Consistent => BeamForce::Equilibrated,
+    };
+    let model = model.with_beam_force(force);
+    let op = solve(&model, &NewtonParams::default()).expect("operating point");
+    let opts = LinearizeOptions {
+        formulation,
+        ..LinearizeOptions::default()
+    };
+    let t = linearize(&model, &op, &opts);
+    let so = SecondOrder {
+        mass: t.mass.clone(),
+        damping: t.damping(include),
+        stiffness: t.stiffness(include),
+        cq: t.cq.clone(),
+    };
+    let mbc = Mbc::new(&model, &op.constraints).expect("MBC");
+    let z = mbc.transform(&so);
+    let mut groups: Vec<(Harmonic, Vec<usize>, Vec<usize>)> = vec![];
+    for (d, r) in z.components(1e-13) {
+        let Some(h) = d
+            .iter()
+            .map(|&c| mbc.dofs.harmonic[c])
+            .find(|h| *h != Harmonic::NonBlade)
+        else {
+            continue;
+        };
+        // cosine and sine of one order are one family (coupled when spinning)
+        let h = match h {
+            Harmonic::Sine(k) => Harmonic::Cosine(k),
+            h => h,
+        };
+        match groups.iter_mut().find(|g| g.0 == h) {
+            Some(g) => {
+                g.1.extend(d);
+                g.2.extend(r);
+            }
+            None => groups.push((h, d, r)),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(h, mut dofs, mut rows)| {
+            dofs.sort_unstable();
+            rows.sort_unstable();
+            let sub = z.subsystem(&dofs, &rows);
+            let k = free_rotation_krylov_with(&sub, 2 * count, &FreeRotationParams::default(), &[])
+                .expect("Krylov–Schur");
+            let mut f: Vec<f64> = k
+                .eigenvalues
+                .iter()
+                .filter(|z| z.im > 0.0)
+                .map(|z| z.im / (2.0 * std::f64::consts::PI))
+                .collect();
+            f.sort_by(f64::total_cmp);
+            let label = match h {
+                Harmonic::Cosine(k) => format!("cyclic {k}"),
+                h => h.label(),
+            };
+            (label, f)
+        })
+        .collect()
+}
+
 /// The lowest `count` natural frequencies [rad/s] (positive imaginary parts of the
 /// collective block's eigenvalues; 2·count eigenvalues are computed).
 pub fn clamped_frequencies(
