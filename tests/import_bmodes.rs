@@ -146,6 +146,21 @@ fn bad_files_name_file_line_and_field() {
             && msg.contains("cantilevered"),
         "{msg}"
     );
+    // A value that is no number, in BModes' `value key: text` form: named with its
+    // line (was reported as a missing field)
+    let (msg, dir) = error_with(
+        "rpmtext",
+        |t| replace_line(&t, "rot_rpm:", "zero      rot_rpm:    rotor speed (rpm)"),
+        |t| t,
+    );
+    let line = line_of(&dir.join(BMI), "rot_rpm:");
+    assert_eq!(
+        msg,
+        format!(
+            "{}:{line}: field `rot_rpm`: cannot read \"zero\" as a number",
+            dir.join(BMI).display()
+        )
+    );
     // A wrong element-boundary count.
     let (msg, _) = error_with(
         "elloc",

@@ -280,3 +280,28 @@ fn out_of_range_and_unit_errors_name_the_rule() {
         "{msg}"
     );
 }
+
+/// A station that breaks a rule of the blade (here the span order) names the line of
+/// its table row, not only the station index.
+#[test]
+fn a_bad_station_names_its_row_line() {
+    // station 5 (the 6th row) moved inboard of station 4 (span 0.05203)
+    let row = "   0.0300000    13.3080000   592.4960000   1.078240E+10   1.485850E+10";
+    let (msg, dir) = error_with(
+        "fract",
+        |t| t,
+        |t| {
+            let sixth = t.lines().nth(21).unwrap().to_string();
+            assert!(sixth.trim_start().starts_with("6.829"), "{sixth}");
+            replace_line(&t, &sixth, row)
+        },
+    );
+    let line = line_of(&dir.join(BLADE), row);
+    assert_eq!(
+        msg,
+        format!(
+            "{}:{line}: the imported blade is invalid: blade.stations[5].span: stations must be in strictly ascending span order, got 0.03",
+            dir.join(BLADE).display()
+        )
+    );
+}

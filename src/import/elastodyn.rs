@@ -40,7 +40,9 @@
 use super::bmodes;
 use super::elastodyn_dofs::DofSwitches;
 use super::text::{unit_key, Entry, Keywords, Table, TextFile};
-use super::{checked, sibling, DrivetrainDeck, HubDeck, ImportError, RotorDeck, DEG, RPM};
+use super::{
+    checked, checked_rows, sibling, DrivetrainDeck, HubDeck, ImportError, RotorDeck, DEG, RPM,
+};
 use crate::model::blade_structure::{BladeStructure, Station, TipMass};
 use std::path::{Path, PathBuf};
 
@@ -441,7 +443,8 @@ pub fn read_blade(
         stations,
         tip_mass: None,
     };
-    Ok((checked(path, blade)?, notes))
+    let lines: Vec<usize> = table.rows.iter().map(|(l, _)| *l).collect();
+    Ok((checked_rows(path, blade, &lines)?, notes))
 }
 
 /// Fills GJ and EA of `stations` according to the options.

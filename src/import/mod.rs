@@ -101,6 +101,14 @@ pub enum ImportError {
         #[source]
         source: ModelError,
     },
+    /// [`ImportError::Blade`] of one station, at the line of its table row.
+    #[error("{}:{line}: the imported blade is invalid: {source}", file.display())]
+    BladeRow {
+        file: PathBuf,
+        line: usize,
+        #[source]
+        source: ModelError,
+    },
 }
 
 /// The hub as a rigid body on the rotor axis.
@@ -280,6 +288,29 @@ pub(crate) fn sibling(file: &Path, name: &str) -> PathBuf {
 }
 
 /// Validates an imported blade, wrapping the error with the file.
+/// [`checked`] for a blade whose station k was read from line `row_lines[k]` of
+/// `file`: a station's error names that line.
+pub(crate) fn checked_rows(
+    file: &Path,
+    blade: BladeStructure,
+    row_lines: &[usize],
+) -> Result<BladeStructure, ImportError> {
+    checked(file, blade).map_err(|e| match e {
+        ImportError::Blade { file, source } => {
+            let ModelError::Invalid { field, .. } = &source;
+            let station = field
+                .split_once("stations[")
+                .and_then(|(_, r)| r.split_once(']'))
+                .and_then(|(k, _)| k.parse::<usize>().ok());
+            match station.and_then(|k| row_lines.get(k)) {
+                Some(&line) => ImportError::BladeRow { file, line, source },
+                None => ImportError::Blade { file, source },
+            }
+        }
+        e => e,
+    })
+}
+
 pub(crate) fn checked(file: &Path, blade: BladeStructure) -> Result<BladeStructure, ImportError> {
     blade
         .validate("blade")

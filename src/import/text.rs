@@ -172,13 +172,14 @@ impl<'a> Keywords<'a> {
             let Some(mut k) = toks.iter().position(|t| !value_like(t)) else {
                 continue;
             };
-            // `value Keyword - text`, also with a value that is no number (so that the
-            // getter can name it); titles and section rules have no `-` after word 2.
+            // `value Keyword - text` (ElastoDyn) or `value keyword: text` (BModes), also
+            // with a value that is no number (so that the getter can name it); titles
+            // and section rules have neither a `-` after word 2 nor a word 2 ending in `:`.
             let bad_value = k == 0
                 && toks.len() >= 2
                 && !toks[0].quoted
                 && keyword_like(&toks[1])
-                && toks.get(2).is_none_or(|t| t.text == "-");
+                && (toks[1].text.ends_with(':') || toks.get(2).is_none_or(|t| t.text == "-"));
             if bad_value {
                 k = 1;
             }
