@@ -201,23 +201,12 @@ fn validate(p: &RotorParams) -> Result<(), ModelError> {
 
 /// The rotor's scalar parameters.
 fn validate_scalars(p: &RotorParams) -> Result<(), ModelError> {
-    // a locked hub decouples the blades (each is clamped in the steadily turning hub
-    // frame, time-invariant for any N): one blade is the engineer's blade modal analysis
-    if p.root == RootFreedom::Locked {
-        check(
-            "rotor.blades",
-            p.blades >= 1,
-            "number of blades must be ≥ 1",
-            p.blades as f64,
-        )?;
-    } else {
-        check(
-            "rotor.blades",
-            p.blades >= 3,
-            "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor with a free hub is periodic and needs a Floquet analysis, which this crate does not do; with `root = \"locked\"` any N ≥ 1 is allowed)",
-            p.blades as f64,
-        )?;
-    }
+    // a locked hub decouples the blades (each clamped in the turning hub frame): N ≥ 1
+    let (least, rule) = match p.root {
+        RootFreedom::Locked => (1, "number of blades must be ≥ 1"),
+        _ => (3, "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor with a free hub is periodic and needs a Floquet analysis, which this crate does not do; with `root = \"locked\"` any N ≥ 1 is allowed)"),
+    };
+    check("rotor.blades", p.blades >= least, rule, p.blades as f64)?;
     check(
         "rotor.hub.mass",
         p.hub_mass.is_finite() && p.hub_mass >= 0.0,
@@ -793,20 +782,19 @@ mod tests {
 
     #[test]
     fn bad_blade_count_names_the_field() {
-        let e = build_rotor(&RotorParams {
-            blades: 2,
-            ..RotorParams::default()
-        })
-        .unwrap_err();
-        assert!(e.to_string().contains("rotor.blades"), "{e}");
         // with the hub locked the blades are decoupled: one blade is allowed, none not
-        for (n, ok) in [(1, true), (2, true), (0, false)] {
-            let r = build_rotor(&RotorParams {
-                blades: n,
-                root: RootFreedom::Locked,
-                ..RotorParams::default()
-            });
-            assert_eq!(r.is_ok(), ok, "{n} blades: {r:?}");
+        for (blades, root, ok) in [
+            (2, RootFreedom::XAxis, false),
+            (1, RootFreedom::Locked, true),
+            (2, RootFreedom::Locked, true),
+            (0, RootFreedom::Locked, false),
+        ] {
+            let p = RotorParams::default();
+            let r = build_rotor(&RotorParams { blades, root, ..p });
+            assert_eq!(r.is_ok(), ok, "{blades} blades, {root:?}: {r:?}");
+            if let Err(e) = r {
+                assert!(e.to_string().contains("rotor.blades"), "{e}");
+            }
         }
     }
 }
