@@ -1,4 +1,4 @@
-//! Rotor builder: hub H at the rotating centre, N ≥ 3 bearings P_i at radius r₀ fixed
+//! Rotor builder: hub H at the rotating centre, N ≥ 3 bearings (N ≥ 1 with the hub locked) P_i at radius r₀ fixed
 //! to the hub (joints C_i), optional flexible blades (Euler–Bernoulli elements) fixed
 //! or hinged ([`Hinge`]) to the bearings, an optional drivetrain ([`Drivetrain`]),
 //! and the hub–ground joint C_R.
@@ -109,7 +109,8 @@ impl From<SpanwiseBlade> for Blade {
 /// Rotor parameters; `Default` is the paper's rigid rotor (no blades).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RotorParams {
-    /// Number of blades N (≥ 3 for the MBC transformation).
+    /// Number of blades N (≥ 3 for the MBC transformation; ≥ 1 with
+    /// [`RootFreedom::Locked`], where the blades are decoupled: N = 1 is one clamped blade).
     pub blades: usize,
     /// Hub mass [kg] and principal inertias (Jxx, Jyy, Jzz) [kg·m²], hub frame.
     pub hub_mass: f64,
@@ -200,12 +201,12 @@ fn validate(p: &RotorParams) -> Result<(), ModelError> {
 
 /// The rotor's scalar parameters.
 fn validate_scalars(p: &RotorParams) -> Result<(), ModelError> {
-    check(
-        "rotor.blades",
-        p.blades >= 3,
-        "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor is periodic and needs a Floquet analysis, which this crate does not do)",
-        p.blades as f64,
-    )?;
+    // a locked hub decouples the blades (each clamped in the turning hub frame): N ≥ 1
+    let (least, rule) = match p.root {
+        RootFreedom::Locked => (1, "number of blades must be ≥ 1"),
+        _ => (3, "number of blades must be ≥ 3 for the MBC transformation (a 2-bladed rotor with a free hub is periodic and needs a Floquet analysis, which this crate does not do; with `root = \"locked\"` any N ≥ 1 is allowed)"),
+    };
+    check("rotor.blades", p.blades >= least, rule, p.blades as f64)?;
     check(
         "rotor.hub.mass",
         p.hub_mass.is_finite() && p.hub_mass >= 0.0,
@@ -781,11 +782,19 @@ mod tests {
 
     #[test]
     fn bad_blade_count_names_the_field() {
-        let e = build_rotor(&RotorParams {
-            blades: 2,
-            ..RotorParams::default()
-        })
-        .unwrap_err();
-        assert!(e.to_string().contains("rotor.blades"), "{e}");
+        // with the hub locked the blades are decoupled: one blade is allowed, none not
+        for (blades, root, ok) in [
+            (2, RootFreedom::XAxis, false),
+            (1, RootFreedom::Locked, true),
+            (2, RootFreedom::Locked, true),
+            (0, RootFreedom::Locked, false),
+        ] {
+            let p = RotorParams::default();
+            let r = build_rotor(&RotorParams { blades, root, ..p });
+            assert_eq!(r.is_ok(), ok, "{blades} blades, {root:?}: {r:?}");
+            if let Err(e) = r {
+                assert!(e.to_string().contains("rotor.blades"), "{e}");
+            }
+        }
     }
 }
