@@ -246,6 +246,7 @@ pub fn analyze_at(
     opts: &AnalysisOptions,
 ) -> Result<Analysis, AnalysisError> {
     let model = &model_for(model, opts);
+    let opts = &opts.resolved(6 * model.bodies.len(), model.blade_count);
     let terms = linearize(model, &op, &opts.linearize);
     let so = second_order::second_order(&terms, include)?;
     let reduced = reduce::deflate_rotations(model, &op, &terms, so, opts);

@@ -1,5 +1,6 @@
 //! The options of one analysis (what each stage of [`super::analyze`] is told).
 
+use crate::eigen::sparse::lowest::LowestRequest;
 use crate::eigen::sparse::{FreeRotationParams, Solver};
 use crate::linearize::LinearizeOptions;
 use crate::operating_point::NewtonParams;
@@ -37,6 +38,43 @@ pub struct AnalysisOptions {
     /// has that symmetry (consistent formulation; see
     /// [`crate::transform::rotation_symmetry`]).
     pub rotation_deflation: RotationDeflation,
+    /// The lowest modes wanted from the sparse path ([`Solver::KrylovSchur`]):
+    /// `None` (default): the free rotation values only; `Some`: also the lowest
+    /// modes of [`crate::eigen::sparse::lowest::lowest_modes`], solved on the MBC
+    /// blocks of rotors with 3 … [`MBC_MAX_BLADES`] blades. The dense path computes
+    /// every finite eigenvalue either way.
+    pub modes: Option<LowestRequest>,
+}
+
+/// [`Solver::Auto`] takes the dense path up to this many structural DOFs (a dense
+/// solve of 1014 DOFs costs ~1.5 s of CPU, the sparse lowest-modes solve a fraction
+/// of it), the sparse one above.
+pub const AUTO_DENSE_MAX_DOFS: usize = 600;
+
+/// Rotors with more blades than this are solved in physical coordinates on the
+/// sparse path (the MBC transformation's cost grows as N³); there the sparse path
+/// gives the free rotation values only, as without a modes request (the `N − 1`
+/// copies of every blade mode would have to be found in one block).
+pub const MBC_MAX_BLADES: usize = 16;
+
+impl AnalysisOptions {
+    /// These options with [`Solver::Auto`] resolved for a model of `dofs`
+    /// structural DOFs and `blades` blades, and no modes request on the sparse path
+    /// for rotors of more than [`MBC_MAX_BLADES`] blades.
+    pub fn resolved(&self, dofs: usize, blades: usize) -> AnalysisOptions {
+        let mut o = *self;
+        if o.solver == Solver::Auto {
+            o.solver = if dofs <= AUTO_DENSE_MAX_DOFS {
+                Solver::Dense
+            } else {
+                Solver::KrylovSchur
+            };
+        }
+        if o.solver == Solver::KrylovSchur && blades > MBC_MAX_BLADES {
+            o.modes = None;
+        }
+        o
+    }
 }
 
 impl Default for AnalysisOptions {
@@ -52,6 +90,7 @@ impl Default for AnalysisOptions {
             solver: Solver::Dense,
             krylov: FreeRotationParams::default(),
             rotation_deflation: RotationDeflation::default(),
+            modes: None,
         }
     }
 }

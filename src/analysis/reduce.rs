@@ -105,11 +105,13 @@ pub fn deflate_rotations(
 
 /// Whether [`mbc_coordinates`] transforms: rotors with N ≥ 3 and blade frames, with
 /// the block-wise dense solver. MBC is a similarity (same spectrum) that only serves
-/// that solver; Krylov–Schur works on the physical pencil, which has half the
-/// nonzeros.
+/// that solver and the sparse lowest-modes solver (a modes request,
+/// [`AnalysisOptions::modes`]); the free-rotation-only Krylov–Schur works on the
+/// physical pencil, which has half the nonzeros.
 pub fn uses_mbc(model: &Model, opts: &AnalysisOptions) -> bool {
     opts.mbc
-        && opts.solver == Solver::Dense
+        && (opts.solver == Solver::Dense
+            || (opts.solver == Solver::KrylovSchur && opts.modes.is_some()))
         && model.blade_count >= 3
         && opts.linearize.blade_frames
 }

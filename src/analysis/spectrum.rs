@@ -6,6 +6,7 @@ use super::reduce::Reduced;
 use super::{AnalysisError, AnalysisOptions};
 use crate::eigen::dense::Spectrum;
 use crate::eigen::modes::solve_blocks_with;
+use crate::eigen::sparse::lowest::{lowest_modes, LowestError, LowestParams};
 use crate::eigen::sparse::{free_rotation_krylov_with, KrylovResult, Solver, SparseEigenError};
 
 /// What the eigensolver returned.
@@ -35,19 +36,27 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
     };
     let krylov = match opts.solver {
         Solver::Dense => None,
+        // resolved by `analyze_at`; dense if not
+        Solver::Auto => None,
         Solver::KrylovSchur => {
             // a locked hub (d = 0) has no free rotation mode: the lowest pair (and
             // the guard values) nearest the shift
-            match free_rotation_krylov_with(so, (2 * d).max(2), &opts.krylov, &r.cyclic) {
+            let fr = if opts.modes.is_some() && !r.hub_free.is_empty() {
+                hub_block_free_rotation(r, (2 * d).max(2), opts)
+            } else {
+                free_rotation_krylov_with(so, (2 * d).max(2), &opts.krylov, &r.cyclic)
+            };
+            match fr {
                 Ok(k) => Some(k),
                 Err(SparseEigenError::TooSmall { .. }) => None,
                 Err(e) => return Err(e.into()),
             }
         }
     };
-    let (spectrum, blocks) = match &krylov {
-        Some(k) => (k.spectrum(so.n(), so.m()), 1),
-        None => solve_blocks_with(so, opts.coupling_tol, keep, &r.cyclic)?,
+    let (spectrum, blocks) = match (&krylov, &opts.modes) {
+        (Some(k), Some(_)) => with_lowest_modes(r, k, opts)?,
+        (Some(k), None) => (k.spectrum(so.n(), so.m()), 1),
+        (None, _) => solve_blocks_with(so, opts.coupling_tol, keep, &r.cyclic)?,
     };
     check_residuals(&spectrum)?;
     Ok(Solved {
@@ -55,6 +64,82 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
         blocks,
         krylov,
     })
+}
+
+/// With a modes request the pencil is in MBC coordinates and split into blocks:
+/// the free rotation values are computed by [`free_rotation_krylov_with`] on the
+/// blocks that hold the free hub DOFs (the collective and, for a hub free in
+/// several directions, cyclic ones), eigenvectors scattered back to every
+/// coordinate.
+fn hub_block_free_rotation(
+    r: &Reduced,
+    count: usize,
+    opts: &AnalysisOptions,
+) -> Result<KrylovResult, SparseEigenError> {
+    let so = &r.system;
+    let n = so.n();
+    let (mut dofs, mut rows) = (vec![], vec![]);
+    for (d, c) in so.components(opts.coupling_tol) {
+        if d.iter().any(|x| r.hub_free.contains(x)) {
+            dofs.extend(d);
+            rows.extend(c);
+        }
+    }
+    dofs.sort_unstable();
+    rows.sort_unstable();
+    let sub = so.subsystem(&dofs, &rows);
+    let local: Vec<usize> = r
+        .cyclic
+        .iter()
+        .filter_map(|c| dofs.iter().position(|d| d == c))
+        .collect();
+    let mut k = free_rotation_krylov_with(&sub, count, &opts.krylov, &local)?;
+    let scatter = |v: &mut Vec<faer::c64>| {
+        let mut full = vec![faer::c64::new(0.0, 0.0); n];
+        for (i, &d) in dofs.iter().enumerate() {
+            full[d] = v[i];
+        }
+        *v = full;
+    };
+    k.vectors.iter_mut().for_each(scatter);
+    k.computed_vectors.iter_mut().for_each(scatter);
+    Ok(k)
+}
+
+/// The Krylov–Schur path with a modes request: the free rotation values of `k`
+/// exactly as the free-rotation solve gives them (with their attainable accuracies,
+/// index for index), then the lowest modes of [`lowest_modes`] (block by block) after
+/// the first `k.eigenvalues.len()` of them, which are the same values (the smallest
+/// |λ|) from the other solve.
+fn with_lowest_modes(
+    r: &Reduced,
+    k: &KrylovResult,
+    opts: &AnalysisOptions,
+) -> Result<(Spectrum, usize), AnalysisError> {
+    let so = &r.system;
+    let req = opts.modes.unwrap_or_default();
+    let params = LowestParams {
+        krylov: opts.krylov,
+        coupling_tol: opts.coupling_tol,
+        ..LowestParams::default()
+    };
+    let low = lowest_modes(so, &req, &params, &r.cyclic).map_err(|e| match e {
+        LowestError::Sparse(e) => AnalysisError::SparseEigen(e),
+        LowestError::Dense(e) => AnalysisError::Eigen(e),
+    })?;
+    let fr = k.eigenvalues.len();
+    let mut s = low.spectrum;
+    let skip = fr.min(s.eigenvalues.len());
+    let mut eigenvalues = k.eigenvalues.clone();
+    eigenvalues.extend_from_slice(&s.eigenvalues[skip..]);
+    let mut vectors = k.vectors.clone();
+    vectors.extend(s.vectors.drain(skip..));
+    let mut residuals = k.residuals.clone();
+    residuals.extend_from_slice(&s.residuals[skip..]);
+    s.eigenvalues = eigenvalues;
+    s.vectors = vectors;
+    s.residuals = residuals;
+    Ok((s, low.blocks))
 }
 
 /// Stage 6. Input: the spectrum of the reduced system. Output: its eigenvectors in

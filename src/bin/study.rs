@@ -2,12 +2,14 @@
 //! runs one study file and writes its results and report, atomically.
 
 use rotorfrm::analysis::AnalysisOptions;
+use rotorfrm::eigen::sparse::Solver;
 use rotorfrm::report::study::{write, write_pencil};
 use rotorfrm::results::output_set::{OutputDir, OutputSet};
 use rotorfrm::run::pool::Pool;
 use rotorfrm::run::study::{parse, read_study_file, run_with, StudyRun};
 use rotorfrm::run::time_domain::simulate::{csv, csv_name, simulate_study};
 use rotorfrm::run::{CaseRun, PointOutputs};
+use rotorfrm::study::modes::request;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -155,14 +157,14 @@ fn run_into(
             _ => Ok(()),
         }
     };
-    let run = run_with(
-        spec,
-        &file,
-        &AnalysisOptions::default(),
-        outputs,
-        Some(&sink),
-    )
-    .map_err(|e| e.to_string())?;
+    // the study default: `eigensolver = "auto"`, the lowest modes of the mode limit
+    // from the sparse path (see studies/README.md, `[modes]`)
+    let base = AnalysisOptions {
+        solver: Solver::Auto,
+        modes: Some(request(&outputs.mode_limit)),
+        ..AnalysisOptions::default()
+    };
+    let run = run_with(spec, &file, &base, outputs, Some(&sink)).map_err(|e| e.to_string())?;
     write(&run, set, out).map_err(|e| e.to_string())?;
     for s in simulate_study(&run.spec).map_err(|e| e.to_string())? {
         set.write(out, &csv_name(s.case), csv(&s))

@@ -195,6 +195,17 @@ pub fn run_with(
     outputs: PointOutputs,
     sink: Option<RowSink>,
 ) -> Result<StudyRun, StudyRunError> {
+    // the study's `[modes]` (a case's `modes` for its own rows)
+    let outputs = PointOutputs {
+        mode_limit: spec.modes.map_or(outputs.mode_limit, |m| m.limit()),
+        ..outputs
+    };
+    let case_outputs = |c: usize| PointOutputs {
+        mode_limit: spec.cases[c]
+            .modes
+            .map_or(outputs.mode_limit, |m| m.limit()),
+        ..outputs
+    };
     let points = spec.points();
     let jobs: Vec<(usize, Option<f64>)> = (0..spec.cases.len())
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
@@ -209,7 +220,7 @@ pub fn run_with(
             if stop.load(Ordering::Relaxed) {
                 return Err(String::new());
             }
-            let r = run_point(&spec, c, p, opts, outputs);
+            let r = run_point(&spec, c, p, opts, case_outputs(c));
             progress.tick();
             match r {
                 Ok(mut run) => {

@@ -49,6 +49,9 @@ pub fn build_model(spec: &ModelSpec) -> Result<Model, BuildError> {
 pub fn options_for(study: &StudySpec, base: &AnalysisOptions) -> AnalysisOptions {
     let mut o = study.solver.apply(base);
     o.linearize.kg_length = study.kg_length;
+    if let Some(m) = &study.modes {
+        o.modes = Some(super::modes::request(&m.limit()));
+    }
     o
 }
 
@@ -62,5 +65,8 @@ pub fn options_for_case(
     let case = &study.cases[index];
     let mut o = case.solver_over(&study.solver).apply(base);
     o.linearize.kg_length = case.kg_length.unwrap_or(study.kg_length);
+    if let Some(m) = case.modes.as_ref().or(study.modes.as_ref()) {
+        o.modes = Some(super::modes::request(&m.limit()));
+    }
     o
 }

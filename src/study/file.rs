@@ -160,6 +160,10 @@ pub struct CaseSpec {
     /// (default: the sweep's `fit_real_part`).
     #[serde(default)]
     pub fit_real_part: Option<bool>,
+    /// Overrides of the study's `[modes]` for this case (the modes its sparse solve
+    /// computes).
+    #[serde(default)]
+    pub modes: Option<super::modes::ModesSpec>,
 }
 
 impl CaseSpec {
@@ -194,6 +198,9 @@ pub struct StudySpec {
     /// Solver options.
     #[serde(default)]
     pub solver: SolverSpec,
+    /// `[modes]`: which modes the tables show and the sparse solver computes.
+    #[serde(default)]
+    pub modes: Option<super::modes::ModesSpec>,
     /// Optional parameter sweep applied to every case.
     #[serde(default)]
     pub sweep: Option<SweepSpec>,
@@ -295,6 +302,9 @@ impl StudySpec {
             );
         }
         self.solver.validate("solver")?;
+        if let Some(m) = &self.modes {
+            m.validate("modes")?;
+        }
         if let Some(sw) = &self.sweep {
             sw.validate()?;
         }
@@ -320,6 +330,9 @@ impl StudySpec {
             }
             if let Some(sv) = &c.solver {
                 sv.validate(&format!("case[{i}].solver"))?;
+            }
+            if let Some(m) = &c.modes {
+                m.validate(&format!("case[{i}].modes"))?;
             }
             self.validate_sweep_options(i, c)?;
             match &self.sweep {
@@ -470,7 +483,9 @@ impl StudySpec {
         }
         let spec = model_from_table(&t).map_err(|e| origin.error(e))?;
         let max_dofs = match case.solver_over(&self.solver).eigensolver {
-            Some(crate::eigen::sparse::Solver::KrylovSchur) => MAX_DOFS_KRYLOV,
+            Some(
+                crate::eigen::sparse::Solver::KrylovSchur | crate::eigen::sparse::Solver::Auto,
+            ) => MAX_DOFS_KRYLOV,
             _ => MAX_DOFS,
         };
         spec.validate(max_dofs).map_err(|e| origin.error(e))?;

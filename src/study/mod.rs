@@ -29,6 +29,7 @@ pub mod imports;
 pub mod joints;
 pub mod loads;
 pub mod model;
+pub mod modes;
 pub mod paper_value;
 pub mod rotor_parts;
 pub mod simulate;

@@ -100,6 +100,7 @@
 //! with balancing (errors ~5e-10 instead of ~1e-8); after the two-sided refinement
 //! both reach the componentwise limit.
 
+pub mod lowest;
 mod ops;
 mod prepare;
 mod refine;
@@ -125,8 +126,14 @@ pub enum Solver {
     #[default]
     Dense,
     /// Sparse Krylov–Schur shift-and-invert for the free rotation values only
-    /// ([`free_rotation_krylov`]); about O(n) for a rotor.
+    /// ([`free_rotation_krylov`]); about O(n) for a rotor. With a modes request
+    /// ([`crate::analysis::AnalysisOptions::modes`]) also the lowest modes
+    /// ([`lowest::lowest_modes`]).
     KrylovSchur,
+    /// [`Solver::Dense`] for models of at most
+    /// [`crate::analysis::options::AUTO_DENSE_MAX_DOFS`] DOFs, else
+    /// [`Solver::KrylovSchur`].
+    Auto,
 }
 
 /// Values with `|λ| ≤ JORDAN_FACTOR · √(ε‖A‖/‖E‖)` are treated as Jordan-limited.

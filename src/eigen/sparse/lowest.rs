@@ -1,0 +1,426 @@
+//! The lowest modes of the descriptor pencil (Eq. 12) on the sparse path: the `count`
+//! modes of smallest |λ| and/or every mode below a frequency, by Krylov–Schur
+//! shift-and-invert on each independent block, with a completeness certificate.
+//!
+//! # What is computed
+//!
+//! A *mode* is a row of the mode table: a complex-conjugate pair counts once, a real
+//! root counts once. [`LowestRequest`] asks for the first `count` modes (by |λ|)
+//! and/or every mode with `|λ| ≤ 2π·max_frequency_hz` [rad/s]; neither: the first
+//! [`DEFAULT_LOWEST_COUNT`].
+//!
+//! # How
+//!
+//! The pencil is split into its independent blocks ([`SecondOrder::components`]; with
+//! MBC coordinates these are the blade harmonics, so the `N − 1` identical copies of
+//! a blade mode of an N-blade rotor land in different blocks and are found with full
+//! multiplicity). Each block:
+//!
+//! * of order ≤ [`DENSE_BLOCK_ORDER`] is solved densely
+//!   ([`crate::eigen::dense::deflated_with`]: every finite eigenvalue, refined and
+//!   backward-error checked);
+//! * else by [`krylov_schur`] on `OP = (A − σE)⁻¹E` with a small real shift σ (the
+//!   free-rotation solver's, [`FreeRotationParams::shift`]) for the `nev` values
+//!   nearest σ. Certificate: with `ρ = max |λ_k − σ|` over the computed values, every
+//!   eigenvalue not computed has `|λ| ≥ ρ − |σ|` (the *certified radius* of the
+//!   block). Values outside the radius are dropped; if the radius does not hold the
+//!   wanted modes, `nev` is doubled (up to [`LowestParams::max_nev`], then an
+//!   [`SparseEigenError::Uncertified`] error). Within a block, copies of a repeated
+//!   eigenvalue are recovered by [`krylov_schur`]'s locking restart (a fresh start
+//!   vector orthogonal to the converged invariant subspace, one more cycle; it stops
+//!   only when nothing new appears nearer σ).
+//!
+//! The merged spectrum keeps the values inside the smallest certified radius over
+//! the blocks: every finite eigenvalue with |λ| below it is in the list, with its
+//! multiplicity. Every pair carries its backward error on the block's original
+//! (unbalanced) pencil; a pair above [`REFINE_ABOVE`] is refined by
+//! inverse iteration with the sparse LU ([`refine`]); the caller checks the result
+//! against [`BACKWARD_ERROR_TOL`] and fails loudly above it.
+
+use super::prepare::prepare;
+use super::refine::back_map;
+use super::{FreeRotationParams, SparseEigenError, MIN_NCV, SHIFT_GROWTH};
+use crate::eigen::by_magnitude;
+use crate::eigen::dense::{deflated_with, EigenError, Spectrum};
+use crate::eigen::inverse_iteration::{refine, BACKWARD_ERROR_TOL};
+use crate::eigen::krylov_schur::{krylov_schur, KrylovSchurError, KrylovSchurParams};
+use crate::system::SecondOrder;
+use faer::c64;
+
+/// Modes computed when a [`LowestRequest`] sets neither field.
+pub const DEFAULT_LOWEST_COUNT: usize = 20;
+
+/// Blocks of at most this pencil order (`2n + m`) are solved densely: the dense
+/// path is then cheaper than a Krylov–Schur solve for tens of values.
+pub const DENSE_BLOCK_ORDER: usize = 240;
+
+/// A block on which Krylov–Schur does not converge is solved densely up to this
+/// pencil order (a dense solve of order 2000 costs ~1 s).
+pub const DENSE_FALLBACK_ORDER: usize = 4000;
+
+/// Pairs with a backward error above this are refined by inverse iteration (the
+/// acceptance threshold is [`BACKWARD_ERROR_TOL`]).
+pub const REFINE_ABOVE: f64 = 0.5 * BACKWARD_ERROR_TOL;
+
+/// Which modes are wanted: the first `count` (conjugate pairs once) and/or every
+/// mode with |λ| ≤ 2π·`max_frequency_hz`; with both, the solve stops as soon as
+/// either set is complete (the mode table shows the modes satisfying both).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LowestRequest {
+    pub count: Option<usize>,
+    /// [Hz]
+    pub max_frequency_hz: Option<f64>,
+}
+
+impl LowestRequest {
+    /// The wanted rows by count (the default when neither field is set).
+    fn rows(&self) -> Option<usize> {
+        match (self.count, self.max_frequency_hz) {
+            (None, None) => Some(DEFAULT_LOWEST_COUNT),
+            (c, _) => c,
+        }
+    }
+
+    /// Whether `rows` modes inside the certified `radius` [1/s] satisfy the request.
+    fn satisfied(&self, rows: usize, radius: f64) -> bool {
+        self.rows().is_some_and(|c| rows >= c)
+            || self
+                .max_frequency_hz
+                .is_some_and(|f| radius > 2.0 * std::f64::consts::PI * f)
+    }
+
+    /// A first guess of the number of eigenvalues to compute.
+    fn initial_nev(&self) -> usize {
+        2 * self.rows().unwrap_or(12) + 8
+    }
+}
+
+/// Parameters of [`lowest_modes`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LowestParams {
+    /// Shift, seed and balancing of each Krylov–Schur solve (`extra`, `ncv`,
+    /// `condition`, `tol`, `max_restarts` are not used).
+    pub krylov: FreeRotationParams,
+    /// Krylov–Schur tolerance on the relative residual. Default 4e-9 (pairs are
+    /// accepted at [`BACKWARD_ERROR_TOL`] = 1e-8 on the original pencil, refined
+    /// above [`REFINE_ABOVE`]; the near-defective free rotation pair stalls near
+    /// 1e-9 on the 4-blade, 40-element rotor).
+    pub tol: f64,
+    /// Restarts per Krylov–Schur solve. Default 30 (converged solves take 1–3;
+    /// a stalled block is then solved densely).
+    pub max_restarts: usize,
+    /// Largest number of eigenvalues per block and solve. Default 400.
+    pub max_nev: usize,
+    /// Solves per block (shift enlargements, subspace and `nev` growth). Default 10.
+    pub attempts: usize,
+    /// Couplings below this fraction of a matrix's largest entry separate blocks.
+    /// Default 1e-13.
+    pub coupling_tol: f64,
+}
+
+impl Default for LowestParams {
+    fn default() -> Self {
+        Self {
+            krylov: FreeRotationParams::default(),
+            tol: 4e-9,
+            max_restarts: 30,
+            max_nev: 400,
+            attempts: 10,
+            coupling_tol: 1e-13,
+        }
+    }
+}
+
+/// Errors of [`lowest_modes`].
+#[derive(Debug, thiserror::Error)]
+pub enum LowestError {
+    #[error("{0}")]
+    Sparse(#[from] SparseEigenError),
+    #[error("{0}")]
+    Dense(#[from] EigenError),
+}
+
+/// The lowest modes of `p`, see the module docs.
+#[derive(Clone, Debug)]
+pub struct LowestModes {
+    /// The eigenpairs (structural vectors in the coordinates of `p`, unit 2-norm),
+    /// sorted by |λ|, with the counts and norms of the full pencil.
+    pub spectrum: Spectrum,
+    /// Every finite eigenvalue with |λ| below this [1/s] is in `spectrum`
+    /// (infinite when every finite eigenvalue is).
+    pub certified_radius: f64,
+    /// Independent blocks solved, and of them by Krylov–Schur.
+    pub blocks: usize,
+    pub krylov_blocks: usize,
+    /// Pairs refined by inverse iteration.
+    pub refined: usize,
+}
+
+/// One block's result.
+struct Block {
+    pairs: Vec<(c64, Vec<c64>, f64)>,
+    radius: f64,
+    finite: usize,
+    infinite: usize,
+    rank: usize,
+    norm_a: f64,
+    norm_e: f64,
+    krylov: bool,
+    refined: usize,
+}
+
+/// The modes of `p` that `req` asks for, block by block, with `cyclic` its
+/// coordinates of known zero eigenvalue (see
+/// [`super::free_rotation_krylov_with`]; each gives an exact zero).
+///
+/// # Errors
+/// [`LowestError::Sparse`] for a failed or uncertified Krylov–Schur solve,
+/// [`LowestError::Dense`] from a dense block; invalid `cyclic` coordinates.
+pub fn lowest_modes(
+    p: &SecondOrder,
+    req: &LowestRequest,
+    params: &LowestParams,
+    cyclic: &[usize],
+) -> Result<LowestModes, LowestError> {
+    let n = p.n();
+    let comps = p.components(params.coupling_tol);
+    let mut blocks = vec![];
+    for (dofs, rows) in &comps {
+        let sub = p.subsystem(dofs, rows);
+        let mut local: Vec<usize> = cyclic
+            .iter()
+            .filter_map(|c| dofs.iter().position(|d| d == c))
+            .collect();
+        local.sort_unstable();
+        let mut b = solve_block(&sub, req, params, &local)?;
+        for pair in b.pairs.iter_mut() {
+            let mut full = vec![c64::new(0.0, 0.0); n];
+            for (i, &d) in dofs.iter().enumerate() {
+                full[d] = pair.1[i];
+            }
+            pair.1 = full;
+        }
+        blocks.push(b);
+    }
+    let radius = blocks
+        .iter()
+        .map(|b| b.radius)
+        .fold(f64::INFINITY, f64::min);
+    let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
+    let mut s = Spectrum {
+        eigenvalues: vec![],
+        vectors: vec![],
+        residuals: vec![],
+        finite_count: 0,
+        infinite_count: 0,
+        constraint_rank: 0,
+        norm_a: 0.0,
+        norm_e: 0.0,
+    };
+    let (mut krylov_blocks, mut refined) = (0, 0);
+    for b in blocks {
+        s.finite_count += b.finite;
+        s.infinite_count += b.infinite;
+        s.constraint_rank += b.rank;
+        s.norm_a = s.norm_a.max(b.norm_a);
+        s.norm_e = s.norm_e.max(b.norm_e);
+        krylov_blocks += usize::from(b.krylov);
+        refined += b.refined;
+        all.extend(b.pairs.into_iter().filter(|p| p.0.norm() < radius));
+    }
+    all.sort_by(|a, b| by_magnitude(&a.0, &b.0));
+    for (l, v, r) in all {
+        s.eigenvalues.push(l);
+        s.vectors.push(v);
+        s.residuals.push(r);
+    }
+    Ok(LowestModes {
+        spectrum: s,
+        certified_radius: radius,
+        blocks: comps.len(),
+        krylov_blocks,
+        refined,
+    })
+}
+
+/// Rows of the mode table among `values` (sorted by |λ|): a pair once, a real root
+/// once (|Im λ| ≤ 1e-9·|λ| counts as real).
+fn rows(values: &[c64]) -> usize {
+    values.iter().filter(|l| l.im >= -1e-9 * l.norm()).count()
+}
+
+/// A block by the dense path: every finite eigenvalue.
+fn dense_block(p: &SecondOrder, cyclic: &[usize]) -> Result<Block, LowestError> {
+    let s = deflated_with(p, cyclic)?;
+    Ok(Block {
+        pairs: s
+            .eigenvalues
+            .into_iter()
+            .zip(s.vectors)
+            .zip(s.residuals)
+            .map(|((l, v), r)| (l, v, r))
+            .collect(),
+        radius: f64::INFINITY,
+        finite: s.finite_count,
+        infinite: s.infinite_count,
+        rank: s.constraint_rank,
+        norm_a: s.norm_a,
+        norm_e: s.norm_e,
+        krylov: false,
+        refined: 0,
+    })
+}
+
+/// One block: dense if small, else Krylov–Schur with growing `nev` until certified.
+fn solve_block(
+    p: &SecondOrder,
+    req: &LowestRequest,
+    params: &LowestParams,
+    cyclic: &[usize],
+) -> Result<Block, LowestError> {
+    let kc = cyclic.len();
+    if 2 * p.n() + p.m() <= DENSE_BLOCK_ORDER {
+        return dense_block(p, cyclic);
+    }
+    let fr = FreeRotationParams {
+        extra: 0,
+        condition: false,
+        ..params.krylov
+    };
+    let prep = match prepare(p, 1, &fr, cyclic) {
+        Ok(prep) => prep,
+        Err(SparseEigenError::TooSmall { .. }) => return dense_block(p, cyclic),
+        Err(e) => return Err(e.into()),
+    };
+    let (order, finite) = (prep.order, prep.finite);
+    let mut sigma = fr.shift;
+    let mut nev = req.initial_nev();
+    let mut ncv_factor = 2;
+    let mut last = String::from("no solve attempted");
+    let mut last_err = None;
+    let cap = params.max_nev.min(finite).min(order.saturating_sub(2));
+    for _ in 0..params.attempts.max(1) {
+        let nev_now = nev.min(cap).max(1);
+        // Krylov–Schur cannot take nearly all values: the dense path can
+        if nev_now + MIN_NCV >= order {
+            return dense_block(p, cyclic);
+        }
+        let ks = KrylovSchurParams {
+            nev: nev_now,
+            shift: c64::new(sigma, 0.0),
+            ncv: Some((ncv_factor * nev_now).max(nev_now + MIN_NCV).min(order - 1)),
+            tol: params.tol,
+            max_restarts: params.max_restarts,
+            seed: fr.seed,
+        };
+        let res = match krylov_schur(&prep.ab_sp, &prep.eb_sp, &ks) {
+            Ok(r) => r,
+            Err(KrylovSchurError::SingularShift { detail, .. }) => {
+                last = format!("shift {sigma:e}: {detail}");
+                sigma *= SHIFT_GROWTH;
+                continue;
+            }
+            // not converged (a near-defective pair stalling): the dense path, if
+            // the block is small enough for it, else a larger subspace
+            Err(_) if order <= DENSE_FALLBACK_ORDER => return dense_block(p, cyclic),
+            Err(err) => {
+                last = err.to_string();
+                last_err = Some(err);
+                ncv_factor *= 2;
+                continue;
+            }
+        };
+        let rho = res
+            .eigenvalues
+            .iter()
+            .map(|l| (l - c64::new(sigma, 0.0)).norm())
+            .fold(0.0, f64::max);
+        let radius = if nev_now >= finite {
+            f64::INFINITY
+        } else {
+            rho - sigma.abs()
+        };
+        let mut idx: Vec<usize> = (0..res.eigenvalues.len())
+            .filter(|&i| res.eigenvalues[i].norm() < radius)
+            .collect();
+        idx.sort_by(|&i, &j| by_magnitude(&res.eigenvalues[i], &res.eigenvalues[j]));
+        let inside: Vec<c64> = idx.iter().map(|&i| res.eigenvalues[i]).collect();
+        if !req.satisfied(rows(&inside) + kc, radius) && nev_now < cap {
+            last = format!(
+                "shift {sigma:e}, nev {nev_now}: {} modes inside the certified radius {radius:e} 1/s",
+                rows(&inside) + kc
+            );
+            nev = 2 * nev_now;
+            continue;
+        }
+        if !req.satisfied(rows(&inside) + kc, radius) && radius.is_finite() {
+            return Err(SparseEigenError::Uncertified {
+                count: req.rows().unwrap_or(0),
+                attempts: params.attempts,
+                detail: format!(
+                    "{} modes inside the certified radius {radius:e} 1/s with the largest number of values per solve, {cap} (raise it or ask for fewer modes)",
+                    rows(&inside) + kc
+                ),
+            }
+            .into());
+        }
+        let mut b = back_map(&prep, cyclic, &res, &idx);
+        let mut refined = 0;
+        for k in 0..b.values.len() {
+            if b.residuals[k] > REFINE_ABOVE {
+                let (l, eta) = refine(
+                    prep.a_sp.as_ref(),
+                    prep.e_sp.as_ref(),
+                    prep.norm_a,
+                    prep.norm_e,
+                    b.values[k],
+                    &mut b.full[k],
+                )?;
+                let mut z = prep.structural(cyclic, &b.full[k], l);
+                let zn = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+                if zn > 0.0 {
+                    z.iter_mut().for_each(|v| *v /= zn);
+                }
+                (b.values[k], b.residuals[k], b.vectors[k]) = (l, eta, z);
+                refined += 1;
+            }
+        }
+        let zero = c64::new(0.0, 0.0);
+        let n = p.n();
+        let mut pairs: Vec<(c64, Vec<c64>, f64)> = cyclic
+            .iter()
+            .map(|&c| {
+                let mut v = vec![zero; n];
+                v[c] = c64::new(1.0, 0.0);
+                (zero, v, 0.0)
+            })
+            .collect();
+        pairs.extend(
+            b.values
+                .into_iter()
+                .zip(b.vectors)
+                .zip(b.residuals)
+                .map(|((l, v), r)| (l, v, r)),
+        );
+        return Ok(Block {
+            pairs,
+            radius,
+            finite: 2 * (n - prep.constraint_rank.min(n)),
+            infinite: p.m() + 2 * prep.constraint_rank,
+            rank: prep.constraint_rank,
+            norm_a: prep.norm_a,
+            norm_e: prep.norm_e,
+            krylov: true,
+            refined,
+        });
+    }
+    match last_err {
+        Some(err) if params.attempts <= 1 => Err(SparseEigenError::from(err).into()),
+        _ => Err(SparseEigenError::Uncertified {
+            count: req.rows().unwrap_or(cap),
+            attempts: params.attempts.max(1),
+            detail: last,
+        }
+        .into()),
+    }
+}
