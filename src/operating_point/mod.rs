@@ -11,12 +11,14 @@ use crate::dynamics::{beam, inertia, load, spring};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::row_basis::{Added, RowBasis};
-use crate::linalg::sparse_lu::SparseLu;
-use crate::linalg::Triplets;
+use crate::linalg::sparse_lu::{SparseLu, SymbolicReuse};
+use crate::linalg::{CscPattern, Triplets};
 use crate::model::joint::DofMask;
 use crate::model::Model;
 
+pub mod cache;
 mod checks;
+pub use cache::OperatingPointCache;
 use checks::check_strain;
 pub use checks::{check_independent, COMPONENT_LABELS, MAX_STRAIN};
 
@@ -57,7 +59,7 @@ pub enum OperatingPointError {
     Singular(String),
     #[error("{field}: a steady rotating operating point needs constant-direction loads and gravity parallel to the spin axis (perpendicular part {value:.3e})")]
     UnsteadyLoad { field: String, value: f64 },
-    #[error("non-finite value in the operating point ({0}): a force or stiffness of the model overflows")]
+    #[error("non-finite value ({0}): a force or stiffness of the model overflows")]
     NonFinite(String),
     #[error("the operating point stretches beam element {element} (between {bodies}) by {strain} (axial strain), more than the small-strain beam allows ({limit}): the speed or the loads are too large for the blade's axial stiffness")]
     LargeStrain {
@@ -133,11 +135,16 @@ pub struct OperatingPoint {
 /// singular matrix, non-finite values, or a normwise backward error above 1e-9 (after
 /// up to three steps of iterative refinement) all give
 /// [`OperatingPointError::Singular`].
+///
+/// `reuse` keeps the CSC structure and the symbolic analysis of the LU between the
+/// iterations of one solve (the sparsity of the Newton matrix does not change; the
+/// numbers are those of a fresh conversion and factorization, bitwise).
 fn solve_sparse(
     k: &Triplets,
     cq: &Triplets,
     r: &[f64],
     c: &[f64],
+    reuse: &mut NewtonReuse,
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
@@ -160,8 +167,9 @@ fn solve_sparse(
     }
     // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
     let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
-    let sp = a.scaled(&dr, &dc).to_sparse();
-    let lu = SparseLu::new(sp.as_ref()).map_err(|e| singular(format!("sparse LU: {e}")))?;
+    let sp = a.scaled(&dr, &dc).to_sparse_reusing(&mut reuse.csc);
+    let lu = SparseLu::new_reusing(sp.as_ref(), &mut reuse.lu)
+        .map_err(|e| singular(format!("sparse LU: {e}")))?;
     let solve = |rhs: &[f64]| -> Vec<f64> {
         let mut y: Vec<f64> = rhs.iter().zip(&dr).map(|(v, d)| v * d).collect();
         lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut y, n + m, 1));
@@ -212,6 +220,13 @@ fn solve_sparse(
     }
     let g = x.split_off(n);
     Ok((x, g))
+}
+
+/// What the Newton iterations of one solve keep of each other's sparse work.
+#[derive(Default)]
+struct NewtonReuse {
+    csc: CscPattern,
+    lu: SymbolicReuse,
 }
 
 /// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
@@ -492,6 +507,7 @@ fn newton(
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
     let mut history: Vec<f64> = vec![];
+    let mut reuse = NewtonReuse::default();
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
@@ -565,8 +581,8 @@ fn newton(
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) =
-            solve_sparse(&k, &cq, &r, &c).map_err(|e| (diagnose(model, &k, &cq, e), it))?;
+        let (dq, dg) = solve_sparse(&k, &cq, &r, &c, &mut reuse)
+            .map_err(|e| (diagnose(model, &k, &cq, e), it))?;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;

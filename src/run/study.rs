@@ -12,10 +12,11 @@
 use super::campbell::campbells;
 use super::progress::Progress;
 use super::sweep::curves;
-use super::{run_point, CaseRun, PointOutputs, RunError};
+use super::{run_point_cached, CaseRun, PointOutputs, RunError};
 use crate::analysis::AnalysisOptions;
 use crate::host::{read_text_capped, ReadError};
 use crate::math::Short;
+use crate::operating_point::OperatingPointCache;
 use crate::results::campbell::Campbell;
 use crate::results::{FailedRow, SweepPoint, SweepResult};
 use crate::study::description::{StudyError, StudySpec};
@@ -82,9 +83,10 @@ fn case_message(
         Some((stage, rest)) if rest.starts_with(&format!("{stage}.")) => rest.to_string(),
         _ => text,
     };
-    // the field is a prefix unless the message already starts with it
+    // the field is a prefix unless the message already starts with it; a bare
+    // `model` names no field the user wrote (the message says the cause)
     let prefix = match field {
-        Some(f) if !text.starts_with(f) => format!("{f}: "),
+        Some(f) if f != "model" && !text.starts_with(f) => format!("{f}: "),
         _ => String::new(),
     };
     format!("case[{case}] (\"{subcase}\"){at}: {prefix}{text}")
@@ -211,6 +213,8 @@ pub fn run_with(
         .flat_map(|c| points.iter().map(move |p| (c, *p)))
         .collect();
     let stop = AtomicBool::new(false);
+    // cases that differ only in their linearization share each point's Newton solve
+    let cache = OperatingPointCache::new();
     let progress = Progress::new(file, "points", jobs.len(), outputs.quiet);
     type Outcome = Result<Result<CaseRun, FailedRow>, String>;
     let outcomes: Vec<Outcome> = jobs
@@ -220,7 +224,7 @@ pub fn run_with(
             if stop.load(Ordering::Relaxed) {
                 return Err(String::new());
             }
-            let r = run_point(&spec, c, p, opts, case_outputs(c));
+            let r = run_point_cached(&spec, c, p, opts, case_outputs(c), Some(&cache));
             progress.tick();
             match r {
                 Ok(mut run) => {

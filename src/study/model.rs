@@ -152,9 +152,7 @@ fn validate_size(r: &RotorSpec, max_dofs: usize) -> Result<(), FieldError> {
     }
     let count = match dofs {
         Some(d) => format!("{d} structural DOFs"),
-        None => {
-            "more structural DOFs than a computer can count (the count overflows 64 bits)".into()
-        }
+        None => "a number of structural DOFs that overflows 64 bits".into(),
     };
     let formula = match elements {
         Some(e) => format!(
@@ -339,7 +337,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
             return Err(fe(
                 "kind",
                 format!(
-                    "must be a string, `rigid-body` or `rotor`, got a {}",
+                    "must be a string, `rigid-body` or `rotor`, got {}",
                     type_name(v)
                 ),
             ))
@@ -366,7 +364,7 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
             return Err(fe(
                 "joints",
                 format!(
-                    "must be an array of joint tables (`[[model.joints]]`), got a {}",
+                    "must be an array of joint tables (`[[model.joints]]`), got {}",
                     type_name(&v)
                 ),
             ))

@@ -1,0 +1,180 @@
+//! The sparse lowest-modes solver (issue 15, item 1; `eigen::sparse::lowest`)
+//! against the dense path: the same values to 1e-8 relative with the same
+//! multiplicities on a 5-blade rotor whose blade modes are 4-fold (every
+//! non-collective blade harmonic), in MBC blocks and in one physical block (the
+//! copies found by Krylov–Schur's locking restart); the `max_frequency_hz` slice; the
+//! stiff repro of issue 15 through the sparse path; bad `[modes]` tables.
+
+use faer::c64;
+use rotorfrm::analysis::{analyze, AnalysisOptions};
+use rotorfrm::eigen::inverse_iteration::BACKWARD_ERROR_TOL;
+use rotorfrm::eigen::sparse::lowest::LowestRequest;
+use rotorfrm::eigen::sparse::Solver;
+use rotorfrm::run::study::{parse, run};
+use rotorfrm::run::PointOutputs;
+use rotorfrm::study::build::{build_model, options_for};
+use rotorfrm::study::file::include_of;
+
+/// A 5-blade, 20-element rotor free about X at 20 rpm (666 DOFs; MBC blocks of
+/// order > 240, so that Krylov–Schur, not the dense fallback, solves them).
+const ROTOR5: &str = r#"
+title = "five blades"
+[model]
+kind = "rotor"
+blades = 5
+hub = { mass = 800.0, inertia = [40.0, 20.0, 20.0] }
+bearing = { mass = 300.0 }
+bearing_radius = 0.4
+root = "x-axis"
+speed_rpm = 20.0
+[model.blade]
+length = 7.0
+elements = 20
+section = { kind = "rectangle", chord = 0.5, thickness = 0.15 }
+[[case]]
+subcase = "c"
+"#;
+
+fn spectrum(text: &str, opts: &AnalysisOptions) -> (Vec<c64>, Vec<f64>) {
+    let spec = parse(text, "t.toml").unwrap();
+    let model = build_model(&spec.case_model(0).unwrap()).unwrap();
+    let o = AnalysisOptions {
+        ..options_for(&spec, opts)
+    };
+    let a = analyze(&model, &include_of(&spec.cases[0].include), &o).unwrap();
+    (a.spectrum.eigenvalues, a.spectrum.residuals)
+}
+
+fn sparse(modes: LowestRequest, mbc: bool) -> AnalysisOptions {
+    AnalysisOptions {
+        solver: Solver::KrylovSchur,
+        modes: Some(modes),
+        mbc,
+        ..AnalysisOptions::default()
+    }
+}
+
+/// How many of `values` lie within `tol·|z|` (plus an absolute 1e-7 for the free
+/// rotation zeros) of `z`.
+fn copies(values: &[c64], z: c64, tol: f64) -> usize {
+    values
+        .iter()
+        .filter(|v| (**v - z).norm() <= tol * z.norm() + 1e-7)
+        .count()
+}
+
+/// Every sparse value matches a dense one with the same multiplicity, and the
+/// sparse list is the dense list's first values (nothing skipped below its top).
+fn same_as_dense(low: &[c64], dense: &[c64]) {
+    let top = low.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    let below: Vec<c64> = dense
+        .iter()
+        .copied()
+        .filter(|l| l.norm() <= top * (1.0 - 1e-6))
+        .collect();
+    for z in &below {
+        assert_eq!(
+            copies(low, *z, 1e-8),
+            copies(dense, *z, 1e-8),
+            "multiplicity of {z}"
+        );
+    }
+    for z in low {
+        assert!(copies(dense, *z, 1e-8) > 0, "sparse value {z} not in dense");
+    }
+    assert!(below.len() + 8 >= low.len(), "{} vs {}", below.len(), low.len());
+}
+
+#[test]
+fn lowest_modes_match_dense_with_multiplicity() {
+    let (dense, _) = spectrum(ROTOR5, &AnalysisOptions::default());
+    let req = LowestRequest {
+        count: Some(30),
+        max_frequency_hz: None,
+    };
+    for mbc in [true, false] {
+        let (low, res) = spectrum(ROTOR5, &sparse(req, mbc));
+        assert!(res.iter().all(|r| *r <= BACKWARD_ERROR_TOL), "mbc {mbc}");
+        // 30 modes: at least 60 values (pairs), dense has thousands
+        assert!(low.len() >= 58, "mbc {mbc}: {} values", low.len());
+        same_as_dense(&low, &dense);
+        // a blade mode of a 5-blade rotor free about X is 4-fold (±iω: 8 values)
+        let four_fold = low
+            .iter()
+            .filter(|l| l.norm() > 1.0 && copies(&low, **l, 1e-8) == 4)
+            .count();
+        assert!(four_fold >= 16, "mbc {mbc}: {four_fold} values in 4-fold clusters");
+    }
+}
+
+#[test]
+fn max_frequency_slice_has_every_mode_below_it() {
+    let (dense, _) = spectrum(ROTOR5, &AnalysisOptions::default());
+    let f_max = 25.0;
+    let w = 2.0 * std::f64::consts::PI * f_max;
+    let req = LowestRequest {
+        count: None,
+        max_frequency_hz: Some(f_max),
+    };
+    let (low, _) = spectrum(ROTOR5, &sparse(req, true));
+    let want: Vec<c64> = dense.iter().copied().filter(|l| l.norm() <= w).collect();
+    assert!(want.len() > 60, "{} values below {f_max} Hz", want.len());
+    for z in &want {
+        assert_eq!(copies(&low, *z, 1e-8), copies(&dense, *z, 1e-8), "{z}");
+    }
+    same_as_dense(&low, &dense);
+}
+
+#[test]
+fn stiff_repro_through_the_sparse_path() {
+    let name = "repro_tiny_rotary_inertia.toml";
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/accuracy_repros")
+        .join(name);
+    let spec = parse(&std::fs::read_to_string(&path).unwrap(), name).unwrap();
+    let outputs = PointOutputs {
+        modes: true,
+        ..PointOutputs::default()
+    };
+    let opts = sparse(LowestRequest::default(), true);
+    let r = run(spec, name, &opts, outputs).unwrap();
+    assert_eq!(r.runs.len(), 2);
+    for (_, case) in &r.runs {
+        let row = &case.result;
+        assert!(row.max_residual <= BACKWARD_ERROR_TOL, "{}", row.subcase);
+        let modal = case.modal.as_ref().unwrap();
+        let lam: Vec<c64> = modal.modes.iter().map(|m| m.lambda).collect();
+        assert!(lam.len() >= 20, "{}: {} modes", row.subcase, lam.len());
+        let low = lam.iter().copied().find(|l| l.norm() > 1.0).unwrap();
+        assert!(
+            (low.norm() - 29.125).abs() <= 1e-3 * 29.125,
+            "{}: {low}",
+            row.subcase
+        );
+        for l in lam.iter().filter(|l| l.norm() < 1000.0 && l.norm() > 1e-12) {
+            assert!(l.re.abs() <= 1e-8 * l.norm(), "{}: {l}", row.subcase);
+        }
+    }
+}
+
+#[test]
+fn bad_modes_tables_name_the_field() {
+    let with = |extra: &str| format!("{ROTOR5}{extra}");
+    for (text, field) in [
+        (with("[modes]\ncount = 0\n"), "modes.count"),
+        (with("[modes]\nmax_frequency_hz = -1.0\n"), "modes.max_frequency_hz"),
+        (with("[modes]\nmax_frequency_hz = nan\n"), "modes.max_frequency_hz"),
+        (
+            ROTOR5.replace("subcase = \"c\"", "subcase = \"c\"\nmodes = { count = 5000 }"),
+            "case[0].modes.count",
+        ),
+        (with("[modes]\nlowest = 3\n"), "lowest"),
+    ] {
+        let e = parse(&text, "t.toml").unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+    // a good one
+    let spec = parse(&with("[modes]\ncount = 12\nmax_frequency_hz = 30.0\n"), "t.toml").unwrap();
+    let m = spec.modes.unwrap();
+    assert_eq!((m.count, m.max_frequency_hz), (Some(12), Some(30.0)));
+}
