@@ -93,7 +93,13 @@ fn same_as_dense(low: &[c64], dense: &[c64]) {
     for z in low.iter().filter(|l| !jordan(l)) {
         assert!(copies(dense, *z, 1e-8) > 0, "sparse value {z} not in dense");
     }
-    assert!(below.len() + 8 >= low.len(), "{} vs {}", below.len(), low.len());
+    // and nothing else below the top (the values at the top itself may be part of
+    // a cluster whose other copies lie just above the certified radius)
+    let low_below = low
+        .iter()
+        .filter(|l| !jordan(l) && l.norm() <= top * (1.0 - 1e-6))
+        .count();
+    assert_eq!(low_below, below.len(), "values below the top {top}");
 }
 
 #[test]
@@ -114,7 +120,10 @@ fn lowest_modes_match_dense_with_multiplicity() {
             .iter()
             .filter(|l| l.norm() > 1.0 && copies(&low, **l, 1e-8) == 4)
             .count();
-        assert!(four_fold >= 16, "mbc {mbc}: {four_fold} values in 4-fold clusters");
+        assert!(
+            four_fold >= 16,
+            "mbc {mbc}: {four_fold} values in 4-fold clusters"
+        );
     }
 }
 
@@ -178,10 +187,19 @@ fn bad_modes_tables_name_the_field() {
     let with = |extra: &str| format!("{ROTOR5}{extra}");
     for (text, field) in [
         (with("[modes]\ncount = 0\n"), "modes.count"),
-        (with("[modes]\nmax_frequency_hz = -1.0\n"), "modes.max_frequency_hz"),
-        (with("[modes]\nmax_frequency_hz = nan\n"), "modes.max_frequency_hz"),
         (
-            ROTOR5.replace("subcase = \"c\"", "subcase = \"c\"\nmodes = { count = 5000 }"),
+            with("[modes]\nmax_frequency_hz = -1.0\n"),
+            "modes.max_frequency_hz",
+        ),
+        (
+            with("[modes]\nmax_frequency_hz = nan\n"),
+            "modes.max_frequency_hz",
+        ),
+        (
+            ROTOR5.replace(
+                "subcase = \"c\"",
+                "subcase = \"c\"\nmodes = { count = 5000 }",
+            ),
             "case[0].modes.count",
         ),
         (with("[modes]\nlowest = 3\n"), "lowest"),
@@ -190,7 +208,11 @@ fn bad_modes_tables_name_the_field() {
         assert!(e.contains(field), "{field}: {e}");
     }
     // a good one
-    let spec = parse(&with("[modes]\ncount = 12\nmax_frequency_hz = 30.0\n"), "t.toml").unwrap();
+    let spec = parse(
+        &with("[modes]\ncount = 12\nmax_frequency_hz = 30.0\n"),
+        "t.toml",
+    )
+    .unwrap();
     let m = spec.modes.unwrap();
     assert_eq!((m.count, m.max_frequency_hz), (Some(12), Some(30.0)));
 }

@@ -30,12 +30,20 @@
 //!   vector orthogonal to the converged invariant subspace, one more cycle; it stops
 //!   only when nothing new appears nearer σ).
 //!
+//! The Ritz values are then refined cluster by cluster ([`cluster`]): block inverse
+//! iteration at a shift on each cluster (one complex sparse LU per cluster) and the
+//! Rayleigh quotient of that operator. Without it, copies of a repeated value split
+//! by ~1e-6 [1/s] (one copy fell outside 1e-8·|λ| of the others: a missing Campbell
+//! line) and values far from σ carried errors growing as |λ − σ|².
+//!
 //! The merged spectrum keeps the values inside the smallest certified radius over
 //! the blocks: every finite eigenvalue with |λ| below it is in the list, with its
 //! multiplicity. Every pair carries its backward error on the block's original
 //! (unbalanced) pencil; a pair above [`REFINE_ABOVE`] is refined by
 //! inverse iteration with the sparse LU ([`refine`]); the caller checks the result
 //! against [`BACKWARD_ERROR_TOL`] and fails loudly above it.
+
+mod cluster;
 
 use super::prepare::prepare;
 use super::refine::back_map;
@@ -154,6 +162,8 @@ pub struct LowestModes {
     pub krylov_blocks: usize,
     /// Pairs refined by inverse iteration.
     pub refined: usize,
+    /// Pairs replaced by the cluster Rayleigh–Ritz step ([`cluster`]).
+    pub projected: usize,
 }
 
 /// One block's result.
@@ -167,6 +177,7 @@ struct Block {
     norm_e: f64,
     krylov: bool,
     refined: usize,
+    projected: usize,
 }
 
 /// The modes of `p` that `req` asks for, block by block, with `cyclic` its
@@ -217,7 +228,7 @@ pub fn lowest_modes(
         norm_a: 0.0,
         norm_e: 0.0,
     };
-    let (mut krylov_blocks, mut refined) = (0, 0);
+    let (mut krylov_blocks, mut refined, mut projected) = (0, 0, 0);
     for b in blocks {
         s.finite_count += b.finite;
         s.infinite_count += b.infinite;
@@ -226,6 +237,7 @@ pub fn lowest_modes(
         s.norm_e = s.norm_e.max(b.norm_e);
         krylov_blocks += usize::from(b.krylov);
         refined += b.refined;
+        projected += b.projected;
         all.extend(b.pairs.into_iter().filter(|p| p.0.norm() < radius));
     }
     all.sort_by(|a, b| by_magnitude(&a.0, &b.0));
@@ -240,6 +252,7 @@ pub fn lowest_modes(
         blocks: comps.len(),
         krylov_blocks,
         refined,
+        projected,
     })
 }
 
@@ -268,6 +281,7 @@ fn dense_block(p: &SecondOrder, cyclic: &[usize]) -> Result<Block, LowestError> 
         norm_e: s.norm_e,
         krylov: false,
         refined: 0,
+        projected: 0,
     })
 }
 
@@ -385,6 +399,7 @@ fn solve_block(
                 refined += 1;
             }
         }
+        let projected = cluster::refine_clusters(&prep, cyclic, &mut b);
         let zero = c64::new(0.0, 0.0);
         let n = p.n();
         let mut pairs: Vec<(c64, Vec<c64>, f64)> = cyclic
@@ -412,6 +427,7 @@ fn solve_block(
             norm_e: prep.norm_e,
             krylov: true,
             refined,
+            projected,
         });
     }
     match last_err {
