@@ -127,6 +127,32 @@ fn lowest_modes_match_dense_with_multiplicity() {
     }
 }
 
+/// The 6-blade rotor (the same blade): its MBC blocks include the differential
+/// harmonic; a blade mode is 5-fold.
+#[test]
+fn six_blades_with_differential_harmonic_match_dense() {
+    let rotor6 = ROTOR5.replace("blades = 5", "blades = 6");
+    let (dense, _) = spectrum(&rotor6, &AnalysisOptions::default());
+    let req = LowestRequest {
+        count: Some(30),
+        max_frequency_hz: None,
+    };
+    for mbc in [true, false] {
+        let (low, res) = spectrum(&rotor6, &sparse(req, mbc));
+        assert!(res.iter().all(|r| *r <= BACKWARD_ERROR_TOL), "mbc {mbc}");
+        assert!(low.len() >= 58, "mbc {mbc}: {} values", low.len());
+        same_as_dense(&low, &dense);
+        let five_fold = low
+            .iter()
+            .filter(|l| l.norm() > 1.0 && copies(&low, **l, 1e-8) == 5)
+            .count();
+        assert!(
+            five_fold >= 20,
+            "mbc {mbc}: {five_fold} values in 5-fold clusters"
+        );
+    }
+}
+
 #[test]
 fn max_frequency_slice_has_every_mode_below_it() {
     let (dense, _) = spectrum(ROTOR5, &AnalysisOptions::default());
