@@ -108,6 +108,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "linearize",
             "transform",
             "eigen",
+            "modal",
             "analysis",
         ],
     ),

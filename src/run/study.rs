@@ -199,6 +199,37 @@ fn sweep_at(spec: &StudySpec, p: Option<f64>) -> (Option<SweepPoint>, String) {
     }
 }
 
+/// A row's outcome: its run or its failure, or a sink error (empty: stopped early).
+type Outcome = Result<Result<CaseRun, FailedRow>, String>;
+
+/// The rows' outcomes (sorted by row number `k`, `jobs[k]` = (case, point)) split into
+/// the runs with their case and row number and the failed rows; a sink error wins.
+#[allow(clippy::type_complexity)]
+fn split_outcomes(
+    outcomes: Vec<(usize, Outcome)>,
+    jobs: &[(usize, Option<f64>)],
+) -> Result<(Vec<(usize, CaseRun)>, Vec<usize>, Vec<FailedRow>), StudyRunError> {
+    let mut runs = vec![];
+    let mut row_numbers = vec![];
+    let mut failed = vec![];
+    let mut sink_error = None;
+    for ((k, o), &(c, _)) in outcomes.into_iter().zip(jobs) {
+        match o {
+            Ok(Ok(r)) => {
+                runs.push((c, r));
+                row_numbers.push(k);
+            }
+            Ok(Err(f)) => failed.push(f),
+            Err(e) if !e.is_empty() => sink_error = sink_error.or(Some(e)),
+            Err(_) => {}
+        }
+    }
+    match sink_error {
+        Some(e) => Err(StudyRunError::Sink(e)),
+        None => Ok((runs, row_numbers, failed)),
+    }
+}
+
 /// [`run`] with a [`RowSink`]. Errors: only a failing sink and a study in which
 /// every row failed ([`StudyRunError::AllFailed`]); other failures are in
 /// [`StudyRun::failed`].
@@ -234,7 +265,6 @@ pub fn run_with(
         .flat_map(|p| (0..spec.cases.len()).map(move |c| c * n_points + p))
         .collect();
     let progress = Progress::new(file, "points", jobs.len(), outputs.quiet);
-    type Outcome = Result<Result<CaseRun, FailedRow>, String>;
     let row = |k: usize| -> Outcome {
         let (c, p) = jobs[k];
         if stop.load(Ordering::Relaxed) {
@@ -270,24 +300,7 @@ pub fn run_with(
     let mut outcomes: Vec<(usize, Outcome)> = order.par_iter().map(|&k| (k, row(k))).collect();
     progress.finish();
     outcomes.sort_by_key(|(k, _)| *k);
-    let mut runs = vec![];
-    let mut row_numbers = vec![];
-    let mut failed = vec![];
-    let mut sink_error = None;
-    for ((k, o), &(c, _)) in outcomes.into_iter().zip(&jobs) {
-        match o {
-            Ok(Ok(r)) => {
-                runs.push((c, r));
-                row_numbers.push(k);
-            }
-            Ok(Err(f)) => failed.push(f),
-            Err(e) if !e.is_empty() => sink_error = sink_error.or(Some(e)),
-            Err(_) => {}
-        }
-    }
-    if let Some(e) = sink_error {
-        return Err(StudyRunError::Sink(e));
-    }
+    let (runs, row_numbers, mut failed) = split_outcomes(outcomes, &jobs)?;
     if runs.is_empty() {
         return Err(StudyRunError::AllFailed {
             file: file.into(),

@@ -45,13 +45,15 @@
 
 mod cluster;
 
-use super::prepare::prepare;
+use super::prepare::{prepare, Prepared};
 use super::refine::back_map;
 use super::{FreeRotationParams, SparseEigenError, MIN_NCV, SHIFT_GROWTH};
 use crate::eigen::by_magnitude;
 use crate::eigen::dense::{deflated_with, EigenError, Spectrum};
 use crate::eigen::inverse_iteration::{refine, BACKWARD_ERROR_TOL};
-use crate::eigen::krylov_schur::{krylov_schur, KrylovSchurError, KrylovSchurParams};
+use crate::eigen::krylov_schur::{
+    krylov_schur, KrylovSchurError, KrylovSchurParams, KrylovSchurResult,
+};
 use crate::system::SecondOrder;
 use faer::c64;
 
@@ -378,57 +380,7 @@ fn solve_block(
             }
             .into());
         }
-        let mut b = back_map(&prep, cyclic, &res, &idx);
-        let mut refined = 0;
-        for k in 0..b.values.len() {
-            if b.residuals[k] > REFINE_ABOVE {
-                let (l, eta) = refine(
-                    prep.a_sp.as_ref(),
-                    prep.e_sp.as_ref(),
-                    prep.norm_a,
-                    prep.norm_e,
-                    b.values[k],
-                    &mut b.full[k],
-                )?;
-                let mut z = prep.structural(cyclic, &b.full[k], l);
-                let zn = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-                if zn > 0.0 {
-                    z.iter_mut().for_each(|v| *v /= zn);
-                }
-                (b.values[k], b.residuals[k], b.vectors[k]) = (l, eta, z);
-                refined += 1;
-            }
-        }
-        let projected = cluster::refine_clusters(&prep, cyclic, &mut b);
-        let zero = c64::new(0.0, 0.0);
-        let n = p.n();
-        let mut pairs: Vec<(c64, Vec<c64>, f64)> = cyclic
-            .iter()
-            .map(|&c| {
-                let mut v = vec![zero; n];
-                v[c] = c64::new(1.0, 0.0);
-                (zero, v, 0.0)
-            })
-            .collect();
-        pairs.extend(
-            b.values
-                .into_iter()
-                .zip(b.vectors)
-                .zip(b.residuals)
-                .map(|((l, v), r)| (l, v, r)),
-        );
-        return Ok(Block {
-            pairs,
-            radius,
-            finite: 2 * (n - prep.constraint_rank.min(n)),
-            infinite: p.m() + 2 * prep.constraint_rank,
-            rank: prep.constraint_rank,
-            norm_a: prep.norm_a,
-            norm_e: prep.norm_e,
-            krylov: true,
-            refined,
-            projected,
-        });
+        return finish_block(p, &prep, cyclic, &res, &idx, radius);
     }
     match last_err {
         Some(err) if params.attempts <= 1 => Err(SparseEigenError::from(err).into()),
@@ -439,4 +391,69 @@ fn solve_block(
         }
         .into()),
     }
+}
+
+/// A certified block's result: its Krylov–Schur pairs `idx` of `res` mapped back
+/// to the block's coordinates, refined where their backward error exceeds
+/// [`REFINE_ABOVE`] and cluster by cluster (`cluster::refine_clusters`), with the
+/// exact zeros of the `cyclic` coordinates first.
+fn finish_block(
+    p: &SecondOrder,
+    prep: &Prepared,
+    cyclic: &[usize],
+    res: &KrylovSchurResult,
+    idx: &[usize],
+    radius: f64,
+) -> Result<Block, LowestError> {
+    let mut b = back_map(prep, cyclic, res, idx);
+    let mut refined = 0;
+    for k in 0..b.values.len() {
+        if b.residuals[k] > REFINE_ABOVE {
+            let (l, eta) = refine(
+                prep.a_sp.as_ref(),
+                prep.e_sp.as_ref(),
+                prep.norm_a,
+                prep.norm_e,
+                b.values[k],
+                &mut b.full[k],
+            )?;
+            let mut z = prep.structural(cyclic, &b.full[k], l);
+            let zn = z.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            if zn > 0.0 {
+                z.iter_mut().for_each(|v| *v /= zn);
+            }
+            (b.values[k], b.residuals[k], b.vectors[k]) = (l, eta, z);
+            refined += 1;
+        }
+    }
+    let projected = cluster::refine_clusters(prep, cyclic, &mut b);
+    let zero = c64::new(0.0, 0.0);
+    let n = p.n();
+    let mut pairs: Vec<(c64, Vec<c64>, f64)> = cyclic
+        .iter()
+        .map(|&c| {
+            let mut v = vec![zero; n];
+            v[c] = c64::new(1.0, 0.0);
+            (zero, v, 0.0)
+        })
+        .collect();
+    pairs.extend(
+        b.values
+            .into_iter()
+            .zip(b.vectors)
+            .zip(b.residuals)
+            .map(|((l, v), r)| (l, v, r)),
+    );
+    Ok(Block {
+        pairs,
+        radius,
+        finite: 2 * (n - prep.constraint_rank.min(n)),
+        infinite: p.m() + 2 * prep.constraint_rank,
+        rank: prep.constraint_rank,
+        norm_a: prep.norm_a,
+        norm_e: prep.norm_e,
+        krylov: true,
+        refined,
+        projected,
+    })
 }
