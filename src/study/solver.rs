@@ -5,6 +5,7 @@
 use super::file::MAX_DOFS;
 use super::StudyError;
 use crate::analysis::AnalysisOptions;
+use crate::eigen::sparse::Solver;
 use crate::linearize::Formulation;
 use crate::math::Short;
 use serde::{Deserialize, Serialize};
@@ -120,6 +121,11 @@ impl SolverSpec {
         }
         if let Some(x) = self.eigensolver {
             o.solver = x;
+            // an explicit Krylov–Schur solver gives the free rotation values only;
+            // a `[modes]` table (applied after this) asks it for the lowest modes too
+            if x == Solver::KrylovSchur {
+                o.modes = None;
+            }
         }
         if let Some(x) = self.rotation_deflation {
             o.rotation_deflation = x;
