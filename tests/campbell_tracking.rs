@@ -42,8 +42,10 @@ fn describe(c: &Campbell) {
     }
 }
 
-/// The NREL 5-MW example (Krylov–Schur: the lowest flap modes only). Before the
-/// subspace MAC the generator-free case gave 10 lines for its three modes.
+/// The NREL 5-MW example (Krylov–Schur with `[modes] count = 12`: the lowest modes
+/// per speed from the sparse solver). Before the subspace MAC the generator-free
+/// case gave 10 lines for its three free-rotation-path modes; now each computed mode
+/// is one line over the whole sweep.
 #[test]
 fn nrel5mw_example_gives_one_line_per_mode() {
     let cs = campbells("studies/examples/nrel5mw_campbell.toml");
@@ -69,23 +71,31 @@ fn nrel5mw_example_gives_one_line_per_mode() {
                 assert!(p.mac.unwrap() > 0.9, "{}: weak link {:?}", c.subcase, p.mac);
             }
         }
-        // the BW / FW flap pair and the collective flap: at most three lines, the
-        // two cyclic ones over the whole sweep from 1 rpm on (at 0 rpm the solver
-        // returns one vector of the degenerate pair)
-        assert!(c.lines.len() <= 3, "{}: {} lines", c.subcase, c.lines.len());
-        assert!(c.lines.len() <= *per_point.iter().max().unwrap() + 1);
+        // 12 modes asked for: the first and second flap and edge families (BW, FW,
+        // collective) and the drivetrain where it is a rotor mode, at least 10
+        // lines, no more than the solver returned at a point (+1: at 0 rpm the
+        // solver returns one vector of a degenerate pair)
+        let most = *per_point.iter().max().unwrap();
+        assert!(
+            c.lines.len() >= 10,
+            "{}: {} lines",
+            c.subcase,
+            c.lines.len()
+        );
+        assert!(
+            c.lines.len() <= most + 1,
+            "{}: {} lines",
+            c.subcase,
+            c.lines.len()
+        );
         let whole = c
             .lines
             .iter()
             .filter(|l| l.points[1..].iter().all(|p| p.is_some()))
             .count();
-        assert!(whole >= 2, "{}: {whole} lines over the sweep", c.subcase);
-        // names kept from 1 rpm on (the pair is canonicalized to pure harmonics)
-        for l in c
-            .lines
-            .iter()
-            .filter(|l| l.name.contains("BW") || l.name.contains("FW"))
-        {
+        assert!(whole >= 10, "{}: {whole} lines over the sweep", c.subcase);
+        // names kept from 1 rpm on (pairs are canonicalized to pure harmonics)
+        for l in &c.lines {
             for p in l.points[1..].iter().flatten() {
                 assert_eq!(p.name, l.name, "{}: line {}", c.subcase, l.mode);
             }

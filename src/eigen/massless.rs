@@ -27,6 +27,14 @@ use faer::Mat;
 /// Eigenvalues of `M_r` at most this fraction of the largest are massless.
 pub const MASSLESS_TOL: f64 = 1e-13;
 
+/// A massless direction "carries damping" when its coupling through the damping
+/// matrix exceeds this fraction of the damping matrix's largest entry. A damper on
+/// a massless DOF couples at O(1); what the massless basis picks up by round-off
+/// (its vectors come from a symmetric eigensolve of `M_r`, accurate to
+/// ε‖M_r‖/gap) reaches 1e-12 … 1e-11 on imported rotors with a drivetrain (the NREL
+/// 5-MW braked at 4 elements per blade: 1.2e-12 and 3.1e-12).
+pub const DAMPED_COUPLING_TOL: f64 = 1e-9;
+
 /// Why massless directions could not be condensed.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum MasslessError {
@@ -117,7 +125,7 @@ pub fn condense(
     if r_scale > 0.0 {
         let all: Vec<usize> = (0..nr).collect();
         let c = max_abs(&pick(&rt, &all, &drop)).max(max_abs(&pick(&rt, &drop, &all))) / r_scale;
-        if c > 1e-12 {
+        if c > DAMPED_COUPLING_TOL {
             return Err(MasslessError::Damped {
                 count: n0,
                 coupling: c,
@@ -155,6 +163,35 @@ mod tests {
     /// Two masses on springs with a massless middle node: k (x₁ − z) and k (z − x₂)
     /// in series, z massless. Condensed: two masses joined by a spring k/2, each on
     /// ground springs g: eigenvalues ω² = g/m and (g + k)/m.
+    /// A damper c on the massless middle node of the series springs is first-order
+    /// dynamics: refused (coupling O(1)); a damping coupling at round-off level
+    /// (1e-12 of the largest damping) is not a damper and condenses.
+    #[test]
+    fn a_damper_on_a_massless_node_is_refused_round_off_is_not() {
+        let (m, k, g) = (2.0, 10.0, 3.0);
+        let mr = Mat::<f64>::from_fn(3, 3, |i, j| if i == j && i != 1 { m } else { 0.0 });
+        let kr = Mat::<f64>::from_fn(3, 3, |i, j| match (i, j) {
+            (0, 0) | (2, 2) => k + g,
+            (1, 1) => 2.0 * k,
+            (0, 1) | (1, 0) | (1, 2) | (2, 1) => -k,
+            _ => 0.0,
+        });
+        let damped = |c_mid: f64| {
+            Mat::<f64>::from_fn(3, 3, |i, j| match (i, j) {
+                (0, 0) => 1.0,
+                (1, 1) => c_mid,
+                _ => 0.0,
+            })
+        };
+        match condense(&mr, &damped(0.5), &kr, 0, m) {
+            Err(MasslessError::Damped { count: 1, coupling }) => assert!(coupling > 0.4),
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("a damper on a massless node was condensed"),
+        }
+        let c = condense(&mr, &damped(1e-12), &kr, 0, m).unwrap().unwrap();
+        assert_eq!(c.massless, 1);
+    }
+
     #[test]
     fn series_springs_condense_exactly() {
         let (m, k, g) = (2.0, 10.0, 3.0);
