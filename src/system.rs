@@ -201,4 +201,52 @@ impl SecondOrder {
         }
         groups.into_values().collect()
     }
+
+    /// The block of this system on structural DOFs `dofs` (sorted) and multiplier
+    /// rows `rows`, with the coordinates `coords` of the whole system that lie in it
+    /// as block-local indices (in the order of `coords`).
+    pub fn block(&self, dofs: Vec<usize>, rows: &[usize], coords: &[usize]) -> Block {
+        let local = coords
+            .iter()
+            .filter_map(|c| dofs.iter().position(|d| d == c))
+            .collect();
+        Block {
+            system: self.subsystem(&dofs, rows),
+            dofs,
+            local,
+        }
+    }
+
+    /// Every independent block ([`SecondOrder::components`] at `rel_tol`), with
+    /// `coords` mapped as in [`SecondOrder::block`].
+    pub fn blocks(&self, rel_tol: f64, coords: &[usize]) -> Vec<Block> {
+        self.components(rel_tol)
+            .into_iter()
+            .map(|(dofs, rows)| self.block(dofs, &rows, coords))
+            .collect()
+    }
+}
+
+/// A block of a [`SecondOrder`]: its subsystem and where it sits in the whole.
+#[derive(Clone, Debug)]
+pub struct Block {
+    /// The block's structural DOFs, indices into the whole system.
+    pub dofs: Vec<usize>,
+    /// The subsystem on those DOFs and the block's multiplier rows.
+    pub system: SecondOrder,
+    /// The coordinates given to [`SecondOrder::block`] that lie in the block,
+    /// block-local.
+    pub local: Vec<usize>,
+}
+
+impl Block {
+    /// A block-local vector spread onto the whole system's `n` structural DOFs
+    /// (zero elsewhere).
+    pub fn scatter<T: Copy + Default>(&self, v: &[T], n: usize) -> Vec<T> {
+        let mut full = vec![T::default(); n];
+        for (i, &d) in self.dofs.iter().enumerate() {
+            full[d] = v[i];
+        }
+        full
+    }
 }

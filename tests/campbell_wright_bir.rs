@@ -41,16 +41,7 @@ const TABLE: [(f64, [f64; 3]); 13] = [
 #[test]
 fn table_rows_agree_with_the_shooting_solution() {
     for (speed, want) in TABLE {
-        let got = RotatingBeam {
-            ei: 1.0,
-            rho_a: 1.0,
-            length: 1.0,
-            hub_radius: 0.0,
-            speed,
-            tip_mass: 0.0,
-            tip_inertia: [0.0; 3],
-        }
-        .frequencies(3);
+        let got = RotatingBeam::uniform(speed).frequencies(3);
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() <= 1e-4 * w, "Ω̄ = {speed}: {g} vs table {w}");
         }

@@ -74,15 +74,7 @@ const TABLE: [(f64, [f64; 3]); 3] = [
 #[test]
 fn reference_solution_reproduces_the_table() {
     for (speed, want) in TABLE {
-        let beam = RotatingBeam {
-            ei: 1.0,
-            rho_a: 1.0,
-            length: 1.0,
-            hub_radius: 0.0,
-            speed,
-            tip_mass: 0.0,
-            tip_inertia: [0.0; 3],
-        };
+        let beam = RotatingBeam::uniform(speed);
         let got = beam.frequencies(3);
         for (g, w) in got.iter().zip(want) {
             // the table's printed digits
@@ -116,13 +108,8 @@ fn flap_frequencies_with_hub_radius_match_the_reference() {
     // hub radius ratio r₀/L = 1
     for speed in [3.0, 12.0] {
         let reference = RotatingBeam {
-            ei: 1.0,
-            rho_a: 1.0,
-            length: 1.0,
             hub_radius: 1.0,
-            speed,
-            tip_mass: 0.0,
-            tip_inertia: [0.0; 3],
+            ..RotatingBeam::uniform(speed)
         }
         .frequencies(3);
         let got = clamped_frequencies(

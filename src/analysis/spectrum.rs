@@ -87,22 +87,11 @@ fn hub_block_free_rotation(
     }
     dofs.sort_unstable();
     rows.sort_unstable();
-    let sub = so.subsystem(&dofs, &rows);
-    let local: Vec<usize> = r
-        .cyclic
-        .iter()
-        .filter_map(|c| dofs.iter().position(|d| d == c))
-        .collect();
-    let mut k = free_rotation_krylov_with(&sub, count, &opts.krylov, &local)?;
-    let scatter = |v: &mut Vec<faer::c64>| {
-        let mut full = vec![faer::c64::new(0.0, 0.0); n];
-        for (i, &d) in dofs.iter().enumerate() {
-            full[d] = v[i];
-        }
-        *v = full;
-    };
-    k.vectors.iter_mut().for_each(scatter);
-    k.computed_vectors.iter_mut().for_each(scatter);
+    let hub = so.block(dofs, &rows, &r.cyclic);
+    let mut k = free_rotation_krylov_with(&hub.system, count, &opts.krylov, &hub.local)?;
+    for v in k.vectors.iter_mut().chain(k.computed_vectors.iter_mut()) {
+        *v = hub.scatter(v, n);
+    }
     Ok(k)
 }
 

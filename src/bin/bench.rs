@@ -146,13 +146,7 @@ struct Report {
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+    rotorfrm::math::median(&mut v).unwrap_or(f64::NAN)
 }
 
 fn fit(xs: &[f64], ts: &[f64]) -> f64 {

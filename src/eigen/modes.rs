@@ -29,32 +29,23 @@ pub fn solve_blocks_with(
     keep: Option<&[usize]>,
     cyclic: &[usize],
 ) -> Result<(Spectrum, usize), EigenError> {
-    let mut comps = p.components(coupling_tol);
+    let mut blocks = p.blocks(coupling_tol, cyclic);
     if let Some(k) = keep {
-        comps.retain(|(dofs, _)| dofs.iter().any(|d| k.contains(d)));
+        blocks.retain(|b| b.dofs.iter().any(|d| k.contains(d)));
     }
     let n = p.n();
     let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
     let (mut finite, mut infinite, mut rank) = (0, 0, 0);
     let (mut na, mut ne) = (0.0_f64, 0.0_f64);
-    for (dofs, rows) in &comps {
-        let sub = p.subsystem(dofs, rows);
-        let local: Vec<usize> = cyclic
-            .iter()
-            .filter_map(|c| dofs.iter().position(|d| d == c))
-            .collect();
-        let s = deflated_with(&sub, &local)?;
+    for b in &blocks {
+        let s = deflated_with(&b.system, &b.local)?;
         finite += s.finite_count;
         infinite += s.infinite_count;
         rank += s.constraint_rank;
         na = na.max(s.norm_a);
         ne = ne.max(s.norm_e);
         for ((l, v), r) in s.eigenvalues.into_iter().zip(s.vectors).zip(s.residuals) {
-            let mut full = vec![c64::new(0.0, 0.0); n];
-            for (i, &d) in dofs.iter().enumerate() {
-                full[d] = v[i];
-            }
-            all.push((l, full, r));
+            all.push((l, b.scatter(&v, n), r));
         }
     }
     all.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
@@ -69,7 +60,7 @@ pub fn solve_blocks_with(
             norm_a: na,
             norm_e: ne,
         },
-        comps.len(),
+        blocks.len(),
     ))
 }
 

@@ -127,6 +127,18 @@ pub fn frame_from_axes(x: Vector3<f64>, y: Vector3<f64>, z: Vector3<f64>) -> Mat
     Matrix3::from_columns(&[x, y, z])
 }
 
+/// The median of `xs` (the mean of the middle two for an even count; `xs` is
+/// sorted in place), `None` when empty.
+pub fn median(xs: &mut [f64]) -> Option<f64> {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(xs[n / 2]),
+        _ => Some(0.5 * (xs[n / 2 - 1] + xs[n / 2])),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

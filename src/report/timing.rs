@@ -108,17 +108,9 @@ pub struct TimingFile {
     pub per_run: Vec<RunTiming>,
 }
 
+/// The median of `v`, 0 when empty (a phase that did not run).
 fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+    crate::math::median(&mut v).unwrap_or(0.0)
 }
 
 /// The load averages of `/proc/loadavg`.

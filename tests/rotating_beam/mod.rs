@@ -13,14 +13,9 @@ use rotorfrm::model::Model;
 use rotorfrm::operating_point::{solve, NewtonParams};
 use rotorfrm::transform::mbc::{Harmonic, Mbc};
 
-/// The `count` eigenvalues of smallest |λ| of the collective block of a rotor whose
-/// hub is locked (every blade mode once), by Krylov–Schur shift-invert.
-pub fn collective_eigenvalues(
-    model: &Model,
-    include: &Include,
-    formulation: Formulation,
-    count: usize,
-) -> Vec<c64> {
+/// The linearized rotor (operating point by Newton, the beam force that goes with
+/// `formulation`) in MBC coordinates, with its MBC transformation.
+fn mbc_pencil(model: &Model, include: &Include, formulation: Formulation) -> (Mbc, SecondOrder) {
     let force = match formulation {
         Formulation::Paper => BeamForce::Paper,
         Formulation::Consistent => BeamForce::Equilibrated,
@@ -40,6 +35,18 @@ pub fn collective_eigenvalues(
     };
     let mbc = Mbc::new(&model, &op.constraints).expect("MBC");
     let z = mbc.transform(&so);
+    (mbc, z)
+}
+
+/// The `count` eigenvalues of smallest |λ| of the collective block of a rotor whose
+/// hub is locked (every blade mode once), by Krylov–Schur shift-invert.
+pub fn collective_eigenvalues(
+    model: &Model,
+    include: &Include,
+    formulation: Formulation,
+    count: usize,
+) -> Vec<c64> {
+    let (mbc, z) = mbc_pencil(model, include, formulation);
     // every independent block of the collective harmonic (in-plane, out-of-plane,
     // torsion may separate), solved together
     let (mut dofs, mut rows) = (vec![], vec![]);
@@ -69,25 +76,7 @@ pub fn harmonic_block_frequencies(
     formulation: Formulation,
     count: usize,
 ) -> Vec<(String, Vec<f64>)> {
-    let force = match formulation {
-        Formulation::Paper => BeamForce::Paper,
-        Formulation::Consistent => BeamForce::Equilibrated,
-    };
-    let model = model.with_beam_force(force);
-    let op = solve(&model, &NewtonParams::default()).expect("operating point");
-    let opts = LinearizeOptions {
-        formulation,
-        ..LinearizeOptions::default()
-    };
-    let t = linearize(&model, &op, &opts);
-    let so = SecondOrder {
-        mass: t.mass.clone(),
-        damping: t.damping(include),
-        stiffness: t.stiffness(include),
-        cq: t.cq.clone(),
-    };
-    let mbc = Mbc::new(&model, &op.constraints).expect("MBC");
-    let z = mbc.transform(&so);
+    let (mbc, z) = mbc_pencil(model, include, formulation);
     let mut groups: Vec<(Harmonic, Vec<usize>, Vec<usize>)> = vec![];
     for (d, r) in z.components(1e-13) {
         let Some(h) = d
@@ -173,6 +162,20 @@ pub struct RotatingBeam {
 }
 
 impl RotatingBeam {
+    /// The nondimensional uniform cantilever of Wright et al. (EI = ρA = L = 1, no
+    /// hub radius, no tip mass) at speed Ω̄ = `speed`.
+    pub fn uniform(speed: f64) -> RotatingBeam {
+        RotatingBeam {
+            ei: 1.0,
+            rho_a: 1.0,
+            length: 1.0,
+            hub_radius: 0.0,
+            speed,
+            tip_mass: 0.0,
+            tip_inertia: [0.0; 3],
+        }
+    }
+
     /// Centrifugal axial force N(x) [N] at distance x from the root.
     fn axial(&self, x: f64) -> f64 {
         let (l, r0, w2) = (self.length, self.hub_radius, self.speed * self.speed);

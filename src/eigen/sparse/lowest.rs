@@ -47,7 +47,7 @@ mod cluster;
 
 use super::prepare::{prepare, Prepared};
 use super::refine::back_map;
-use super::{FreeRotationParams, SparseEigenError, MIN_NCV, SHIFT_GROWTH};
+use super::{certified_radius, FreeRotationParams, SparseEigenError, MIN_NCV, SHIFT_GROWTH};
 use crate::eigen::by_magnitude;
 use crate::eigen::dense::{deflated_with, EigenError, Spectrum};
 use crate::eigen::inverse_iteration::{refine, BACKWARD_ERROR_TOL};
@@ -196,22 +196,14 @@ pub fn lowest_modes(
     cyclic: &[usize],
 ) -> Result<LowestModes, LowestError> {
     let n = p.n();
-    let comps = p.components(params.coupling_tol);
+    let parts = p.blocks(params.coupling_tol, cyclic);
     let mut blocks = vec![];
-    for (dofs, rows) in &comps {
-        let sub = p.subsystem(dofs, rows);
-        let mut local: Vec<usize> = cyclic
-            .iter()
-            .filter_map(|c| dofs.iter().position(|d| d == c))
-            .collect();
+    for part in &parts {
+        let mut local = part.local.clone();
         local.sort_unstable();
-        let mut b = solve_block(&sub, req, params, &local)?;
+        let mut b = solve_block(&part.system, req, params, &local)?;
         for pair in b.pairs.iter_mut() {
-            let mut full = vec![c64::new(0.0, 0.0); n];
-            for (i, &d) in dofs.iter().enumerate() {
-                full[d] = pair.1[i];
-            }
-            pair.1 = full;
+            pair.1 = part.scatter(&pair.1, n);
         }
         blocks.push(b);
     }
@@ -251,7 +243,7 @@ pub fn lowest_modes(
     Ok(LowestModes {
         spectrum: s,
         certified_radius: radius,
-        blocks: comps.len(),
+        blocks: parts.len(),
         krylov_blocks,
         refined,
         projected,
@@ -346,16 +338,7 @@ fn solve_block(
                 continue;
             }
         };
-        let rho = res
-            .eigenvalues
-            .iter()
-            .map(|l| (l - c64::new(sigma, 0.0)).norm())
-            .fold(0.0, f64::max);
-        let radius = if nev_now >= finite {
-            f64::INFINITY
-        } else {
-            rho - sigma.abs()
-        };
+        let radius = certified_radius(&res.eigenvalues, sigma, nev_now >= finite);
         let mut idx: Vec<usize> = (0..res.eigenvalues.len())
             .filter(|&i| res.eigenvalues[i].norm() < radius)
             .collect();

@@ -331,6 +331,21 @@ pub fn free_rotation_krylov(
     free_rotation_krylov_with(p, count, params, &[])
 }
 
+/// The radius [1/s] inside which a shift-invert solve at real shift `sigma` found
+/// every eigenvalue: anything not computed has |λ − σ| ≥ ρ = max |λᵢ − σ| over the
+/// computed `values`, hence |λ| ≥ ρ − |σ|; infinite when the solve computed every
+/// finite eigenvalue (`complete`).
+pub(super) fn certified_radius(values: &[c64], sigma: f64, complete: bool) -> f64 {
+    if complete {
+        return f64::INFINITY;
+    }
+    let rho = values
+        .iter()
+        .map(|l| (l - c64::new(sigma, 0.0)).norm())
+        .fold(0.0, f64::max);
+    rho - sigma.abs()
+}
+
 /// [`free_rotation_krylov`] with known cyclic coordinates (see
 /// [`crate::transform::rotation_symmetry`]): the position state of each coordinate
 /// in `cyclic` has a zero column in A (its columns of K and C_q vanish), so
@@ -468,18 +483,7 @@ fn krylov_core(
                 continue;
             }
         };
-        // certificate: anything not computed has |λ − σ| ≥ ρ, hence |λ| ≥ ρ − |σ|
-        let rho = res
-            .eigenvalues
-            .iter()
-            .map(|l| (l - c64::new(sigma, 0.0)).norm())
-            .fold(0.0, f64::max);
-        // all finite eigenvalues computed: nothing is left out
-        let separation = if nev == finite {
-            f64::INFINITY
-        } else {
-            rho - sigma.abs()
-        };
+        let separation = certified_radius(&res.eigenvalues, sigma, nev == finite);
         let mut idx: Vec<usize> = (0..res.eigenvalues.len()).collect();
         idx.sort_by(|&i, &j| by_magnitude(&res.eigenvalues[i], &res.eigenvalues[j]));
         if res.eigenvalues.len() < count || res.eigenvalues[idx[count - 1]].norm() >= separation {

@@ -9,6 +9,7 @@ use super::{
     TARGET_FLOOR_ORDER, TARGET_LAPACK, TARGET_LARGE_ORDER, TARGET_LOWER_BOUND, TARGET_NEVER_SLOWER,
     TARGET_SPEEDUP_LARGE,
 };
+use crate::math::median;
 use crate::report::format;
 
 pub(super) fn scaling_findings(s: &Scaling, out: &mut Vec<String>) {
@@ -417,17 +418,6 @@ fn agreement(ours: &[[f64; 2]], theirs: &[[f64; 2]]) -> f64 {
         worst = worst.max(d / z[0].hypot(z[1]).max(1e-300));
     }
     worst
-}
-
-/// The median (the mean of the middle two for an even count); `None` when empty.
-fn median(xs: &mut [f64]) -> Option<f64> {
-    xs.sort_by(f64::total_cmp);
-    let n = xs.len();
-    match n {
-        0 => None,
-        _ if n % 2 == 1 => Some(xs[n / 2]),
-        _ => Some(0.5 * (xs[n / 2 - 1] + xs[n / 2])),
-    }
 }
 
 /// "order 485 (2.09×, 39 % above the target)" for a ratio that must stay ≤ `target`
