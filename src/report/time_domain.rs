@@ -313,8 +313,10 @@ pub struct Section {
     pub figures: Vec<(String, String)>,
     /// The checks (the `time_domain` entries of results.json).
     pub checks: Vec<Check>,
-    /// Wall time [s] of each piece and of the whole suite (timing.json only).
-    pub times: Vec<(String, f64)>,
+    /// `(check, wall [s], process CPU during it [s])` of each piece
+    /// ([`crate::run::time_domain::suite::Timings`]) and the wall time of the whole
+    /// suite (timing.json only).
+    pub times: crate::run::time_domain::suite::Timings,
     pub seconds: f64,
 }
 

@@ -20,6 +20,10 @@ pub struct Phase {
     pub start_s: f64,
     pub end_s: f64,
     pub wall_s: f64,
+    /// Process CPU time (user + system, all threads) during the phase [s]: the
+    /// phase's own CPU time when the report runs with `--threads 1` (the phases then
+    /// run one after the other); with more threads it includes the concurrent phases.
+    pub cpu_s: f64,
 }
 
 /// A phase clock: the run's start time.
@@ -39,7 +43,9 @@ impl Clock {
     /// Runs `f` as the phase `name`.
     pub fn phase<R>(&self, name: &str, f: impl FnOnce() -> R) -> (R, Phase) {
         let start_s = self.now();
+        let cpu0 = crate::run::paper::process_cpu_seconds().unwrap_or((0.0, 0.0));
         let r = f();
+        let (u, s) = cpu_since(cpu0);
         let end_s = self.now();
         (
             r,
@@ -48,6 +54,7 @@ impl Clock {
                 start_s,
                 end_s,
                 wall_s: end_s - start_s,
+                cpu_s: u + s,
             },
         )
     }
@@ -79,6 +86,9 @@ pub struct RunTiming {
     pub phases: Vec<Phase>,
     /// Wall time [s] of each time-domain check (they run in parallel too).
     pub time_domain_checks_s: Vec<(String, f64)>,
+    /// Process CPU time [s] during each time-domain check: the check's own CPU time
+    /// with `--threads 1` (the checks then run one after the other).
+    pub time_domain_checks_cpu_s: Vec<(String, f64)>,
     /// Paper-table cases, the slowest's wall time [s] and the five slowest.
     pub cases: usize,
     pub case_s_max: f64,
@@ -105,6 +115,9 @@ pub struct TimingFile {
     /// shared: `median_cpu_s / nproc` [s] (a lower bound of the idle wall time).
     pub cpu_bound_wall_s: f64,
     pub median_phase_wall_s: Vec<(String, f64)>,
+    /// Median process CPU time [s] during each phase (each phase's own with
+    /// `--threads 1`, see [`Phase::cpu_s`]).
+    pub median_phase_cpu_s: Vec<(String, f64)>,
     pub per_run: Vec<RunTiming>,
 }
 
@@ -131,17 +144,21 @@ impl TimingFile {
             .first()
             .map(|r| r.phases.iter().map(|p| p.name.clone()).collect())
             .unwrap_or_default();
-        let median_phase_wall_s = names
-            .iter()
-            .map(|n| {
-                let w = runs
-                    .iter()
-                    .filter_map(|r| r.phases.iter().find(|p| &p.name == n))
-                    .map(|p| p.wall_s)
-                    .collect();
-                (n.clone(), median(w))
-            })
-            .collect();
+        let per_phase = |of: fn(&Phase) -> f64| -> Vec<(String, f64)> {
+            names
+                .iter()
+                .map(|n| {
+                    let w = runs
+                        .iter()
+                        .filter_map(|r| r.phases.iter().find(|p| &p.name == n))
+                        .map(of)
+                        .collect();
+                    (n.clone(), median(w))
+                })
+                .collect()
+        };
+        let median_phase_wall_s = per_phase(|p| p.wall_s);
+        let median_phase_cpu_s = per_phase(|p| p.cpu_s);
         let nproc = std::thread::available_parallelism().map_or(1, |n| n.get());
         let median_cpu_s = median(runs.iter().map(|r| r.cpu_s).collect());
         Self {
@@ -152,6 +169,7 @@ impl TimingFile {
             median_cpu_s,
             cpu_bound_wall_s: median_cpu_s / nproc as f64,
             median_phase_wall_s,
+            median_phase_cpu_s,
             per_run: runs,
         }
     }

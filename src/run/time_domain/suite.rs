@@ -90,8 +90,9 @@ impl Job {
     }
 }
 
-/// `(piece, wall time [s])` of each piece of the suite.
-pub type Timings = Vec<(String, f64)>;
+/// `(piece, wall time [s], process CPU time during it [s])` of each piece of the
+/// suite (the CPU time is the piece's own when the pool has one thread).
+pub type Timings = Vec<(String, f64, f64)>;
 
 /// The suite's checks, in a fixed order, with the wall time [s] of each piece
 /// (run-dependent: for `timing.json` only).
@@ -118,11 +119,13 @@ pub fn run_all_with(
         Job::RigidBody(1),
         Job::RigidBody(2),
     ];
-    let done: Vec<(Vec<Check>, f64)> = jobs
+    let cpu = || crate::host::process_cpu_seconds().map_or(0.0, |(u, s)| u + s);
+    let done: Vec<(Vec<Check>, f64, f64)> = jobs
         .par_iter()
         .map(|j| {
-            let t0 = Instant::now();
-            j.run(s, cache).map(|c| (c, t0.elapsed().as_secs_f64()))
+            let (t0, c0) = (Instant::now(), cpu());
+            j.run(s, cache)
+                .map(|c| (c, t0.elapsed().as_secs_f64(), cpu() - c0))
         })
         .collect::<Result<_, _>>()?;
     // the report's order: Table 1, blade modes, Table 4, Table 5, controller, Fig. 6
@@ -131,7 +134,7 @@ pub fn run_all_with(
     let mut times = vec![];
     for k in order {
         checks.extend(done[k].0.iter().cloned());
-        times.push((jobs[k].name(), done[k].1));
+        times.push((jobs[k].name(), done[k].1, done[k].2));
     }
     Ok((checks, times))
 }
