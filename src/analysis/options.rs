@@ -1,5 +1,6 @@
 //! The options of one analysis (what each stage of [`super::analyze`] is told).
 
+use crate::eigen::dense::Refine;
 use crate::eigen::sparse::lowest::LowestRequest;
 use crate::eigen::sparse::{FreeRotationParams, Solver};
 use crate::linearize::LinearizeOptions;
@@ -44,6 +45,9 @@ pub struct AnalysisOptions {
     /// blocks of rotors with 3 … [`MBC_MAX_BLADES`] blades. The dense path computes
     /// every finite eigenvalue either way.
     pub modes: Option<LowestRequest>,
+    /// Which pairs the dense path refines and checks ([`Refine::All`] by default;
+    /// [`Refine::Lowest`] for callers that use only the low modes).
+    pub dense_refine: Refine,
 }
 
 /// [`Solver::Auto`] takes the dense path up to this many structural DOFs (a dense
@@ -91,6 +95,7 @@ impl Default for AnalysisOptions {
             krylov: FreeRotationParams::default(),
             rotation_deflation: RotationDeflation::default(),
             modes: None,
+            dense_refine: Refine::All,
         }
     }
 }

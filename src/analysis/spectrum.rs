@@ -5,7 +5,7 @@
 use super::reduce::Reduced;
 use super::{AnalysisError, AnalysisOptions};
 use crate::eigen::dense::Spectrum;
-use crate::eigen::modes::solve_blocks_with;
+use crate::eigen::modes::solve_blocks_refining;
 use crate::eigen::sparse::lowest::{lowest_modes, LowestError, LowestParams};
 use crate::eigen::sparse::{free_rotation_krylov_with, KrylovResult, Solver, SparseEigenError};
 
@@ -56,7 +56,9 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
     let (spectrum, blocks) = match (&krylov, &opts.modes) {
         (Some(k), Some(_)) => with_lowest_modes(r, k, opts)?,
         (Some(k), None) => (k.spectrum(so.n(), so.m()), 1),
-        (None, _) => solve_blocks_with(so, opts.coupling_tol, keep, &r.cyclic)?,
+        (None, _) => {
+            solve_blocks_refining(so, opts.coupling_tol, keep, &r.cyclic, opts.dense_refine)?
+        }
     };
     check_residuals(&spectrum)?;
     Ok(Solved {

@@ -12,6 +12,8 @@
 //!   γ by least squares), its backward error `‖(A−λE)x‖ / ((‖A‖+|λ|‖E‖)‖x‖)` kept,
 //!   and checked: refined by inverse iteration where needed, an error above
 //!   [`super::inverse_iteration::BACKWARD_ERROR_TOL`] ([`super::inverse_iteration`]).
+//!   [`Refine::Lowest`] limits the refinement and the check to the low pairs a
+//!   caller uses ([`deflated_refining`]).
 //! * [`qz`] (cross-check): faer's QZ on the full pencil. Infinite eigenvalues are not
 //!   classified by `β == 0` (faer misreports part of them as huge finite values);
 //!   the caller keeps the finite ones below a magnitude threshold.
@@ -77,6 +79,24 @@ pub enum EigenError {
         /// What was tried: "inverse-iteration refinement" or "no refinement".
         refined: &'static str,
     },
+}
+
+/// Which pairs of the dense path are refined by inverse iteration and checked
+/// against [`super::inverse_iteration::BACKWARD_ERROR_TOL`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Refine {
+    /// Every pair (default): no pair with a failed residual check is returned.
+    #[default]
+    All,
+    /// Only the `k` pairs of smallest |λ| of each block (ties by
+    /// [`super::by_magnitude`]), for callers that use only low modes (the
+    /// time-domain checks: the free rotation pair, the lowest blade modes). Those
+    /// are refined and checked exactly as with [`Refine::All`] (the same values,
+    /// bitwise: each pair is refined on its own); the others keep their dense
+    /// value and backward error ([`Spectrum::residuals`]) where that passes the
+    /// check, and are left out of the spectrum where it does not (the spectrum is
+    /// then partial: every reported pair passes the residual check either way).
+    Lowest(usize),
 }
 
 /// Eigenpairs of the pencil.
@@ -283,6 +303,16 @@ pub fn deflated(p: &SecondOrder) -> Result<Spectrum, EigenError> {
 /// simple — is computed to the accuracy of a simple eigenvalue instead of the
 /// `√(ε‖A‖)` of a defective one.
 pub fn deflated_with(p: &SecondOrder, cyclic: &[usize]) -> Result<Spectrum, EigenError> {
+    deflated_refining(p, cyclic, Refine::All)
+}
+
+/// [`deflated_with`] refining and checking only the pairs `refine` selects.
+/// Length: one pass from the reduced pencil to checked pairs on the full one.
+pub fn deflated_refining(
+    p: &SecondOrder,
+    cyclic: &[usize],
+    refine: Refine,
+) -> Result<Spectrum, EigenError> {
     let n = p.n();
     let m = p.m();
     let (mm, rr, kk, cq) = (
@@ -360,7 +390,14 @@ pub fn deflated_with(p: &SecondOrder, cyclic: &[usize]) -> Result<Spectrum, Eige
         let res = r2.sqrt() / ((na + lam.norm() * ne) * xn);
         pairs.push((lam, z, res, gamma));
     }
-    super::inverse_iteration::refine_dense_pairs(p, &mut pairs, na, ne)?;
+    let selected = selection(&pairs, refine);
+    super::inverse_iteration::refine_dense_pairs(p, &mut pairs, na, ne, &selected)?;
+    // the pairs left unrefined that fail the residual check are not reported
+    let mut keep = selected.iter();
+    pairs.retain(|q| {
+        *keep.next().expect("one flag per pair")
+            || q.2 <= super::inverse_iteration::BACKWARD_ERROR_TOL
+    });
     pairs.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
     Ok(Spectrum {
         eigenvalues: pairs.iter().map(|p| p.0).collect(),
@@ -372,6 +409,22 @@ pub fn deflated_with(p: &SecondOrder, cyclic: &[usize]) -> Result<Spectrum, Eige
         norm_a: na,
         norm_e: ne,
     })
+}
+
+/// Which of `pairs` `refine` selects (see [`Refine`]).
+fn selection(pairs: &[super::inverse_iteration::DensePair], refine: Refine) -> Vec<bool> {
+    match refine {
+        Refine::All => vec![true; pairs.len()],
+        Refine::Lowest(k) => {
+            let mut order: Vec<usize> = (0..pairs.len()).collect();
+            order.sort_by(|&a, &b| super::by_magnitude(&pairs[a].0, &pairs[b].0).then(a.cmp(&b)));
+            let mut keep = vec![false; pairs.len()];
+            for &i in order.iter().take(k) {
+                keep[i] = true;
+            }
+            keep
+        }
+    }
 }
 
 /// Checks `M_r` of the reduced system (positive semi-definite, not all NaN) and

@@ -199,13 +199,15 @@ fn refine_with(
 /// backward error η and the multipliers γ.
 pub type DensePair = (c64, Vec<c64>, f64, Vec<c64>);
 
-/// Refines, in place, every pair of `p`'s dense spectrum whose backward error on the
+/// Refines, in place, every selected pair (`selected[i]`) of `p`'s dense spectrum
+/// whose backward error on the
 /// original pencil exceeds [`REFINE_ABOVE`] or on the balanced pencil exceeds
 /// [`BALANCED_REFINE_ABOVE`] (z renormalized to unit 2-norm, γ and η updated), and
 /// checks them all against [`BACKWARD_ERROR_TOL`] (on the original pencil; the
 /// balanced one only decides what is refined: the stiffest modes of extreme models
 /// stay at ~1e-7 there, measured on the rotary inertia × 1e-8 repro at 2.7e8 1/s).
-/// `norm_a`, `norm_e`: ∞-norms of the original pencil.
+/// `norm_a`, `norm_e`: ∞-norms of the original pencil. Pairs not selected are left
+/// as they are, unchecked ([`super::dense::Refine`]).
 ///
 /// The refinement (Rayleigh-quotient iteration) runs on the Ruiz-balanced pencil
 /// `(D_r A D_c, D_r E D_c)` (powers of two: exact), whose normwise backward error is
@@ -218,6 +220,7 @@ pub fn refine_dense_pairs(
     pairs: &mut [DensePair],
     norm_a: f64,
     norm_e: f64,
+    selected: &[bool],
 ) -> Result<(), EigenError> {
     let (n, m) = (p.n(), p.m());
     let (a, e) = p.descriptor();
@@ -237,7 +240,7 @@ pub fn refine_dense_pairs(
     };
     // one symbolic analysis of A − σE for every refined pair
     let mut symbolic = None;
-    for (lam, z, eta, gamma) in pairs.iter_mut() {
+    for ((lam, z, eta, gamma), _) in pairs.iter_mut().zip(selected).filter(|(_, &s)| s) {
         let mut xb = state(*lam, z, gamma);
         let eta_b = backward_error(ab.as_ref(), eb.as_ref(), nab, neb, *lam, &xb);
         if *eta <= REFINE_ABOVE && eta_b <= BALANCED_REFINE_ABOVE {

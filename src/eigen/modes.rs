@@ -5,7 +5,7 @@
 //! eigenvalues, with `d` the number of rigid-body DOFs the root joint leaves free
 //! (the paper's "smallest magnitude" rule, Sec. 2.5).
 
-use super::dense::{deflated_with, EigenError, Spectrum};
+use super::dense::{deflated_refining, EigenError, Refine, Spectrum};
 use crate::system::SecondOrder;
 use faer::c64;
 
@@ -29,6 +29,18 @@ pub fn solve_blocks_with(
     keep: Option<&[usize]>,
     cyclic: &[usize],
 ) -> Result<(Spectrum, usize), EigenError> {
+    solve_blocks_refining(p, coupling_tol, keep, cyclic, Refine::All)
+}
+
+/// [`solve_blocks_with`] refining only the pairs `refine` selects in each block
+/// ([`super::dense::deflated_refining`]).
+pub fn solve_blocks_refining(
+    p: &SecondOrder,
+    coupling_tol: f64,
+    keep: Option<&[usize]>,
+    cyclic: &[usize],
+    refine: Refine,
+) -> Result<(Spectrum, usize), EigenError> {
     let mut blocks = p.blocks(coupling_tol, cyclic);
     if let Some(k) = keep {
         blocks.retain(|b| b.dofs.iter().any(|d| k.contains(d)));
@@ -38,7 +50,7 @@ pub fn solve_blocks_with(
     let (mut finite, mut infinite, mut rank) = (0, 0, 0);
     let (mut na, mut ne) = (0.0_f64, 0.0_f64);
     for b in &blocks {
-        let s = deflated_with(&b.system, &b.local)?;
+        let s = deflated_refining(&b.system, &b.local, refine)?;
         finite += s.finite_count;
         infinite += s.infinite_count;
         rank += s.constraint_rank;

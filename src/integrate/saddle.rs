@@ -18,8 +18,13 @@
 //! translation and the identity elsewhere. [`Saddle::solve_turned`] therefore solves
 //! the frozen system with the hub-translation rows of the residual turned back by Qᵀ
 //! and the solution's hub translation turned by Q, Q = R_H(now) R_H(factored)ᵀ.
+//!
+//! Every refactorization of one run has the same sparsity (the same model and
+//! joints): [`Saddle::factor_reusing`] keeps the symbolic analysis of the sparse LU
+//! (ordering, elimination structure) across them, the same factors bitwise
+//! ([`SparseLu::new_reusing`]).
 
-use crate::linalg::sparse_lu::SparseLu;
+use crate::linalg::sparse_lu::{SparseLu, SymbolicReuse};
 use crate::linalg::Triplets;
 use nalgebra::{Matrix3, Vector3};
 
@@ -38,13 +43,15 @@ pub struct Saddle {
 impl Saddle {
     /// Factors `[s Bᵀ; B 0]` assembled with the hub (first DOF `6·hub`) at
     /// orientation `hub_rot`; `None` if the matrix is singular or non-finite.
+    /// `reuse` keeps the symbolic analysis between the factorizations of a run.
     pub fn factor_at(
         s: &Triplets,
         b: &Triplets,
         hub: usize,
         hub_rot: Matrix3<f64>,
+        reuse: &mut SymbolicReuse,
     ) -> Option<Self> {
-        let mut f = Self::factor(s, b)?;
+        let mut f = Self::factor_reusing(s, b, reuse)?;
         f.hub = 6 * hub;
         f.hub_rot = hub_rot;
         Some(f)
@@ -70,6 +77,12 @@ impl Saddle {
 
     /// Factors `[s Bᵀ; B 0]`; `None` if the matrix is singular or non-finite.
     pub fn factor(s: &Triplets, b: &Triplets) -> Option<Self> {
+        Self::factor_reusing(s, b, &mut SymbolicReuse::default())
+    }
+
+    /// [`Saddle::factor`] with the symbolic analysis kept in `reuse` (the same
+    /// factors, bitwise; module docs).
+    pub fn factor_reusing(s: &Triplets, b: &Triplets, reuse: &mut SymbolicReuse) -> Option<Self> {
         let n = s.nrows;
         let m = b.nrows;
         let mut a = Triplets::new(n + m, n + m);
@@ -84,7 +97,7 @@ impl Saddle {
         }
         let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
         let sp = a.scaled(&dr, &dc).to_sparse();
-        let lu = SparseLu::new(sp.as_ref()).ok()?;
+        let lu = SparseLu::new_reusing(sp.as_ref(), reuse).ok()?;
         let out = Self {
             hub_rot: Matrix3::identity(),
             hub: 0,

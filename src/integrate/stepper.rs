@@ -21,6 +21,7 @@ use super::saddle::Saddle;
 use super::scheme::Coefficients;
 use super::IntegrateError;
 use crate::kinematics::floating_frame::State;
+use crate::linalg::sparse_lu::SymbolicReuse;
 
 /// Newton's starting point for a step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,6 +120,9 @@ pub struct Integrator<'m> {
     /// Constraint tolerance [m, −]: 1e-12 · max(1 m, largest |x|).
     pub constraint_tolerance: f64,
     saddle: Option<Saddle>,
+    /// The symbolic analysis of the iteration matrix's sparse LU, kept across the
+    /// run's refactorizations (same structure; the same factors bitwise).
+    symbolic: SymbolicReuse,
     /// Length scale of the translation increments [m]: max(1 m, largest |x|).
     length_scale: f64,
 }
@@ -171,6 +175,7 @@ impl<'m> Integrator<'m> {
             force_scale,
             constraint_tolerance: 1e-12 * xmax,
             saddle: None,
+            symbolic: SymbolicReuse::default(),
             length_scale: xmax,
         })
     }
@@ -265,7 +270,8 @@ impl<'m> Integrator<'m> {
             let slow = it > 0 && rn > REFRESH_RATIO * previous;
             if self.saddle.is_none() || (slow && !fresh) {
                 let (s, bq) = self.eq.iteration_matrix(&q1, &v1, &gamma, c_v, c_a, &d);
-                self.saddle = Some(Saddle::factor_at(&s, &bq, hub, q1.r[hub]).ok_or_else(|| {
+                let factored = Saddle::factor_at(&s, &bq, hub, q1.r[hub], &mut self.symbolic);
+                self.saddle = Some(factored.ok_or_else(|| {
                     IntegrateError::Singular {
                         time: t1,
                         detail: "the iteration matrix [S (C_qB)ᵀ; C_qB 0] is singular: a DOF has neither mass, stiffness nor constraint, or joints are redundant".into(),

@@ -19,7 +19,7 @@
 //! the 2×2 responses `θ = A e^{λ₁t} + B e^{λ₂t}` of each formulation's pair from the
 //! same initial (θ, Ω).
 
-use super::{options, prepare_cached, Check, CheckError, History, Identified, Prepared};
+use super::{check_options, prepare_cached, Check, CheckError, History, Identified, Prepared};
 use crate::analysis::{driving_torque, hub_stiffness};
 use crate::integrate::experiment::{steady, Amplitude, Kinematics, Record, Run};
 use crate::integrate::fit;
@@ -362,7 +362,7 @@ pub fn table5_with(
         prepare_cached(
             &model,
             &Include::ALL_PAPER,
-            &options(f, kg, true),
+            &check_options(f, kg, true),
             Some(cache),
         )
     };
@@ -446,7 +446,7 @@ fn unbalanced(
     let p = prepare_cached(
         model,
         &Include::ALL_PAPER,
-        &options(Formulation::Paper, KgLength::Reference, false),
+        &check_options(Formulation::Paper, KgLength::Reference, false),
         Some(cache),
     )?;
     let q = driving_torque(&p.analysis.op);
@@ -514,7 +514,7 @@ pub fn table4_with(
     let paper = prepare_cached(
         &model,
         &Include::ALL_PAPER,
-        &options(Formulation::Paper, KgLength::Reference, false),
+        &check_options(Formulation::Paper, KgLength::Reference, false),
         Some(cache),
     )?;
     let lp = pair(&paper);
@@ -559,7 +559,7 @@ pub fn speed_controller_with(
     let p = prepare_cached(
         &model,
         &Include::ALL_PAPER,
-        &options(Formulation::Consistent, KgLength::Current, false),
+        &check_options(Formulation::Consistent, KgLength::Current, false),
         Some(cache),
     )?;
     let l = pair(&p);
@@ -614,7 +614,7 @@ pub fn figure6_point_with(
     // the two K_g lengths linearize the same operating points (shared through the
     // cache); the three analyses are independent and run in parallel
     let prep = |f: Formulation, kg: KgLength| {
-        prepare_cached(&model, &inc, &options(f, kg, true), Some(cache))
+        prepare_cached(&model, &inc, &check_options(f, kg, true), Some(cache))
     };
     let (reference, (current, consistent)) = rayon::join(
         || prep(Formulation::Paper, KgLength::Reference),

@@ -12,6 +12,7 @@ pub mod single_mode;
 pub mod suite;
 
 use crate::analysis::{analyze_cached, model_for, Analysis, AnalysisError, AnalysisOptions};
+use crate::eigen::dense::Refine;
 use crate::eigen::sparse::Solver;
 use crate::integrate::experiment::{
     mode_perturbation, perturbed_start, simulate, steady, Amplitude, Kinematics, ModePerturbation,
@@ -188,6 +189,26 @@ pub fn options(formulation: Formulation, kg_length: KgLength, balance: bool) -> 
     o.linearize.formulation = formulation;
     o.linearize.kg_length = kg_length;
     o
+}
+
+/// Pairs of smallest |λ| per block that the checks' analyses refine and check
+/// ([`Refine::Lowest`]): the checks use only the free rotation pair and the lowest
+/// flap and edge modes of the three blades (2 + 4·3 values), all among these; the
+/// stiff torsion and axial pairs, which the dense path refines by inverse iteration
+/// at one sparse LU per step, are not used.
+pub const CHECKED_PAIRS: usize = 48;
+
+/// [`options`] refining and checking only the [`CHECKED_PAIRS`] lowest pairs (the
+/// same values of those pairs, bitwise): the options of the report's checks.
+pub fn check_options(
+    formulation: Formulation,
+    kg_length: KgLength,
+    balance: bool,
+) -> AnalysisOptions {
+    AnalysisOptions {
+        dense_refine: Refine::Lowest(CHECKED_PAIRS),
+        ..options(formulation, kg_length, balance)
+    }
 }
 
 /// Analyses `model` and keeps the simulated model beside it.

@@ -2,7 +2,7 @@
 //! Table 1 (Euler equations) and the lowest flap and edge modes of the flexible rotor.
 
 use super::{
-    modal_curve, nearest_component, options, prepare, Check, CheckError, History, Variation,
+    modal_curve, nearest_component, check_options, prepare, Check, CheckError, History, Variation,
 };
 use crate::integrate::experiment::{Amplitude, Kinematics, ModePerturbation, Record, Run};
 use crate::integrate::fit;
@@ -27,7 +27,7 @@ pub fn rigid_body_check(axis: usize) -> Result<Check, CheckError> {
     let p = prepare(
         &model,
         &Include::RI,
-        &options(Formulation::Paper, KgLength::Reference, false),
+        &check_options(Formulation::Paper, KgLength::Reference, false),
     )?;
     // the non-zero pair: largest |λ| among the free-rotation values, Im ≥ 0, Re ≥ 0
     let s = &p.analysis.spectrum;
@@ -172,7 +172,7 @@ pub fn blade_mode_check(mode: BladeMode, formulation: Formulation) -> Result<Che
     let p = prepare(
         &model,
         &Include::ALL_PAPER,
-        &options(formulation, KgLength::Reference, false),
+        &check_options(formulation, KgLength::Reference, false),
     )?;
     let s = &p.analysis.spectrum;
     let comp = match mode {
