@@ -353,3 +353,34 @@ pub fn nearest_component(f: &fit::ModalFit, target: c64) -> &fit::Component {
         })
         .expect("a fit has at least one component")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eigen::inverse_iteration::BACKWARD_ERROR_TOL;
+    use crate::model::rotor::RootFreedom;
+    use crate::model::samples::{paper_flexible_rotor, PaperLoads};
+
+    /// The checks' analysis (only the lowest pairs refined) has the low pairs of the
+    /// fully refined one, bitwise, and every pair it reports passes the residual
+    /// check.
+    #[test]
+    fn check_options_keep_the_low_pairs_bitwise() {
+        let model = paper_flexible_rotor(
+            RootFreedom::XAxis,
+            std::f64::consts::PI,
+            PaperLoads::Follower.blade_loads(1.0),
+        )
+        .unwrap();
+        let (f, kg) = (Formulation::Paper, KgLength::Reference);
+        let all = prepare(&model, &Include::ALL_PAPER, &options(f, kg, true)).unwrap();
+        let low = prepare(&model, &Include::ALL_PAPER, &check_options(f, kg, true)).unwrap();
+        let (a, l) = (&all.analysis.spectrum, &low.analysis.spectrum);
+        assert_eq!(all.analysis.free_rotation, low.analysis.free_rotation);
+        for i in 0..CHECKED_PAIRS.min(a.eigenvalues.len()) {
+            assert_eq!(a.eigenvalues[i], l.eigenvalues[i], "pair {i}");
+            assert_eq!(a.vectors[i], l.vectors[i], "pair {i}");
+        }
+        assert!(l.residuals.iter().all(|&r| r <= BACKWARD_ERROR_TOL));
+    }
+}

@@ -2,7 +2,7 @@
 //! Table 1 (Euler equations) and the lowest flap and edge modes of the flexible rotor.
 
 use super::{
-    modal_curve, nearest_component, check_options, prepare, Check, CheckError, History, Variation,
+    check_options, modal_curve, nearest_component, prepare, Check, CheckError, History, Variation,
 };
 use crate::integrate::experiment::{Amplitude, Kinematics, ModePerturbation, Record, Run};
 use crate::integrate::fit;
