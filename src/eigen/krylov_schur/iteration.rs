@@ -153,16 +153,18 @@ impl<T: Field> Krylov<'_, T> {
             let cheap = bz.norm() * kv / (theta.norm() * zn * scale);
             resid[i] = cheap;
             schur_res[i] = cheap;
-            if cheap <= tol {
+            // the Ritz residual of OP itself, ‖OP y − θy‖ / (|θ| ‖y‖) (ARPACK's and
+            // SLEPc's test): the pencil residual alone cannot tell an eigenvalue
+            // from any λ where A − λE is nearly singular to within
+            // tol·(‖A‖₁ + |λ|‖E‖₁) (see the module docs). It costs nothing, so it
+            // is tested first: the explicit residual (two mat-vecs) only for pairs
+            // that pass both estimates.
+            let op_rel = bz.norm() / (theta.norm() * zn);
+            if cheap <= tol && op_rel <= OP_TOL_FACTOR * tol {
                 self.ritz_vector(t, q, i, z);
                 let r = self.residual_of_x(lambda);
                 resid[i] = r;
-                // and the Ritz residual of OP itself, ‖OP y − θy‖ / (|θ| ‖y‖)
-                // (ARPACK's and SLEPc's test): the pencil residual alone cannot
-                // tell an eigenvalue from any λ where A − λE is nearly singular
-                // to within tol·(‖A‖₁ + |λ|‖E‖₁) (see the module docs)
-                let op_rel = bz.norm() / (theta.norm() * zn);
-                conv[i] = r <= tol && op_rel <= OP_TOL_FACTOR * tol;
+                conv[i] = r <= tol;
             }
         }
         (resid, schur_res, conv)

@@ -4,7 +4,7 @@
 use super::scalar::{Complex64, Field, C};
 use super::KrylovSchurError;
 use crate::linalg::sparse_lu::{SparseLu, SparseLuError};
-use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::{Mat, MatMut};
 
 pub(super) enum Factor {
@@ -200,7 +200,11 @@ impl<'a> ShiftInvertOperator<'a> {
     }
 }
 
-/// Builds `A + f(E)` entrywise (duplicates are summed by faer).
+/// Builds `A + f(E)` entrywise. Sorted columns without repeated rows (every matrix
+/// faer assembles from triplets) are merged in one linear pass; otherwise the
+/// entries go through faer's triplet assembly (duplicates summed). Both give the same
+/// matrix bitwise: an entry of both A and E is the sum of its two terms, and
+/// floating-point addition is commutative.
 pub(super) fn assemble_shifted<T, FA, FE>(
     a: SparseColMatRef<'_, usize, f64>,
     e: SparseColMatRef<'_, usize, f64>,
@@ -209,10 +213,13 @@ pub(super) fn assemble_shifted<T, FA, FE>(
     with_e: bool,
 ) -> Result<SparseColMat<usize, T>, KrylovSchurError>
 where
-    T: faer::traits::ComplexField,
+    T: faer::traits::ComplexField + Copy + std::ops::Add<Output = T>,
     FA: Fn(f64) -> T,
     FE: Fn(f64) -> T,
 {
+    if let Some(m) = merge_sorted(a, e, &fa, &fe, with_e) {
+        return Ok(m);
+    }
     let n = a.nrows();
     let cap = a.compute_nnz() + if with_e { e.compute_nnz() } else { 0 };
     let mut trip = Vec::with_capacity(cap);
@@ -231,6 +238,70 @@ where
             detail: format!("assembling A - sigma*E: {err:?}"),
         }
     })
+}
+
+/// `true` if every column of `m` has strictly increasing row indices.
+fn strictly_sorted(m: SparseColMatRef<'_, usize, f64>) -> bool {
+    (0..m.ncols()).all(|j| m.row_idx_of_col_raw(j).windows(2).all(|w| w[0] < w[1]))
+}
+
+/// [`assemble_shifted`] by merging the sorted columns of `a` and `e` (`None` if a
+/// column is not strictly sorted).
+fn merge_sorted<T, FA, FE>(
+    a: SparseColMatRef<'_, usize, f64>,
+    e: SparseColMatRef<'_, usize, f64>,
+    fa: &FA,
+    fe: &FE,
+    with_e: bool,
+) -> Option<SparseColMat<usize, T>>
+where
+    T: faer::traits::ComplexField + Copy + std::ops::Add<Output = T>,
+    FA: Fn(f64) -> T,
+    FE: Fn(f64) -> T,
+{
+    if !strictly_sorted(a) || (with_e && !strictly_sorted(e)) {
+        return None;
+    }
+    let n = a.nrows();
+    let cap = a.compute_nnz() + if with_e { e.compute_nnz() } else { 0 };
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(cap);
+    let mut val = Vec::with_capacity(cap);
+    col_ptr.push(0usize);
+    for j in 0..n {
+        let (ra, va) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
+        let (re, ve): (&[usize], &[f64]) = if with_e {
+            (e.row_idx_of_col_raw(j), e.val_of_col(j))
+        } else {
+            (&[], &[])
+        };
+        let (mut p, mut q) = (0, 0);
+        while p < ra.len() || q < re.len() {
+            let take_a = q == re.len() || (p < ra.len() && ra[p] <= re[q]);
+            let take_e = p == ra.len() || (q < re.len() && re[q] <= ra[p]);
+            match (take_a, take_e) {
+                (true, true) => {
+                    row_idx.push(ra[p]);
+                    val.push(fa(va[p]) + fe(ve[q]));
+                    p += 1;
+                    q += 1;
+                }
+                (true, false) => {
+                    row_idx.push(ra[p]);
+                    val.push(fa(va[p]));
+                    p += 1;
+                }
+                _ => {
+                    row_idx.push(re[q]);
+                    val.push(fe(ve[q]));
+                    q += 1;
+                }
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let sym = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    Some(SparseColMat::new(sym, val))
 }
 
 /// `y = A x` for a real sparse `A`.

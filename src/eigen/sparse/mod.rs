@@ -49,7 +49,10 @@
 //! terms) are far better determined.
 //!
 //! With `condition = true` (default) the left eigenvectors w are computed too
-//! (Krylov–Schur on `(Aᵀ, Eᵀ)`, same shift) and per eigenvalue
+//! (Krylov–Schur on `(Aᵀ, Eᵀ)`, same shift and the same LU solved transposed, for
+//! the `count` selected values only: the fewest nearest σ that hold them, with the
+//! default subspace of that many, e.g. 16 operator applications instead of 24 on
+//! the flexible rotor) and per eigenvalue
 //!
 //! * the two-sided Rayleigh quotient `λ_rq = wᵀAx / wᵀEx` (error quadratic in the
 //!   vector errors) replaces the Ritz value when the value is well determined;
@@ -185,9 +188,10 @@ pub struct FreeRotationParams {
     pub balance: bool,
     /// Solves attempted (shift enlargements + `extra` doublings). Default 6.
     pub attempts: usize,
-    /// Also compute the left eigenvectors (Krylov–Schur on `(Aᵀ, Eᵀ)`, one more
-    /// factorization), giving condition numbers, the two-sided Rayleigh quotients
-    /// and the attainable accuracy from them. Default true.
+    /// Also compute the left eigenvectors of the selected values (Krylov–Schur on
+    /// `(Aᵀ, Eᵀ)` with the right solve's factorization, solved transposed), giving
+    /// condition numbers, the two-sided Rayleigh quotients and the attainable
+    /// accuracy from them. Default true.
     pub condition: bool,
 }
 
@@ -495,8 +499,16 @@ fn krylov_core(
         }
         // back to the original coordinates, residuals on the original pencil
         let b = back_map(&prep, cyclic, &res, &idx);
-        // left eigenvectors: Krylov–Schur on the transposed pencil, same shift
-        let left = left_refinement(&prep, &ks, op, res.eigenvalues.len(), &b, count);
+        // left eigenvectors: Krylov–Schur on the transposed pencil, same shift and
+        // factorization, for the selected values only: the `nev_left` nearest σ
+        // (res is sorted by |λ − σ|) hold the `count` of smallest |λ|
+        let nev_left = 1 + idx[..count].iter().copied().max().unwrap_or(0);
+        let ks_left = KrylovSchurParams {
+            nev: nev_left,
+            ncv: Some(default_ncv(nev_left).min(order - 1)),
+            ..ks.clone()
+        };
+        let left = left_refinement(&prep, &ks_left, op, nev_left, &b, count);
         let mut acc = accuracy(&prep, cyclic, &b, &left, count);
         pair_conjugates(&b.values, &mut acc, count);
         // final order by (|λ|, Im, Re)

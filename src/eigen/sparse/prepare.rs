@@ -85,19 +85,48 @@ fn assemble(t: &Triplets, with_abs: bool) -> Assembled {
         let a: Vec<f64> = vals.iter().map(|v| v.abs()).collect();
         SparseColMat::new_from_argsort(sym.clone(), &argsort, &a).expect("allocation")
     });
-    // the largest |summand| of every stored entry: its position by binary search
-    // in its (sorted) column
-    let (cp, ri) = (sym.col_ptr(), sym.row_idx());
-    let mut max_abs = vec![0.0f64; ri.len()];
-    for &(r, c, v) in &t.entries {
-        let col = &ri[cp[c]..cp[c + 1]];
-        if let Ok(k) = col.binary_search(&r) {
-            let slot = &mut max_abs[cp[c] + k];
-            *slot = slot.max(v.abs());
-        }
-    }
+    let max_abs = max_abs_summands(t, sym.col_ptr(), sym.row_idx());
     let sum = SparseColMat::new_from_argsort(sym, &argsort, &vals).expect("allocation");
     Assembled { sum, abs, max_abs }
+}
+
+/// The largest |summand| of every stored entry of the compressed pattern
+/// (`col_ptr`, `row_idx`) of `t`: the summands grouped by column (a counting sort),
+/// then each column's rows looked up in a dense row → position map. Exact (a
+/// maximum does not depend on the order).
+fn max_abs_summands(t: &Triplets, col_ptr: &[usize], row_idx: &[usize]) -> Vec<f64> {
+    let nc = t.ncols;
+    let mut start = vec![0usize; nc + 1];
+    for &(_, c, _) in &t.entries {
+        start[c + 1] += 1;
+    }
+    for j in 0..nc {
+        start[j + 1] += start[j];
+    }
+    let mut fill = start.clone();
+    let mut by_col = vec![(0usize, 0.0f64); t.entries.len()];
+    for &(r, c, v) in &t.entries {
+        by_col[fill[c]] = (r, v.abs());
+        fill[c] += 1;
+    }
+    let mut max_abs = vec![0.0f64; row_idx.len()];
+    let mut pos = vec![usize::MAX; t.nrows];
+    for j in 0..nc {
+        let stored = col_ptr[j]..col_ptr[j + 1];
+        for k in stored.clone() {
+            pos[row_idx[k]] = k;
+        }
+        for &(r, a) in &by_col[start[j]..start[j + 1]] {
+            let k = pos[r];
+            if k != usize::MAX {
+                max_abs[k] = max_abs[k].max(a);
+            }
+        }
+        for k in stored {
+            pos[row_idx[k]] = usize::MAX;
+        }
+    }
+    max_abs
 }
 
 /// `‖M‖∞` of an assembled matrix (as [`Triplets::norm_inf`]).

@@ -102,7 +102,20 @@ pub(super) fn left_refinement<'a>(
     let Ok(op_t) = op.into_transposed(ld.eb_t.as_ref()) else {
         return out;
     };
-    let (left, _) = krylov_schur_with_operator(ld.ab_t.as_ref(), ld.eb_t.as_ref(), op_t, &ks_t);
+    let (at, et) = (ld.ab_t.as_ref(), ld.eb_t.as_ref());
+    let (left, op_t) = krylov_schur_with_operator(at, et, op_t, &ks_t);
+    // a small subspace that did not converge: once more with twice its size
+    let left = match (left, ks_t.ncv) {
+        (Ok(l), _) => Ok(l),
+        (Err(_), Some(m)) if m + 1 < at.nrows() => {
+            let wider = KrylovSchurParams {
+                ncv: Some((2 * m).min(at.nrows() - 1)),
+                ..ks_t
+            };
+            krylov_schur_with_operator(at, et, op_t, &wider).0
+        }
+        (Err(e), _) => Err(e),
+    };
     let Ok(left) = left else {
         return out;
     };
