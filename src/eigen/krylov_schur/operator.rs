@@ -324,3 +324,120 @@ pub(super) fn norm1(a: SparseColMatRef<'_, usize, f64>) -> f64 {
         .map(|j| a.val_of_col(j).iter().map(|v| v.abs()).sum::<f64>())
         .fold(0.0, f64::max)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{assemble_shifted, C};
+    use faer::sparse::{SparseColMat, Triplet};
+
+    fn sparse(n: usize, trips: &[(usize, usize, f64)]) -> SparseColMat<usize, f64> {
+        let t: Vec<Triplet<usize, usize, f64>> = trips
+            .iter()
+            .map(|&(i, j, v)| Triplet::new(i, j, v))
+            .collect();
+        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
+    }
+    /// `A − σE` merged from sorted columns is bitwise the matrix of faer's triplet
+    /// assembly (real and complex shifts, overlapping and disjoint entries), and a
+    /// column with unsorted rows takes the triplet path.
+    #[test]
+    fn merged_shifted_matrix_is_the_triplet_assembly() {
+        let n = 40;
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut ta = vec![];
+        let mut te = vec![];
+        for _ in 0..300 {
+            let (i, j) = ((rnd() % n as u64) as usize, (rnd() % n as u64) as usize);
+            ta.push((i, j, (rnd() >> 11) as f64 / (1u64 << 53) as f64 - 0.5));
+            let (i, j) = ((rnd() % n as u64) as usize, (rnd() % n as u64) as usize);
+            te.push((
+                i,
+                j,
+                1e-3 * ((rnd() >> 11) as f64 / (1u64 << 53) as f64 - 0.3),
+            ));
+        }
+        let (a, e) = (sparse(n, &ta), sparse(n, &te));
+        let reference = |sigma: C| -> Vec<(usize, usize, C)> {
+            let mut t = vec![];
+            for j in 0..n {
+                for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+                    t.push(Triplet::new(i, j, C::new(v, 0.0)));
+                }
+                for (&i, &v) in e.row_idx_of_col_raw(j).iter().zip(e.val_of_col(j)) {
+                    t.push(Triplet::new(i, j, -sigma * v));
+                }
+            }
+            let m = SparseColMat::<usize, C>::try_new_from_triplets(n, n, &t).unwrap();
+            (0..n)
+                .flat_map(|j| {
+                    let rows = m.row_idx_of_col_raw(j).to_vec();
+                    let vals = m.val_of_col(j).to_vec();
+                    rows.into_iter().zip(vals).map(move |(i, v)| (i, j, v))
+                })
+                .collect()
+        };
+        let entries = |m: &SparseColMat<usize, C>| -> Vec<(usize, usize, C)> {
+            (0..n)
+                .flat_map(|j| {
+                    let rows = m.row_idx_of_col_raw(j).to_vec();
+                    let vals = m.val_of_col(j).to_vec();
+                    rows.into_iter().zip(vals).map(move |(i, v)| (i, j, v))
+                })
+                .collect()
+        };
+        for sigma in [C::new(0.37, 0.0), C::new(-0.2, 1.3)] {
+            let m = assemble_shifted(
+                a.as_ref(),
+                e.as_ref(),
+                |v| C::new(v, 0.0),
+                |v| -sigma * v,
+                true,
+            )
+            .unwrap();
+            let (got, want) = (entries(&m), reference(sigma));
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                assert_eq!((g.0, g.1), (w.0, w.1));
+                assert_eq!(g.2.re.to_bits(), w.2.re.to_bits(), "{g:?} vs {w:?}");
+                assert_eq!(g.2.im.to_bits(), w.2.im.to_bits(), "{g:?} vs {w:?}");
+            }
+        }
+        // the real path, and an unsorted column (rows 3, 1 in column 0) of A
+        let s = 0.37;
+        let m = assemble_shifted(a.as_ref(), e.as_ref(), |v| v, |v| -s * v, true).unwrap();
+        let want = reference(C::new(s, 0.0));
+        let got: Vec<f64> = (0..n).flat_map(|j| m.val_of_col(j).to_vec()).collect();
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(&want) {
+            assert_eq!(g.to_bits(), w.2.re.to_bits());
+        }
+        let sym = faer::sparse::SymbolicSparseColMat::new_unsorted_checked(
+            4,
+            4,
+            vec![0, 2, 3, 3, 4],
+            None,
+            vec![3, 1, 2, 0],
+        );
+        let u = SparseColMat::<usize, f64>::new(sym, vec![1.0, 2.0, 3.0, 4.0]);
+        let id = sparse(4, &[(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0), (3, 3, 1.0)]);
+        let m = assemble_shifted(u.as_ref(), id.as_ref(), |v| v, |v| -0.5 * v, true).unwrap();
+        let d = m.to_dense();
+        let want = [
+            [-0.5, 0.0, 0.0, 4.0],
+            [2.0, -0.5, 0.0, 0.0],
+            [0.0, 3.0, -0.5, 0.0],
+            [1.0, 0.0, 0.0, -0.5],
+        ];
+        for (i, row) in want.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                assert_eq!(d[(i, j)], v, "({i}, {j})");
+            }
+        }
+    }
+}
