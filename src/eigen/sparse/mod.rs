@@ -51,7 +51,7 @@
 //! With `condition = true` (default) the left eigenvectors w are computed too
 //! (Krylov–Schur on `(Aᵀ, Eᵀ)`, same shift and the same LU solved transposed, for
 //! the `count` selected values only: the fewest nearest σ that hold them, with the
-//! default subspace of that many, e.g. 16 operator applications instead of 24 on
+//! default subspace of that many, e.g. 16 operator applications instead of 24–28 on
 //! the flexible rotor) and per eigenvalue
 //!
 //! * the two-sided Rayleigh quotient `λ_rq = wᵀAx / wᵀEx` (error quadratic in the
