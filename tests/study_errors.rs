@@ -461,6 +461,34 @@ fn follower_total_without_direction() {
     assert_names(&m, "model.loads.direction", "required field is missing");
 }
 
+/// A wrong value inside a `loads` table is reported at its own field (serde's
+/// tagged enum alone would name only `model.loads`).
+#[test]
+fn bad_load_directions_name_the_direction_field() {
+    let cases = [
+        ("[0.0, 0.0]", "must be an array of length 3, got an array of 2 values"),
+        ("[0.0, 0.0, 1.0, 2.0]", "has too many values: got an array of 4 values"),
+        ("[\"a\", 0.0, 1.0]", "must be a number, got a string"),
+        ("\"z\"", "must be an array of length 3, got a string"),
+        ("{ x = 1.0 }", "must be an array of length 3, got a table"),
+        ("[0.0, 0.0, 0.0]", "non-zero vector"),
+    ];
+    for kind in ["follower", "constant-direction"] {
+        for (d, rule) in cases {
+            let m = parse_err(&edit(
+                "speed = 0.0\n",
+                &format!("speed = 0.0\nloads = {{ kind = \"{kind}\", direction = {d}, total = 1e3 }}\n"),
+            ));
+            assert_names(&m, "model.loads.direction: ", rule);
+        }
+    }
+    let m = parse_err(&edit(
+        "speed = 0.0\n",
+        "speed = 0.0\nloads = { kind = \"follower\", direction = [0.0, 0.0, 1.0], total = \"x\" }\n",
+    ));
+    assert_names(&m, "model.loads.total: ", "must be a number, got a string");
+}
+
 #[test]
 fn constant_direction_load_off_the_axis_of_a_spinning_rotor() {
     let m = parse_err(&edit(

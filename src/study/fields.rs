@@ -141,6 +141,10 @@ fn plain_serde(msg: &str) -> String {
             "1" => "1 value".to_string(),
             n => format!("{n} values"),
         };
+        // a fixed-size array read in place says only "fewer elements in array"
+        if want.trim() == "fewer elements in array" {
+            return format!("has too many values: got an array of {values}");
+        }
         return format!("must be {}, got an array of {values}", expected_kind(want));
     }
     if let Some((name, tail)) = msg

@@ -3,11 +3,12 @@
 //! values), their rules, and the model-level loads they describe.
 
 use super::blade::BladeSpec;
-use super::fields::{join, FieldError};
+use super::fields::{join, serde_error, FieldError};
 use crate::math::{Short, ShortList};
 use crate::model::load::LoadKind;
 use crate::model::rotor::BladeLoads;
 use serde::{Deserialize, Serialize};
+use toml::Value;
 
 /// Blade loads. Three forms (exactly one per load): per-blade components split
 /// equally over all blade nodes; a per-blade `total` along `direction`, split equally;
@@ -60,6 +61,66 @@ fn one() -> f64 {
     1.0
 }
 
+/// The fields of a `follower` table without its `kind`, as a plain struct: serde
+/// reports a wrong value inside an internally tagged enum at the enum's path
+/// (`loads`, the content is buffered), inside a struct at the field's own
+/// (`loads.direction`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)] // read only for its errors
+struct FollowerFields {
+    out_of_plane: Option<f64>,
+    in_plane: Option<f64>,
+    radial: Option<f64>,
+    direction: Option<[f64; 3]>,
+    total: Option<f64>,
+    per_node: Option<Vec<f64>>,
+    fraction: Option<f64>,
+}
+
+/// The fields of a `constant-direction` table without its `kind` (see
+/// [`FollowerFields`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)] // read only for its errors
+struct ConstantFields {
+    axial: Option<f64>,
+    direction: Option<[f64; 3]>,
+    total: Option<f64>,
+    per_node: Option<Vec<f64>>,
+    fraction: Option<f64>,
+}
+
+/// The `loads` value `v` of a rotor model; an error's path is relative to the
+/// model table and names the field the user wrote (`loads.direction`, not `loads`).
+pub(super) fn parse_loads(v: Value) -> Result<LoadSpec, FieldError> {
+    let e = match v.clone().try_into::<LoadSpec>() {
+        Ok(l) => return Ok(l),
+        Err(e) => e,
+    };
+    let at = |f: FieldError| FieldError {
+        rel: join("loads", &f.rel),
+        rule: f.rule,
+    };
+    // the tag is right but a field is not: the same fields again, with their paths
+    if let Value::Table(t) = &v {
+        let mut rest = t.clone();
+        let kind = rest.remove("kind");
+        let plain = match kind.as_ref().and_then(Value::as_str) {
+            Some("follower") => Value::Table(rest).try_into::<FollowerFields>().err(),
+            Some("constant-direction") => Value::Table(rest).try_into::<ConstantFields>().err(),
+            _ => None,
+        };
+        if let Some(pe) = plain {
+            let f = serde_error(&pe);
+            if !f.rel.is_empty() {
+                return Err(at(f));
+            }
+        }
+    }
+    Err(at(serde_error(&e)))
+}
+
 impl LoadSpec {
     pub fn label(&self) -> &'static str {
         match self {
@@ -70,9 +131,13 @@ impl LoadSpec {
     }
 }
 
+/// `d` scaled by its largest component first, so that 1e300 or 1e-320 components
+/// neither overflow nor underflow in the norm.
 fn unit(d: &[f64; 3]) -> [f64; 3] {
-    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-    [d[0] / n, d[1] / n, d[2] / n]
+    let s = d.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let e = [d[0] / s, d[1] / s, d[2] / s];
+    let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+    [e[0] / n, e[1] / n, e[2] / n]
 }
 
 /// Per-node forces of the `total` / `per_node` forms.
@@ -278,8 +343,8 @@ pub(super) fn validate_loads(
         );
     }
     let d = direction.unwrap_or([1.0, 0.0, 0.0]);
-    let dn = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-    if !(dn > 0.0 && dn.is_finite()) {
+    let dn = d.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if !(dn > 0.0) {
         return err(
             "direction",
             format!("direction must be a non-zero vector, got {}", ShortList(&d)),
@@ -309,6 +374,12 @@ pub(super) fn validate_loads(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn huge_and_tiny_directions_normalize() {
+        assert!((unit(&[1e308, 0.0, 1e308])[0] - 0.5_f64.sqrt()).abs() < 1e-15);
+        assert_eq!(unit(&[0.0, 1e-320, 0.0]), [0.0, 1.0, 0.0]);
+    }
 
     #[test]
     fn per_node_and_total_loads_become_nodal_forces() {

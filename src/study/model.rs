@@ -6,7 +6,7 @@ use super::blade::{centrifugal_strain, property_bounds, validate_blade, BladeSpe
 use super::fields::{finite_vec, join, serde_error, type_name, FieldError};
 use super::file::{MAX_DOFS, MAX_DOFS_KRYLOV};
 use super::joints::{validate_joint, JointSpec};
-use super::loads::{blade_loads, load_magnitudes, validate_loads, LoadSpec};
+use super::loads::{blade_loads, load_magnitudes, parse_loads, validate_loads, LoadSpec};
 use super::rotor_parts::{self, DrivetrainSpec, HingeSpec, TipMassSpec};
 use super::StudyError;
 use crate::math::{Short, ShortList};
@@ -378,8 +378,10 @@ pub(super) fn model_from_table(t: &toml::Table) -> Result<ModelSpec, FieldError>
             Ok(ModelSpec::RigidBody(r))
         }
         "rotor" => {
+            let loads = rest.remove("loads").map(parse_loads).transpose()?;
             let mut r: RotorSpec = Value::Table(rest).try_into().map_err(conv)?;
             r.joints = joints;
+            r.loads = loads.unwrap_or_default();
             Ok(ModelSpec::Rotor(r))
         }
         other => Err(fe(
