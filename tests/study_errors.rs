@@ -466,8 +466,14 @@ fn follower_total_without_direction() {
 #[test]
 fn bad_load_directions_name_the_direction_field() {
     let cases = [
-        ("[0.0, 0.0]", "must be an array of length 3, got an array of 2 values"),
-        ("[0.0, 0.0, 1.0, 2.0]", "has too many values: got an array of 4 values"),
+        (
+            "[0.0, 0.0]",
+            "must be an array of length 3, got an array of 2 values",
+        ),
+        (
+            "[0.0, 0.0, 1.0, 2.0]",
+            "has too many values: got an array of 4 values",
+        ),
         ("[\"a\", 0.0, 1.0]", "must be a number, got a string"),
         ("\"z\"", "must be an array of length 3, got a string"),
         ("{ x = 1.0 }", "must be an array of length 3, got a table"),
@@ -477,7 +483,9 @@ fn bad_load_directions_name_the_direction_field() {
         for (d, rule) in cases {
             let m = parse_err(&edit(
                 "speed = 0.0\n",
-                &format!("speed = 0.0\nloads = {{ kind = \"{kind}\", direction = {d}, total = 1e3 }}\n"),
+                &format!(
+                    "speed = 0.0\nloads = {{ kind = \"{kind}\", direction = {d}, total = 1e3 }}\n"
+                ),
             ));
             assert_names(&m, "model.loads.direction: ", rule);
         }

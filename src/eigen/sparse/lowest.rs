@@ -36,6 +36,16 @@
 //! by ~1e-6 [1/s] (one copy fell outside 1e-8·|λ| of the others: a missing Campbell
 //! line) and values far from σ carried errors growing as |λ − σ|².
 //!
+//! A `count` request is shared out: each block is first asked for its share of the
+//! rows, `⌈count · order_b / Σ order⌉` (pencil orders); while the blocks' values
+//! inside the smallest certified radius hold fewer than `count` rows, the block
+//! that limits that radius (the first one, for a stable choice) is solved again for
+//! twice its share (at most `count`, where it alone holds them). On the 4-blade,
+//! 40-element rotor (1014 DOFs, 6 blocks, 34 rows) this computes 132 values instead
+//! of 6 × 76 = 456 and cuts the CPU time of the lowest-modes solve about 3×; the
+//! values shared with the larger solve agree to ≤ 1.2e-11 relative (within their
+//! attainable accuracy, ~2e-10 relative).
+//!
 //! The merged spectrum keeps the values inside the smallest certified radius over
 //! the blocks: every finite eigenvalue with |λ| below it is in the list, with its
 //! multiplicity. Every pair carries its backward error on the block's original
@@ -197,20 +207,59 @@ pub fn lowest_modes(
 ) -> Result<LowestModes, LowestError> {
     let n = p.n();
     let parts = p.blocks(params.coupling_tol, cyclic);
-    let mut blocks = vec![];
-    for part in &parts {
+    let solve_part = |part: &crate::system::Block, count: Option<usize>| {
         let mut local = part.local.clone();
         local.sort_unstable();
-        let mut b = solve_block(&part.system, req, params, &local)?;
+        let block_req = LowestRequest { count, ..*req };
+        let mut b = solve_block(&part.system, &block_req, params, &local)?;
         for pair in b.pairs.iter_mut() {
             pair.1 = part.scatter(&pair.1, n);
         }
-        blocks.push(b);
-    }
-    let radius = blocks
+        Ok::<Block, LowestError>(b)
+    };
+    // each block first asked for its share of the rows (by pencil order), the one
+    // that limits the certified radius then grown until the merged set holds them
+    let orders: Vec<usize> = parts
         .iter()
-        .map(|b| b.radius)
-        .fold(f64::INFINITY, f64::min);
+        .map(|q| 2 * q.system.n() + q.system.m())
+        .collect();
+    let total: usize = orders.iter().sum::<usize>().max(1);
+    let mut want: Vec<Option<usize>> = orders
+        .iter()
+        .map(|&o| req.rows().map(|c| (c * o).div_ceil(total).max(1)))
+        .collect();
+    let mut blocks = parts
+        .iter()
+        .zip(&want)
+        .map(|(q, &c)| solve_part(q, c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let radius = loop {
+        let radius = blocks
+            .iter()
+            .map(|b| b.radius)
+            .fold(f64::INFINITY, f64::min);
+        let Some(count) = req.rows() else {
+            break radius;
+        };
+        let inside: usize = blocks.iter().map(|b| rows_below(&b.pairs, radius)).sum();
+        let by_frequency = req
+            .max_frequency_hz
+            .is_some_and(|f| radius > 2.0 * std::f64::consts::PI * f);
+        if inside >= count || by_frequency || !radius.is_finite() {
+            break radius;
+        }
+        // the first block with the smallest radius (a stable choice); a block asked
+        // for all `count` rows holds them inside its own radius, so this ends
+        let k = (0..blocks.len())
+            .find(|&k| blocks[k].radius == radius)
+            .unwrap_or(0);
+        let c = want[k].unwrap_or(count);
+        if c >= count {
+            break radius;
+        }
+        want[k] = Some((2 * c).min(count));
+        blocks[k] = solve_part(&parts[k], want[k])?;
+    };
     let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
     let mut s = Spectrum {
         eigenvalues: vec![],
@@ -254,6 +303,14 @@ pub fn lowest_modes(
 /// once (|Im λ| ≤ 1e-9·|λ| counts as real).
 fn rows(values: &[c64]) -> usize {
     values.iter().filter(|l| l.im >= -1e-9 * l.norm()).count()
+}
+
+/// Rows of the mode table (see [`rows`]) among the values of `pairs` below `radius`.
+fn rows_below(pairs: &[(c64, Vec<c64>, f64)], radius: f64) -> usize {
+    pairs
+        .iter()
+        .filter(|q| q.0.norm() < radius && q.0.im >= -1e-9 * q.0.norm())
+        .count()
 }
 
 /// A block by the dense path: every finite eigenvalue.
