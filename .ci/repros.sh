@@ -10,9 +10,10 @@
 # Special runs: nonatomic_write_second after nonatomic_write_base into one --out
 # under `ulimit -f 100`; concurrent_A and concurrent_B at once into one --out;
 # export_filename_too_long with --export-matrices.
-# The heavy 1000-value sweep (stackoverflow_memgrowth_heavy_sweep1000, ~20 CPU
-# minutes) is recorded, not judged, unless REPROS_HEAVY=1: it cannot meet the 120 s
-# timeout on a dense solver (issue 15 brings the sparse lowest-modes path).
+# The heavy 1000-value sweep (stackoverflow_memgrowth_heavy_sweep1000, ~8 CPU
+# minutes on the sparse lowest-modes path, 0.49 s per row measured on 2 loaded
+# cores) is recorded, not judged, unless REPROS_HEAVY=1 (timeout 2 h): it does not
+# yet meet the 120 s timeout (tests/reliability_repros.rs runs it as an ignored test).
 #
 # Not in .ci/run: it takes ~5.5 min of wall time (3.5 min of CPU) on 2 shared cores,
 # 2 of them the heavy sweep's 120 s timeout; the 1000-blade Krylov–Schur repro

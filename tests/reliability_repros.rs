@@ -448,11 +448,14 @@ fn heavy_repros_complete_within_the_limits() {
     }
 }
 
-/// The 1014-DOF model with 1000 sweep values: each row is a dense eigensolve of
-/// order ~2000 (measured 1.2 s of CPU per row), so the sweep needs ~20 min of CPU
-/// and cannot meet the 120 s timeout of the other reproducers; what it must show is
-/// that it completes with the memory of the rows in flight (before: abort at 3.5 GB
-/// after 22 s). Timeout 2 h.
+/// The 1014-DOF model with 1000 sweep values on the sparse lowest-modes path
+/// (`auto` above 600 DOFs): it must complete (exit 0, all 1000 rows) with the memory
+/// of the rows in flight (before issue 13: abort at 3.5 GB after 22 s). Measured on
+/// 2 cores shared with 4 other builds (load 9-10): 0.49 s of CPU per row (was 1.7 s
+/// before the lowest-modes blocks were asked only their share of the rows), ~8 min
+/// of CPU in all, so it does not yet meet the 120 s timeout of the other
+/// reproducers; `.ci/repros.sh` records it and judges it with `REPROS_HEAVY=1`.
+/// Timeout 2 h.
 #[test]
 #[ignore = "heavy: ~20 CPU minutes; run with -- --ignored --nocapture"]
 fn heavy_thousand_value_sweep_completes_with_bounded_memory() {
