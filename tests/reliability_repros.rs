@@ -454,7 +454,8 @@ fn heavy_repros_complete_within_the_limits() {
 /// 2 cores shared with 4 other builds (load 9-10): 0.49 s of CPU per row (was 1.7 s
 /// before the lowest-modes blocks were asked only their share of the rows), ~8 min
 /// of CPU in all, so it does not yet meet the 120 s timeout of the other
-/// reproducers; `.ci/repros.sh` records it and judges it with `REPROS_HEAVY=1`.
+/// reproducers, and a row like 12.63 rpm stalls in the free-rotation solve (94 s,
+/// then an uncertified error: this test fails until that is fixed); `.ci/repros.sh` records it and judges it with `REPROS_HEAVY=1`.
 /// Timeout 2 h.
 #[test]
 #[ignore = "heavy: ~20 CPU minutes; run with -- --ignored --nocapture"]
