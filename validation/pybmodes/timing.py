@@ -10,6 +10,12 @@ blade (`blades = 1`, `root = locked`), examples/pybmodes_timing.rs. Wall time (m
 and median) and process CPU time (user + sys) per call, and the load average around
 each side: the machine may be shared, so the minimum wall time and the CPU time are
 the estimates of the cost.
+
+pyBModes is timed at its best: numpy's OpenBLAS threads oversubscribe a shared machine
+(on 2 loaded cores a modal analysis took 1.28 s with the default threads and 0.138 s
+with one), so each case is timed in a fresh interpreter once with
+OPENBLAS_NUM_THREADS=1 (also OMP/MKL) and once with the default, both recorded, and the
+ratios use the faster configuration per quantity.
 """
 
 import argparse
@@ -74,6 +80,39 @@ def pybmodes_side(build, rated, repeats):
     }
 
 
+BLAS_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def pybmodes_configured(name, repeats, threads):
+    """pyBModes' side of case `name` in a fresh interpreter whose BLAS uses `threads`
+    threads (None: the library's default); the configuration is recorded."""
+    env = dict(os.environ)
+    for k in BLAS_ENV:
+        env.pop(k, None)
+        if threads is not None:
+            env[k] = str(threads)
+    out = subprocess.run(
+        [sys.executable, __file__, "--child", name, "--repeats", str(repeats)],
+        check=True, capture_output=True, text=True, env=env,
+    )
+    r = json.loads(out.stdout)
+    r["blas_threads"] = "default" if threads is None else threads
+    return r
+
+
+def best_of(configs):
+    """The per-quantity best of pyBModes' configurations: minimum wall time and CPU
+    time of each quantity over the configurations, and which configuration gave it."""
+    best = {"configurations": configs}
+    for what in ("modal_analysis", "campbell_sweep"):
+        for stat in ("min_s", "cpu_s"):
+            key = f"{what}_{stat}"
+            c = min(configs, key=lambda c: c[key])
+            best[key] = c[key]
+            best[f"{key}_blas_threads"] = c["blas_threads"]
+    return best
+
+
 def ours_side(exe, case, repeats):
     load_before = os.getloadavg()
     out = subprocess.run([exe, case, str(repeats)], check=True, capture_output=True, text=True)
@@ -85,9 +124,10 @@ def ours_side(exe, case, repeats):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--ours", required=True, help="path of the pybmodes_timing example")
+    ap.add_argument("--out")
+    ap.add_argument("--ours", help="path of the pybmodes_timing example")
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
     builds = {
         "nrel5mw": (
@@ -99,9 +139,15 @@ def main():
             7.56,
         ),
     }
+    if args.child:
+        build, rated = builds[args.child]
+        json.dump(pybmodes_side(build, rated, args.repeats), sys.stdout)
+        return
+    if not (args.out and args.ours):
+        ap.error("--out and --ours are required")
     cases = {}
     for name, (build, rated) in builds.items():
-        p = pybmodes_side(build, rated, args.repeats)
+        p = best_of([pybmodes_configured(name, args.repeats, t) for t in (1, None)])
         o = ours_side(args.ours, name, args.repeats)
         c = {"rated_rpm": rated, "pybmodes": p, "rotorfrm": o}
         for what in ("modal_analysis", "campbell_sweep"):
