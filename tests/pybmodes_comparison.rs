@@ -202,3 +202,22 @@ fn iea15_mesh_convergence() {
         println!("{n:4} elements: {:?}", ours(&b, 0.0));
     }
 }
+
+/// The operating point of the ElastoDyn blade (EA ≈ 1e16 N) at rated speed is
+/// reached by Newton directly, without load increments: the residual's jump after a
+/// bending correction (second-order stretch of the axially stiff elements) is not
+/// taken for divergence. Unloaded (0 rpm), one step removes the reference state's
+/// round-off residual (~ε·EA).
+#[test]
+fn nrel5mw_operating_point_converges_directly() {
+    use rotorfrm::model::beam_euler::BeamForce;
+    use rotorfrm::operating_point::{solve, NewtonParams};
+    let b = nrel5mw();
+    for (rpm, most) in [(12.1, 6), (0.0, 1)] {
+        let m = rotor(&b, 1, rpm).with_beam_force(BeamForce::Equilibrated);
+        let op = solve(&m, &NewtonParams::default()).unwrap();
+        eprintln!("{rpm} rpm: {:?}", op.newton);
+        assert_eq!(op.newton.load_steps, 1, "{rpm} rpm: {:?}", op.newton);
+        assert!(op.newton.iterations <= most, "{rpm} rpm: {:?}", op.newton);
+    }
+}

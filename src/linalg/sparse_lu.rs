@@ -26,7 +26,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 use faer::{c64, Mat, MatMut};
 
 /// Scalars of [`SparseLu`]: `f64` and `c64`.
@@ -226,20 +226,40 @@ impl<T: Scalar> SparseLu<T> {
             in_s[i] = k;
         }
         let (ns, nd) = (s_idx.len(), border.len());
-        let (mut tb, mut tf, mut tg, mut th) = (vec![], vec![], vec![], vec![]);
+        // B (S × S) and G (D × S) column by column: the maps to S and D are
+        // increasing, so A's sorted columns stay sorted (no triplet sort)
+        let (mut tf, mut th) = (vec![], vec![]);
+        let (mut bp, mut bi, mut bv) = (vec![0usize], vec![], vec![]);
+        let (mut gp, mut gi, mut gv) = (vec![0usize], vec![], vec![]);
+        let mut sorted = true;
         for j in 0..n {
-            for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            let rows = a.row_idx_of_col_raw(j);
+            sorted &= rows.windows(2).all(|w| w[0] < w[1]);
+            for (&i, &v) in rows.iter().zip(a.val_of_col(j)) {
                 match (in_s[i] != NONE, in_s[j] != NONE) {
-                    (true, true) => tb.push(Triplet::new(in_s[i], in_s[j], v)),
+                    (true, true) => {
+                        bi.push(in_s[i]);
+                        bv.push(v);
+                    }
                     (true, false) => tf.push((in_s[i], in_d[j], v)),
-                    (false, true) => tg.push(Triplet::new(in_d[i], in_s[j], v)),
+                    (false, true) => {
+                        gi.push(in_d[i]);
+                        gv.push(v);
+                    }
                     (false, false) => th.push((in_d[i], in_d[j], v)),
                 }
             }
+            if in_s[j] != NONE {
+                bp.push(bi.len());
+                gp.push(gi.len());
+            }
         }
-        let bm = SparseColMat::try_new_from_triplets(ns, ns, &tb).ok()?;
+        if !sorted {
+            return None;
+        }
+        let bm = SparseColMat::new(SymbolicSparseColMat::new_checked(ns, ns, bp, None, bi), bv);
         let b = reuse.lu(bm.as_ref()).ok()?;
-        let g = SparseColMat::try_new_from_triplets(nd, ns, &tg).ok()?;
+        let g = SparseColMat::new(SymbolicSparseColMat::new_checked(nd, ns, gp, None, gi), gv);
         let mut x = Mat::<T>::zeros(ns, nd);
         for &(i, k, v) in &tf {
             x[(i, k)] += v;
@@ -422,6 +442,7 @@ impl<T: Scalar> SparseLu<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::sparse::Triplet;
 
     /// An arrow matrix: tridiagonal block plus two dense rows and columns.
     fn arrow(n: usize) -> SparseColMat<usize, f64> {

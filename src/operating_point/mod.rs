@@ -12,7 +12,7 @@ use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
 use crate::linalg::row_basis::{Added, RowBasis};
 use crate::linalg::sparse_lu::SymbolicReuse;
-use crate::linalg::{CscPattern, Triplets};
+use crate::linalg::Triplets;
 use crate::model::joint::DofMask;
 use crate::model::Model;
 
@@ -28,7 +28,13 @@ use newton_system::{factor, Factored};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonParams {
     /// Relative tolerance on the residual, scaled by the largest applied or
-    /// inertial force component.
+    /// inertial force component: converged when `‖r‖∞ ≤ tolerance · (1 +
+    /// max(‖f_inertial‖∞, ‖f_load‖∞))` at the reference state [N, N·m]. Below the
+    /// residual's own round-off floor `64 ε · L · max|K|` (L: largest displacement or
+    /// element length; on ElastoDyn decks with EA ≈ 1e16 N it is ~1e3 N, far above
+    /// `tolerance ·` the loads) the iteration also stops once Newton no longer
+    /// contracts the residual quadratically or its last step was below 1e-12 · L
+    /// (see [`solve`]).
     pub tolerance: f64,
     pub max_iterations: usize,
     /// Cheaper intermediate load increments of a continuation ([`solve`]): each is
@@ -146,9 +152,9 @@ pub struct OperatingPoint {
 /// up to three steps of iterative refinement) all give
 /// [`OperatingPointError::Singular`].
 ///
-/// `reuse` keeps the CSC structure and the symbolic analysis of the LU between the
-/// iterations of one solve (the sparsity of the Newton matrix does not change; the
-/// numbers are those of a fresh conversion and factorization, bitwise).
+/// `reuse` keeps the CSC structure (the union of the iterations' patterns,
+/// [`newton_system::NewtonPattern`]) and the symbolic analysis of the LU between the
+/// iterations and load increments of one operating point.
 fn solve_sparse(
     k: &Triplets,
     cq: &Triplets,
@@ -165,7 +171,7 @@ fn solve_sparse(
 /// What the Newton iterations of one solve keep of each other's sparse work.
 #[derive(Default)]
 struct NewtonReuse {
-    csc: CscPattern,
+    pattern: newton_system::NewtonPattern,
     lu: SymbolicReuse,
     /// The last iteration's factorized matrix (for modified-Newton steps).
     factored: Option<Factored>,
@@ -430,6 +436,8 @@ struct Setup<'a> {
     locked: &'a Constraints,
     params: &'a NewtonParams,
     spin_up: &'a SpinUp,
+    /// Sparse work kept between the Newton solves of one operating point.
+    reuse: &'a std::cell::RefCell<NewtonReuse>,
 }
 
 /// Newton iteration from `(state, gamma)` on `model` with the hub locked; on failure
@@ -452,6 +460,7 @@ fn newton(
         locked,
         params,
         spin_up,
+        reuse,
     } = *setup;
     let mut previous = f64::INFINITY;
     let n = model.dof_count();
@@ -460,8 +469,14 @@ fn newton(
     // iteration (an upper bound: the largest entries are bending terms 12EI/L³).
     let xscale = state.x.iter().map(|x| x.norm()).fold(1.0, f64::max);
     let mut floor = 0.0;
+    // ∞-norm of the last exact step [m, rad] and the length scale it is compared with
+    let (mut last_step, mut step_scale) = (f64::INFINITY, 0.0);
     let mut history: Vec<f64> = vec![];
-    let mut reuse = NewtonReuse::default();
+    // the sparse structure and symbolic analysis carry over from the solves before
+    // (load increments of one model); the factorization does not
+    let mut reuse = reuse.borrow_mut();
+    let reuse = &mut *reuse;
+    reuse.factored = None;
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
@@ -480,7 +495,11 @@ fn newton(
         // longer converges quadratically (the floor bound is pessimistic on fine
         // meshes, where it would stop a still-converging iteration).
         // Intermediate load steps (`polish = false`) stop at the floor right away.
-        let stalled = !polish || rn > STALL_RATIO * previous;
+        // A last step below STEP_ROUND_OFF of the length scale moved the state by
+        // round-off only: at the floor, the residual is round-off too (an unloaded
+        // blade: its reference residual ~ ε·EA is removed in one step).
+        let stalled =
+            !polish || rn > STALL_RATIO * previous || last_step <= STEP_ROUND_OFF * step_scale;
         if (rn <= params.tolerance * scale || (rn <= floor && stalled)) && cn <= 1e-12 * xscale {
             let report = NewtonReport {
                 iterations: it,
@@ -492,7 +511,7 @@ fn newton(
             };
             return Ok((state, gamma, report));
         }
-        let diverging = abort_on_growth && it >= 2 && rn > DIVERGENCE_GROWTH * previous;
+        let diverging = abort_on_growth && it >= 2 && diverges(&history, rn / scale);
         // modified Newton (intermediate load steps only): while each step contracts
         // the residual by more than 1/MODIFIED_CONTRACTION, the last factorized
         // tangent is kept (no assembly, no LU); otherwise the exact tangent again
@@ -523,20 +542,7 @@ fn newton(
                 continue;
             }
         }
-        // the exact tangent of the steady residual: every body's local angular
-        // velocity R_kᵀ(R_H Ω_H) turns with its rotation increment (K_w)
-        let (_, ri, ki) = inertia::matrices(model, &ff, &state, &mo);
-        let kw = inertia::times_spin(&mo, &ri);
-        let mut k = beam::consistent_tangent(model, &ff, &state);
-        k.add_scaled(&ki, 1.0);
-        k.add_scaled(&kw, 1.0);
-        k.add_scaled(&locked.kc(&ff, &state, &gamma, n), 1.0);
-        k.add_scaled(&load::kf(model, &ff, &state, n), 1.0);
-        if !model.springs.is_empty() {
-            let (ks, rs) = spring::matrices(model, &ff, &state, &mo);
-            k.add_scaled(&ks, 1.0);
-            k.add_scaled(&inertia::times_spin(&mo, &rs), 1.0);
-        }
+        let k = tangent(model, &ff, &state, &mo, locked, &gamma);
         // elastic forces see positions through chords accumulated from the
         // displacements (`State::chord`), so they round at ε·max(|u|, |chord|), not
         // at ε|x|
@@ -549,14 +555,57 @@ fn newton(
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) = solve_sparse(&k, &cq, &r, &c, &mut reuse)
-            .map_err(|e| (diagnose(model, &k, &cq, e), it))?;
+        let (dq, dg) =
+            solve_sparse(&k, &cq, &r, &c, reuse).map_err(|e| (diagnose(model, &k, &cq, e), it))?;
+        last_step = norm_inf(&dq);
+        step_scale = uscale;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;
         }
     }
     unreachable!("the loop returns at it == max_iterations")
+}
+
+/// The exact tangent of the steady residual (hub locked): beam, inertia (every
+/// body's local angular velocity R_kᵀ(R_H Ω_H) turns with its rotation increment:
+/// K_w), joint, follower-load and spring terms.
+fn tangent(
+    model: &Model,
+    ff: &FloatingFrame,
+    state: &State,
+    mo: &Motion,
+    locked: &Constraints,
+    gamma: &[f64],
+) -> Triplets {
+    let n = model.dof_count();
+    let (_, ri, ki) = inertia::matrices(model, ff, state, mo);
+    let kw = inertia::times_spin(mo, &ri);
+    let mut k = beam::consistent_tangent(model, ff, state);
+    k.add_scaled(&ki, 1.0);
+    k.add_scaled(&kw, 1.0);
+    k.add_scaled(&locked.kc(ff, state, gamma, n), 1.0);
+    k.add_scaled(&load::kf(model, ff, state, n), 1.0);
+    if !model.springs.is_empty() {
+        let (ks, rs) = spring::matrices(model, ff, state, mo);
+        k.add_scaled(&ks, 1.0);
+        k.add_scaled(&inertia::times_spin(mo, &rs), 1.0);
+    }
+    k
+}
+
+/// Divergence of a Newton iteration whose relative residuals so far are `history`
+/// and now `rel`: growth by more than [`DIVERGENCE_GROWTH`] in one step, unless the
+/// step before reached a new smallest residual. That single jump is not divergence:
+/// on blades with a large axial stiffness (ElastoDyn decks: EA = 10⁶·max EI ≈ 1e16
+/// N) a bending correction stretches the elements at second order (a jump by
+/// 10²–10⁴ in force units, ~1e-8 m in displacement), and the next step removes it.
+fn diverges(history: &[f64], rel: f64) -> bool {
+    let Some((&last, before)) = history.split_last() else {
+        return false;
+    };
+    let last_was_smallest = before.iter().all(|&h| last <= h);
+    rel > DIVERGENCE_GROWTH * last && !last_was_smallest
 }
 
 /// The model with its external loads and gravity scaled by `f`, and its spin by
@@ -604,6 +653,10 @@ const DIVERGENCE_GROWTH: f64 = 100.0;
 /// converges quadratically: below the round-off floor, the iteration stops there.
 const STALL_RATIO: f64 = 0.25;
 
+/// A Newton step whose ∞-norm is below this fraction of the length scale (largest
+/// displacement or element length) moves the state by round-off (see [`newton`]).
+const STEP_ROUND_OFF: f64 = 1e-12;
+
 /// Load increments tried, in order, when Newton from the reference state fails.
 const LOAD_STEPS: [usize; 2] = [4, 16];
 
@@ -621,6 +674,11 @@ const LOAD_STEPS: [usize; 2] = [4, 16];
 /// one with the same tolerance; the last increment uses the force scale of the full
 /// model, so the converged point satisfies the same test as a direct solve.
 /// [`NewtonReport::load_steps`] records which was used, `iterations` the total.
+/// Divergence is residual growth by more than 100× over two successive steps: a
+/// single jump right after a new smallest residual is the second-order stretch of
+/// axially stiff elements by a bending correction, removed by the next step (the
+/// NREL 5-MW blade of an ElastoDyn deck at rated speed converges directly in 5
+/// iterations, where the increments took 4 + 17).
 pub fn solve(model: &Model, params: &NewtonParams) -> Result<OperatingPoint, OperatingPointError> {
     solve_spinning_up(model, params, &SpinUp::default())
 }
@@ -643,10 +701,12 @@ pub fn solve_spinning_up(
     let zero = vec![0.0; locked.count];
     // loads, gravity or the centrifugal field: a fallback by increments exists
     let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0 || model.spin.norm() > 0.0;
+    let reuse = std::cell::RefCell::new(NewtonReuse::default());
     let setup = Setup {
         locked: &locked,
         params,
         spin_up,
+        reuse: &reuse,
     };
     // Joints that free rotations (hinges, bearings): from the state with every joint
     // fixed first (see `released_from_fixed`: the direct Newton's first step about a

@@ -7,13 +7,17 @@
 
 use super::{norm_inf, NewtonReuse, OperatingPointError};
 use crate::linalg::sparse_lu::SparseLu;
-use crate::linalg::Triplets;
+use crate::linalg::{ruiz_sweeps, Triplets};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 
 /// The equilibrated, factorized Newton matrix `[K Cqᵀ; Cq 0]` of one iteration.
 pub(super) struct Factored {
-    /// The matrix (unscaled) and its size split `n` (DOFs) + `m` (multipliers).
-    a: Triplets,
+    /// The matrix (unscaled, duplicates summed) and its size split `n` (DOFs) +
+    /// `m` (multipliers).
+    a: SparseColMat<usize, f64>,
     n: usize,
+    /// ‖A‖∞ (largest absolute row sum).
+    a_norm: f64,
     /// Row and column equilibration: the LU is of `D_r A D_c`.
     dr: Vec<f64>,
     dc: Vec<f64>,
@@ -27,6 +31,9 @@ fn singular(detail: String) -> OperatingPointError {
 }
 
 /// Assembles, equilibrates and factorizes `[K Cqᵀ; Cq 0]` (see [`solve_sparse`]).
+/// The triplets are summed into CSC form once (the kept structure of `reuse`); the
+/// Ruiz equilibration (powers of two, exact) then sweeps the summed entries and
+/// scales them in place.
 pub(super) fn factor(
     k: &Triplets,
     cq: &Triplets,
@@ -45,12 +52,51 @@ pub(super) fn factor(
         // as with a dense LU, non-finite data shows up as a non-finite residual
         return Err(singular(format!("residual {:.2e}", f64::NAN)));
     }
+    let size = n + m;
+    let a = reuse.pattern.gather(&a);
+    let mut rows = vec![0.0; size];
+    for j in 0..size {
+        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            rows[i] += v.abs();
+        }
+    }
+    let a_norm = rows.into_iter().fold(0.0, f64::max);
     // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
-    let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
-    let sp = a.scaled(&dr, &dc).to_sparse_reusing(&mut reuse.csc);
+    let (dr, dc) = ruiz_sweeps(size, size, 8, |visit| {
+        for j in 0..size {
+            for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+                visit(i, j, v);
+            }
+        }
+    });
+    let mut sp = a.clone();
+    for (j, &d) in dc.iter().enumerate() {
+        let rows: Vec<usize> = sp.row_idx_of_col_raw(j).to_vec();
+        for (v, i) in sp.val_of_col_mut(j).iter_mut().zip(rows) {
+            *v *= dr[i] * d;
+        }
+    }
     let lu = SparseLu::new_reusing(sp.as_ref(), &mut reuse.lu)
         .map_err(|e| singular(format!("sparse LU: {e}")))?;
-    Ok(Factored { a, n, dr, dc, lu })
+    Ok(Factored {
+        a,
+        n,
+        a_norm,
+        dr,
+        dc,
+        lu,
+    })
+}
+
+/// `y = A x` for a CSC matrix.
+fn mul_vec(a: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
+    let mut y = vec![0.0; a.nrows()];
+    for (j, &xj) in x.iter().enumerate() {
+        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            y[i] += v * xj;
+        }
+    }
+    y
 }
 
 impl Factored {
@@ -62,7 +108,7 @@ impl Factored {
         c: &[f64],
     ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
         let (a, n, dr, dc, lu) = (&self.a, self.n, &self.dr, &self.dc, &self.lu);
-        let size = a.nrows;
+        let size = a.nrows();
         let b: Vec<f64> = r.iter().chain(c).map(|v| -v).collect();
         let solve = |rhs: &[f64]| -> Vec<f64> {
             let mut y: Vec<f64> = rhs.iter().zip(dr).map(|(v, d)| v * d).collect();
@@ -71,7 +117,7 @@ impl Factored {
             y
         };
         let residual_of = |x: &[f64]| -> (Vec<f64>, f64) {
-            let ax = a.mul_vec(x);
+            let ax = mul_vec(a, x);
             let d: Vec<f64> = b.iter().zip(&ax).map(|(q, p)| q - p).collect();
             let rn = norm_inf(&d);
             (d, rn)
@@ -99,13 +145,7 @@ impl Factored {
         // solve of a well-posed system gives η ≈ ε even when the system is
         // ill-conditioned (mm-long elements: ‖A‖‖x‖ ≫ ‖b‖), a singular one gives a
         // large η or a non-finite x.
-        let a_norm = {
-            let mut rows = vec![0.0; size];
-            for &(i, _, v) in &a.entries {
-                rows[i] += v.abs();
-            }
-            rows.into_iter().fold(0.0, f64::max)
-        };
+        let a_norm = self.a_norm;
         let eta = rn / (a_norm * norm_inf(&x) + bn).max(f64::MIN_POSITIVE);
         if !rn.is_finite() || !eta.is_finite() || eta > 1e-9 && bn > 0.0 {
             return Err(singular(format!(
@@ -114,5 +154,136 @@ impl Factored {
         }
         let g = x.split_off(n);
         Ok((x, g))
+    }
+}
+
+/// The CSC structure of the Newton matrix kept over the iterations of one solve:
+/// the union of the (row, column) pairs assembled so far. Entries that are exactly
+/// zero at one iteration (geometric terms at the reference state, products that
+/// vanish by symmetry) are not pushed by the assembly, so the triplet lists of
+/// successive iterations differ by a few pairs; inside the kept union they are
+/// gathered into fixed slots (explicit zeros kept), so the sparse LU's symbolic
+/// analysis is reused from the second iteration on, and no iteration sorts.
+#[derive(Default)]
+pub(super) struct NewtonPattern {
+    size: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// Times the union grew (a new structure: a new symbolic analysis).
+    pub(super) grown: usize,
+}
+
+impl NewtonPattern {
+    /// Position of `(i, j)` in the kept structure.
+    fn slot(&self, i: usize, j: usize) -> Option<usize> {
+        let (lo, hi) = (self.col_ptr[j], self.col_ptr[j + 1]);
+        self.row_idx[lo..hi].binary_search(&i).ok().map(|k| lo + k)
+    }
+
+    /// The kept structure and every pair of `a`, columns sorted.
+    fn grow(&mut self, a: &Triplets) {
+        let size = a.nrows;
+        let mut cols: Vec<Vec<usize>> = vec![vec![]; size];
+        if self.size == size {
+            for (j, c) in cols.iter_mut().enumerate() {
+                c.extend_from_slice(&self.row_idx[self.col_ptr[j]..self.col_ptr[j + 1]]);
+            }
+        }
+        for &(i, j, _) in &a.entries {
+            cols[j].push(i);
+        }
+        self.size = size;
+        self.col_ptr = Vec::with_capacity(size + 1);
+        self.row_idx.clear();
+        self.col_ptr.push(0);
+        for mut c in cols {
+            c.sort_unstable();
+            c.dedup();
+            self.row_idx.extend_from_slice(&c);
+            self.col_ptr.push(self.row_idx.len());
+        }
+        self.grown += 1;
+    }
+
+    /// `a` (duplicates summed in list order) on the kept structure, grown first if
+    /// `a` has a pair outside it.
+    pub(super) fn gather(&mut self, a: &Triplets) -> SparseColMat<usize, f64> {
+        let slots = |p: &Self| -> Option<Vec<usize>> {
+            if p.size != a.nrows {
+                return None;
+            }
+            a.entries.iter().map(|&(i, j, _)| p.slot(i, j)).collect()
+        };
+        let slots = match slots(self) {
+            Some(s) => s,
+            None => {
+                self.grow(a);
+                slots(self).expect("every pair is in the grown structure")
+            }
+        };
+        let mut val = vec![0.0; self.row_idx.len()];
+        for (&k, e) in slots.iter().zip(&a.entries) {
+            val[k] += e.2;
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(
+            self.size,
+            self.size,
+            self.col_ptr.clone(),
+            None,
+            self.row_idx.clone(),
+        );
+        SparseColMat::new(symbolic, val)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn list(entries: &[(usize, usize, f64)]) -> Triplets {
+        let mut t = Triplets::new(4, 4);
+        t.entries.extend_from_slice(entries);
+        t
+    }
+
+    /// The kept structure gathers the summed values of `to_sparse`, keeps a pair
+    /// that is absent (zero) at a later iteration as an explicit zero, and grows
+    /// only for a new pair.
+    #[test]
+    fn pattern_gathers_summed_values_and_grows_for_new_pairs() {
+        let first = list(&[
+            (0, 0, 2.0),
+            (1, 0, -1.0),
+            (0, 0, 0.5),
+            (3, 3, 4.0),
+            (2, 1, 1.0),
+        ]);
+        let mut p = NewtonPattern::default();
+        let dense = |m: &SparseColMat<usize, f64>| m.to_dense();
+        assert_eq!(dense(&p.gather(&first)), dense(&first.to_sparse()));
+        assert_eq!(p.grown, 1);
+        // a pair missing: same structure, an explicit zero
+        let second = list(&[(0, 0, 1.0), (3, 3, 4.0), (2, 1, 1.0)]);
+        let g = p.gather(&second);
+        assert_eq!((p.grown, g.compute_nnz()), (1, 4));
+        assert_eq!(dense(&g), dense(&second.to_sparse()));
+        // a new pair: the union
+        let third = list(&[(1, 2, 3.0), (0, 0, 1.0)]);
+        let g = p.gather(&third);
+        assert_eq!((p.grown, g.compute_nnz()), (2, 5));
+        assert_eq!(dense(&g), dense(&third.to_sparse()));
+    }
+
+    /// One jump right after a new smallest residual is not divergence, growth over
+    /// two steps is.
+    #[test]
+    fn divergence_needs_growth_over_two_steps() {
+        use super::super::diverges;
+        // the stiff-axial pattern of the NREL 5-MW blade at rated speed
+        assert!(!diverges(&[1.0, 6.5e3, 6.7e-2], 1.9e2));
+        // growth after growth (a flexible blade under the full follower load)
+        assert!(diverges(&[1.0, 2.0e3], 1.1e7));
+        assert!(!diverges(&[1.0], 1e9));
+        assert!(!diverges(&[1.0, 0.5], 0.9));
     }
 }

@@ -160,9 +160,15 @@ pub fn second_order(model: &Model, t: &mut Stages) -> SecondOrder {
 
 /// The lowest `count` natural frequencies [Hz] of `so` (positive imaginary parts of
 /// its 2·count eigenvalues of smallest |λ|, Krylov–Schur shift-invert), ascending.
+/// Right eigenvectors only (`condition: false`): a clamped blade's frequencies are
+/// well conditioned, the left vectors (a second factorization and Krylov–Schur run,
+/// for condition numbers and two-sided refinement) buy nothing at 1 % agreement.
 pub fn lowest_frequencies(so: &SecondOrder, count: usize) -> Vec<f64> {
-    let k = free_rotation_krylov_with(so, 2 * count, &FreeRotationParams::default(), &[])
-        .expect("Krylov–Schur");
+    let params = FreeRotationParams {
+        condition: false,
+        ..FreeRotationParams::default()
+    };
+    let k = free_rotation_krylov_with(so, 2 * count, &params, &[]).expect("Krylov–Schur");
     let mut f: Vec<f64> = k
         .eigenvalues
         .iter()
