@@ -7,7 +7,7 @@
 
 use super::{norm_inf, NewtonReuse, OperatingPointError};
 use crate::linalg::sparse_lu::SparseLu;
-use crate::linalg::{ruiz_sweeps, Triplets};
+use crate::linalg::Triplets;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 
 /// The equilibrated, factorized Newton matrix `[K Cqᵀ; Cq 0]` of one iteration.
@@ -32,8 +32,8 @@ fn singular(detail: String) -> OperatingPointError {
 
 /// Assembles, equilibrates and factorizes `[K Cqᵀ; Cq 0]` (see [`solve_sparse`]).
 /// The triplets are summed into CSC form once (the kept structure of `reuse`); the
-/// Ruiz equilibration (powers of two, exact) then sweeps the summed entries and
-/// scales them in place.
+/// Ruiz equilibration (powers of two, exact) is that of the raw summands, applied to
+/// the summed entries in place.
 pub(super) fn factor(
     k: &Triplets,
     cq: &Triplets,
@@ -53,6 +53,13 @@ pub(super) fn factor(
         return Err(singular(format!("residual {:.2e}", f64::NAN)));
     }
     let size = n + m;
+    // equilibrated system (D_r A D_c) y = D_r b, x = D_c y. Ruiz sweeps the raw
+    // summands, not the summed entries: where large terms cancel (material against
+    // geometric stiffness, a stiff shaft) a scaling from the small sums would amplify
+    // the round-off of the large summands (measured: the stiff-shaft limit of
+    // tests/elastodyn_dofs.rs 1.3e-9 → 8.7e-6, and an overflowing density no longer
+    // reported as such)
+    let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
     let a = reuse.pattern.gather(&a);
     let mut rows = vec![0.0; size];
     for j in 0..size {
@@ -61,14 +68,6 @@ pub(super) fn factor(
         }
     }
     let a_norm = rows.into_iter().fold(0.0, f64::max);
-    // equilibrated system (D_r A D_c) y = D_r b, x = D_c y
-    let (dr, dc) = ruiz_sweeps(size, size, 8, |visit| {
-        for j in 0..size {
-            for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
-                visit(i, j, v);
-            }
-        }
-    });
     let mut sp = a.clone();
     for (j, &d) in dc.iter().enumerate() {
         let rows: Vec<usize> = sp.row_idx_of_col_raw(j).to_vec();
