@@ -327,16 +327,10 @@ pub(super) fn norm1(a: SparseColMatRef<'_, usize, f64>) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::sparse;
     use super::{assemble_shifted, C};
     use faer::sparse::{SparseColMat, Triplet};
 
-    fn sparse(n: usize, trips: &[(usize, usize, f64)]) -> SparseColMat<usize, f64> {
-        let t: Vec<Triplet<usize, usize, f64>> = trips
-            .iter()
-            .map(|&(i, j, v)| Triplet::new(i, j, v))
-            .collect();
-        SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
-    }
     /// `A − σE` merged from sorted columns is bitwise the matrix of faer's triplet
     /// assembly (real and complex shifts, overlapping and disjoint entries), and a
     /// column with unsorted rows takes the triplet path.
@@ -363,6 +357,15 @@ mod tests {
             ));
         }
         let (a, e) = (sparse(n, &ta), sparse(n, &te));
+        let entries = |m: &SparseColMat<usize, C>| -> Vec<(usize, usize, C)> {
+            (0..n)
+                .flat_map(|j| {
+                    let rows = m.row_idx_of_col_raw(j).to_vec();
+                    let vals = m.val_of_col(j).to_vec();
+                    rows.into_iter().zip(vals).map(move |(i, v)| (i, j, v))
+                })
+                .collect()
+        };
         let reference = |sigma: C| -> Vec<(usize, usize, C)> {
             let mut t = vec![];
             for j in 0..n {
@@ -373,23 +376,7 @@ mod tests {
                     t.push(Triplet::new(i, j, -sigma * v));
                 }
             }
-            let m = SparseColMat::<usize, C>::try_new_from_triplets(n, n, &t).unwrap();
-            (0..n)
-                .flat_map(|j| {
-                    let rows = m.row_idx_of_col_raw(j).to_vec();
-                    let vals = m.val_of_col(j).to_vec();
-                    rows.into_iter().zip(vals).map(move |(i, v)| (i, j, v))
-                })
-                .collect()
-        };
-        let entries = |m: &SparseColMat<usize, C>| -> Vec<(usize, usize, C)> {
-            (0..n)
-                .flat_map(|j| {
-                    let rows = m.row_idx_of_col_raw(j).to_vec();
-                    let vals = m.val_of_col(j).to_vec();
-                    rows.into_iter().zip(vals).map(move |(i, v)| (i, j, v))
-                })
-                .collect()
+            entries(&SparseColMat::<usize, C>::try_new_from_triplets(n, n, &t).unwrap())
         };
         for sigma in [C::new(0.37, 0.0), C::new(-0.2, 1.3)] {
             let m = assemble_shifted(

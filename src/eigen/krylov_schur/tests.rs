@@ -6,7 +6,8 @@ use super::*;
 use faer::sparse::Triplet;
 use faer::Mat;
 
-fn sparse(n: usize, trips: &[(usize, usize, f64)]) -> SparseColMat<usize, f64> {
+/// A square sparse matrix of order `n` from `(row, column, value)` triplets.
+pub(super) fn sparse(n: usize, trips: &[(usize, usize, f64)]) -> SparseColMat<usize, f64> {
     let t: Vec<Triplet<usize, usize, f64>> = trips
         .iter()
         .map(|&(i, j, v)| Triplet::new(i, j, v))
