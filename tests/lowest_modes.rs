@@ -12,7 +12,7 @@ use rotorfrm::eigen::sparse::lowest::LowestRequest;
 use rotorfrm::eigen::sparse::Solver;
 use rotorfrm::run::study::{parse, run};
 use rotorfrm::run::PointOutputs;
-use rotorfrm::study::build::{build_model, options_for};
+use rotorfrm::study::build::{build_model, options_for, options_for_case};
 use rotorfrm::study::file::include_of;
 
 /// A 5-blade, 20-element rotor free about X at 20 rpm (666 DOFs; MBC blocks of
@@ -241,4 +241,64 @@ fn bad_modes_tables_name_the_field() {
     .unwrap();
     let m = spec.modes.unwrap();
     assert_eq!((m.count, m.max_frequency_hz), (Some(12), Some(30.0)));
+}
+
+/// Issue 13: on the NREL 5-MW collective block (generator free, 3 rpm) the first
+/// collective flap value of the sparse path was reported with an accuracy of
+/// 2.3e-8·|λ| (the normwise bound from a backward error of 1e-25 on a pencil with
+/// ‖A‖ = 2.2e16, condition number left out) while it is 3.8e-8·|λ| from QZ on the
+/// Ruiz-balanced block pencil (and the dense path is 1.4e-5·|λ| off). Every lowest-mode
+/// value of the sparse path must lie within its reported accuracy of the balanced
+/// QZ value, allowing QZ 2e-9·|λ| of its own (measured: up to 7e-10·|λ| from
+/// values on which the sparse and dense paths agree to 1e-12).
+#[test]
+fn nrel5mw_lowest_mode_accuracies_hold_against_balanced_qz() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("studies/examples/nrel5mw_campbell.toml");
+    let spec = parse(
+        &std::fs::read_to_string(&path).unwrap(),
+        path.to_str().unwrap(),
+    )
+    .unwrap();
+    let (ms, _) = spec.case_model_with_notes(0, Some(3.0)).unwrap();
+    let model = build_model(&ms).unwrap();
+    let o = options_for_case(&spec, 0, &AnalysisOptions::default());
+    let a = analyze(&model, &include_of(&spec.cases[0].include), &o).unwrap();
+    let acc = rotorfrm::analysis::modes::accuracies(&a);
+    // every finite eigenvalue of the solved system, block by block, by QZ on the
+    // balanced descriptor pencil
+    let mut qz: Vec<c64> = vec![];
+    for b in a.solved.blocks(o.coupling_tol, &[]) {
+        let (pa, pe) = b.system.descriptor();
+        let (dr, dc) = pa.ruiz(&pe, 8);
+        let (ab, eb) = (
+            pa.scaled(&dr, &dc).to_dense(),
+            pe.scaled(&dr, &dc).to_dense(),
+        );
+        let n = ab.nrows();
+        let ac = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(ab[(i, j)], 0.0));
+        let ec = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(eb[(i, j)], 0.0));
+        let g = ac.generalized_eigen(&ec).unwrap();
+        qz.extend(
+            (0..n)
+                .filter(|&k| g.S_b()[k].norm() > 1e-12 * g.S_a()[k].norm())
+                .map(|k| g.S_a()[k] / g.S_b()[k]),
+        );
+    }
+    let fr = a.free_rotation.len();
+    let mut checked = 0;
+    for (i, l) in a.spectrum.eigenvalues.iter().enumerate().skip(fr) {
+        let near = qz
+            .iter()
+            .map(|q| (q - l).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near <= acc[i] + 2e-9 * l.norm(),
+            "value {i} = {l}: {:.2e}·|λ| from QZ, reported accuracy {:.2e}·|λ|",
+            near / l.norm(),
+            acc[i] / l.norm()
+        );
+        checked += 1;
+    }
+    assert!(checked >= 30, "{checked} values checked");
 }

@@ -34,7 +34,7 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
     } else {
         None
     };
-    let krylov = match opts.solver {
+    let mut krylov = match opts.solver {
         Solver::Dense => None,
         // resolved by `analyze_at`; dense if not
         Solver::Auto => None,
@@ -53,8 +53,14 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
             }
         }
     };
-    let (spectrum, blocks) = match (&krylov, &opts.modes) {
-        (Some(k), Some(_)) => with_lowest_modes(r, k, opts)?,
+    let (spectrum, blocks) = match (&mut krylov, &opts.modes) {
+        (Some(k), Some(_)) => {
+            let (s, blocks, accuracy) = with_lowest_modes(r, k, opts)?;
+            // the lowest modes' accuracies after the free rotation values', index
+            // for index with the spectrum (read by `analysis::modes::accuracies`)
+            k.attainable_accuracy.extend(accuracy);
+            (s, blocks)
+        }
         (Some(k), None) => (k.spectrum(so.n(), so.m()), 1),
         (None, _) => {
             solve_blocks_refining(so, opts.coupling_tol, keep, &r.cyclic, opts.dense_refine)?
@@ -101,12 +107,13 @@ fn hub_block_free_rotation(
 /// exactly as the free-rotation solve gives them (with their attainable accuracies,
 /// index for index), then the lowest modes of [`lowest_modes`] (block by block) after
 /// the first `k.eigenvalues.len()` of them, which are the same values (the smallest
-/// |λ|) from the other solve.
+/// |λ|) from the other solve; with the accuracies of the lowest modes after them
+/// ([`crate::eigen::sparse::lowest::LowestModes::accuracy`]).
 fn with_lowest_modes(
     r: &Reduced,
     k: &KrylovResult,
     opts: &AnalysisOptions,
-) -> Result<(Spectrum, usize), AnalysisError> {
+) -> Result<(Spectrum, usize, Vec<f64>), AnalysisError> {
     let so = &r.system;
     let req = opts.modes.unwrap_or_default();
     let params = LowestParams {
@@ -130,7 +137,7 @@ fn with_lowest_modes(
     s.eigenvalues = eigenvalues;
     s.vectors = vectors;
     s.residuals = residuals;
-    Ok((s, low.blocks))
+    Ok((s, low.blocks, low.accuracy[skip..].to_vec()))
 }
 
 /// Stage 6. Input: the spectrum of the reduced system. Output: its eigenvectors in

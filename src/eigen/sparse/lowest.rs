@@ -56,8 +56,11 @@
 mod cluster;
 
 use super::prepare::{prepare, Prepared};
-use super::refine::back_map;
-use super::{certified_radius, FreeRotationParams, SparseEigenError, MIN_NCV, SHIFT_GROWTH};
+use super::refine::{back_map, BackMapped};
+use super::{
+    certified_radius, jordan_bound, FreeRotationParams, SparseEigenError, JORDAN_FACTOR, MIN_NCV,
+    SHIFT_GROWTH,
+};
 use crate::eigen::by_magnitude;
 use crate::eigen::dense::{deflated_with, EigenError, Spectrum};
 use crate::eigen::inverse_iteration::{refine, BACKWARD_ERROR_TOL};
@@ -176,11 +179,19 @@ pub struct LowestModes {
     pub refined: usize,
     /// Pairs replaced by the cluster Rayleigh–Ritz step ([`cluster`]).
     pub projected: usize,
+    /// Accuracy |δλ| [1/s] of each value of `spectrum`: on Krylov–Schur blocks the
+    /// two-sided estimate of [`cluster`] (`|μ − λ| + ε κ_c`: residual *and*
+    /// condition number), infinite where it could not be made; on dense blocks and
+    /// below the Jordan floor the normwise `max(η, ε)(‖A‖ + |λ|‖E‖)/‖E‖` (at least
+    /// the Jordan floor for the latter); 0 for the exact cyclic zeros.
+    pub accuracy: Vec<f64>,
 }
 
 /// One block's result.
 struct Block {
     pairs: Vec<(c64, Vec<c64>, f64)>,
+    /// |δλ| [1/s] per pair (see [`LowestModes::accuracy`]).
+    accuracy: Vec<f64>,
     radius: f64,
     finite: usize,
     infinite: usize,
@@ -260,7 +271,14 @@ pub fn lowest_modes(
         want[k] = Some((2 * c).min(count));
         blocks[k] = solve_part(&parts[k], want[k])?;
     };
-    let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
+    // dense blocks: their values inside the radius refined and certified as the
+    // Krylov–Schur ones (the dense path's normwise bound is not one, see `polish`)
+    for (b, part) in blocks.iter_mut().zip(&parts) {
+        if !b.krylov {
+            polish(part, params, b, radius, n);
+        }
+    }
+    let mut all: Vec<((c64, Vec<c64>, f64), f64)> = vec![];
     let mut s = Spectrum {
         eigenvalues: vec![],
         vectors: vec![],
@@ -281,13 +299,20 @@ pub fn lowest_modes(
         krylov_blocks += usize::from(b.krylov);
         refined += b.refined;
         projected += b.projected;
-        all.extend(b.pairs.into_iter().filter(|p| p.0.norm() < radius));
+        all.extend(
+            b.pairs
+                .into_iter()
+                .zip(b.accuracy)
+                .filter(|p| p.0 .0.norm() < radius),
+        );
     }
-    all.sort_by(|a, b| by_magnitude(&a.0, &b.0));
-    for (l, v, r) in all {
+    all.sort_by(|a, b| by_magnitude(&a.0 .0, &b.0 .0));
+    let mut accuracy = Vec::with_capacity(all.len());
+    for ((l, v, r), acc) in all {
         s.eigenvalues.push(l);
         s.vectors.push(v);
         s.residuals.push(r);
+        accuracy.push(acc);
     }
     Ok(LowestModes {
         spectrum: s,
@@ -296,7 +321,83 @@ pub fn lowest_modes(
         krylov_blocks,
         refined,
         projected,
+        accuracy,
     })
+}
+
+/// The values of a densely solved block `b` of `part` below `radius` refined and
+/// certified like the Krylov–Schur ones ([`cluster::refine_clusters`] from the
+/// dense vectors, the full states `[z; λz; 0]`: the inverse iteration restores the
+/// multipliers). The dense path's values carry its normwise bound, which is not one
+/// on stiff pencils (issue 13: the NREL 5-MW collective block, ‖A‖ = 2.2e16, solved
+/// densely when Krylov–Schur stalls: the first collective flap value 1.4e-5·|λ|
+/// off with a backward error of 6e-22 and a claimed 2.3e-8·|λ|). Values at or
+/// below the Jordan floor keep theirs (the free rotation pair).
+fn polish(
+    part: &crate::system::Block,
+    params: &LowestParams,
+    b: &mut Block,
+    radius: f64,
+    n: usize,
+) {
+    let mut local = part.local.clone();
+    local.sort_unstable();
+    let fr = FreeRotationParams {
+        extra: 0,
+        condition: true,
+        ..params.krylov
+    };
+    let Ok(prep) = prepare(&part.system, 1, &fr, &local) else {
+        return;
+    };
+    let (nb, kc) = (part.system.n(), local.len());
+    let m = prep.order.saturating_sub(2 * nb - kc);
+    let floor = JORDAN_FACTOR * jordan_bound(prep.norm_a, prep.norm_e);
+    let idx: Vec<usize> = (0..b.pairs.len())
+        .filter(|&i| {
+            let l = b.pairs[i].0.norm();
+            l < radius && l > floor
+        })
+        .collect();
+    let mut bm = BackMapped {
+        values: vec![],
+        residuals: vec![],
+        vectors: vec![],
+        full: vec![],
+    };
+    for &i in &idx {
+        let (l, v, r) = &b.pairs[i];
+        let z: Vec<c64> = part.dofs.iter().map(|&d| v[d]).collect();
+        let mut x: Vec<c64> = (0..nb)
+            .filter(|j| local.binary_search(j).is_err())
+            .map(|j| z[j])
+            .collect();
+        x.extend(z.iter().map(|v| l * v));
+        x.extend(std::iter::repeat_n(c64::new(0.0, 0.0), m));
+        bm.values.push(*l);
+        bm.residuals.push(*r);
+        bm.vectors.push(z);
+        bm.full.push(x);
+    }
+    let (projected, acc) = cluster::refine_clusters(&prep, &local, &mut bm);
+    for (k, &i) in idx.iter().enumerate() {
+        if bm.values[k] != b.pairs[i].0 {
+            b.pairs[i] = (
+                bm.values[k],
+                part.scatter(&bm.vectors[k], n),
+                bm.residuals[k],
+            );
+        }
+        b.accuracy[i] = acc[k];
+    }
+    b.projected += projected;
+}
+
+/// The normwise accuracy estimate `max(η, ε)(‖A‖ + |λ|‖E‖)/‖E‖` [1/s] of a value
+/// with backward error `eta`: a bound only for a condition number `1/‖E‖`.
+fn normwise(eta: f64, l: c64, norm_a: f64, norm_e: f64) -> f64 {
+    let ne = norm_e.max(f64::MIN_POSITIVE);
+    eta.max(f64::EPSILON) * (norm_a + l.norm() * ne) / ne
 }
 
 /// Rows of the mode table among `values` (sorted by |λ|): a pair once, a real root
@@ -316,7 +417,14 @@ fn rows_below(pairs: &[(c64, Vec<c64>, f64)], radius: f64) -> usize {
 /// A block by the dense path: every finite eigenvalue.
 fn dense_block(p: &SecondOrder, cyclic: &[usize]) -> Result<Block, LowestError> {
     let s = deflated_with(p, cyclic)?;
+    let accuracy = s
+        .eigenvalues
+        .iter()
+        .zip(&s.residuals)
+        .map(|(&l, &r)| normwise(r, l, s.norm_a, s.norm_e))
+        .collect();
     Ok(Block {
+        accuracy,
         pairs: s
             .eigenvalues
             .into_iter()
@@ -347,9 +455,10 @@ fn solve_block(
     if 2 * p.n() + p.m() <= DENSE_BLOCK_ORDER {
         return dense_block(p, cyclic);
     }
+    // `condition`: the transposed pencil and |A|, |E| for the two-sided accuracy
     let fr = FreeRotationParams {
         extra: 0,
-        condition: false,
+        condition: true,
         ..params.krylov
     };
     let prep = match prepare(p, 1, &fr, cyclic) {
@@ -466,7 +575,17 @@ fn finish_block(
             refined += 1;
         }
     }
-    let projected = cluster::refine_clusters(prep, cyclic, &mut b);
+    let (projected, two_sided) = cluster::refine_clusters(prep, cyclic, &mut b);
+    let floor = JORDAN_FACTOR * jordan_bound(prep.norm_a, prep.norm_e);
+    let mut accuracy = vec![0.0; cyclic.len()];
+    accuracy.extend((0..b.values.len()).map(|k| {
+        let l = b.values[k];
+        if l.norm() > floor {
+            two_sided[k]
+        } else {
+            normwise(b.residuals[k], l, prep.norm_a, prep.norm_e).max(floor)
+        }
+    }));
     let zero = c64::new(0.0, 0.0);
     let n = p.n();
     let mut pairs: Vec<(c64, Vec<c64>, f64)> = cyclic
@@ -486,6 +605,7 @@ fn finish_block(
     );
     Ok(Block {
         pairs,
+        accuracy,
         radius,
         finite: 2 * (n - prep.constraint_rank.min(n)),
         infinite: p.m() + 2 * prep.constraint_rank,

@@ -32,11 +32,12 @@
 
 use super::REFINE_ABOVE;
 use crate::eigen::krylov_schur::ShiftInvertOperator;
-use crate::eigen::sparse::ops::pencil_residual;
+use crate::eigen::sparse::ops::{dot_t, pencil_residual, spmv_abs, spmv_c};
 use crate::eigen::sparse::prepare::Prepared;
 use crate::eigen::sparse::refine::BackMapped;
 use crate::eigen::sparse::{jordan_bound, JORDAN_FACTOR};
 use faer::c64;
+use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::Mat;
 
 /// Values closer than this fraction of |λ| form one cluster.
@@ -50,17 +51,22 @@ pub const MAX_MOVE: f64 = 1e-3;
 pub const STEPS: usize = 4;
 
 /// Refines the clusters among the pairs of `b` (a block solved on `prep` with
-/// `cyclic` deflated positions); returns how many pairs were replaced.
+/// `cyclic` deflated positions); returns how many pairs were replaced and the
+/// accuracy estimate |δλ| [1/s] of every pair of `b` (see [`two_sided`];
+/// infinite where none could be made: values below the Jordan floor, a failed
+/// factorization or iteration).
 pub(in crate::eigen::sparse) fn refine_clusters(
     prep: &Prepared,
     cyclic: &[usize],
     b: &mut BackMapped,
-) -> usize {
+) -> (usize, Vec<f64>) {
     let floor = JORDAN_FACTOR * jordan_bound(prep.norm_a, prep.norm_e);
-    clusters(&b.values, floor)
-        .into_iter()
-        .map(|c| refine_one(prep, cyclic, b, &c))
-        .sum()
+    let mut accuracy = vec![f64::INFINITY; b.values.len()];
+    let mut replaced = 0;
+    for c in clusters(&b.values, floor) {
+        replaced += refine_one(prep, cyclic, b, &c, &mut accuracy);
+    }
+    (replaced, accuracy)
 }
 
 /// Index sets of the clusters among `values` (each value with |λ| > `floor` in
@@ -133,15 +139,45 @@ fn orthonormalize(x: &mut [Vec<c64>]) -> bool {
     true
 }
 
-/// One cluster: shift on it, iterate, Rayleigh quotient, check; returns the pairs
-/// replaced.
-fn refine_one(prep: &Prepared, cyclic: &[usize], b: &mut BackMapped, cluster: &[usize]) -> usize {
-    let k = cluster.len();
-    let centre = cluster.iter().map(|&i| b.values[i]).sum::<c64>() / k as f64;
+/// One cluster: shift on it, iterate, Rayleigh quotient, check; then the two-sided
+/// accuracy of every pair of the cluster ([`two_sided`], into `accuracy`); returns
+/// the pairs replaced.
+fn refine_one(
+    prep: &Prepared,
+    cyclic: &[usize],
+    b: &mut BackMapped,
+    cluster: &[usize],
+    accuracy: &mut [f64],
+) -> usize {
+    let Some(centre) = centre_of(b, cluster) else {
+        return 0;
+    };
     let Ok(mut op) = ShiftInvertOperator::new(prep.ab_sp.as_ref(), prep.eb_sp.as_ref(), centre)
     else {
         return 0;
     };
+    let replaced = refine_right(prep, cyclic, b, cluster, centre, &mut op);
+    two_sided(prep, b, cluster, op, accuracy);
+    replaced
+}
+
+/// The cluster's centre (mean of its values).
+fn centre_of(b: &BackMapped, cluster: &[usize]) -> Option<c64> {
+    (!cluster.is_empty())
+        .then(|| cluster.iter().map(|&i| b.values[i]).sum::<c64>() / cluster.len() as f64)
+}
+
+/// The right block inverse iteration of one cluster at `centre` with `op`; returns
+/// the pairs replaced.
+fn refine_right(
+    prep: &Prepared,
+    cyclic: &[usize],
+    b: &mut BackMapped,
+    cluster: &[usize],
+    centre: c64,
+    op: &mut ShiftInvertOperator<'_>,
+) -> usize {
+    let k = cluster.len();
     // states of the balanced pencil: x̂ = D_c⁻¹ x
     let mut x: Vec<Vec<c64>> = cluster
         .iter()
@@ -220,6 +256,105 @@ fn refine_one(prep: &Prepared, cyclic: &[usize], b: &mut BackMapped, cluster: &[
         (b.values[i], b.vectors[i], b.full[i], b.residuals[i]) = (l, z, full, eta);
     }
     k
+}
+
+/// The accuracy |δλ| [1/s] of each pair of one cluster (after the right
+/// refinement), into `accuracy`: left vectors by inverse iteration with the
+/// transposed operator at the cluster centre (the same LU, [`STEPS`] steps from the
+/// right states), the k × k two-sided projection `(ŴᵀÂX̂, ŴᵀÊX̂)` of the balanced
+/// pencil with its right and left eigenvectors, and per pair
+/// `|δλ| ≤ |μ − λ| + ε κ_c`:
+///
+/// * `μ`, the two-sided Rayleigh quotient: `μ − λ ≈ wᵀr / wᵀEx` is the
+///   first-order error of the reported λ from its residual `r = (A − λE)x` — with
+///   the condition number in it, which the normwise bound `η(‖A‖ + |λ|‖E‖)/‖E‖`
+///   leaves out (measured, issue 13: on the NREL 5-MW blocks ‖A‖ = 2.2e16 from the
+///   stiff EA, a backward error of 1e-22 on the original pencil still allowed an
+///   error of 1.4e-5·|λ| of the dense path, whose bound claimed 2.3e-8·|λ|);
+/// * `ε κ_c`, `κ_c = |w|ᵀ(|A| + |λ||E|)|x| / |wᵀEx|` over the stored summands: the
+///   change of λ when every summand of the assembled matrices is rounded.
+fn two_sided(
+    prep: &Prepared,
+    b: &BackMapped,
+    cluster: &[usize],
+    op: ShiftInvertOperator<'_>,
+    accuracy: &mut [f64],
+) {
+    let Some(ld) = &prep.left else { return };
+    let Ok(mut op_t) = op.into_transposed(ld.eb_t.as_ref()) else {
+        return;
+    };
+    let k = cluster.len();
+    let xs: Vec<Vec<c64>> = cluster
+        .iter()
+        .map(|&i| {
+            b.full[i]
+                .iter()
+                .zip(&prep.dc)
+                .map(|(v, d)| v / *d)
+                .collect()
+        })
+        .collect();
+    let mut w = xs.clone();
+    let mut y = vec![c64::new(0.0, 0.0); xs[0].len()];
+    for _ in 0..STEPS {
+        if !orthonormalize(&mut w) {
+            return;
+        }
+        for wi in w.iter_mut() {
+            op_t.apply(wi, &mut y);
+            wi.copy_from_slice(&y);
+        }
+    }
+    if !orthonormalize(&mut w) {
+        return;
+    }
+    let ax: Vec<Vec<c64>> = xs.iter().map(|x| spmv_c(&prep.ab_sp, x)).collect();
+    let ex: Vec<Vec<c64>> = xs.iter().map(|x| spmv_c(&prep.eb_sp, x)).collect();
+    let h = Mat::<c64>::from_fn(k, k, |i, j| dot_t(&w[i], &ax[j]));
+    let g = Mat::<c64>::from_fn(k, k, |i, j| dot_t(&w[i], &ex[j]));
+    // H V = G V Λ; the rows of Y = V⁻¹G⁻¹ are the left vectors: yᵀH = μ yᵀG
+    let g_lu = g.partial_piv_lu();
+    let Ok(e) = g_lu.solve(&h).eigen() else {
+        return;
+    };
+    let v = e.U().to_owned();
+    let yl = v.partial_piv_lu().solve(g_lu.inverse());
+    let mut used = vec![false; k];
+    for &i in cluster {
+        let l = b.values[i];
+        let Some(j) = (0..k)
+            .filter(|&j| !used[j])
+            .min_by(|&p, &q| (e.S()[p] - l).norm().total_cmp(&(e.S()[q] - l).norm()))
+        else {
+            return;
+        };
+        used[j] = true;
+        let mu = e.S()[j];
+        // the pair's own right vector (original coordinates) and the left vector
+        let x = &b.full[i];
+        let mut wj = vec![c64::new(0.0, 0.0); x.len()];
+        for (m, wm) in w.iter().enumerate() {
+            let c = yl[(j, m)];
+            wj.iter_mut().zip(wm).for_each(|(a, v)| *a += c * v);
+        }
+        wj.iter_mut().zip(&prep.dr).for_each(|(a, d)| *a *= *d);
+        let wex = dot_t(&wj, &spmv_c(&prep.e_sp, x));
+        let (xa, wa): (Vec<f64>, Vec<f64>) = (
+            x.iter().map(|v| v.norm()).collect(),
+            wj.iter().map(|v| v.norm()).collect(),
+        );
+        let (axa, exa) = (spmv_abs(&ld.a_abs, &xa), spmv_abs(&ld.e_abs, &xa));
+        let num: f64 = wa
+            .iter()
+            .zip(axa.iter().zip(&exa))
+            .map(|(wi, (p, q))| wi * (p + l.norm() * q))
+            .sum();
+        let bound = (mu - l).norm() + f64::EPSILON * num / wex.norm();
+        if bound.is_finite() && mu.re.is_finite() && mu.im.is_finite() {
+            accuracy[i] = bound;
+        }
+    }
 }
 
 #[cfg(test)]
