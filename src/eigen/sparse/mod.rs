@@ -163,6 +163,24 @@ fn default_ncv(nev: usize) -> usize {
     (DEFAULT_NCV_FACTOR * nev).max(MIN_NCV)
 }
 
+/// Restarts of a first right solve before its stagnation is judged (converged
+/// solves take a few). A solve that has not converged by then but whose worst wanted
+/// residual came within [`STALL_ACCEPT`]·`tol` has reached the floor of attainable
+/// accuracy of the iteration on this pencil (issue 13: the 4-blade, 40-element hub
+/// block at 12.6316 rpm ended 300 restarts × 6 solves, 94 s CPU, at 1.013e-10 for
+/// a tolerance of 1e-10): it is solved again at twice that residual with the same
+/// factorization and accepted, the tolerance met reported as
+/// [`KrylovResult::accepted_tolerance`]. Each accepted pair still carries its
+/// backward error on the original pencil (checked against the 1e-8 of
+/// [`crate::eigen::inverse_iteration::BACKWARD_ERROR_TOL`] by the caller) and its
+/// condition-based attainable accuracy, which includes the two-sided refinement
+/// step and so the solver's error.
+pub const STALL_RESTARTS: usize = 40;
+
+/// Largest ratio of the stagnated residual to the tolerance that is accepted (see
+/// [`STALL_RESTARTS`]).
+pub const STALL_ACCEPT: f64 = 10.0;
+
 /// Factor by which the shift is enlarged when `A − σE` is too ill-conditioned.
 pub const SHIFT_GROWTH: f64 = 7.3;
 
@@ -261,6 +279,10 @@ pub struct KrylovResult {
     pub left_operator_applications: usize,
     /// Number of right solves (factorizations) performed (shift / nev retries).
     pub solves: usize,
+    /// Krylov–Schur tolerance the Ritz pairs met: [`FreeRotationParams::tol`], or,
+    /// where the iteration stagnated just above it, twice the smallest residual it
+    /// reached (at most [`STALL_ACCEPT`]·`tol`; see [`STALL_RESTARTS`]).
+    pub accepted_tolerance: f64,
 }
 
 impl KrylovResult {
@@ -456,22 +478,36 @@ fn krylov_core(
     let mut ncv = params.ncv;
     let mut last = String::from("no solve attempted");
     let mut last_err = None;
+    // the first solve judges stagnation after STALL_RESTARTS restarts
+    let mut budget = params.max_restarts.min(STALL_RESTARTS);
     for attempt in 1..=params.attempts.max(1) {
         let nev = (count + extra).min(finite).min(order - 2);
-        let ks = KrylovSchurParams {
+        let mut ks = KrylovSchurParams {
             nev,
             shift: c64::new(sigma, 0.0),
             ncv: Some(ncv.unwrap_or(default_ncv(nev)).min(order - 1)),
             tol: params.tol,
-            max_restarts: params.max_restarts,
+            max_restarts: budget,
             seed: params.seed,
         };
         // one factorization of A − σE serves the right solve and (transposed) the left
         let (ab, eb) = (prep.ab_sp.as_ref(), prep.eb_sp.as_ref());
         let solved = shift_invert_operator(ab, eb, &ks).and_then(|op| {
             let (res, op) = krylov_schur_with_operator(ab, eb, op, &ks);
-            res.map(|r| (r, op))
+            match res {
+                // stagnated just above the tolerance: once more at the floor reached
+                Err(KrylovSchurError::NotConverged { max_residual, .. })
+                    if budget < params.max_restarts
+                        && max_residual <= STALL_ACCEPT * params.tol =>
+                {
+                    ks.tol = 2.0 * max_residual;
+                    let (res, op) = krylov_schur_with_operator(ab, eb, op, &ks);
+                    res.map(|r| (r, op))
+                }
+                other => other.map(|r| (r, op)),
+            }
         });
+        budget = params.max_restarts;
         let (res, op) = match solved {
             Ok(pair) => pair,
             Err(KrylovSchurError::SingularShift { detail, .. }) => {
@@ -541,6 +577,7 @@ fn krylov_core(
             operator_applications: res.operator_applications,
             left_operator_applications: left.operator_applications,
             solves: attempt,
+            accepted_tolerance: ks.tol,
         });
     }
     match last_err {
