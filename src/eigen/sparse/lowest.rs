@@ -52,6 +52,17 @@
 //! (unbalanced) pencil; a pair above [`REFINE_ABOVE`] is refined by
 //! inverse iteration with the sparse LU ([`refine`]); the caller checks the result
 //! against [`BACKWARD_ERROR_TOL`] and fails loudly above it.
+//!
+//! # Accuracy
+//!
+//! Each value carries `|δλ| ≤ |μ − λ| + ε κ_c` ([`LowestModes::accuracy`], from
+//! [`cluster`]: left vectors with the cluster's LU, the two-sided Rayleigh quotient
+//! μ and the componentwise condition number κ_c). The normwise bound
+//! `max(η, ε)(‖A‖ + |λ|‖E‖)/‖E‖` from the backward error η is not one on these
+//! pencils: ‖A‖ is the axial stiffness (2.2e16 on the NREL 5-MW blocks), where a
+//! dense pair with η = 6e-22 was 1.4e-5·|λ| off while that bound said 2.3e-8·|λ|
+//! (issue 13). Blocks solved densely have their values below the radius refined
+//! and certified the same way (`polish`).
 
 mod cluster;
 

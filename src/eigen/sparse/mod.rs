@@ -116,6 +116,7 @@ use super::by_magnitude;
 use super::dense::Spectrum;
 use super::krylov_schur::{
     krylov_schur_with_operator, shift_invert_operator, KrylovSchurError, KrylovSchurParams,
+    KrylovSchurResult, ShiftInvertOperator,
 };
 use crate::system::SecondOrder;
 use faer::c64;
@@ -235,7 +236,9 @@ pub struct KrylovResult {
     /// The `count` eigenvalues of smallest |λ| [1/s], sorted by (|λ|, Im, Re): the
     /// two-sided Rayleigh quotient where well determined, else the Ritz value.
     pub eigenvalues: Vec<c64>,
-    /// Estimated attainable accuracy |δλ| [1/s] per eigenvalue (module docs).
+    /// Estimated attainable accuracy |δλ| [1/s] per eigenvalue (module docs). With a
+    /// modes request the pipeline appends the lowest modes' accuracies
+    /// ([`lowest::LowestModes::accuracy`]), index for index with the spectrum.
     pub attainable_accuracy: Vec<f64>,
     /// `true` where the value is Jordan-limited (`ε κ_c ≥ |λ|/4`).
     pub jordan_limited: Vec<bool>,
@@ -460,6 +463,30 @@ pub fn free_rotation_krylov_with(
     })
 }
 
+/// One right solve of [`krylov_core`] with its factorization of `A − σE` (kept for
+/// the left solve); with `judge_stall`, a solve that stagnated within
+/// [`STALL_ACCEPT`]·`ks.tol` is repeated at twice the residual reached, which then
+/// is `ks.tol` (see [`STALL_RESTARTS`]).
+fn solve_right<'a>(
+    ab: faer::sparse::SparseColMatRef<'a, usize, f64>,
+    eb: faer::sparse::SparseColMatRef<'a, usize, f64>,
+    ks: &mut KrylovSchurParams,
+    judge_stall: bool,
+) -> Result<(KrylovSchurResult, ShiftInvertOperator<'a>), KrylovSchurError> {
+    let op = shift_invert_operator(ab, eb, ks)?;
+    let (res, op) = krylov_schur_with_operator(ab, eb, op, ks);
+    match res {
+        Err(KrylovSchurError::NotConverged { max_residual, .. })
+            if judge_stall && max_residual <= STALL_ACCEPT * ks.tol =>
+        {
+            ks.tol = 2.0 * max_residual;
+            let (res, op) = krylov_schur_with_operator(ab, eb, op, ks);
+            res.map(|r| (r, op))
+        }
+        other => other.map(|r| (r, op)),
+    }
+}
+
 /// The Krylov–Schur solve of [`free_rotation_krylov_with`] on the pencil without the
 /// position states `cyclic` (sorted; their columns of K and C_q are zero): up to
 /// `params.attempts` right solves, growing the shift (singular `A − σE`), the
@@ -492,21 +519,7 @@ fn krylov_core(
         };
         // one factorization of A − σE serves the right solve and (transposed) the left
         let (ab, eb) = (prep.ab_sp.as_ref(), prep.eb_sp.as_ref());
-        let solved = shift_invert_operator(ab, eb, &ks).and_then(|op| {
-            let (res, op) = krylov_schur_with_operator(ab, eb, op, &ks);
-            match res {
-                // stagnated just above the tolerance: once more at the floor reached
-                Err(KrylovSchurError::NotConverged { max_residual, .. })
-                    if budget < params.max_restarts
-                        && max_residual <= STALL_ACCEPT * params.tol =>
-                {
-                    ks.tol = 2.0 * max_residual;
-                    let (res, op) = krylov_schur_with_operator(ab, eb, op, &ks);
-                    res.map(|r| (r, op))
-                }
-                other => other.map(|r| (r, op)),
-            }
-        });
+        let solved = solve_right(ab, eb, &mut ks, budget < params.max_restarts);
         budget = params.max_restarts;
         let (res, op) = match solved {
             Ok(pair) => pair,
