@@ -198,6 +198,9 @@ pub struct LowestModes {
     pub accuracy: Vec<f64>,
 }
 
+/// An eigenpair: value [1/s], structural vector, backward error.
+type Pair = (c64, Vec<c64>, f64);
+
 /// One block's result.
 struct Block {
     pairs: Vec<(c64, Vec<c64>, f64)>,
@@ -289,7 +292,7 @@ pub fn lowest_modes(
             polish(part, params, b, radius, n);
         }
     }
-    let mut all: Vec<((c64, Vec<c64>, f64), f64)> = vec![];
+    let mut all: Vec<(Pair, f64)> = vec![];
     let mut s = Spectrum {
         eigenvalues: vec![],
         vectors: vec![],
