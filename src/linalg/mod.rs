@@ -1,5 +1,6 @@
 //! Triplet (COO) assembly shared by every term, with conversions to faer matrices.
 
+pub mod banded_lu;
 pub mod row_basis;
 pub mod sparse_lu;
 
@@ -27,16 +28,30 @@ impl Triplets {
             self.entries.push((r, c, v));
         }
     }
-    /// The same matrix with duplicate entries summed (row-major order).
+    /// The same matrix with duplicate entries summed (row-major order; a sum that is
+    /// zero is kept). Each sum is `0.0 + v₁ + v₂ + …` in list order: a stable
+    /// two-pass counting sort (columns, then rows) instead of an ordered map, O(nnz).
     pub fn summed(&self) -> Triplets {
-        let mut map: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
-        for &(r, c, v) in &self.entries {
-            *map.entry((r, c)).or_insert(0.0) += v;
+        let by_col = counting_order(
+            self.ncols,
+            (0..self.entries.len()).map(|k| (k, self.entries[k].1)),
+        );
+        let order = counting_order(
+            self.nrows,
+            by_col.into_iter().map(|k| (k, self.entries[k].0)),
+        );
+        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(order.len());
+        for k in order {
+            let (r, c, v) = self.entries[k];
+            match entries.last_mut() {
+                Some(last) if (last.0, last.1) == (r, c) => last.2 += v,
+                _ => entries.push((r, c, 0.0 + v)),
+            }
         }
         Triplets {
             nrows: self.nrows,
             ncols: self.ncols,
-            entries: map.into_iter().map(|((r, c), v)| (r, c, v)).collect(),
+            entries,
         }
     }
 
@@ -255,6 +270,36 @@ impl Triplets {
     }
 }
 
+/// The items `(index, key)` (keys `< keys`) stably sorted by key: their indices.
+fn counting_order(
+    keys: usize,
+    items: impl ExactSizeIterator<Item = (usize, usize)> + Clone,
+) -> Vec<usize> {
+    let mut start = vec![0usize; keys + 1];
+    for (_, key) in items.clone() {
+        start[key + 1] += 1;
+    }
+    for i in 0..keys {
+        start[i + 1] += start[i];
+    }
+    let mut out = vec![0usize; items.len()];
+    for (k, key) in items {
+        out[start[key]] = k;
+        start[key] += 1;
+    }
+    out
+}
+
+/// The power of two nearest `x` in the logarithm (1 for zero or non-finite `x`):
+/// the factor of one Ruiz sweep ([`ruiz_sweeps`]).
+pub fn ruiz_power_of_two(x: f64) -> f64 {
+    if x > 0.0 && x.is_finite() {
+        2f64.powi(x.log2().round() as i32)
+    } else {
+        1.0
+    }
+}
+
 /// Power-of-two Ruiz equilibration of an `nr × nc` matrix whose entries (any
 /// order, repeats allowed: only their maximum per row and column counts) `entries`
 /// hands to its visitor: `(D_r, D_c)` after `sweeps` sweeps driving every row and
@@ -267,13 +312,7 @@ pub fn ruiz_sweeps(
 ) -> (Vec<f64>, Vec<f64>) {
     let mut dr = vec![1.0; nr];
     let mut dc = vec![1.0; nc];
-    let pow2 = |x: f64| {
-        if x > 0.0 && x.is_finite() {
-            2f64.powi(x.log2().round() as i32)
-        } else {
-            1.0
-        }
-    };
+    let pow2 = ruiz_power_of_two;
     for _ in 0..sweeps {
         let mut rmax = vec![0.0_f64; nr];
         let mut cmax = vec![0.0_f64; nc];
@@ -325,6 +364,41 @@ mod tests {
         t.push(1, 2, -0.5);
         t.push(2, 1, 1.5);
         t
+    }
+
+    /// `summed` sums each (row, column) in list order, bitwise as an ordered map
+    /// that starts every sum at 0.0, keeps zero sums and orders rows, then columns.
+    #[test]
+    fn summed_is_the_ordered_map_sum() {
+        let mut t = Triplets::new(5, 4);
+        let mut x = 0.1_f64;
+        for k in 0..200 {
+            x = (x * 3.7 + 0.13).fract();
+            t.entries.push((
+                (k * 7) % 5,
+                (k * 3) % 4,
+                x * 1e3_f64.powi((k % 7) as i32 - 3) - 0.4,
+            ));
+        }
+        t.entries.push((4, 3, -0.0));
+        t.entries.push((1, 1, 2.0));
+        t.entries.push((1, 1, -2.0));
+        let mut map: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+        for &(r, c, v) in &t.entries {
+            *map.entry((r, c)).or_insert(0.0) += v;
+        }
+        let want: Vec<_> = map
+            .into_iter()
+            .map(|((r, c), v)| (r, c, v.to_bits()))
+            .collect();
+        let got: Vec<_> = t
+            .summed()
+            .entries
+            .iter()
+            .map(|&(r, c, v)| (r, c, v.to_bits()))
+            .collect();
+        assert_eq!(got, want);
+        assert_eq!(sample().summed().entries.len(), 4);
     }
 
     #[test]

@@ -29,6 +29,8 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 use faer::{c64, Mat, MatMut};
 
+use super::banded_lu::{BandOrder, BandedLu};
+
 /// Scalars of [`SparseLu`]: `f64` and `c64`.
 pub trait Scalar:
     faer::traits::ComplexField
@@ -46,6 +48,8 @@ pub trait Scalar:
     fn zero() -> Self;
     fn from_f64(x: f64) -> Self;
     fn modulus(self) -> f64;
+    /// `1 / self`.
+    fn recip(self) -> Self;
 }
 
 impl Scalar for f64 {
@@ -58,6 +62,9 @@ impl Scalar for f64 {
     fn modulus(self) -> f64 {
         self.abs()
     }
+    fn recip(self) -> Self {
+        1.0 / self
+    }
 }
 
 impl Scalar for c64 {
@@ -69,6 +76,9 @@ impl Scalar for c64 {
     }
     fn modulus(self) -> f64 {
         self.norm()
+    }
+    fn recip(self) -> Self {
+        c64::new(1.0, 0.0) / self
     }
 }
 
@@ -90,11 +100,33 @@ fn map_lu(e: faer::sparse::linalg::LuError) -> SparseLuError {
     }
 }
 
+/// The LU of a sparse block: faer's general sparse LU, or the band LU after RCM
+/// ([`SymbolicReuse::banded`]).
+enum BlockLu<T: Scalar> {
+    Faer(Lu<usize, T>),
+    Banded(BandedLu<T>),
+}
+
+impl<T: Scalar> BlockLu<T> {
+    fn solve_in_place(&self, rhs: MatMut<'_, T>) {
+        match self {
+            Self::Faer(lu) => lu.solve_in_place(rhs),
+            Self::Banded(lu) => lu.solve_in_place(rhs),
+        }
+    }
+    fn solve_transpose_in_place(&self, rhs: MatMut<'_, T>) {
+        match self {
+            Self::Faer(lu) => lu.solve_transpose_in_place(rhs),
+            Self::Banded(lu) => lu.solve_transpose_in_place(rhs),
+        }
+    }
+}
+
 struct Bordered<T: Scalar> {
     /// Original index of every position of S, then of D.
     s_idx: Vec<usize>,
     d_idx: Vec<usize>,
-    b: Lu<usize, T>,
+    b: BlockLu<T>,
     /// `G = A_DS` (|D| × |S|).
     g: SparseColMat<usize, T>,
     /// `B⁻¹F` (|S| × |D|).
@@ -103,7 +135,7 @@ struct Bordered<T: Scalar> {
 }
 
 enum Inner<T: Scalar> {
-    Plain(Box<Lu<usize, T>>),
+    Plain(Box<BlockLu<T>>),
     Bordered(Box<Bordered<T>>),
 }
 
@@ -117,7 +149,12 @@ pub struct SparseLu<T: Scalar> {
 /// under "a row or column of the remaining block would be empty".
 pub fn dense_border<T: Scalar>(a: SparseColMatRef<'_, usize, T>) -> Vec<usize> {
     let n = a.nrows();
-    let thr = 64usize.max((8.0 * (n as f64).sqrt()) as usize);
+    dense_border_above(a, 64usize.max((8.0 * (n as f64).sqrt()) as usize))
+}
+
+/// [`dense_border`] with the threshold `thr` on the stored entries of a row or column.
+fn dense_border_above<T: Scalar>(a: SparseColMatRef<'_, usize, T>, thr: usize) -> Vec<usize> {
+    let n = a.nrows();
     let mut rdeg = vec![0usize; n];
     let mut cdeg = vec![0usize; n];
     for (j, cd) in cdeg.iter_mut().enumerate() {
@@ -156,6 +193,10 @@ pub fn dense_border<T: Scalar>(a: SparseColMatRef<'_, usize, T>) -> Vec<usize> {
     (0..n).filter(|&i| border[i]).collect()
 }
 
+/// Entries of a row or column above which it joins the border for the band LU
+/// ([`SymbolicReuse::banded`]).
+const BAND_BORDER: usize = 48;
+
 /// Largest border handled by the bordered factorization (beyond it: plain LU).
 const MAX_BORDER: usize = 400;
 
@@ -177,7 +218,14 @@ impl<T: Scalar> SparseLu<T> {
     ) -> Result<Self, SparseLuError> {
         let n = a.nrows();
         assert_eq!(a.ncols(), n, "SparseLu: the matrix must be square");
-        let border = dense_border(a);
+        // the band LU needs the hub rows and columns out of the band even where they
+        // are not dense enough for the general sparse LU's border (a few hundred DOFs:
+        // every node row has ≤ 3 nodes' DOFs plus joint multipliers, far below 48)
+        let border = if reuse.prefer_band {
+            dense_border_above(a, BAND_BORDER)
+        } else {
+            dense_border(a)
+        };
         if !border.is_empty() && border.len() <= MAX_BORDER && border.len() < n / 4 {
             if let Some(b) = Self::bordered(a, &border, reuse) {
                 let lu = Self {
@@ -363,40 +411,74 @@ pub struct SymbolicReuse {
     /// Dimensions, column pointers and row indices of the analysed structure.
     structure: Option<(usize, usize, Vec<usize>, Vec<usize>)>,
     symbolic: Option<SymbolicLu<usize>>,
+    /// Try the band LU after RCM first ([`SymbolicReuse::banded`]).
+    prefer_band: bool,
+    /// The RCM order of the analysed structure, if its band is narrow.
+    band: Option<BandOrder>,
     /// Analyses reused / computed.
     pub reused: usize,
     pub analysed: usize,
 }
 
 impl SymbolicReuse {
-    /// faer's sparse LU of `m`, from the kept analysis when `m` has its structure.
+    /// A reuse that factors the sparse block by the band LU of
+    /// [`crate::linalg::banded_lu`] when reverse Cuthill–McKee makes it narrow (a
+    /// blade chain: far cheaper than the general sparse LU at a few hundred DOFs),
+    /// and by faer's sparse LU otherwise or if the band LU meets a zero pivot. Not
+    /// used by the Newton solver yet: there it left the stiff-shaft limit of
+    /// `tests/elastodyn_dofs.rs` at a ~1e-6 floor instead of converging.
+    pub fn banded() -> Self {
+        Self {
+            prefer_band: true,
+            ..Self::default()
+        }
+    }
+
+    /// The LU of `m`, from the kept analysis when `m` has its structure.
     fn lu<T: Scalar>(
         &mut self,
         m: SparseColMatRef<'_, usize, T>,
-    ) -> Result<Lu<usize, T>, faer::sparse::linalg::LuError> {
+    ) -> Result<BlockLu<T>, faer::sparse::linalg::LuError> {
         let st = m.symbolic();
         let same = self.structure.as_ref().is_some_and(|(r, c, p, i)| {
             (*r, *c) == (st.nrows(), st.ncols()) && p == st.col_ptr() && i == st.row_idx()
         });
-        let symbolic = match (&self.symbolic, same) {
-            (Some(s), true) => {
-                self.reused += 1;
-                s.clone()
+        if !same {
+            self.structure = Some((
+                st.nrows(),
+                st.ncols(),
+                st.col_ptr().to_vec(),
+                st.row_idx().to_vec(),
+            ));
+            self.symbolic = None;
+            // a grown structure (a Newton iteration's new nonzeros) that still fits
+            // the band of the kept order keeps it: no new RCM
+            let keep = self.band.as_ref().is_some_and(|b| b.fits(m));
+            if !keep {
+                self.band = if self.prefer_band {
+                    BandOrder::new(m)
+                } else {
+                    None
+                };
             }
-            _ => {
+            self.analysed += 1;
+        } else {
+            self.reused += 1;
+        }
+        if let Some(order) = &self.band {
+            if let Ok(lu) = BandedLu::new(m, order) {
+                return Ok(BlockLu::Banded(lu));
+            }
+        }
+        let symbolic = match &self.symbolic {
+            Some(s) => s.clone(),
+            None => {
                 let s = SymbolicLu::try_new(st)?;
-                self.analysed += 1;
-                self.structure = Some((
-                    st.nrows(),
-                    st.ncols(),
-                    st.col_ptr().to_vec(),
-                    st.row_idx().to_vec(),
-                ));
                 self.symbolic = Some(s.clone());
                 s
             }
         };
-        Lu::try_new_with_symbolic(symbolic, m)
+        Lu::try_new_with_symbolic(symbolic, m).map(BlockLu::Faer)
     }
 }
 

@@ -7,8 +7,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 pub mod dual;
+pub mod jet;
 pub mod number;
 pub use dual::{Dual, Real};
+pub use jet::Jet;
 pub use number::{short, Short, ShortList};
 
 /// The skew-symmetric cross-product matrix `ã` with `ã b = a × b`.
@@ -24,6 +26,13 @@ pub fn vect<T: Real>(m: &Matrix3<T>) -> Vector3<T> {
         (m[(0, 2)] - m[(2, 0)]) * 0.5,
         (m[(1, 0)] - m[(0, 1)]) * 0.5,
     )
+}
+
+/// `a b` for 3×3 matrices of any [`Real`]: each entry `a_i0 b_0j + a_i1 b_1j +
+/// a_i2 b_2j` summed in that order, the value of nalgebra's product (which reaches
+/// [`Jet`]s through a general kernel that copies every operand: 5× the arithmetic).
+pub fn mul3<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
+    Matrix3::from_fn(|i, j| a[(i, 0)] * b[(0, j)] + a[(i, 1)] * b[(1, j)] + a[(i, 2)] * b[(2, j)])
 }
 
 /// `√(a·a)` for any [`Real`] scalar (nalgebra's `norm` needs a `ComplexField`).
@@ -46,7 +55,7 @@ pub fn exp_so3<T: Real>(theta: &Vector3<T>) -> Matrix3<T> {
         let t = t2.sqrt();
         (t.sin() / t, (T::one() - t.cos()) / t2)
     };
-    Matrix3::identity() + k * a + k * k * b
+    Matrix3::identity() + k * a + mul3(&k, &k) * b
 }
 
 /// `exp(θ̃) − I` without cancellation: `θ̃ sin|θ|/|θ| + θ̃² (1 − cos|θ|)/|θ|²`, with
@@ -110,7 +119,7 @@ pub fn rotation_between<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Matrix3<T> {
     let c = a.dot(b);
     if c.re() > -1.0 + 1e-8 {
         let k = skew(&a.cross(b));
-        return Matrix3::identity() + k + k * k / (T::one() + c);
+        return Matrix3::identity() + k + mul3(&k, &k) / (T::one() + c);
     }
     // Opposite vectors: rotate by π about any axis normal to a.
     let trial = if a.x.re().abs() < 0.9 {

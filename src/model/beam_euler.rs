@@ -18,7 +18,7 @@
 //! * Lumped mass: each element end receives half the element's mass `ρA·L₀/2` and the
 //!   rotary inertia `diag(ρ(I_y+I_z), ρI_y, ρI_z)·L₀/2` in the element frame.
 
-use crate::math::{exp_so3, log_so3, norm, rotation_between, Dual, Real};
+use crate::math::{exp_so3, log_so3, mul3, norm, rotation_between, Jet, Real};
 use crate::model::rigid_body::MassProperties;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
@@ -227,7 +227,7 @@ pub struct BeamElement {
 }
 
 /// The corotated frame and the local deformation of an element (scalar `T`: `f64`,
-/// or [`Dual`] when differentiating).
+/// or [`Jet`] when differentiating).
 #[derive(Clone, Debug)]
 pub struct Corotation<T: Real = f64> {
     /// Rotation tensor R_F of the corotated frame F (local → inertial).
@@ -236,6 +236,25 @@ pub struct Corotation<T: Real = f64> {
     pub chord: T,
     /// Local deformation `[0,0,0, θ_A, l−L₀, 0,0, θ_B]` [m, rad].
     pub d_local: SVector<T, 12>,
+}
+
+/// `K x` for a constant matrix `K` and a vector of any [`Real`] `x`, each entry
+/// summed over the columns in order with `K`'s exact zeros skipped (they add
+/// nothing): the value of the general product, at the cost of the nonzeros only
+/// (`K_m` is half zeros; with [`Jet`]s every skipped product is 12 derivative lanes).
+fn constant_times<T: Real>(k: &M12, x: &SVector<T, 12>) -> SVector<T, 12> {
+    let mut y = SVector::<T, 12>::zeros();
+    for i in 0..12 {
+        let mut s = T::zero();
+        for j in 0..12 {
+            let kij = k[(i, j)];
+            if kij != 0.0 {
+                s += x[j] * kij;
+            }
+        }
+        y[i] = s;
+    }
+    y
 }
 
 /// The paper's beam tangent split into its two named parts (mixed basis, 12×12).
@@ -265,12 +284,15 @@ impl BeamElement {
         let chord_vec = xb - xa;
         let l = norm(&chord_vec);
         let e1 = chord_vec / l;
-        let ga = ra * self.offset_a.map(T::cst);
-        let gb = rb * self.offset_b.map(T::cst);
-        let gm = ga * exp_so3(&(log_so3(&(ga.transpose() * gb)) * T::cst(0.5)));
-        let f = rotation_between(&gm.column(0).into_owned(), &e1) * gm;
-        let ta = log_so3(&(f.transpose() * ga));
-        let tb = log_so3(&(f.transpose() * gb));
+        let ga = mul3(ra, &self.offset_a.map(T::cst));
+        let gb = mul3(rb, &self.offset_b.map(T::cst));
+        let gm = mul3(
+            &ga,
+            &exp_so3(&(log_so3(&mul3(&ga.transpose(), &gb)) * T::cst(0.5))),
+        );
+        let f = mul3(&rotation_between(&gm.column(0).into_owned(), &e1), &gm);
+        let ta = log_so3(&mul3(&f.transpose(), &ga));
+        let tb = log_so3(&mul3(&f.transpose(), &gb));
         let mut d = SVector::<T, 12>::zeros();
         d.fixed_rows_mut::<3>(3).copy_from(&ta);
         d[6] = l - T::cst(self.length);
@@ -310,7 +332,10 @@ impl BeamElement {
         rb: &Matrix3<T>,
     ) -> SVector<T, 12> {
         let c = self.corotation(xa, ra, xb, rb);
-        let mut fl = local_material_stiffness(&self.section, self.length).map(T::cst) * c.d_local;
+        let mut fl = constant_times(
+            &local_material_stiffness(&self.section, self.length),
+            &c.d_local,
+        );
         if self.force == BeamForce::Equilibrated {
             // local order [F_A, M_A, F_B, M_B]; x–y plane: F_yB l + M_zA + M_zB = 0,
             // x–z plane: −F_zB l + M_yA + M_yB = 0
@@ -321,13 +346,26 @@ impl BeamElement {
             fl[8] = vz;
             fl[2] = -vz;
         }
-        Self::r_diamond(&c.frame, ra, rb) * fl
+        // R◇ fl block by block (R◇ is block diagonal)
+        let blocks = [
+            c.frame,
+            mul3(&ra.transpose(), &c.frame),
+            c.frame,
+            mul3(&rb.transpose(), &c.frame),
+        ];
+        let mut f = SVector::<T, 12>::zeros();
+        for (b, r) in blocks.iter().enumerate() {
+            let v = r * fl.fixed_rows::<3>(3 * b);
+            f.fixed_rows_mut::<3>(3 * b).copy_from(&v);
+        }
+        f
     }
 
     /// The consistent tangent `∂f/∂q` of [`BeamElement::internal_force`] (12×12, mixed
     /// basis; columns: node translations [m] and local rotation increments [rad],
-    /// `R ← R exp(δθ̃)`), by forward-mode automatic differentiation: one dual-number
-    /// evaluation of the internal force per column, exact to round-off. It contains
+    /// `R ← R exp(δθ̃)`), by forward-mode automatic differentiation: one evaluation of the
+    /// internal force on [`Jet`]s carrying all 12 directions (bitwise the 12
+    /// dual-number evaluations, one per column), exact to round-off. It contains
     /// `R◇ K_m R◇ᵀ`, the geometric stiffness of the axial force on the current length,
     /// and the rotation of shear forces and bending moments.
     pub fn consistent_tangent(
@@ -337,19 +375,21 @@ impl BeamElement {
         xb: &Vector3<f64>,
         rb: &Matrix3<f64>,
     ) -> M12 {
-        let lift3 = |v: &Vector3<f64>| v.map(Dual::cst);
-        let lift33 = |m: &Matrix3<f64>| m.map(Dual::cst);
+        // all 12 directions in one evaluation (bitwise the 12 dual-number passes)
+        type J = Jet<12>;
+        let lift3 = |v: &Vector3<f64>| v.map(J::cst);
+        let lift33 = |m: &Matrix3<f64>| m.map(J::cst);
+        let v = |i: usize| Vector3::new(J::var(0.0, i), J::var(0.0, i + 1), J::var(0.0, i + 2));
+        let xa2 = lift3(xa) + v(0);
+        let ra2 = mul3(&lift33(ra), &exp_so3(&v(3)));
+        let xb2 = lift3(xb) + v(6);
+        let rb2 = mul3(&lift33(rb), &exp_so3(&v(9)));
+        let f = self.internal_force(&xa2, &ra2, &xb2, &rb2);
         let mut k = M12::zeros();
-        for col in 0..12 {
-            let mut d = [Dual::cst(0.0); 12];
-            d[col] = Dual::new(0.0, 1.0);
-            let v = |i: usize| Vector3::new(d[i], d[i + 1], d[i + 2]);
-            let xa2 = lift3(xa) + v(0);
-            let ra2 = lift33(ra) * exp_so3(&v(3));
-            let xb2 = lift3(xb) + v(6);
-            let rb2 = lift33(rb) * exp_so3(&v(9));
-            let f = self.internal_force(&xa2, &ra2, &xb2, &rb2);
-            k.set_column(col, &f.map(|x| x.du));
+        for (row, fi) in f.iter().enumerate() {
+            for (col, d) in fi.du.iter().enumerate() {
+                k[(row, col)] = *d;
+            }
         }
         k
     }

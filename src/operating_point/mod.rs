@@ -701,6 +701,10 @@ pub fn solve_spinning_up(
     let zero = vec![0.0; locked.count];
     // loads, gravity or the centrifugal field: a fallback by increments exists
     let loaded = !model.loads.is_empty() || model.gravity.norm() > 0.0 || model.spin.norm() > 0.0;
+    // faer's sparse LU for the sparse block: the band LU (`SymbolicReuse::banded`, its
+    // numeric factorization ~6× cheaper on the NREL 5-MW blade) left the stiff-shaft
+    // limit of tests/elastodyn_dofs.rs at a ~1e-6 floor (it must converge, 1.3e-5 →
+    // 1.3e-9), so it is not used yet
     let reuse = std::cell::RefCell::new(NewtonReuse::default());
     let setup = Setup {
         locked: &locked,

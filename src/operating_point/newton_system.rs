@@ -59,22 +59,26 @@ pub(super) fn factor(
     // the round-off of the large summands (measured: the stiff-shaft limit of
     // tests/elastodyn_dofs.rs 1.3e-9 → 8.7e-6, and an overflowing density no longer
     // reported as such)
-    let (dr, dc) = a.ruiz(&Triplets::new(n + m, n + m), 8);
-    let a = reuse.pattern.gather(&a);
+    //
+    // Only the largest raw summand per (row, column) enters a sweep, and a power of
+    // two scales every summand of one position alike: the sweeps run on those maxima
+    // (gathered with the sums), bitwise the sweeps over the raw list.
+    let (a, peak) = reuse.pattern.gather(&a);
+    let (dr, dc) = ruiz_csc(&a, &peak, 8);
     let mut rows = vec![0.0; size];
-    for j in 0..size {
-        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
-            rows[i] += v.abs();
+    let mut scaled = Vec::with_capacity(a.val().len());
+    {
+        let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+        let val = a.val();
+        for (j, &d) in dc.iter().enumerate() {
+            for k in cp[j]..cp[j + 1] {
+                rows[ri[k]] += val[k].abs();
+                scaled.push(val[k] * (dr[ri[k]] * d));
+            }
         }
     }
     let a_norm = rows.into_iter().fold(0.0, f64::max);
-    let mut sp = a.clone();
-    for (j, &d) in dc.iter().enumerate() {
-        let rows: Vec<usize> = sp.row_idx_of_col_raw(j).to_vec();
-        for (v, i) in sp.val_of_col_mut(j).iter_mut().zip(rows) {
-            *v *= dr[i] * d;
-        }
-    }
+    let sp = SparseColMat::new(a.symbolic().to_owned().expect("kept structure"), scaled);
     let lu = SparseLu::new_reusing(sp.as_ref(), &mut reuse.lu)
         .map_err(|e| singular(format!("sparse LU: {e}")))?;
     Ok(Factored {
@@ -85,6 +89,34 @@ pub(super) fn factor(
         dc,
         lu,
     })
+}
+
+/// [`crate::linalg::ruiz_sweeps`] on the CSC structure of `a` with the values
+/// `abs` (the same arithmetic in the same order, without a visitor call per entry).
+fn ruiz_csc(a: &SparseColMat<usize, f64>, abs: &[f64], sweeps: usize) -> (Vec<f64>, Vec<f64>) {
+    let size = a.nrows();
+    let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+    let (mut dr, mut dc) = (vec![1.0; size], vec![1.0; size]);
+    let pow2 = crate::linalg::ruiz_power_of_two;
+    for _ in 0..sweeps {
+        let mut rmax = vec![0.0_f64; size];
+        let mut cmax = vec![0.0_f64; size];
+        for j in 0..size {
+            for k in cp[j]..cp[j + 1] {
+                let i = ri[k];
+                let s = (abs[k] * dr[i] * dc[j]).abs();
+                rmax[i] = rmax[i].max(s);
+                cmax[j] = cmax[j].max(s);
+            }
+        }
+        for (d, m) in dr.iter_mut().zip(&rmax) {
+            *d *= pow2(1.0 / m.sqrt());
+        }
+        for (d, m) in dc.iter_mut().zip(&cmax) {
+            *d *= pow2(1.0 / m.sqrt());
+        }
+    }
+    (dr, dc)
 }
 
 /// `y = A x` for a CSC matrix.
@@ -170,6 +202,9 @@ pub(super) struct NewtonPattern {
     row_idx: Vec<usize>,
     /// Times the union grew (a new structure: a new symbolic analysis).
     pub(super) grown: usize,
+    /// The (row, column) sequence of the last list gathered and its slots.
+    index: Vec<(usize, usize)>,
+    slots: Vec<usize>,
 }
 
 impl NewtonPattern {
@@ -205,24 +240,39 @@ impl NewtonPattern {
     }
 
     /// `a` (duplicates summed in list order) on the kept structure, grown first if
-    /// `a` has a pair outside it.
-    pub(super) fn gather(&mut self, a: &Triplets) -> SparseColMat<usize, f64> {
-        let slots = |p: &Self| -> Option<Vec<usize>> {
-            if p.size != a.nrows {
-                return None;
-            }
-            a.entries.iter().map(|&(i, j, _)| p.slot(i, j)).collect()
-        };
-        let slots = match slots(self) {
-            Some(s) => s,
-            None => {
-                self.grow(a);
-                slots(self).expect("every pair is in the grown structure")
-            }
-        };
+    /// `a` has a pair outside it, and per stored position the largest absolute
+    /// summand (for the equilibration of the raw summands, [`factor`]). The slot of
+    /// every entry is kept with the (row, column) sequence it was found for: the
+    /// next iteration's list, mostly the same sequence, only compares.
+    pub(super) fn gather(&mut self, a: &Triplets) -> (SparseColMat<usize, f64>, Vec<f64>) {
+        let same_sequence = self.size == a.nrows
+            && self.index.len() == a.entries.len()
+            && self
+                .index
+                .iter()
+                .zip(&a.entries)
+                .all(|(&(i, j), e)| (i, j) == (e.0, e.1));
+        if !same_sequence {
+            let slots = |p: &Self| -> Option<Vec<usize>> {
+                if p.size != a.nrows {
+                    return None;
+                }
+                a.entries.iter().map(|&(i, j, _)| p.slot(i, j)).collect()
+            };
+            self.slots = match slots(self) {
+                Some(s) => s,
+                None => {
+                    self.grow(a);
+                    slots(self).expect("every pair is in the grown structure")
+                }
+            };
+            self.index = a.entries.iter().map(|&(i, j, _)| (i, j)).collect();
+        }
         let mut val = vec![0.0; self.row_idx.len()];
-        for (&k, e) in slots.iter().zip(&a.entries) {
+        let mut peak = vec![0.0_f64; self.row_idx.len()];
+        for (&k, e) in self.slots.iter().zip(&a.entries) {
             val[k] += e.2;
+            peak[k] = peak[k].max(e.2.abs());
         }
         let symbolic = SymbolicSparseColMat::new_checked(
             self.size,
@@ -231,7 +281,7 @@ impl NewtonPattern {
             None,
             self.row_idx.clone(),
         );
-        SparseColMat::new(symbolic, val)
+        (SparseColMat::new(symbolic, val), peak)
     }
 }
 
@@ -259,16 +309,19 @@ mod tests {
         ]);
         let mut p = NewtonPattern::default();
         let dense = |m: &SparseColMat<usize, f64>| m.to_dense();
-        assert_eq!(dense(&p.gather(&first)), dense(&first.to_sparse()));
+        let (g, peak) = p.gather(&first);
+        assert_eq!(dense(&g), dense(&first.to_sparse()));
+        // column 0 holds (0, 0) = 2 + 0.5 (largest summand 2) and (1, 0) = −1
+        assert_eq!((g.val()[0], peak[0], peak[1]), (2.5, 2.0, 1.0));
         assert_eq!(p.grown, 1);
         // a pair missing: same structure, an explicit zero
         let second = list(&[(0, 0, 1.0), (3, 3, 4.0), (2, 1, 1.0)]);
-        let g = p.gather(&second);
+        let g = p.gather(&second).0;
         assert_eq!((p.grown, g.compute_nnz()), (1, 4));
         assert_eq!(dense(&g), dense(&second.to_sparse()));
         // a new pair: the union
         let third = list(&[(1, 2, 3.0), (0, 0, 1.0)]);
-        let g = p.gather(&third);
+        let g = p.gather(&third).0;
         assert_eq!((p.grown, g.compute_nnz()), (2, 5));
         assert_eq!(dense(&g), dense(&third.to_sparse()));
     }
