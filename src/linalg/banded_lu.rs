@@ -168,7 +168,7 @@ impl<T: Scalar> BandedLu<T> {
             let inv = inverse(band[at(j, j)]);
             let below = last - j;
             for v in &mut band[at(j + 1, j)..at(j + 1, j) + below] {
-                *v = *v * inv;
+                *v *= inv;
             }
             for c in j + 1..=right {
                 let u = band[at(j, c)];
@@ -215,7 +215,7 @@ impl<T: Scalar> BandedLu<T> {
                 }
             }
             for j in (0..n).rev() {
-                y[j] = y[j] * inverse(self.col(j, j, j + 1)[0]);
+                y[j] *= inverse(self.col(j, j, j + 1)[0]);
                 let (yj, lo) = (y[j], j.saturating_sub(d));
                 for (yi, &u) in y[lo..j].iter_mut().zip(self.col(j, lo, j)) {
                     *yi -= u * yj;

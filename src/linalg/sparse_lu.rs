@@ -40,6 +40,7 @@ pub trait Scalar:
     + std::ops::Mul<Output = Self>
     + std::ops::AddAssign
     + std::ops::SubAssign
+    + std::ops::MulAssign
     + PartialEq
     + Send
     + Sync
@@ -103,7 +104,7 @@ fn map_lu(e: faer::sparse::linalg::LuError) -> SparseLuError {
 /// The LU of a sparse block: faer's general sparse LU, or the band LU after RCM
 /// ([`SymbolicReuse::banded`]).
 enum BlockLu<T: Scalar> {
-    Faer(Lu<usize, T>),
+    Faer(Box<Lu<usize, T>>),
     Banded(BandedLu<T>),
 }
 
@@ -478,7 +479,7 @@ impl SymbolicReuse {
                 s
             }
         };
-        Lu::try_new_with_symbolic(symbolic, m).map(BlockLu::Faer)
+        Lu::try_new_with_symbolic(symbolic, m).map(|lu| BlockLu::Faer(Box::new(lu)))
     }
 }
 

@@ -9,6 +9,10 @@
 //! computed once instead of `N` times. Used for the consistent beam tangent
 //! (12 directions: the element's node translations and rotation increments).
 
+// the derivative lanes of `*` and `/` are sums and differences (the product and
+// quotient rules), which clippy's operator-impl lint takes for typos
+#![allow(clippy::suspicious_arithmetic_impl)]
+
 use super::Real;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
