@@ -118,7 +118,9 @@ impl<T: Field> Krylov<'_, T> {
     /// with coupling row `bt`: the locked pairs `0..nlock` count as converged; every
     /// other pair's residual is estimated from the Krylov relation and, if below
     /// `tol`, confirmed on the true pencil residual and on the Ritz residual of the
-    /// operator (both `≤ tol`). Returns (residual, Schur
+    /// operator (both `≤ tol`) — the explicit pencil residual (two mat-vecs) only
+    /// where it decides something: pairs about to be locked, and every pair once all
+    /// pass the estimates. Returns (residual, Schur
     /// residual, converged) per pair of the window.
     #[allow(clippy::too_many_arguments)]
     fn convergence(
@@ -143,6 +145,7 @@ impl<T: Field> Krylov<'_, T> {
         for c in conv.iter_mut().take(nlock.min(wx)) {
             *c = true;
         }
+        let mut passes = vec![false; wx];
         for i in nlock..wx {
             let theta = t[(i, i)];
             let lambda = self.sigma + ONE / theta;
@@ -160,7 +163,16 @@ impl<T: Field> Krylov<'_, T> {
             // is tested first: the explicit residual (two mat-vecs) only for pairs
             // that pass both estimates.
             let op_rel = bz.norm() / (theta.norm() * zn);
-            if cheap <= tol && op_rel <= OP_TOL_FACTOR * tol {
+            passes[i] = cheap <= tol && op_rel <= OP_TOL_FACTOR * tol;
+        }
+        // the explicit residual decides only where it can change what happens next:
+        // for the pairs about to be locked, and for all once every wanted pair passes
+        // the estimates (the test that ends the iteration); a pair that passes while
+        // others do not is confirmed in a later cycle (deferred, not skipped)
+        let all_pass = passes[nlock..].iter().all(|&p| p);
+        for i in nlock..wx {
+            if passes[i] && (all_pass || schur_res[i] <= LOCK_FACTOR * tol) {
+                let lambda = self.sigma + ONE / t[(i, i)];
                 self.ritz_vector(t, q, i, z);
                 let r = self.residual_of_x(lambda);
                 resid[i] = r;

@@ -17,7 +17,9 @@
 //!
 //! The eigenvalues λ nearest to σ become the eigenvalues θ of largest modulus,
 //! which Krylov methods find first.  `A − σE` is factored **once** with faer's
-//! sparse LU (a real LU when σ is real, a complex LU otherwise) and every
+//! sparse LU (a real LU when σ is real, a complex LU otherwise; for real σ and a
+//! descriptor pencil, of its structural part only after the kinematic rows
+//! `q̇ = v` have eliminated the velocities, `condensed.rs`) and every
 //! application of `OP` costs one sparse mat-vec with `E` plus one pair of
 //! triangular solves.
 //!
@@ -58,7 +60,9 @@
 //!
 //! which is first evaluated cheaply through the identity
 //! `(A − λE) x = −θ⁻¹ (bᴴ z) (A − σE) v_{m+1}` and then confirmed with two
-//! explicit sparse mat-vecs, **and** on the Ritz residual of the operator,
+//! explicit sparse mat-vecs (for a pair about to be locked, and for every pair
+//! once all pass the estimate: the confirmation that ends the iteration),
+//! **and** on the Ritz residual of the operator,
 //!
 //! ```text
 //!     ‖OP y − θ y‖ / (|θ| ‖y‖) = |bᴴ z| / (|θ| ‖z‖) ≤ 10³ · tol
@@ -82,7 +86,11 @@
 //! semi-simple multiple eigenvalue.  Once all wanted pairs have converged the
 //! solver therefore locks them, restarts the active part with a fresh
 //! (operator-filtered, orthogonalised) random vector and runs one more cycle;
-//! only if no new Ritz value closer to σ shows up does it stop.  This recovers
+//! only if no new Ritz value closer to σ shows up does it stop. (A half-length
+//! check cycle was tried: on the flexible rotor at 300 elements per blade, whose
+//! blade cluster has three conjugate pairs within 1e-3 of one another, the short
+//! space's Ritz value of the third pair overshot the wanted set and the solve took
+//! 26 operator applications instead of 24.)  This recovers
 //! every copy of a repeated eigenvalue (e.g. symmetric rotors, identical
 //! decoupled substructures).  Defective (Jordan) eigenvalues are only
 //! determined to about `√(ε‖A‖)`, but their Ritz pairs have small backward
@@ -105,6 +113,7 @@
 //! SIAM J. Matrix Anal. Appl. 23(3), 601–614, 2001.
 
 mod arnoldi;
+mod condensed;
 mod iteration;
 mod operator;
 mod restart;
