@@ -17,9 +17,7 @@
 //!
 //! The eigenvalues λ nearest to σ become the eigenvalues θ of largest modulus,
 //! which Krylov methods find first.  `A − σE` is factored **once** with faer's
-//! sparse LU (a real LU when σ is real, a complex LU otherwise; for real σ and a
-//! descriptor pencil, of its structural part only after the kinematic rows
-//! `q̇ = v` have eliminated the velocities, `condensed.rs`) and every
+//! sparse LU (a real LU when σ is real, a complex LU otherwise) and every
 //! application of `OP` costs one sparse mat-vec with `E` plus one pair of
 //! triangular solves.
 //!
@@ -113,7 +111,6 @@
 //! SIAM J. Matrix Anal. Appl. 23(3), 601–614, 2001.
 
 mod arnoldi;
-mod condensed;
 mod iteration;
 mod operator;
 mod restart;

@@ -1,7 +1,6 @@
 //! The shift-and-invert operator `OP = (A − σE)⁻¹ E`, `A − σE` factored once by
 //! the bordered sparse LU ([`crate::linalg::sparse_lu`]), and the sparse products.
 
-use super::condensed::Condensed;
 use super::scalar::{Complex64, Field, C};
 use super::KrylovSchurError;
 use crate::linalg::sparse_lu::{SparseLu, SparseLuError};
@@ -10,19 +9,7 @@ use faer::{Mat, MatMut};
 
 pub(super) enum Factor {
     Real(SparseLu<f64>),
-    /// Real, condensed onto the structural part (a descriptor pencil).
-    Condensed(Box<Condensed>),
     Complex(SparseLu<C>),
-}
-
-/// `rhs ← S⁻¹ rhs` or `S⁻ᵀ rhs` with a real factorization of `S`.
-fn solve_real(factor: &Factor, transposed: bool, rhs: MatMut<'_, f64>) {
-    match factor {
-        Factor::Real(lu) => solve_with_factor(lu, transposed, rhs),
-        Factor::Condensed(c) if transposed => c.solve_transpose_in_place(rhs),
-        Factor::Condensed(c) => c.solve_in_place(rhs),
-        Factor::Complex(_) => panic!("a real solve needs a real shift"),
-    }
 }
 
 /// The shift-and-invert operator `OP = (A − σE)⁻¹ E` with `A − σE` factored
@@ -87,17 +74,13 @@ impl<'a> ShiftInvertOperator<'a> {
         let factor = if sigma.im == 0.0 {
             let s = sigma.re;
             let k = assemble_shifted(a, e, |v| v, |v| -s * v, s != 0.0)?;
-            // a descriptor pencil: its kinematic rows eliminated first (condensed.rs)
-            match Condensed::new(k.as_ref()) {
-                Some(c) => Factor::Condensed(Box::new(c.map_err(map_err)?)),
-                None => Factor::Real(SparseLu::new(k.as_ref()).map_err(map_err)?),
-            }
+            Factor::Real(SparseLu::new(k.as_ref()).map_err(map_err)?)
         } else {
             let k = assemble_shifted(a, e, |v| C::new(v, 0.0), |v| -sigma * v, true)?;
             Factor::Complex(SparseLu::new(k.as_ref()).map_err(map_err)?)
         };
         let rhs_real = match factor {
-            Factor::Real(_) | Factor::Condensed(_) => Mat::zeros(n, 2),
+            Factor::Real(_) => Mat::zeros(n, 2),
             Factor::Complex(_) => Mat::zeros(0, 0),
         };
         Ok(Self {
@@ -156,16 +139,7 @@ impl<'a> ShiftInvertOperator<'a> {
 
     /// `true` if a real LU factorisation is used (σ real).
     pub fn is_real(&self) -> bool {
-        !matches!(self.factor, Factor::Complex(_))
-    }
-
-    /// Order of the matrix actually factored (`n + m` of a descriptor pencil of
-    /// order `2n + m` condensed onto its structural part, else the operator's order).
-    pub fn factored_order(&self) -> usize {
-        match &self.factor {
-            Factor::Condensed(c) => c.reduced_order(),
-            _ => self.dim(),
-        }
+        matches!(self.factor, Factor::Real(_))
     }
 
     /// `y ← (A − σE)⁻¹ y` in place (`(A − σE)⁻ᵀ y` for the transposed operator).
@@ -174,15 +148,15 @@ impl<'a> ShiftInvertOperator<'a> {
         assert_eq!(y.len(), n);
         let tr = self.transposed;
         match &self.factor {
-            Factor::Real(_) | Factor::Condensed(_) => {
+            Factor::Real(lu) => {
                 for (i, yi) in y.iter().enumerate() {
                     self.rhs_real[(i, 0)] = yi.re;
                     self.rhs_real[(i, 1)] = yi.im;
                 }
                 if y.iter().all(|v| v.im == 0.0) {
-                    solve_real(&self.factor, tr, self.rhs_real.as_mut().subcols_mut(0, 1));
+                    solve_with_factor(lu, tr, self.rhs_real.as_mut().subcols_mut(0, 1));
                 } else {
-                    solve_real(&self.factor, tr, self.rhs_real.as_mut());
+                    solve_with_factor(lu, tr, self.rhs_real.as_mut());
                 }
                 for (i, yi) in y.iter_mut().enumerate() {
                     *yi = C::new(self.rhs_real[(i, 0)], self.rhs_real[(i, 1)]);
@@ -209,12 +183,12 @@ impl<'a> ShiftInvertOperator<'a> {
         let n = self.dim();
         assert_eq!(y.len(), n);
         match &self.factor {
-            Factor::Complex(_) => panic!("solve_in_place_real requires a real shift"),
-            f => solve_real(
-                f,
+            Factor::Real(lu) => solve_with_factor(
+                lu,
                 self.transposed,
                 MatMut::from_column_major_slice_mut(y, n, 1),
             ),
+            Factor::Complex(_) => panic!("solve_in_place_real requires a real shift"),
         }
     }
 
