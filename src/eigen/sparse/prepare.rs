@@ -7,7 +7,7 @@ use super::{FreeRotationParams, SparseEigenError};
 use crate::linalg::Triplets;
 use crate::system::SecondOrder;
 use faer::c64;
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
 
 /// The transposed balanced pencil and `|A|`, `|E|` (over the stored summands).
 pub(super) struct LeftData {
@@ -62,69 +62,71 @@ impl Prepared {
     }
 }
 
-/// One triplet list assembled once: the matrix (duplicates summed in the order of
-/// the list), `|M|` over the summands (for κ_c) and the largest `|summand|` per
-/// entry (the Ruiz balancing is driven by the summands).
+/// One triplet list assembled once: the sorted pattern is shared by the matrix
+/// (duplicates summed, exactly as [`Triplets::to_sparse`]: same order of the sums),
+/// `|M|` over the summands (for κ_c) and the largest `|summand|` per entry (the
+/// Ruiz balancing is driven by the summands).
 struct Assembled {
     sum: SparseColMat<usize, f64>,
     abs: Option<SparseColMat<usize, f64>>,
     max_abs: Vec<f64>,
 }
 
-/// Assembles `t` by two stable counting sorts (by row, then by column: O(entries),
-/// where a comparison sort of the summands cost about a third of a small model's
-/// eigen stage): the entries of every column in increasing rows, the duplicates
-/// of an entry summed in the order in which they were pushed.
 fn assemble(t: &Triplets, with_abs: bool) -> Assembled {
-    let (nr, nc, len) = (t.nrows, t.ncols, t.entries.len());
-    let bucket = |key: &dyn Fn(usize) -> usize, nkeys: usize, input: &[usize]| {
-        let mut start = vec![0usize; nkeys + 1];
-        for &k in input {
-            start[key(k) + 1] += 1;
-        }
-        for j in 0..nkeys {
-            start[j + 1] += start[j];
-        }
-        let mut out = vec![0usize; input.len()];
-        for &k in input {
-            let b = &mut start[key(k)];
-            out[*b] = k;
-            *b += 1;
-        }
-        out
-    };
-    let all: Vec<usize> = (0..len).collect();
-    let by_row = bucket(&|k| t.entries[k].0, nr, &all);
-    let order = bucket(&|k| t.entries[k].1, nc, &by_row);
-    let mut col_ptr = vec![0usize; nc + 1];
-    let (mut row_idx, mut vals, mut abs, mut max_abs) = (vec![], vec![], vec![], vec![]);
-    let mut prev = (usize::MAX, usize::MAX);
-    for &k in &order {
-        let (r, c, v) = t.entries[k];
-        if (r, c) == prev {
-            let last = vals.len() - 1;
-            vals[last] += v;
-            abs[last] += v.abs();
-            max_abs[last] = f64::max(max_abs[last], v.abs());
-        } else {
-            col_ptr[c + 1] += 1;
-            row_idx.push(r);
-            vals.push(v);
-            abs.push(v.abs());
-            max_abs.push(v.abs());
-            prev = (r, c);
-        }
+    let idx: Vec<Pair<usize, usize>> = t
+        .entries
+        .iter()
+        .map(|&(row, col, _)| Pair { row, col })
+        .collect();
+    let (sym, argsort) = SymbolicSparseColMat::try_new_from_indices(t.nrows, t.ncols, &idx)
+        .expect("triplet indices are in range by construction");
+    let vals: Vec<f64> = t.entries.iter().map(|e| e.2).collect();
+    let abs = with_abs.then(|| {
+        let a: Vec<f64> = vals.iter().map(|v| v.abs()).collect();
+        SparseColMat::new_from_argsort(sym.clone(), &argsort, &a).expect("allocation")
+    });
+    let max_abs = max_abs_summands(t, sym.col_ptr(), sym.row_idx());
+    let sum = SparseColMat::new_from_argsort(sym, &argsort, &vals).expect("allocation");
+    Assembled { sum, abs, max_abs }
+}
+
+/// The largest |summand| of every stored entry of the compressed pattern
+/// (`col_ptr`, `row_idx`) of `t`: the summands grouped by column (a counting sort),
+/// then each column's rows looked up in a dense row → position map. Exact (a
+/// maximum does not depend on the order).
+fn max_abs_summands(t: &Triplets, col_ptr: &[usize], row_idx: &[usize]) -> Vec<f64> {
+    let nc = t.ncols;
+    let mut start = vec![0usize; nc + 1];
+    for &(_, c, _) in &t.entries {
+        start[c + 1] += 1;
     }
     for j in 0..nc {
-        col_ptr[j + 1] += col_ptr[j];
+        start[j + 1] += start[j];
     }
-    let sym = SymbolicSparseColMat::new_checked(nr, nc, col_ptr, None, row_idx);
-    let abs = with_abs.then(|| SparseColMat::new(sym.clone(), abs));
-    Assembled {
-        sum: SparseColMat::new(sym, vals),
-        abs,
-        max_abs,
+    let mut fill = start.clone();
+    let mut by_col = vec![(0usize, 0.0f64); t.entries.len()];
+    for &(r, c, v) in &t.entries {
+        by_col[fill[c]] = (r, v.abs());
+        fill[c] += 1;
     }
+    let mut max_abs = vec![0.0f64; row_idx.len()];
+    let mut pos = vec![usize::MAX; t.nrows];
+    for j in 0..nc {
+        let stored = col_ptr[j]..col_ptr[j + 1];
+        for k in stored.clone() {
+            pos[row_idx[k]] = k;
+        }
+        for &(r, a) in &by_col[start[j]..start[j + 1]] {
+            let k = pos[r];
+            if k != usize::MAX {
+                max_abs[k] = max_abs[k].max(a);
+            }
+        }
+        for k in stored {
+            pos[row_idx[k]] = usize::MAX;
+        }
+    }
+    max_abs
 }
 
 /// `‖M‖∞` of an assembled matrix (as [`Triplets::norm_inf`]).
