@@ -18,6 +18,8 @@
 //!   classified by `β == 0` (faer misreports part of them as huge finite values);
 //!   the caller keeps the finite ones below a magnitude threshold.
 
+mod qz_values;
+
 use super::shift_invert::reduced_pencil_eigen;
 use crate::system::SecondOrder;
 use faer::{c64, Mat};
@@ -268,16 +270,16 @@ pub fn qz_reduced(p: &SecondOrder, cyclic: &[usize]) -> Result<Vec<c64>, EigenEr
     // was measured to iterate for seconds (5 s instead of 0.02 s); the shift breaks
     // both symmetries. λ = μ + σ.
     let sigma = c64::new(0.0137, 0.0291);
+    // Only the values are needed: no eigenvectors (bitwise faer's values, see
+    // [`qz_values`]).
     let ec = to_complex(&e);
     let ac = Mat::<c64>::from_fn(2 * nr, 2 * nr, |i, j| {
         c64::new(a[(i, j)], 0.0) - sigma * ec[(i, j)]
     });
-    let g = ac
-        .generalized_eigen(&ec)
-        .map_err(|e| EigenError::Decomposition(format!("QZ: {e:?}")))?;
-    let mut out: Vec<c64> = (0..2 * nr)
-        .filter(|&k| g.S_b()[k].norm() > 0.0)
-        .map(|k| g.S_a()[k] / g.S_b()[k] + sigma)
+    let mut out: Vec<c64> = qz_values::generalized_values(ac, ec)?
+        .into_iter()
+        .filter(|(_, be)| be.norm() > 0.0)
+        .map(|(al, be)| al / be + sigma)
         .collect();
     for &d in &dummies {
         let k = (0..out.len())
