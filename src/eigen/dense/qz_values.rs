@@ -119,11 +119,12 @@ mod tests {
     }
 
     /// Bitwise the values of faer's `generalized_eigen`, on orders below and above
-    /// its blocking thresholds, with a singular `B` (infinite values) among them.
+    /// its blocking thresholds, with a singular `B` (infinite values) among them
+    /// (order 1 is left out: faer's eigenvector step panics on it, a scratch size).
     #[test]
     fn values_are_bitwise_those_of_generalized_eigen() {
         for (n, seed) in [
-            (1, 1),
+            (2, 1),
             (5, 2),
             (14, 3),
             (33, 4),
