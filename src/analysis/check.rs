@@ -1,20 +1,126 @@
 //! Stage 7, checks: the QZ cross-check of the free rotation values on the
 //! constraint-free reduced pencil of every small block that holds them (the
 //! residuals ‖(A − λE)x‖ of every pair are computed by the solvers themselves).
+//!
+//! A pencil already cross-checked in the same run checks nothing new: with a
+//! [`QzMemo`] its QZ values are taken from the first check (e.g. the rows of a paper
+//! table at Ω = 0, where K_i and R_i vanish and rows that differ only in them have
+//! the same pencil). The memo is keyed by the exact entries of the block's dense
+//! M, R, K, C_q and its cyclic coordinates, from which [`qz_reduced`] computes
+//! everything, so a memoized value is bitwise the one a fresh QZ computes.
 
 use super::reduce::Reduced;
 use super::AnalysisOptions;
 use crate::eigen::dense::{qz_reduced, EigenError, Spectrum};
+use crate::system::SecondOrder;
 use faer::c64;
+use std::collections::hash_map::RandomState;
+use std::hash::{BuildHasher, Hasher};
+use std::sync::Mutex;
+
+/// Most pencils a [`QzMemo`] keeps (the oldest is dropped first); an entry holds
+/// the 2·n values of one block (a few kB).
+pub const MAX_MEMO_PENCILS: usize = 256;
+
+/// What identifies a block: a 128-bit keyed digest of its dense matrices' bits
+/// and cyclic coordinates, and its sizes (compared exactly). As for
+/// [`crate::operating_point::OperatingPointCache`], a false match needs two
+/// different pencils with the same sizes and 128-bit digest under keys random per
+/// run: not a practical risk.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PencilKey {
+    digest: [u64; 2],
+    n: usize,
+    m: usize,
+}
+
+/// The QZ values of the pencils cross-checked in one run, shared by its threads.
+#[derive(Default)]
+pub struct QzMemo {
+    hashers: [RandomState; 2],
+    inner: Mutex<MemoEntries>,
+}
+
+#[derive(Default)]
+struct MemoEntries {
+    entries: std::collections::VecDeque<(PencilKey, Vec<c64>)>,
+    hits: usize,
+    solves: usize,
+}
+
+impl QzMemo {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// (pencils answered from the memo, pencils solved).
+    pub fn counts(&self) -> (usize, usize) {
+        let s = self.inner.lock().unwrap_or_else(|e| e.into_inner());
+        (s.hits, s.solves)
+    }
+
+    fn key(&self, p: &SecondOrder, cyclic: &[usize]) -> PencilKey {
+        let mut h = [
+            self.hashers[0].build_hasher(),
+            self.hashers[1].build_hasher(),
+        ];
+        let mut write = |x: u64| h.iter_mut().for_each(|h| h.write_u64(x));
+        for t in [&p.mass, &p.damping, &p.stiffness, &p.cq] {
+            let d = t.to_dense();
+            write(d.nrows() as u64);
+            write(d.ncols() as u64);
+            for j in 0..d.ncols() {
+                for i in 0..d.nrows() {
+                    write(d[(i, j)].to_bits());
+                }
+            }
+        }
+        write(cyclic.len() as u64);
+        cyclic.iter().for_each(|&c| write(c as u64));
+        let [a, b] = h;
+        PencilKey {
+            digest: [a.finish(), b.finish()],
+            n: p.n(),
+            m: p.m(),
+        }
+    }
+
+    /// [`qz_reduced`]`(p, cyclic)`, from the memo when the same pencil was solved
+    /// before in this run. Two threads asking for the same new pencil at once both
+    /// solve it (with the same result).
+    pub fn qz_reduced(&self, p: &SecondOrder, cyclic: &[usize]) -> Result<Vec<c64>, EigenError> {
+        let key = self.key(p, cyclic);
+        let lock = || self.inner.lock().unwrap_or_else(|e| e.into_inner());
+        {
+            let mut s = lock();
+            if let Some(v) = s.entries.iter().find(|e| e.0 == key).map(|e| e.1.clone()) {
+                s.hits += 1;
+                return Ok(v);
+            }
+        }
+        let v = qz_reduced(p, cyclic)?;
+        let mut s = lock();
+        s.solves += 1;
+        if !s.entries.iter().any(|e| e.0 == key) {
+            if s.entries.len() >= MAX_MEMO_PENCILS {
+                s.entries.pop_front();
+            }
+            s.entries.push_back((key, v.clone()));
+        }
+        Ok(v)
+    }
+}
 
 /// Input: the reduced system and the free rotation values. Output: the largest
 /// distance of a free rotation value to the nearest QZ eigenvalue of the blocks with
-/// free hub DOFs and at most `opts.qz_max_size` structural DOFs; `None` when
-/// `qz_max_size` is 0 or no block is that small.
+/// free hub DOFs and at most `opts.qz_max_size` structural DOFs (from `memo` when
+/// given and the block was solved before); `None` when `qz_max_size` is 0 or no
+/// block is that small.
 pub fn qz_deviation(
     r: &Reduced,
     free_rotation: &[c64],
     opts: &AnalysisOptions,
+    memo: Option<&QzMemo>,
 ) -> Result<Option<f64>, EigenError> {
     if opts.qz_max_size == 0 {
         return Ok(None);
@@ -29,7 +135,11 @@ pub fn qz_deviation(
                 .iter()
                 .filter_map(|c| dofs.iter().position(|d| d == c))
                 .collect();
-            all.extend(qz_reduced(&so.subsystem(&dofs, &rows), &local)?);
+            let block = so.subsystem(&dofs, &rows);
+            all.extend(match memo {
+                Some(m) => m.qz_reduced(&block, &local)?,
+                None => qz_reduced(&block, &local)?,
+            });
         }
     }
     if all.is_empty() {

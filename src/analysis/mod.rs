@@ -26,6 +26,7 @@ pub mod spectrum;
 pub mod speed_mode;
 pub mod sweep;
 
+pub use check::QzMemo;
 pub use derived::{euler_closed_form, hub_stiffness, tip_deflection, HubStiffness, TipDeflection};
 pub use operating::{balance_hub_torque, driving_torque, free_hub_dofs, model_for, rigid_dofs};
 pub use options::AnalysisOptions;
@@ -242,14 +243,26 @@ pub fn analyze_cached(
     opts: &AnalysisOptions,
     cache: Option<&OperatingPointCache>,
 ) -> Result<Analysis, AnalysisError> {
+    analyze_memo(model, include, opts, cache, None)
+}
+
+/// [`analyze_cached`] with the QZ cross-check's values from `qz` when given and
+/// the pencil was checked before (the same analysis, bitwise: see [`QzMemo`]).
+pub fn analyze_memo(
+    model: &Model,
+    include: &Include,
+    opts: &AnalysisOptions,
+    cache: Option<&OperatingPointCache>,
+    qz: Option<&QzMemo>,
+) -> Result<Analysis, AnalysisError> {
     model.validate()?;
     let model = &model_for(model, opts);
     if opts.balance_hub_torque {
         let (balanced, op, _) = operating::balance_hub_torque_with(model, opts, cache)?;
-        return analyze_at(&balanced, op, include, opts);
+        return analyze_at_memo(&balanced, op, include, opts, qz);
     }
     let op = operating::solve_with(model, opts, cache)?;
-    analyze_at(model, op, include, opts)
+    analyze_at_memo(model, op, include, opts, qz)
 }
 
 /// The pipeline from a solved operating point on (stages 2–7). `op` must have been
@@ -259,6 +272,17 @@ pub fn analyze_at(
     op: OperatingPoint,
     include: &Include,
     opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
+    analyze_at_memo(model, op, include, opts, None)
+}
+
+/// [`analyze_at`] with the QZ cross-check from `qz` when given (see [`QzMemo`]).
+pub fn analyze_at_memo(
+    model: &Model,
+    op: OperatingPoint,
+    include: &Include,
+    opts: &AnalysisOptions,
+    qz: Option<&QzMemo>,
 ) -> Result<Analysis, AnalysisError> {
     let model = &model_for(model, opts);
     let opts = &opts.resolved(6 * model.bodies.len(), model.blade_count);
@@ -290,7 +314,7 @@ pub fn analyze_at(
     check_spectrum(&spectrum)?;
     spectrum::restore(&reduced, &mut spectrum);
     let fr = free_rotation(&spectrum, d);
-    let qz_deviation = check::qz_deviation(&reduced, &fr, opts)?;
+    let qz_deviation = check::qz_deviation(&reduced, &fr, opts, qz)?;
     if let Some(deviation) = qz_deviation {
         let tolerance = check::qz_tolerance(&spectrum, &fr);
         if !(deviation <= tolerance) {

@@ -6,7 +6,7 @@
 use super::context::build;
 use super::render::{table_figure, RenderError};
 use super::timing::{cpu_since, load_average, Clock, Phase, RunTiming, TimingFile};
-use crate::analysis::AnalysisOptions;
+use crate::analysis::{AnalysisOptions, QzMemo};
 use crate::results::CaseResult;
 use crate::run::paper::{
     paper_studies, run_paper_studies_with, run_paper_sweeps, CacheStats, OperatingPointCache,
@@ -134,15 +134,15 @@ fn open_question(
     root: &Path,
     opts: &AnalysisOptions,
     cache: &OperatingPointCache,
+    qz: &QzMemo,
 ) -> Result<(OpenRows, Vec<crate::results::TorquePole>), GenerateError> {
     let studies: Vec<(String, StudySpec)> = paper_studies(root)?;
-    let rows = crate::run::open_question::consistent_rows_with(&studies, opts, cache).map_err(
-        |source| GenerateError::Analysis {
+    let rows = crate::run::open_question::consistent_rows_with(&studies, opts, cache, Some(qz))
+        .map_err(|source| GenerateError::Analysis {
             file: "consistent reruns".into(),
             case: 0,
             source,
-        },
-    )?;
+        })?;
     let poles =
         crate::run::open_question::torque_poles().map_err(|source| GenerateError::Analysis {
             file: "Q(Ω) poles".into(),
@@ -170,12 +170,14 @@ fn run_phases(root: &Path, clock: &Clock) -> Phases {
         ..AnalysisOptions::default()
     };
     let cache = OperatingPointCache::new();
+    // a pencil cross-checked once (a table row, a consistent rerun) is not again
+    let qz = QzMemo::new();
     let (((studies, p1), (sweeps, p2)), ((open, p3), (td, p4))) = rayon::join(
         || {
             rayon::join(
                 || {
                     clock.phase("paper tables", || {
-                        run_paper_studies_with(root, &opts, &cache)
+                        run_paper_studies_with(root, &opts, &cache, Some(&qz))
                     })
                 },
                 || clock.phase("sweeps", || run_paper_sweeps(root, &sweep_opts)),
@@ -183,7 +185,7 @@ fn run_phases(root: &Path, clock: &Clock) -> Phases {
         },
         || {
             rayon::join(
-                || clock.phase("open question", || open_question(root, &opts, &cache)),
+                || clock.phase("open question", || open_question(root, &opts, &cache, &qz)),
                 || {
                     clock.phase("time-domain checks", || {
                         super::time_domain::section_with(&SuiteSettings::report(), &cache)

@@ -19,7 +19,7 @@ pub mod study;
 pub mod sweep;
 pub mod time_domain;
 
-use crate::analysis::{analyze_cached, free_hub_dofs, speed_mode, speed_pole, Analysis};
+use crate::analysis::{free_hub_dofs, speed_mode, speed_pole, Analysis};
 use crate::analysis::{AnalysisError, AnalysisOptions};
 use crate::linearize::Formulation;
 use crate::modal::{ModalSet, ModeLimit};
@@ -180,6 +180,20 @@ pub fn run_point_cached(
     outputs: PointOutputs,
     cache: Option<&OperatingPointCache>,
 ) -> Result<CaseRun, RunError> {
+    run_point_memo(study, index, sweep, opts, outputs, cache, None)
+}
+
+/// [`run_point_cached`] with the QZ cross-check's values from `qz` when given (the
+/// same row, bitwise: see [`crate::analysis::QzMemo`]).
+pub fn run_point_memo(
+    study: &StudySpec,
+    index: usize,
+    sweep: Option<f64>,
+    opts: &AnalysisOptions,
+    outputs: PointOutputs,
+    cache: Option<&OperatingPointCache>,
+    qz: Option<&crate::analysis::QzMemo>,
+) -> Result<CaseRun, RunError> {
     let case = study.cases.get(index).ok_or_else(|| StudyError::Invalid {
         field: format!("case[{index}]"),
         rule: format!("the study has {} cases", study.cases.len()),
@@ -188,7 +202,7 @@ pub fn run_point_cached(
     let model = build_model(&spec)?;
     let include = include_of(&case.include);
     let o = options_for_case(study, index, opts);
-    let a = analyze_cached(&model, &include, &o, cache)
+    let a = crate::analysis::analyze_memo(&model, &include, &o, cache, qz)
         .map_err(|e| likely_cause(study, index, sweep, e))?;
     let modal = outputs
         .modes

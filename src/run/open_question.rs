@@ -4,9 +4,9 @@
 //! is a relative equilibrium), and a speed-dependent hub torque Q(Ω) shows the pole a
 //! speed controller is tuned on, (dQ/dΩ)/J.
 
-use super::{run_point_cached, PointOutputs, RunError};
+use super::{run_point_memo, PointOutputs, RunError};
 use crate::analysis::{
-    analyze, balance_hub_torque, hub_stiffness, speed_mode, speed_pole, AnalysisOptions,
+    analyze, balance_hub_torque, hub_stiffness, speed_mode, speed_pole, AnalysisOptions, QzMemo,
 };
 use crate::eigen::sparse::Solver;
 use crate::linearize::{Formulation, Include};
@@ -27,18 +27,20 @@ pub fn consistent_rows(
     studies: &[(String, StudySpec)],
     opts: &AnalysisOptions,
 ) -> Result<(Vec<CaseResult>, Vec<CaseResult>), RunError> {
-    consistent_rows_with(studies, opts, &OperatingPointCache::new())
+    consistent_rows_with(studies, opts, &OperatingPointCache::new(), None)
 }
 
-/// [`consistent_rows`] with the operating points from `cache` (shared with the other
-/// analyses of the report; bitwise the same rows).
+/// [`consistent_rows`] with the operating points from `cache` and, when given, the
+/// QZ cross-checks from `qz` (shared with the other analyses of the report; bitwise
+/// the same rows).
 pub fn consistent_rows_with(
     studies: &[(String, StudySpec)],
     opts: &AnalysisOptions,
     cache: &OperatingPointCache,
+    qz: Option<&QzMemo>,
 ) -> Result<(Vec<CaseResult>, Vec<CaseResult>), RunError> {
     let case = |s: &StudySpec, i: usize, o: &AnalysisOptions| {
-        run_point_cached(s, i, None, o, PointOutputs::default(), Some(cache)).map(|r| r.result)
+        run_point_memo(s, i, None, o, PointOutputs::default(), Some(cache), qz).map(|r| r.result)
     };
     // (spec to run, case index, also rerun the paper formulation)
     let mut jobs: Vec<(StudySpec, usize, bool)> = vec![];

@@ -3,8 +3,8 @@
 //! results in file/case order.
 
 use super::study::{run, StudyRunError};
-use super::{run_point_cached, PointOutputs, RunError};
-use crate::analysis::AnalysisOptions;
+use super::{run_point_memo, PointOutputs, RunError};
+use crate::analysis::{AnalysisOptions, QzMemo};
 pub use crate::host::process_cpu_seconds;
 pub use crate::operating_point::cache::CacheStats;
 pub use crate::operating_point::OperatingPointCache;
@@ -98,15 +98,17 @@ pub fn run_paper_studies(
     root: &Path,
     opts: &AnalysisOptions,
 ) -> Result<(Vec<StudyOutcome>, Vec<f64>), PaperRunError> {
-    run_paper_studies_with(root, opts, &OperatingPointCache::new())
+    run_paper_studies_with(root, opts, &OperatingPointCache::new(), None)
 }
 
-/// [`run_paper_studies`] with the operating points from `cache` (shared with the
-/// other analyses of the report; bitwise the same results).
+/// [`run_paper_studies`] with the operating points from `cache` and, when given,
+/// the QZ cross-checks from `qz` (shared with the other analyses of the report;
+/// bitwise the same results).
 pub fn run_paper_studies_with(
     root: &Path,
     opts: &AnalysisOptions,
     cache: &OperatingPointCache,
+    qz: Option<&QzMemo>,
 ) -> Result<(Vec<StudyOutcome>, Vec<f64>), PaperRunError> {
     let specs = paper_studies(root)?;
     let jobs: Vec<(usize, usize)> = specs
@@ -119,13 +121,14 @@ pub fn run_paper_studies_with(
         .par_iter()
         .map(|&(s, c)| {
             let t = Instant::now();
-            let r = run_point_cached(
+            let r = run_point_memo(
                 &specs[s].1,
                 c,
                 None,
                 opts,
                 PointOutputs::default(),
                 Some(cache),
+                qz,
             )
             .map(|r| r.result)
             .map_err(|source| PaperRunError::Run {
