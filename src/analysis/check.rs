@@ -165,3 +165,51 @@ pub fn qz_tolerance(s: &Spectrum, free_rotation: &[c64]) -> f64 {
     let lmax = free_rotation.iter().map(|l| l.norm()).fold(0.0, f64::max);
     10.0 * s.jordan_accuracy() + 1e-10 * lmax
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::Triplets;
+
+    /// An oscillator ÿ + 0.5ẏ + k y = 0 with a second, undamped one.
+    fn pencil(k: f64) -> SecondOrder {
+        let mut m = Triplets::new(2, 2);
+        m.push(0, 0, 1.0);
+        m.push(1, 1, 2.0);
+        let mut r = Triplets::new(2, 2);
+        r.push(0, 0, 0.5);
+        let mut s = Triplets::new(2, 2);
+        s.push(0, 0, k);
+        s.push(1, 1, 3.0);
+        SecondOrder {
+            mass: m,
+            damping: r,
+            stiffness: s,
+            cq: Triplets::new(0, 2),
+        }
+    }
+
+    /// The same pencil (here with an explicit zero entry more: the same dense
+    /// matrices) is answered from the memo with bitwise the fresh values; another
+    /// pencil is solved.
+    #[test]
+    fn memo_answers_the_same_pencil_bitwise() {
+        let memo = QzMemo::new();
+        let fresh = qz_reduced(&pencil(4.0), &[]).unwrap();
+        let first = memo.qz_reduced(&pencil(4.0), &[]).unwrap();
+        let mut same = pencil(4.0);
+        same.damping.push(1, 1, 0.0);
+        let again = memo.qz_reduced(&same, &[]).unwrap();
+        let bits = |v: &[c64]| {
+            v.iter()
+                .flat_map(|z| [z.re.to_bits(), z.im.to_bits()])
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&fresh), bits(&first));
+        assert_eq!(bits(&fresh), bits(&again));
+        assert_eq!(memo.counts(), (1, 1));
+        let other = memo.qz_reduced(&pencil(5.0), &[]).unwrap();
+        assert_ne!(bits(&other), bits(&fresh));
+        assert_eq!(memo.counts(), (1, 2));
+    }
+}
