@@ -302,3 +302,57 @@ fn nrel5mw_lowest_mode_accuracies_hold_against_balanced_qz() {
     }
     assert!(checked >= 30, "{checked} values checked");
 }
+
+/// Known defect (issue 13, open): the same check on the clamped NREL 5-MW blade
+/// (`examples/nrel5mw_blade.toml`, locked hub) fails. At 0 rpm the 2nd collective flap
+/// comes out 2.206e-5 + 12.23940i against balanced QZ's −6e-9 + 12.24011i (5.8e-5·|λ|
+/// off, accuracy claimed 8.0e-8·|λ|), a spurious "resolved" negative damping; the
+/// 1st flap and edge agree with QZ to 1.5e-9 and 4.4e-8. Run with `--ignored`.
+#[test]
+#[ignore = "known false certificate on the locked-hub blade (issue 13, open)"]
+fn nrel5mw_blade_lowest_mode_accuracies_hold_against_balanced_qz() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("studies/examples/nrel5mw_blade.toml");
+    let spec = parse(
+        &std::fs::read_to_string(&path).unwrap(),
+        path.to_str().unwrap(),
+    )
+    .unwrap();
+    for rpm in [0.0, 12.1] {
+        let (ms, _) = spec.case_model_with_notes(0, Some(rpm)).unwrap();
+        let model = build_model(&ms).unwrap();
+        let o = options_for_case(&spec, 0, &AnalysisOptions::default());
+        let a = analyze(&model, &include_of(&spec.cases[0].include), &o).unwrap();
+        let acc = rotorfrm::analysis::modes::accuracies(&a);
+        let mut qz: Vec<c64> = vec![];
+        for b in a.solved.blocks(o.coupling_tol, &[]) {
+            let (pa, pe) = b.system.descriptor();
+            let (dr, dc) = pa.ruiz(&pe, 8);
+            let (ab, eb) = (
+                pa.scaled(&dr, &dc).to_dense(),
+                pe.scaled(&dr, &dc).to_dense(),
+            );
+            let n = ab.nrows();
+            let ac = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(ab[(i, j)], 0.0));
+            let ec = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(eb[(i, j)], 0.0));
+            let g = ac.generalized_eigen(&ec).unwrap();
+            qz.extend(
+                (0..n)
+                    .filter(|&k| g.S_b()[k].norm() > 1e-12 * g.S_a()[k].norm())
+                    .map(|k| g.S_a()[k] / g.S_b()[k]),
+            );
+        }
+        for (i, l) in a.spectrum.eigenvalues.iter().enumerate() {
+            let near = qz
+                .iter()
+                .map(|q| (q - l).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                near <= acc[i] + 2e-9 * l.norm(),
+                "{rpm} rpm, value {i} = {l}: {:.2e}·|λ| from QZ, reported accuracy {:.2e}·|λ|",
+                near / l.norm(),
+                acc[i] / l.norm()
+            );
+        }
+    }
+}
