@@ -265,26 +265,7 @@ fn nrel5mw_lowest_mode_accuracies_hold_against_balanced_qz() {
     let o = options_for_case(&spec, 0, &AnalysisOptions::default());
     let a = analyze(&model, &include_of(&spec.cases[0].include), &o).unwrap();
     let acc = rotorfrm::analysis::modes::accuracies(&a);
-    // every finite eigenvalue of the solved system, block by block, by QZ on the
-    // balanced descriptor pencil
-    let mut qz: Vec<c64> = vec![];
-    for b in a.solved.blocks(o.coupling_tol, &[]) {
-        let (pa, pe) = b.system.descriptor();
-        let (dr, dc) = pa.ruiz(&pe, 8);
-        let (ab, eb) = (
-            pa.scaled(&dr, &dc).to_dense(),
-            pe.scaled(&dr, &dc).to_dense(),
-        );
-        let n = ab.nrows();
-        let ac = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(ab[(i, j)], 0.0));
-        let ec = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(eb[(i, j)], 0.0));
-        let g = ac.generalized_eigen(&ec).unwrap();
-        qz.extend(
-            (0..n)
-                .filter(|&k| g.S_b()[k].norm() > 1e-12 * g.S_a()[k].norm())
-                .map(|k| g.S_a()[k] / g.S_b()[k]),
-        );
-    }
+    let qz = balanced_qz(&a, o.coupling_tol);
     let fr = a.free_rotation.len();
     let mut checked = 0;
     for (i, l) in a.spectrum.eigenvalues.iter().enumerate().skip(fr) {
@@ -324,24 +305,7 @@ fn nrel5mw_blade_lowest_mode_accuracies_hold_against_balanced_qz() {
         let o = options_for_case(&spec, 0, &AnalysisOptions::default());
         let a = analyze(&model, &include_of(&spec.cases[0].include), &o).unwrap();
         let acc = rotorfrm::analysis::modes::accuracies(&a);
-        let mut qz: Vec<c64> = vec![];
-        for b in a.solved.blocks(o.coupling_tol, &[]) {
-            let (pa, pe) = b.system.descriptor();
-            let (dr, dc) = pa.ruiz(&pe, 8);
-            let (ab, eb) = (
-                pa.scaled(&dr, &dc).to_dense(),
-                pe.scaled(&dr, &dc).to_dense(),
-            );
-            let n = ab.nrows();
-            let ac = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(ab[(i, j)], 0.0));
-            let ec = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(eb[(i, j)], 0.0));
-            let g = ac.generalized_eigen(&ec).unwrap();
-            qz.extend(
-                (0..n)
-                    .filter(|&k| g.S_b()[k].norm() > 1e-12 * g.S_a()[k].norm())
-                    .map(|k| g.S_a()[k] / g.S_b()[k]),
-            );
-        }
+        let qz = balanced_qz(&a, o.coupling_tol);
         for (i, l) in a.spectrum.eigenvalues.iter().enumerate() {
             let near = qz
                 .iter()
@@ -355,4 +319,28 @@ fn nrel5mw_blade_lowest_mode_accuracies_hold_against_balanced_qz() {
             );
         }
     }
+}
+
+/// Every finite eigenvalue of the solved system of `a`, block by block, by QZ on the
+/// Ruiz-balanced descriptor pencil (the independent reference of the accuracy checks).
+fn balanced_qz(a: &rotorfrm::analysis::Analysis, coupling_tol: f64) -> Vec<c64> {
+    let mut qz: Vec<c64> = vec![];
+    for b in a.solved.blocks(coupling_tol, &[]) {
+        let (pa, pe) = b.system.descriptor();
+        let (dr, dc) = pa.ruiz(&pe, 8);
+        let (ab, eb) = (
+            pa.scaled(&dr, &dc).to_dense(),
+            pe.scaled(&dr, &dc).to_dense(),
+        );
+        let n = ab.nrows();
+        let ac = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(ab[(i, j)], 0.0));
+        let ec = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(eb[(i, j)], 0.0));
+        let g = ac.generalized_eigen(&ec).unwrap();
+        qz.extend(
+            (0..n)
+                .filter(|&k| g.S_b()[k].norm() > 1e-12 * g.S_a()[k].norm())
+                .map(|k| g.S_a()[k] / g.S_b()[k]),
+        );
+    }
+    qz
 }

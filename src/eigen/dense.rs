@@ -609,17 +609,20 @@ fn to_complex(a: &Mat<f64>) -> Mat<c64> {
     Mat::from_fn(a.nrows(), a.ncols(), |i, j| c64::new(a[(i, j)], 0.0))
 }
 
+/// The next value of a splitmix64 stream with `state`, uniform in [−0.5, 0.5).
+fn splitmix_uniform(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+}
+
 /// A deterministic pseudo-random orthogonal matrix (QR of a splitmix64 Gaussian-like matrix).
 fn random_orthogonal(n: usize, seed: u64) -> Mat<f64> {
     let mut state = seed;
-    let mut next = || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut next = || splitmix_uniform(&mut state);
     let g = Mat::<f64>::from_fn(n, n, |_, _| next() + next() + next());
     g.qr().compute_Q()
 }

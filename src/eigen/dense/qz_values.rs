@@ -107,14 +107,7 @@ mod tests {
     /// A seeded pseudo-random complex matrix (splitmix64).
     fn random(n: usize, seed: u64) -> Mat<c64> {
         let mut state = seed;
-        let mut next = || {
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = || crate::eigen::dense::splitmix_uniform(&mut state);
         Mat::from_fn(n, n, |_, _| c64::new(next(), next()))
     }
 

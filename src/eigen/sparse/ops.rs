@@ -111,6 +111,26 @@ pub(super) fn spmv_abs(m: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
     y
 }
 
+/// `Σ_i |w_i| (|A||x| + |λ||E||x|)_i` for a right vector `x` and a left vector `w` of
+/// the pencil (A, E), `a_abs` / `e_abs` the entrywise absolute values of A and E and
+/// `lambda_norm` = |λ| [1/s]: divided by |wᵀEx| it is the componentwise condition
+/// number of λ (first-order perturbation of every entry by ε times its size).
+pub(super) fn componentwise_numerator(
+    a_abs: &SparseColMat<usize, f64>,
+    e_abs: &SparseColMat<usize, f64>,
+    x: &[c64],
+    w: &[c64],
+    lambda_norm: f64,
+) -> f64 {
+    let xa: Vec<f64> = x.iter().map(|v| v.norm()).collect();
+    let wa: Vec<f64> = w.iter().map(|v| v.norm()).collect();
+    let (axa, exa) = (spmv_abs(a_abs, &xa), spmv_abs(e_abs, &xa));
+    wa.iter()
+        .zip(axa.iter().zip(&exa))
+        .map(|(wi, (p, q))| wi * (p + lambda_norm * q))
+        .sum()
+}
+
 /// `wᵀ x` (no conjugation).
 pub(super) fn dot_t(w: &[c64], x: &[c64]) -> c64 {
     w.iter().zip(x).map(|(a, b)| a * b).sum()

@@ -4,7 +4,7 @@
 //! the two-sided Rayleigh quotient, the attainable accuracy of each value, and
 //! complex-conjugate partners made exactly conjugate.
 
-use super::ops::{dot_t, norm2, pencil_residual, spmv_abs, spmv_c};
+use super::ops::{componentwise_numerator, dot_t, norm2, pencil_residual, spmv_c};
 use super::prepare::Prepared;
 use super::{jordan_bound, JORDAN_FACTOR};
 use crate::eigen::krylov_schur::{
@@ -143,14 +143,7 @@ pub(super) fn left_refinement<'a>(
         let (wax, wex) = (dot_t(&w, &ax), dot_t(&w, &ex));
         if wex.norm() > 0.0 {
             out.condition[k] = Some(norm2(&w) * norm2(x) / wex.norm());
-            let xa: Vec<f64> = x.iter().map(|v| v.norm()).collect();
-            let wa: Vec<f64> = w.iter().map(|v| v.norm()).collect();
-            let (axa, exa) = (spmv_abs(&ld.a_abs, &xa), spmv_abs(&ld.e_abs, &xa));
-            let num: f64 = wa
-                .iter()
-                .zip(axa.iter().zip(&exa))
-                .map(|(wi, (p, q))| wi * (p + l.norm() * q))
-                .sum();
+            let num = componentwise_numerator(&ld.a_abs, &ld.e_abs, x, &w, l.norm());
             out.componentwise[k] = Some(num / wex.norm());
             let rq = wax / wex;
             if rq.re.is_finite() && rq.im.is_finite() {

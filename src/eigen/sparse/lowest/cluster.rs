@@ -32,7 +32,7 @@
 
 use super::REFINE_ABOVE;
 use crate::eigen::krylov_schur::ShiftInvertOperator;
-use crate::eigen::sparse::ops::{dot_t, pencil_residual, spmv_abs, spmv_c};
+use crate::eigen::sparse::ops::{componentwise_numerator, dot_t, pencil_residual, spmv_c};
 use crate::eigen::sparse::prepare::Prepared;
 use crate::eigen::sparse::refine::BackMapped;
 use crate::eigen::sparse::{jordan_bound, JORDAN_FACTOR};
@@ -167,6 +167,20 @@ fn centre_of(b: &BackMapped, cluster: &[usize]) -> Option<c64> {
         .then(|| cluster.iter().map(|&i| b.values[i]).sum::<c64>() / cluster.len() as f64)
 }
 
+/// The states of `cluster` in the balanced pencil's coordinates: x̂ = D_c⁻¹ x.
+fn balanced_states(b: &BackMapped, cluster: &[usize], prep: &Prepared) -> Vec<Vec<c64>> {
+    cluster
+        .iter()
+        .map(|&i| {
+            b.full[i]
+                .iter()
+                .zip(&prep.dc)
+                .map(|(v, d)| v / *d)
+                .collect()
+        })
+        .collect()
+}
+
 /// The right block inverse iteration of one cluster at `centre` with `op`; returns
 /// the pairs replaced.
 fn refine_right(
@@ -178,17 +192,7 @@ fn refine_right(
     op: &mut ShiftInvertOperator<'_>,
 ) -> usize {
     let k = cluster.len();
-    // states of the balanced pencil: x̂ = D_c⁻¹ x
-    let mut x: Vec<Vec<c64>> = cluster
-        .iter()
-        .map(|&i| {
-            b.full[i]
-                .iter()
-                .zip(&prep.dc)
-                .map(|(v, d)| v / *d)
-                .collect()
-        })
-        .collect();
+    let mut x = balanced_states(b, cluster, prep);
     let order = x[0].len();
     let mut y = vec![c64::new(0.0, 0.0); order];
     for _ in 0..STEPS {
@@ -285,16 +289,7 @@ fn two_sided(
         return;
     };
     let k = cluster.len();
-    let xs: Vec<Vec<c64>> = cluster
-        .iter()
-        .map(|&i| {
-            b.full[i]
-                .iter()
-                .zip(&prep.dc)
-                .map(|(v, d)| v / *d)
-                .collect()
-        })
-        .collect();
+    let xs = balanced_states(b, cluster, prep);
     let mut w = xs.clone();
     let mut y = vec![c64::new(0.0, 0.0); xs[0].len()];
     for _ in 0..STEPS {
@@ -340,16 +335,7 @@ fn two_sided(
         }
         wj.iter_mut().zip(&prep.dr).for_each(|(a, d)| *a *= *d);
         let wex = dot_t(&wj, &spmv_c(&prep.e_sp, x));
-        let (xa, wa): (Vec<f64>, Vec<f64>) = (
-            x.iter().map(|v| v.norm()).collect(),
-            wj.iter().map(|v| v.norm()).collect(),
-        );
-        let (axa, exa) = (spmv_abs(&ld.a_abs, &xa), spmv_abs(&ld.e_abs, &xa));
-        let num: f64 = wa
-            .iter()
-            .zip(axa.iter().zip(&exa))
-            .map(|(wi, (p, q))| wi * (p + l.norm() * q))
-            .sum();
+        let num = componentwise_numerator(&ld.a_abs, &ld.e_abs, x, &wj, l.norm());
         let bound = (mu - l).norm() + f64::EPSILON * num / wex.norm();
         if bound.is_finite() && mu.re.is_finite() && mu.im.is_finite() {
             accuracy[i] = bound;
