@@ -284,13 +284,19 @@ fn nrel5mw_lowest_mode_accuracies_hold_against_balanced_qz() {
     assert!(checked >= 30, "{checked} values checked");
 }
 
-/// Known defect (issue 13, open): the same check on the clamped NREL 5-MW blade
-/// (`examples/nrel5mw_blade.toml`, locked hub) fails. At 0 rpm the 2nd collective flap
-/// comes out 2.206e-5 + 12.23940i against balanced QZ's −6e-9 + 12.24011i (5.8e-5·|λ|
-/// off, accuracy claimed 8.0e-8·|λ|), a spurious "resolved" negative damping; the
-/// 1st flap and edge agree with QZ to 1.5e-9 and 4.4e-8. Run with `--ignored`.
+/// Issue 13: the same check on the clamped NREL 5-MW blade
+/// (`examples/nrel5mw_blade.toml`, locked hub, no `[modes]`: the spectrum is the
+/// free-rotation solve's 2 values and its guard values). At 0 rpm the guard 2nd
+/// collective flap came out as the raw Ritz value 2.206e-5 + 12.23940i against
+/// balanced QZ's −6e-9 + 12.24011i (5.8e-5·|λ| off, accuracy claimed 8.0e-8·|λ|, a
+/// spurious "resolved" negative damping); the guard values are now refined and
+/// certified (`eigen::sparse::guards`): the 2nd flap is now 12.2401051i, 6.2e-8·|λ|
+/// from QZ, within its accuracy 9.5e-8·|λ| (ε κ_c alone is 9.3e-8·|λ|: the data
+/// determine it no better, QZ included). Every value must lie within its reported
+/// accuracy of balanced QZ, the 1st flap, 1st edge and 2nd flap (≈ 4.3, 6.8,
+/// 12.2 rad/s at 0 rpm) must be among them (QZ's values, both signs), and no value
+/// may show damping (|Re λ| ≤ 1e-8·|λ|: an undamped blade).
 #[test]
-#[ignore = "known false certificate on the locked-hub blade (issue 13, open)"]
 fn nrel5mw_blade_lowest_mode_accuracies_hold_against_balanced_qz() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("studies/examples/nrel5mw_blade.toml");
@@ -306,7 +312,10 @@ fn nrel5mw_blade_lowest_mode_accuracies_hold_against_balanced_qz() {
         let a = analyze(&model, &include_of(&spec.cases[0].include), &o).unwrap();
         let acc = rotorfrm::analysis::modes::accuracies(&a);
         let qz = balanced_qz(&a, o.coupling_tol);
-        for (i, l) in a.spectrum.eigenvalues.iter().enumerate() {
+        let values = &a.spectrum.eigenvalues;
+        assert!(values.len() >= 6, "{rpm} rpm: {} values", values.len());
+        assert_eq!(acc.len(), values.len());
+        for (i, l) in values.iter().enumerate() {
             let near = qz
                 .iter()
                 .map(|q| (q - l).norm())
@@ -317,6 +326,31 @@ fn nrel5mw_blade_lowest_mode_accuracies_hold_against_balanced_qz() {
                 near / l.norm(),
                 acc[i] / l.norm()
             );
+            // an undamped blade: no spurious (resolved) damping
+            assert!(
+                l.re.abs() <= 1e-8 * l.norm(),
+                "{rpm} rpm, value {i} = {l}: damping ratio {:.1e}",
+                -l.re / l.norm()
+            );
+        }
+        // the three lowest blade modes (flap, edge, 2nd flap), both signs of Im
+        let mut qz_low: Vec<c64> = qz
+            .iter()
+            .copied()
+            .filter(|q| q.im > 0.0 && q.norm() < 20.0)
+            .collect();
+        qz_low.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        assert!(qz_low.len() >= 3, "{rpm} rpm: QZ {qz_low:?}");
+        for q in &qz_low[..3] {
+            for z in [*q, q.conj()] {
+                assert!(
+                    values
+                        .iter()
+                        .zip(&acc)
+                        .any(|(l, a)| (l - z).norm() <= a + 2e-9 * z.norm()),
+                    "{rpm} rpm: QZ value {z} not reported"
+                );
+            }
         }
     }
 }

@@ -7,7 +7,9 @@ use super::{AnalysisError, AnalysisOptions};
 use crate::eigen::dense::Spectrum;
 use crate::eigen::modes::solve_blocks_refining;
 use crate::eigen::sparse::lowest::{lowest_modes, LowestError, LowestParams};
-use crate::eigen::sparse::{free_rotation_krylov_with, KrylovResult, Solver, SparseEigenError};
+use crate::eigen::sparse::{
+    free_rotation_krylov_with, FreeRotationParams, KrylovResult, Solver, SparseEigenError,
+};
 
 /// What the eigensolver returned.
 #[derive(Clone, Debug)]
@@ -41,10 +43,16 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
         Solver::KrylovSchur => {
             // a locked hub (d = 0) has no free rotation mode: the lowest pair (and
             // the guard values) nearest the shift
+            // with a modes request the guard values are not reported (the lowest
+            // modes are): not refined
+            let params = FreeRotationParams {
+                guards: opts.modes.is_none(),
+                ..opts.krylov
+            };
             let fr = if opts.modes.is_some() && !r.hub_free.is_empty() {
-                hub_block_free_rotation(r, (2 * d).max(2), opts)
+                hub_block_free_rotation(r, (2 * d).max(2), &params, opts.coupling_tol)
             } else {
-                free_rotation_krylov_with(so, (2 * d).max(2), &opts.krylov, &r.cyclic)
+                free_rotation_krylov_with(so, (2 * d).max(2), &params, &r.cyclic)
             };
             match fr {
                 Ok(k) => Some(k),
@@ -61,7 +69,13 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
             k.attainable_accuracy.extend(accuracy);
             (s, blocks)
         }
-        (Some(k), None) => (k.spectrum(so.n(), so.m()), 1),
+        (Some(k), None) => {
+            // the guard values' accuracies after the free rotation values', index
+            // for index with the spectrum (read by `analysis::modes::accuracies`)
+            let guards = std::mem::take(&mut k.guard_accuracy);
+            k.attainable_accuracy.extend(guards);
+            (k.spectrum(so.n(), so.m()), 1)
+        }
         (None, _) => {
             solve_blocks_refining(so, opts.coupling_tol, keep, &r.cyclic, opts.dense_refine)?
         }
@@ -82,12 +96,13 @@ pub fn solve(r: &Reduced, d: usize, opts: &AnalysisOptions) -> Result<Solved, An
 fn hub_block_free_rotation(
     r: &Reduced,
     count: usize,
-    opts: &AnalysisOptions,
+    params: &FreeRotationParams,
+    coupling_tol: f64,
 ) -> Result<KrylovResult, SparseEigenError> {
     let so = &r.system;
     let n = so.n();
     let (mut dofs, mut rows) = (vec![], vec![]);
-    for (d, c) in so.components(opts.coupling_tol) {
+    for (d, c) in so.components(coupling_tol) {
         if d.iter().any(|x| r.hub_free.contains(x)) {
             dofs.extend(d);
             rows.extend(c);
@@ -96,7 +111,7 @@ fn hub_block_free_rotation(
     dofs.sort_unstable();
     rows.sort_unstable();
     let hub = so.block(dofs, &rows, &r.cyclic);
-    let mut k = free_rotation_krylov_with(&hub.system, count, &opts.krylov, &hub.local)?;
+    let mut k = free_rotation_krylov_with(&hub.system, count, params, &hub.local)?;
     for v in k.vectors.iter_mut().chain(k.computed_vectors.iter_mut()) {
         *v = hub.scatter(v, n);
     }

@@ -64,7 +64,7 @@
 //! (issue 13). Blocks solved densely have their values below the radius refined
 //! and certified the same way (`polish`).
 
-mod cluster;
+pub(super) mod cluster;
 
 use super::prepare::{prepare, Prepared};
 use super::refine::{back_map, BackMapped};
@@ -409,7 +409,7 @@ fn polish(
 
 /// The normwise accuracy estimate `max(η, ε)(‖A‖ + |λ|‖E‖)/‖E‖` [1/s] of a value
 /// with backward error `eta`: a bound only for a condition number `1/‖E‖`.
-fn normwise(eta: f64, l: c64, norm_a: f64, norm_e: f64) -> f64 {
+pub(super) fn normwise(eta: f64, l: c64, norm_a: f64, norm_e: f64) -> f64 {
     let ne = norm_e.max(f64::MIN_POSITIVE);
     eta.max(f64::EPSILON) * (norm_a + l.norm() * ne) / ne
 }

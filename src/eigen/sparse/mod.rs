@@ -103,6 +103,7 @@
 //! with balancing (errors ~5e-10 instead of ~1e-8); after the two-sided refinement
 //! both reach the componentwise limit.
 
+mod guards;
 pub mod lowest;
 mod ops;
 mod prepare;
@@ -212,6 +213,10 @@ pub struct FreeRotationParams {
     /// condition numbers, the two-sided Rayleigh quotients and the attainable
     /// accuracy from them. Default true.
     pub condition: bool,
+    /// Also refine and certify the guard values (the computed values beyond the
+    /// `count` wanted, [`KrylovResult::guard_accuracy`]): needed where they are
+    /// reported (the pipeline without a modes request). Default true.
+    pub guards: bool,
 }
 
 impl Default for FreeRotationParams {
@@ -226,6 +231,7 @@ impl Default for FreeRotationParams {
             balance: true,
             attempts: 6,
             condition: true,
+            guards: true,
         }
     }
 }
@@ -254,11 +260,20 @@ pub struct KrylovResult {
     pub componentwise_condition: Vec<Option<f64>>,
     /// Structural part `z` of each eigenvector (unit 2-norm), coordinates of `p`.
     pub vectors: Vec<Vec<c64>>,
-    /// All `nev` computed Ritz values (sorted by |λ|) and their residuals.
+    /// All `nev` computed values (sorted by |λ|) and their residuals: the Ritz
+    /// values of the `count` selected ones (refined in `eigenvalues`), then the
+    /// guard values, refined with [`FreeRotationParams::guards`] (see
+    /// `guard_accuracy`), else Ritz values.
     pub computed: Vec<c64>,
     pub computed_residuals: Vec<f64>,
     /// Structural parts of all `nev` computed eigenvectors (as `computed`).
     pub computed_vectors: Vec<Vec<c64>>,
+    /// Accuracy |δλ| [1/s] of each guard value `computed[eigenvalues.len()..]`,
+    /// index for index: with [`FreeRotationParams::guards`] the two-sided,
+    /// condition-aware `|μ − λ| + ε κ_c` of the cluster refinement (infinite where
+    /// it could not be made; the normwise estimate at or below the Jordan floor or
+    /// without `condition`), else empty.
+    pub guard_accuracy: Vec<f64>,
     /// Shift σ [1/s] finally used.
     pub shift: f64,
     /// Certificate: every eigenvalue not in `computed` has `|λ| ≥ separation` [1/s]
@@ -547,7 +562,7 @@ fn krylov_core(
             continue;
         }
         // back to the original coordinates, residuals on the original pencil
-        let b = back_map(&prep, cyclic, &res, &idx);
+        let mut b = back_map(&prep, cyclic, &res, &idx);
         // left eigenvectors: Krylov–Schur on the transposed pencil, same shift and
         // factorization, for the selected values only: the `nev_left` nearest σ
         // (res is sorted by |λ − σ|) hold the `count` of smallest |λ|
@@ -560,6 +575,12 @@ fn krylov_core(
         let left = left_refinement(&prep, &ks_left, op, nev_left, &b, count);
         let mut acc = accuracy(&prep, cyclic, &b, &left, count);
         pair_conjugates(&b.values, &mut acc, count);
+        // the guard values are reported too (a spectrum without a modes request)
+        let guard_accuracy = if params.guards {
+            guards::certify_guards(&prep, cyclic, &mut b, count)
+        } else {
+            vec![]
+        };
         // final order by (|λ|, Im, Re)
         let mut ord: Vec<usize> = (0..count).collect();
         ord.sort_by(|&i, &j| by_magnitude(&acc.values[i], &acc.values[j]));
@@ -570,6 +591,7 @@ fn krylov_core(
             attainable_accuracy: pick_f(&acc.attainable),
             jordan_limited: ord.iter().map(|&i| acc.jordan_limited[i]).collect(),
             ritz_values: pick(&b.values[..count]),
+            guard_accuracy,
             residuals: pick_f(&b.residuals[..count]),
             condition: ord.iter().map(|&i| left.condition[i]).collect(),
             componentwise_condition: ord.iter().map(|&i| left.componentwise[i]).collect(),
