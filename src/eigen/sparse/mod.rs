@@ -60,7 +60,13 @@
 //!   [1/s] gives the first-order change `f = ε κ_c` of λ under relative
 //!   perturbations ε of every assembled summand (what the rounding of assembly
 //!   does; `|A|` is taken over the summands before duplicates are added, so that
-//!   cancellation counts). The normwise `κ = ‖w‖‖x‖/|wᵀEx|` is reported too but is
+//!   cancellation counts, plus the partial sums of adding them, which bound the
+//!   rounding of the summation itself: `Σ_s |a_s| + (Σ_k ŝ_k²)^(1/2)` per entry,
+//!   see `prepare::summand_bounds`). The quotient `wᵀAx / wᵀEx` is evaluated in twice
+//!   the working precision (Ogita–Rump–Oishi Dot2): its terms cancel as much, and
+//!   evaluated plainly its own rounding (~ε κ_c) made it scatter by 3e-6 over start
+//!   vectors on the 4-blade, 300-element rotor; now the values from different
+//!   seeds, shifts and tolerances agree to 1e-11 there. The normwise `κ = ‖w‖‖x‖/|wᵀEx|` is reported too but is
 //!   far too pessimistic here: ‖A‖ is dominated by stiff axial terms (1e10 N/m)
 //!   that do not touch the rigid rotation.
 //! * a value is *well determined* if `|λ| > JORDAN_FACTOR·√(ε‖A‖/‖E‖)`, the
@@ -70,9 +76,17 @@
 //!   first condition dropped); then the
 //!   refined value is reported with [`KrylovResult::attainable_accuracy`] =
 //!   `max(f, |λ_rq − λ_ritz|)`: the data error, or the solver error estimated by the
-//!   refinement step (it dominates on fine meshes, where κ grows: on the
-//!   1000-element rotor the values from four different shifts spread by 1.4e-4
-//!   while `f` = 1.3e-5 and the refinement step is 1.1e-4).
+//!   refinement step (on fine meshes, where κ grows: on the 1000-element rotor the
+//!   values from four different shifts spread by 1.4e-4 while `f` = 1.3e-5 and the
+//!   refinement step is 1.1e-4 — measured before the quotient was evaluated in
+//!   twice the precision, which removed that spread at 300 elements).
+//!   Measured on the 4-blade, 300-element rotor (issue 13): ±0.745 from seeds 1–3,
+//!   shifts 0.05 and 0.3 and tolerance 1e-12 agree to 1e-11; perturbing every
+//!   summand of M, R, K, C_q by a random relative ε moves it by ≤ 3.6e-8; the same
+//!   triplets assembled in reverse order move it by 1.7e-6 — the estimate `f` was
+//!   1.1e-6 over the summands alone (optimistic); with the summation's partial sums
+//!   (`prepare::summand_bounds`) it is 1.5e-5, conservative
+//!   (tests/free_rotation_accuracy.rs checks this at 100 elements per blade).
 //!   Otherwise it is *Jordan-limited* ([`KrylovResult::jordan_limited`]): the Ritz
 //!   value is kept and the attainable accuracy is
 //!   `max(√(ε‖A‖/‖E‖), √(2|λ|(f + κ‖r‖)), |λ_rq − λ|)` — the 2×2 model `δμ = 2|λ|·f`

@@ -215,3 +215,56 @@ mod rank_tests {
         assert!(t0.elapsed().as_secs_f64() < 5.0, "{:?}", t0.elapsed());
     }
 }
+
+/// A sum in twice the working precision (Ogita, Rump & Oishi, "Accurate sum and
+/// dot product", SIAM J. Sci. Comput. 26 (2005), Algorithm Dot2): every product and
+/// partial sum carries its rounding error along (error-free transformations
+/// TwoProduct by FMA and TwoSum), so the result is as accurate as if computed in
+/// ~106-bit arithmetic and then rounded: `|err| ≤ ε|s| + γ²·Σ|terms|`.
+#[derive(Clone, Copy, Default)]
+struct Dot2 {
+    s: f64,
+    c: f64,
+}
+
+impl Dot2 {
+    /// Adds `a·b·c` (the product `a·b` exactly, then its product with `c` exactly,
+    /// the second-order remainder rounded).
+    fn add3(&mut self, a: f64, b: f64, c: f64) {
+        let p = a * b;
+        let e = a.mul_add(b, -p);
+        let q = p * c;
+        let f = p.mul_add(c, -q);
+        let s = self.s + q;
+        let z = s - self.s;
+        let es = (self.s - (s - z)) + (q - z);
+        self.s = s;
+        self.c += es + f + e * c;
+    }
+
+    fn value(self) -> f64 {
+        self.s + self.c
+    }
+}
+
+/// The bilinear form `wᵀ M x` [complex] over the stored entries of `m`, summed in
+/// twice the working precision ([`Dot2`]): the two-sided Rayleigh quotient
+/// `wᵀAx / wᵀEx` of a value whose terms cancel (κ_c large, the hub rows of a
+/// finely meshed rotor) is then not limited by the rounding of its own evaluation,
+/// which is of order ε·|w|ᵀ|M||x| times the square root of the number of terms
+/// (measured, issue 13: on the 4-blade, 300-element rotor the plainly evaluated
+/// quotient of ±0.745 scattered by 3e-6 over start vectors while ε κ_c = 1.1e-6).
+pub(super) fn bilinear_accurate(m: &SparseColMat<usize, f64>, w: &[c64], x: &[c64]) -> c64 {
+    let (mut re, mut im) = (Dot2::default(), Dot2::default());
+    for (j, &xj) in x.iter().enumerate().take(m.ncols()) {
+        for (&i, &v) in m.row_idx_of_col_raw(j).iter().zip(m.val_of_col(j)) {
+            let wi = w[i];
+            // w_i v x_j = v (wr xr − wi xi) + i v (wr xi + wi xr)
+            re.add3(v, wi.re, xj.re);
+            re.add3(-v, wi.im, xj.im);
+            im.add3(v, wi.re, xj.im);
+            im.add3(v, wi.im, xj.re);
+        }
+    }
+    c64::new(re.value(), im.value())
+}

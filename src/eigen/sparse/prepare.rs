@@ -9,7 +9,8 @@ use crate::system::SecondOrder;
 use faer::c64;
 use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
 
-/// The transposed balanced pencil and `|A|`, `|E|` (over the stored summands).
+/// The transposed balanced pencil and `|A|`, `|E|` (over the stored summands and
+/// the partial sums of their summation, [`summand_bounds`]).
 pub(super) struct LeftData {
     pub(super) ab_t: SparseColMat<usize, f64>,
     pub(super) eb_t: SparseColMat<usize, f64>,
@@ -64,7 +65,7 @@ impl Prepared {
 
 /// One triplet list assembled once: the sorted pattern is shared by the matrix
 /// (duplicates summed, exactly as [`Triplets::to_sparse`]: same order of the sums),
-/// `|M|` over the summands (for κ_c) and the largest `|summand|` per entry (the
+/// `|M|` over the summands and partial sums (for κ_c, [`summand_bounds`]) and the largest `|summand|` per entry (the
 /// Ruiz balancing is driven by the summands).
 struct Assembled {
     sum: SparseColMat<usize, f64>,
@@ -81,20 +82,36 @@ fn assemble(t: &Triplets, with_abs: bool) -> Assembled {
     let (sym, argsort) = SymbolicSparseColMat::try_new_from_indices(t.nrows, t.ncols, &idx)
         .expect("triplet indices are in range by construction");
     let vals: Vec<f64> = t.entries.iter().map(|e| e.2).collect();
-    let abs = with_abs.then(|| {
-        let a: Vec<f64> = vals.iter().map(|v| v.abs()).collect();
-        SparseColMat::new_from_argsort(sym.clone(), &argsort, &a).expect("allocation")
-    });
-    let max_abs = max_abs_summands(t, sym.col_ptr(), sym.row_idx());
+    let (max_abs, bound) = summand_bounds(t, sym.col_ptr(), sym.row_idx());
+    let abs = with_abs.then(|| SparseColMat::new(sym.clone(), bound));
     let sum = SparseColMat::new_from_argsort(sym, &argsort, &vals).expect("allocation");
     Assembled { sum, abs, max_abs }
 }
 
-/// The largest |summand| of every stored entry of the compressed pattern
-/// (`col_ptr`, `row_idx`) of `t`: the summands grouped by column (a counting sort),
-/// then each column's rows looked up in a dense row → position map. Exact (a
-/// maximum does not depend on the order).
-fn max_abs_summands(t: &Triplets, col_ptr: &[usize], row_idx: &[usize]) -> Vec<f64> {
+/// Per stored entry of the compressed pattern (`col_ptr`, `row_idx`) of `t`: the
+/// largest |summand| (for the Ruiz balancing; exact, a maximum does not depend on
+/// the order) and the first-order size of the entry's rounding
+///
+/// ```text
+/// Σ_s |a_s| + (Σ_{k ≥ 2} ŝ_k²)^(1/2)      (ŝ_k: the k-th partial sum)
+/// ```
+///
+/// `fl(Σ a_s) = Σ a_s (1 + δ_s) + Σ_k ŝ_k δ'_k` with |δ|, |δ'| ≤ ε (Higham,
+/// *Accuracy and Stability of Numerical Algorithms*, 2nd ed., Sec. 4.2): every
+/// summand's own relative rounding (worst case), plus the rounding of the additions
+/// in the probabilistic model of Higham & Mary (SIAM J. Sci. Comput. 41, 2019:
+/// independent δ'_k, so their sum grows as the root of the sum of squares; the
+/// worst case `Σ|ŝ_k|` was 6e-4 here, 370× the measured effect below). The partial
+/// sums are those of the summation in triplet order (faer sums the duplicates in
+/// its own sorted order; the size is the same). Where large summands cancel (the
+/// hub rows of the floating-frame matrices, which sum the terms of every element)
+/// the partial sums exceed the summands' sum. Measured on the 4-blade,
+/// 300-element paper rotor: assembling the same triplets in reverse order moves
+/// ±0.745 by 1.7e-6, while ε κ_c over the summands alone was 1.1e-6 (optimistic)
+/// and with this bound is 1.5e-5 (6.7e-6 for the reversed order): conservative.
+/// The summands are grouped by column (a counting sort), then each column's rows
+/// looked up in a dense row → position map.
+fn summand_bounds(t: &Triplets, col_ptr: &[usize], row_idx: &[usize]) -> (Vec<f64>, Vec<f64>) {
     let nc = t.ncols;
     let mut start = vec![0usize; nc + 1];
     for &(_, c, _) in &t.entries {
@@ -106,27 +123,41 @@ fn max_abs_summands(t: &Triplets, col_ptr: &[usize], row_idx: &[usize]) -> Vec<f
     let mut fill = start.clone();
     let mut by_col = vec![(0usize, 0.0f64); t.entries.len()];
     for &(r, c, v) in &t.entries {
-        by_col[fill[c]] = (r, v.abs());
+        by_col[fill[c]] = (r, v);
         fill[c] += 1;
     }
     let mut max_abs = vec![0.0f64; row_idx.len()];
+    let mut bound = vec![0.0f64; row_idx.len()];
+    let mut partial = vec![0.0f64; row_idx.len()];
+    let mut squares = vec![0.0f64; row_idx.len()];
+    let mut seen = vec![false; row_idx.len()];
     let mut pos = vec![usize::MAX; t.nrows];
     for j in 0..nc {
         let stored = col_ptr[j]..col_ptr[j + 1];
         for k in stored.clone() {
             pos[row_idx[k]] = k;
         }
-        for &(r, a) in &by_col[start[j]..start[j + 1]] {
+        for &(r, v) in &by_col[start[j]..start[j + 1]] {
             let k = pos[r];
-            if k != usize::MAX {
-                max_abs[k] = max_abs[k].max(a);
+            if k == usize::MAX {
+                continue;
+            }
+            max_abs[k] = max_abs[k].max(v.abs());
+            bound[k] += v.abs();
+            if seen[k] {
+                partial[k] += v;
+                squares[k] += partial[k] * partial[k];
+            } else {
+                seen[k] = true;
+                partial[k] = v;
             }
         }
         for k in stored {
             pos[row_idx[k]] = usize::MAX;
+            bound[k] += squares[k].sqrt();
         }
     }
-    max_abs
+    (max_abs, bound)
 }
 
 /// `‖M‖∞` of an assembled matrix (as [`Triplets::norm_inf`]).
@@ -250,8 +281,9 @@ pub(super) fn prepare(
         (aa.sum.clone(), ea.sum.clone())
     };
     // for the left eigenvectors: the transposed (balanced) pencil and |A|, |E| over
-    // the stored summands (duplicates not yet summed): the rounding of assembly is
-    // relative to every summand, so cancellation (the hub rows) shows up in κ_c
+    // the stored summands (duplicates not yet summed) and partial sums: the rounding
+    // of assembly is relative to every summand and every partial sum, so
+    // cancellation (the hub rows) shows up in κ_c
     let left = match (aa.abs, ea.abs) {
         (Some(a_abs), Some(e_abs)) => Some(LeftData {
             ab_t: transposed(&ab_sp),

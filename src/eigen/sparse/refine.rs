@@ -4,7 +4,7 @@
 //! the two-sided Rayleigh quotient, the attainable accuracy of each value, and
 //! complex-conjugate partners made exactly conjugate.
 
-use super::ops::{componentwise_numerator, dot_t, norm2, pencil_residual, spmv_c};
+use super::ops::{bilinear_accurate, componentwise_numerator, norm2, pencil_residual};
 use super::prepare::Prepared;
 use super::{jordan_bound, JORDAN_FACTOR};
 use crate::eigen::krylov_schur::{
@@ -139,8 +139,11 @@ pub(super) fn left_refinement<'a>(
             .map(|(v, d)| v * *d)
             .collect();
         let x = &b.full[k];
-        let (ax, ex) = (spmv_c(&prep.a_sp, x), spmv_c(&prep.e_sp, x));
-        let (wax, wex) = (dot_t(&w, &ax), dot_t(&w, &ex));
+        // in twice the working precision: the quotient's terms cancel (κ_c ≫ |λ|)
+        let (wax, wex) = (
+            bilinear_accurate(&prep.a_sp, &w, x),
+            bilinear_accurate(&prep.e_sp, &w, x),
+        );
         if wex.norm() > 0.0 {
             out.condition[k] = Some(norm2(&w) * norm2(x) / wex.norm());
             let num = componentwise_numerator(&ld.a_abs, &ld.e_abs, x, &w, l.norm());
