@@ -292,7 +292,8 @@ fn nrel5mw_lowest_mode_accuracies_hold_against_balanced_qz() {
 /// spurious "resolved" negative damping); the guard values are now refined and
 /// certified (`eigen::sparse::guards`): the 2nd flap is now 12.2401051i, 6.2e-8·|λ|
 /// from QZ, within its accuracy 9.5e-8·|λ| (ε κ_c alone is 9.3e-8·|λ|: the data
-/// determine it no better, QZ included). Every value must lie within its reported
+/// determine it no better, QZ included; κ_c measured over the summands only, the
+/// summation's partial sums added since make the accuracy larger). Every value must lie within its reported
 /// accuracy of balanced QZ, the 1st flap, 1st edge and 2nd flap (≈ 4.3, 6.8,
 /// 12.2 rad/s at 0 rpm) must be among them (QZ's values, both signs), and no value
 /// may show damping (|Re λ| ≤ 1e-8·|λ|: an undamped blade).
