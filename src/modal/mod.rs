@@ -29,4 +29,4 @@ pub use modes::{accuracy_bound, modes, ModalSet, Mode, ModeLimit, SpectrumInput}
 pub use name::{Harmonic, Motion};
 pub use participation::Participation;
 pub use shape::{shape, ModeShape};
-pub use track::{mac, track, track_watched, Line, LinePoint, TrackParams, Tracking};
+pub use track::{mac, track, track_watched, Line, LineEnd, LinePoint, TrackParams, Tracking};

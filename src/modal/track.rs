@@ -4,37 +4,47 @@
 //! assurance criterion ([`mac`]) and assigned one to one by the Hungarian algorithm
 //! ([`super::assign`]) on the cost `1 − MAC`. Each assigned pair gets a
 //! **confidence**: its MAC minus the best MAC either of its two modes has with any
-//! other candidate (the margin by which the assignment beats the nearest
-//! alternative; 1 for two orthogonal families, 0 when two candidates fit equally).
-//! When a step is uncertain — an assigned MAC below [`TrackParams::refine_mac`] or a
-//! confidence below [`TrackParams::refine_confidence`] — the interval is bisected:
-//! the analysis runs at the midpoint (the `refine` callback) and the modes are
-//! tracked a → mid → b, recursively up to [`TrackParams::max_depth`] levels. A step
-//! whose assignment makes two lines swap their frequency order is refined too when
-//! either link's MAC is below [`TrackParams::crossing_mac`]: an exact crossing of
-//! modes that do not couple keeps MAC ≈ 1 and is accepted as it is, while a coarse
-//! step over a veering links each mode to the *other* branch with a high but not
-//! perfect MAC (the shapes have exchanged) and is resolved by bisection. Mode
-//! shapes change continuously with the parameter, so a fine enough step follows
-//! every eigenvalue branch: through a crossing of modes that do not couple (their
-//! MAC stays ≈ 0) the lines cross; through a veering (coupled modes exchange their
-//! shapes over a short interval) each line stays on its own branch and its point
-//! names record the change of character. A pair with MAC below
-//! [`TrackParams::accept_mac`] even after refinement is not linked: the line ends
-//! and a new one starts. A mode reported for a step is the weakest link: the smallest
-//! MAC and confidence over the sub-steps.
+//! candidate outside its *group* (the margin by which the assignment beats the
+//! nearest alternative that would be a different line; 1 for two orthogonal
+//! families, 0 when two candidates fit equally).
 //!
-//! Modes with (nearly) the same eigenvalue form clusters whose basis the solver
-//! chooses freely (an isotropic rotor's backward / forward pair in the rotating
-//! frame, a locked hub's N-fold modes): they are compared per subspace
-//! ([`super::subspace`]), the vector MAC only orders the pairing inside a cluster, a
-//! link's confidence is taken against rivals outside its cluster and members of one
-//! cluster never count as a suspicious crossing.
+//! **Groups.** Modes with (nearly) the same eigenvalue form clusters whose basis the
+//! solver chooses freely (an isotropic rotor's backward / forward pair in the
+//! rotating frame, a locked hub's N-fold modes, a near-quadruplet of the blade
+//! modes of 4 nearly uncoupled blades): they are compared per subspace
+//! ([`super::subspace`]). Where such a cluster is resolved into single modes at one
+//! end of a step and not at the other (the splitting grows with the speed), its
+//! members at both ends are one group: the subspace MAC says the group as a whole
+//! continues (a line group: the collective, cyclic and differential members of one
+//! blade-mode family), the vector MAC and then the mode names
+//! ([`super::name`]) pair the members inside it, and members of one group never
+//! count as rivals nor as a suspicious crossing.
+//!
+//! **Refinement.** A step is *uncertain* when a watched link's MAC is below
+//! [`TrackParams::refine_mac`], its confidence below
+//! [`TrackParams::refine_confidence`] (unless the MAC is near 1: a rival that stays
+//! similar is not a doubt a midpoint removes), or two links of different groups swap
+//! their frequency order with a MAC below [`TrackParams::crossing_mac`] (an exact
+//! crossing of modes that do not couple keeps MAC ≈ 1 and is accepted; a coarse step
+//! over a veering links each mode to the *other* branch with a high but not perfect
+//! MAC and is resolved by bisection). Uncertain steps are bisected in rounds: every
+//! round evaluates all sub-steps of the current depth, chooses the most doubtful ones
+//! (lowest MAC / confidence first, then sweep order: the choice depends on the data
+//! only, never on timing) within the sweep's budget
+//! ([`TrackParams::refine_fraction`] of its steps, at least
+//! [`TrackParams::min_refinements`]), and solves their midpoints in parallel; at
+//! most [`TrackParams::max_depth`] rounds. A link reported for a step is the weakest
+//! of its sub-steps (smallest MAC and confidence).
+//!
+//! A pair with MAC below [`TrackParams::accept_mac`] even after refinement is not
+//! linked: the line ends ([`LineEnd::Lost`]) and a new one starts; a line whose mode
+//! moves above the tracked window ends as [`LineEnd::LeftWindow`].
 
 use super::assign::assign;
 use super::modes::ModalSet;
 use super::subspace::{clusters, mac_matrices};
 use faer::c64;
+use rayon::prelude::*;
 
 /// The weighted MAC `|aᴴWb|² / ((aᴴWa)(bᴴWb))` ∈ [0, 1] (0 if either vector is
 /// empty or null).
@@ -67,12 +77,14 @@ pub struct TrackParams {
     /// Refine a step in which two assigned lines swap their frequency order and
     /// one of the two links has a MAC below this (a possible veering).
     pub crossing_mac: f64,
-    /// Bisection levels per step (2^depth sub-steps at most).
+    /// Bisection rounds (2^depth sub-steps per step at most).
     pub max_depth: usize,
-    /// Midpoints analysed per sweep step on average at most (the budget of a
-    /// sweep: this × its steps; a bound on the cost where some link stays
-    /// uncertain at every depth, e.g. near-degenerate modes).
-    pub refinements_per_step: usize,
+    /// Midpoints of the whole sweep at most, as a fraction of its steps (rounded
+    /// up): the extra cost of the tracking relative to the sweep's own solves.
+    pub refine_fraction: f64,
+    /// The budget of a short sweep at least (a sweep of a few points may need a few
+    /// midpoints to resolve one veering).
+    pub min_refinements: usize,
 }
 
 impl Default for TrackParams {
@@ -83,8 +95,20 @@ impl Default for TrackParams {
             accept_mac: 0.5,
             crossing_mac: 0.98,
             max_depth: 4,
-            refinements_per_step: 4,
+            refine_fraction: 0.1,
+            min_refinements: 4,
         }
+    }
+}
+
+impl TrackParams {
+    /// The most midpoints of a sweep of `steps` steps.
+    pub fn budget(&self, steps: usize) -> usize {
+        if steps == 0 {
+            return 0;
+        }
+        let f = (self.refine_fraction.max(0.0) * steps as f64).ceil() as usize;
+        f.max(self.min_refinements)
     }
 }
 
@@ -100,10 +124,27 @@ pub struct LinePoint {
     pub confidence: Option<f64>,
 }
 
+/// How a tracked line ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineEnd {
+    /// At the sweep's last point.
+    SweepEnd,
+    /// Its mode moved above every tracked mode of the next point (out of the
+    /// tracked window).
+    LeftWindow,
+    /// No mode of the next point continues it (MAC below
+    /// [`TrackParams::accept_mac`] after refinement, or no counterpart returned by
+    /// the solver there).
+    Lost,
+}
+
 /// A tracked mode: its point at each sweep point (`None` where it is not present).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Line {
     pub points: Vec<Option<LinePoint>>,
+    /// How the line ends.
+    pub end: LineEnd,
 }
 
 /// The result of tracking a sweep.
@@ -112,15 +153,27 @@ pub struct Tracking {
     pub lines: Vec<Line>,
     /// Midpoints analysed to resolve uncertain steps.
     pub refinements: usize,
+    /// The most midpoints the sweep was allowed ([`TrackParams::budget`]).
+    pub budget: usize,
 }
 
 /// A link from a mode at one point to the next: `(row at b, mac, confidence)`.
 type Link = Option<(usize, f64, f64)>;
 
 /// Weight of the vector-by-vector MAC in the assignment cost, `1 − MAC_sub +
-/// TIE_BREAK · (1 − MAC_raw)`: small, so that it only orders the pairings inside a
-/// cluster (where the subspace MAC ties), never overrides the subspace MAC.
+/// TIE_BREAK · (1 − MAC_raw) + NAME_BREAK · [names differ]`: small, so that it only
+/// orders the pairings inside a cluster (where the subspace MAC ties), never
+/// overrides the subspace MAC.
 const TIE_BREAK: f64 = 1e-3;
+
+/// Weight of a change of name in the assignment cost (see [`TIE_BREAK`]): inside a
+/// group, where the subspace MAC ties and the vector MAC is that of a basis the
+/// solver chose, the member keeps its harmonic (collective, BW, FW, differential).
+const NAME_BREAK: f64 = 5e-4;
+
+/// A subspace MAC at or above this between a member of a cluster (more than one
+/// mode) at one end of a step and a mode at the other joins them into one group.
+const GROUP_MAC: f64 = 0.9;
 
 /// A link MAC at or above this is not refined for a low confidence alone (measured:
 /// the 4-bladed example's hub-coupled collective edge mode links with MAC
@@ -128,75 +181,138 @@ const TIE_BREAK: f64 = 1e-3;
 /// budget on it without changing either).
 const SURE_MAC: f64 = 0.9999;
 
+/// The root of `x` in the union–find forest `p` (path halving).
+fn find(p: &mut [usize], mut x: usize) -> usize {
+    while p[x] != x {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    x
+}
+
+/// Joins the sets of `x` and `y` (the smaller root wins: deterministic ids).
+fn union(p: &mut [usize], x: usize, y: usize) {
+    let (rx, ry) = (find(p, x), find(p, y));
+    if rx != ry {
+        p[rx.max(ry)] = rx.min(ry);
+    }
+}
+
+/// The group of each row of `a` (clusters `ca`) and each candidate of `b` (clusters
+/// `cb`), one id space for both ends (module docs): clusters at either end, joined
+/// where a member of a cluster of several modes has a subspace MAC `m` of at least
+/// [`GROUP_MAC`] with a mode at the other end.
+fn groups(m: &[Vec<f64>], ca: &[usize], cb: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    let (nr, nc) = (ca.len(), cb.len());
+    let size = |ids: &[usize], c: usize| ids.iter().filter(|&&x| x == c).count();
+    let (sa, sb): (Vec<usize>, Vec<usize>) = (
+        ca.iter().map(|&c| size(ca, c)).collect(),
+        cb.iter().map(|&c| size(cb, c)).collect(),
+    );
+    let mut p: Vec<usize> = (0..nr + nc).collect();
+    for i in 0..nr {
+        for k in i + 1..nr {
+            if ca[i] == ca[k] {
+                union(&mut p, i, k);
+            }
+        }
+    }
+    for j in 0..nc {
+        for k in j + 1..nc {
+            if cb[j] == cb[k] {
+                union(&mut p, nr + j, nr + k);
+            }
+        }
+    }
+    for i in 0..nr {
+        for j in 0..nc {
+            if (sa[i] > 1 || sb[j] > 1) && m[i][j] >= GROUP_MAC {
+                union(&mut p, i, nr + j);
+            }
+        }
+    }
+    let ga = (0..nr).map(|i| find(&mut p, i)).collect();
+    let gb = (0..nc).map(|j| find(&mut p, nr + j)).collect();
+    (ga, gb)
+}
+
+/// The links of one step and the group of each linked row (module docs).
+struct Step {
+    links: Vec<Link>,
+    /// Group id of each row of `a`.
+    groups: Vec<usize>,
+}
+
 /// The assignment of `rows` (modes of `a`) to `cand` (modes of `b`) on the
 /// subspace MAC ([`super::subspace`]); the confidence of a link is its MAC minus the
-/// best MAC of either mode with a candidate *outside* the other's cluster (members
-/// of one cluster are interchangeable, not rivals).
-fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> Vec<Link> {
+/// best MAC of either mode with a mode *outside* its group (members of one group
+/// are interchangeable, not rivals).
+fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> Step {
     let ca = clusters(a, rows);
     let cb = clusters(b, cand);
     let (raw, m) = mac_matrices(a, rows, &ca, b, cand, &cb);
-    let cost: Vec<Vec<f64>> = m
-        .iter()
-        .zip(&raw)
-        .map(|(row, r)| {
-            row.iter()
-                .zip(r)
-                .map(|(x, y)| 1.0 - x + TIE_BREAK * (1.0 - y))
+    let (ga, gb) = groups(&m, &ca, &cb);
+    let cost: Vec<Vec<f64>> = (0..rows.len())
+        .map(|i| {
+            (0..cand.len())
+                .map(|j| {
+                    let renamed = a.modes[rows[i]].name != b.modes[cand[j]].name;
+                    1.0 - m[i][j]
+                        + TIE_BREAK * (1.0 - raw[i][j])
+                        + if renamed { NAME_BREAK } else { 0.0 }
+                })
                 .collect()
         })
         .collect();
     let pick = assign(&cost);
-    pick.iter()
+    let links = pick
+        .iter()
         .enumerate()
         .map(|(i, j)| {
             let j = (*j)?;
             let v = m[i][j];
             let other_row = (0..cand.len())
-                .filter(|&k| cb[k] != cb[j])
+                .filter(|&k| gb[k] != ga[i])
                 .map(|k| m[i][k])
                 .fold(0.0, f64::max);
             let other_col = (0..rows.len())
-                .filter(|&k| ca[k] != ca[i])
+                .filter(|&k| ga[k] != gb[j])
                 .map(|k| m[k][j])
                 .fold(0.0, f64::max);
             Some((cand[j], v, (v - other_row.max(other_col)).max(0.0)))
         })
-        .collect()
+        .collect();
+    Step { links, groups: ga }
 }
 
-/// Whether the links of `rows` (modes of `a`) to `b` make two lines swap their
-/// frequency order with a link MAC below `crossing_mac`.
+/// Whether the links of `rows` (modes of `a`, groups `groups`) to `b` make two lines
+/// of different groups swap their frequency order with a link MAC below
+/// `crossing_mac`.
 fn suspicious_crossing(
     a: &ModalSet,
     rows: &[usize],
     b: &ModalSet,
-    links: &[Link],
+    step: &Step,
+    keep: &[usize],
     crossing_mac: f64,
 ) -> bool {
-    let linked: Vec<(usize, usize, f64)> = rows
+    let ends: Vec<(f64, f64, f64, usize)> = keep
         .iter()
-        .zip(links)
-        .filter_map(|(&r, l)| {
-            let (c, m, _) = (*l)?;
-            Some((r, c, m))
+        .filter_map(|&k| {
+            let (c, m, _) = step.links[k]?;
+            Some((
+                a.modes[rows[k]].lambda.im,
+                b.modes[c].lambda.im,
+                m,
+                step.groups[k],
+            ))
         })
-        .collect();
-    // members of one cluster (at either end) have no order to swap
-    let ra: Vec<usize> = linked.iter().map(|x| x.0).collect();
-    let rb: Vec<usize> = linked.iter().map(|x| x.1).collect();
-    let (ca, cb) = (clusters(a, &ra), clusters(b, &rb));
-    let ends: Vec<(f64, f64, f64, usize, usize)> = linked
-        .iter()
-        .enumerate()
-        .map(|(k, &(r, c, m))| (a.modes[r].lambda.im, b.modes[c].lambda.im, m, ca[k], cb[k]))
         .collect();
     let apart = |p: f64, q: f64| (p - q).abs() > 1e-9 * p.abs().max(q.abs());
     ends.iter().enumerate().any(|(i, x)| {
         ends[i + 1..].iter().any(|y| {
             (x.0 - y.0) * (x.1 - y.1) < 0.0
                 && x.3 != y.3
-                && x.4 != y.4
                 && apart(x.0, y.0)
                 && apart(x.1, y.1)
                 && x.2.min(y.2) < crossing_mac
@@ -206,55 +322,67 @@ fn suspicious_crossing(
 
 /// What a tracking run needs at every step.
 struct Ctx<'a> {
-    candidates: &'a dyn Fn(&ModalSet) -> Vec<usize>,
-    watched: &'a dyn Fn(&ModalSet, usize) -> bool,
-    refine: &'a mut dyn FnMut(f64, f64) -> Option<ModalSet>,
+    candidates: &'a (dyn Fn(&ModalSet) -> Vec<usize> + Sync),
+    watched: &'a (dyn Fn(&ModalSet, usize) -> bool + Sync),
     params: &'a TrackParams,
-    refinements: usize,
-    /// Most midpoints of the whole sweep.
-    budget: usize,
 }
 
 impl Ctx<'_> {
-    /// Tracks `rows` of `a` to the candidates of `b`, bisecting uncertain steps.
-    fn link(&mut self, a: &ModalSet, rows: &[usize], b: &ModalSet, depth: usize) -> Vec<Link> {
-        let p = *self.params;
-        let direct = assign_step(a, rows, b, &(self.candidates)(b));
-        // only links of watched modes (at either end) are worth a midpoint
-        let watched = |k: usize| {
-            (self.watched)(a, rows[k]) || direct[k].is_some_and(|l| (self.watched)(b, l.0))
-        };
-        let keep: Vec<usize> = (0..rows.len()).filter(|&k| watched(k)).collect();
-        let w_rows: Vec<usize> = keep.iter().map(|&k| rows[k]).collect();
-        let w_links: Vec<Link> = keep.iter().map(|&k| direct[k]).collect();
-        // a near-perfect MAC is not made surer by a midpoint: a low confidence there
-        // is a rival that stays similar (e.g. two hub-coupled modes), not a doubt
-        let uncertain = w_links
-            .iter()
-            .flatten()
-            .any(|&(_, m, c)| m < p.refine_mac || (c < p.refine_confidence && m < SURE_MAC))
-            || suspicious_crossing(a, &w_rows, b, &w_links, p.crossing_mac);
-        if !(uncertain && depth < p.max_depth && self.refinements < self.budget) {
-            return direct;
-        }
-        let Some(mid) = (self.refine)(a.speed, b.speed) else {
-            return direct;
-        };
-        self.refinements += 1;
-        let first = self.link(a, rows, &mid, depth + 1);
-        let carried: Vec<usize> = first.iter().flatten().map(|l| l.0).collect();
-        let second = self.link(&mid, &carried, b, depth + 1);
-        let mut k = 0;
-        first
-            .iter()
-            .map(|l| {
-                let (_, m1, c1) = (*l)?;
-                let s = second[k];
-                k += 1;
-                let (row, m2, c2) = s?;
-                Some((row, m1.min(m2), c1.min(c2)))
+    /// Every candidate of `a` linked to the candidates of `b` (no refinement).
+    fn direct(&self, a: &ModalSet, b: &ModalSet) -> (Vec<usize>, Step) {
+        let rows = (self.candidates)(a);
+        let step = assign_step(a, &rows, b, &(self.candidates)(b));
+        (rows, step)
+    }
+
+    /// How doubtful the step a → b is (lower: more), `None` when it is certain
+    /// (module docs: only links of watched modes, at either end, count).
+    fn doubt(&self, a: &ModalSet, b: &ModalSet) -> Option<f64> {
+        let p = self.params;
+        let (rows, step) = self.direct(a, b);
+        let keep: Vec<usize> = (0..rows.len())
+            .filter(|&k| {
+                (self.watched)(a, rows[k])
+                    || step.links[k].is_some_and(|l| (self.watched)(b, l.0))
             })
-            .collect()
+            .collect();
+        let mut worst: Option<f64> = None;
+        let mut note = |s: f64| worst = Some(worst.map_or(s, |w: f64| w.min(s)));
+        for &k in &keep {
+            if let Some((_, m, c)) = step.links[k] {
+                if m < p.refine_mac {
+                    note(m);
+                }
+                if c < p.refine_confidence && m < SURE_MAC {
+                    note(c);
+                }
+            }
+        }
+        if suspicious_crossing(a, &rows, b, &step, &keep, p.crossing_mac) {
+            note(p.crossing_mac);
+        }
+        worst
+    }
+
+    /// Every candidate of `chain[0]` linked through the chain to the last set: `(rows
+    /// of the first set, their links to the last)`, each link the weakest of its
+    /// sub-steps.
+    fn through(&self, chain: &[&ModalSet]) -> (Vec<usize>, Vec<Link>) {
+        let (rows, first) = self.direct(chain[0], chain[1]);
+        let mut links = first.links;
+        for w in chain[1..].windows(2) {
+            let (mid_rows, step) = self.direct(w[0], w[1]);
+            links = links
+                .iter()
+                .map(|l| {
+                    let (r, m1, c1) = (*l)?;
+                    let k = mid_rows.iter().position(|&x| x == r)?;
+                    let (row, m2, c2) = step.links[k]?;
+                    Some((row, m1.min(m2), c1.min(c2)))
+                })
+                .collect();
+        }
+        (rows, links)
     }
 }
 
@@ -263,11 +391,95 @@ impl Ctx<'_> {
 /// the midpoint of two points' speeds, or `None` (no refinement).
 pub fn track(
     points: &[&ModalSet],
-    candidates: &dyn Fn(&ModalSet) -> Vec<usize>,
-    refine: &mut dyn FnMut(f64, f64) -> Option<ModalSet>,
+    candidates: &(dyn Fn(&ModalSet) -> Vec<usize> + Sync),
+    refine: &(dyn Fn(f64, f64) -> Option<ModalSet> + Sync),
     params: &TrackParams,
 ) -> Tracking {
     track_watched(points, candidates, &|_, _| true, refine, params)
+}
+
+/// The midpoints of each step of a sweep, in speed order, with the depth of each
+/// sub-step (`depth[k][i]`: sub-step i of step k; [`usize::MAX`]: not to refine).
+struct Refined {
+    mids: Vec<Vec<ModalSet>>,
+    depth: Vec<Vec<usize>>,
+    solved: usize,
+}
+
+impl Refined {
+    /// The sets of step `k`: its two points and the midpoints between them.
+    fn chain<'a>(&'a self, points: &[&'a ModalSet], k: usize) -> Vec<&'a ModalSet> {
+        let mut c = vec![points[k]];
+        c.extend(self.mids[k].iter());
+        c.push(points[k + 1]);
+        c
+    }
+}
+
+/// The rounds of bisection of a sweep's uncertain steps (module docs): the chosen
+/// sub-steps of each round solved in parallel, the choice deterministic.
+fn refine_steps(
+    ctx: &Ctx,
+    points: &[&ModalSet],
+    refine: &(dyn Fn(f64, f64) -> Option<ModalSet> + Sync),
+    budget: usize,
+) -> Refined {
+    let steps = points.len().saturating_sub(1);
+    let mut r = Refined {
+        mids: (0..steps).map(|_| vec![]).collect(),
+        depth: vec![vec![0]; steps],
+        solved: 0,
+    };
+    let mut spent = 0;
+    for round in 0..ctx.params.max_depth {
+        if spent >= budget {
+            break;
+        }
+        let open: Vec<(usize, usize)> = (0..steps)
+            .flat_map(|k| {
+                let d = &r.depth[k];
+                (0..d.len())
+                    .filter(move |&i| d[i] == round)
+                    .map(move |i| (k, i))
+            })
+            .collect();
+        let mut doubtful: Vec<(f64, usize, usize)> = open
+            .par_iter()
+            .filter_map(|&(k, i)| {
+                let c = r.chain(points, k);
+                ctx.doubt(c[i], c[i + 1]).map(|s| (s, k, i))
+            })
+            .collect();
+        doubtful.sort_by(|x, y| x.0.total_cmp(&y.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+        doubtful.truncate(budget - spent);
+        if doubtful.is_empty() {
+            break;
+        }
+        spent += doubtful.len();
+        let solved: Vec<Option<ModalSet>> = doubtful
+            .par_iter()
+            .map(|&(_, k, i)| {
+                let c = r.chain(points, k);
+                refine(c[i].speed, c[i + 1].speed)
+            })
+            .collect();
+        // insert from the back of each step so earlier positions stay valid
+        let mut order: Vec<usize> = (0..doubtful.len()).collect();
+        order.sort_by_key(|&n| std::cmp::Reverse((doubtful[n].1, doubtful[n].2)));
+        let mut solved: Vec<Option<ModalSet>> = solved;
+        for n in order {
+            let (_, k, i) = doubtful[n];
+            match solved[n].take() {
+                Some(mid) => {
+                    r.mids[k].insert(i, mid);
+                    r.depth[k].splice(i..=i, [round + 1, round + 1]);
+                    r.solved += 1;
+                }
+                None => r.depth[k][i] = usize::MAX,
+            }
+        }
+    }
+    r
 }
 
 /// [`track`] refining only uncertain links of *watched* modes: `watched(set, row)`
@@ -276,43 +488,60 @@ pub fn track(
 /// the tracked window) ends its line without costing midpoints.
 pub fn track_watched(
     points: &[&ModalSet],
-    candidates: &dyn Fn(&ModalSet) -> Vec<usize>,
-    watched: &dyn Fn(&ModalSet, usize) -> bool,
-    refine: &mut dyn FnMut(f64, f64) -> Option<ModalSet>,
+    candidates: &(dyn Fn(&ModalSet) -> Vec<usize> + Sync),
+    watched: &(dyn Fn(&ModalSet, usize) -> bool + Sync),
+    refine: &(dyn Fn(f64, f64) -> Option<ModalSet> + Sync),
     params: &TrackParams,
 ) -> Tracking {
     let np = points.len();
-    let mut lines: Vec<Line> = vec![];
-    let mut active: Vec<usize> = vec![]; // lines present at the previous point
-    let mut ctx = Ctx {
+    let ctx = Ctx {
         candidates,
         watched,
-        refine,
         params,
-        refinements: 0,
-        budget: params.refinements_per_step * np.saturating_sub(1),
     };
+    let budget = params.budget(np.saturating_sub(1));
+    let refined = refine_steps(&ctx, points, refine, budget);
+    // every step's links (of all candidates) through its midpoints, in parallel
+    let steps: Vec<(Vec<usize>, Vec<Link>)> = (0..np.saturating_sub(1))
+        .into_par_iter()
+        .map(|k| ctx.through(&refined.chain(points, k)))
+        .collect();
+    let mut lines: Vec<Line> = vec![];
+    let mut active: Vec<usize> = vec![]; // lines present at the previous point
     for (k, set) in points.iter().enumerate() {
         let cand = candidates(set);
         let mut taken = vec![false; set.modes.len()];
-        if k > 0 && !active.is_empty() {
-            let prev = points[k - 1];
-            let rows: Vec<usize> = active
+        if k > 0 {
+            let (rows, links) = &steps[k - 1];
+            let top = cand
                 .iter()
-                .map(|&l| lines[l].points[k - 1].expect("active").mode)
-                .collect();
-            let links = ctx.link(prev, &rows, set, 0);
+                .map(|&j| set.modes[j].lambda.norm())
+                .fold(0.0, f64::max);
             let mut next = vec![];
-            for (&l, lk) in active.iter().zip(links) {
-                if let Some((row, m, c)) = lk {
-                    if m >= params.accept_mac && !taken[row] {
-                        taken[row] = true;
+            for &l in &active {
+                let row = lines[l].points[k - 1].expect("active").mode;
+                let link = rows
+                    .iter()
+                    .position(|&r| r == row)
+                    .and_then(|i| links[i])
+                    .filter(|&(j, m, _)| m >= params.accept_mac && !taken[j]);
+                match link {
+                    Some((j, m, c)) => {
+                        taken[j] = true;
                         lines[l].points[k] = Some(LinePoint {
-                            mode: row,
+                            mode: j,
                             mac: Some(m),
                             confidence: Some(c),
                         });
                         next.push(l);
+                    }
+                    None => {
+                        let above = points[k - 1].modes[row].lambda.norm() > top;
+                        lines[l].end = if above {
+                            LineEnd::LeftWindow
+                        } else {
+                            LineEnd::Lost
+                        };
                     }
                 }
             }
@@ -326,14 +555,18 @@ pub fn track_watched(
                     mac: None,
                     confidence: None,
                 });
-                lines.push(Line { points: pts });
+                lines.push(Line {
+                    points: pts,
+                    end: LineEnd::SweepEnd,
+                });
                 active.push(lines.len() - 1);
             }
         }
     }
     Tracking {
         lines,
-        refinements: ctx.refinements,
+        refinements: refined.solved,
+        budget,
     }
 }
 
@@ -426,8 +659,8 @@ mod tests {
         let c = 0.05;
         let sets: Vec<ModalSet> = XS.iter().map(|&x| family(x, c)).collect();
         let refs: Vec<&ModalSet> = sets.iter().collect();
-        let mut refine = |a: f64, b: f64| Some(family(0.5 * (a + b), c));
-        let t = track(&refs, &all, &mut refine, &TrackParams::default());
+        let refine = |a: f64, b: f64| Some(family(0.5 * (a + b), c));
+        let t = track(&refs, &all, &refine, &TrackParams::default());
         assert_eq!(t.lines.len(), 2, "both lines run through the sweep");
         assert_eq!(lower_line(&t), vec![0; 6], "the lower branch stays lower");
         assert!(t.refinements > 0);
@@ -436,8 +669,8 @@ mod tests {
         assert!(weakest.mac.unwrap() >= TrackParams::default().accept_mac);
         // without refinement the coarse step 0.4 → 0.6 (the shapes have swapped)
         // links the lower mode to the upper one: the test can fail
-        let mut none = |_: f64, _: f64| None;
-        let coarse = track(&refs, &all, &mut none, &TrackParams::default());
+        let none = |_: f64, _: f64| -> Option<ModalSet> { None };
+        let coarse = track(&refs, &all, &none, &TrackParams::default());
         assert_ne!(lower_line(&coarse), vec![0; 6]);
     }
 
@@ -445,8 +678,8 @@ mod tests {
     fn uncoupled_modes_cross() {
         let sets: Vec<ModalSet> = XS.iter().map(|&x| family(x, 0.0)).collect();
         let refs: Vec<&ModalSet> = sets.iter().collect();
-        let mut refine = |a: f64, b: f64| Some(family(0.5 * (a + b), 0.0));
-        let t = track(&refs, &all, &mut refine, &TrackParams::default());
+        let refine = |a: f64, b: f64| Some(family(0.5 * (a + b), 0.0));
+        let t = track(&refs, &all, &refine, &TrackParams::default());
         assert_eq!(t.lines.len(), 2);
         assert_eq!(lower_line(&t), vec![0, 0, 0, 1, 1, 1], "the lines cross");
         for l in &t.lines {

@@ -3,7 +3,7 @@
 //! speed, in the rotating and the ground frame, and their interchange files:
 //! `campbell.csv`, a HAWCStab2-style `.cmb` ([`cmb`]) and `.amp` ([`super::amp`]).
 
-use crate::modal::{ModalSet, ModeLimit, Tracking};
+use crate::modal::{LineEnd, ModalSet, ModeLimit, Tracking};
 use serde::Serialize;
 
 /// One tracked mode at one sweep point.
@@ -45,6 +45,10 @@ pub struct CampbellLine {
     pub min_confidence: Option<f64>,
     /// One entry per sweep value (`null` where the mode is not tracked there).
     pub points: Vec<Option<CampbellPoint>>,
+    /// How the line ends: `"sweep-end"` (at the last sweep value), `"left-window"`
+    /// (its mode moved above the tracked modes), `"lost"` (no mode of the next
+    /// value continues it).
+    pub end: LineEnd,
 }
 
 /// The Campbell diagram of one case.
@@ -59,6 +63,9 @@ pub struct Campbell {
     pub lines: Vec<CampbellLine>,
     /// Midpoints analysed to resolve uncertain tracking steps.
     pub refinements: usize,
+    /// The most midpoints the tracking was allowed
+    /// ([`crate::modal::TrackParams::budget`]).
+    pub refinement_budget: usize,
 }
 
 /// The point of row `row` of `set`.
@@ -152,6 +159,7 @@ pub fn campbell(
                 name: label(&points),
                 min_confidence,
                 points,
+                end: l.end,
             }
         })
         .collect();
@@ -177,6 +185,7 @@ pub fn campbell(
         rotor_speed_rpm,
         lines,
         refinements: tracking.refinements,
+        refinement_budget: tracking.budget,
     }
 }
 
@@ -313,15 +322,18 @@ mod tests {
                     name: "1st BW flap".into(),
                     min_confidence: Some(0.9),
                     points: vec![pt(1.0, 0.1, None), pt(1.1, 0.2, Some(0.99)), None],
+                    end: LineEnd::Lost,
                 },
                 CampbellLine {
                     mode: 2,
                     name: "1st collective, edge".into(),
                     min_confidence: None,
                     points: vec![None, None, pt(3.0, 0.3, None)],
+                    end: LineEnd::SweepEnd,
                 },
             ],
             refinements: 0,
+            refinement_budget: 4,
         }
     }
 

@@ -27,13 +27,23 @@ fn sweep_value(study: &StudySpec, omega: f64) -> f64 {
     }
 }
 
-/// The tracked rows of a point: modes with eigenvectors, free rotation left out.
+/// The tracked rows of a point: modes with eigenvectors whose value is resolved,
+/// free rotation left out. A value whose accuracy bound is at least its own
+/// magnitude (`accuracy ≥ |λ|`) is not a point of a Campbell line: measured on the
+/// heavy 4-blade repro (Krylov–Schur lowest modes), spurious real roots at λ ≈ 0
+/// with bounds 1e3 … 1e23 × |λ| (drawn as 0 Hz points) and one 44.9 Hz duplicate
+/// with a bound of 1.1e4 × |λ|, while every genuine mode's bound was below 0.8 × |λ|.
 fn candidates(set: &ModalSet) -> Vec<usize> {
     set.modes
         .iter()
-        .filter(|m| !m.vector.is_empty() && !m.free_rotation)
+        .filter(|m| !m.vector.is_empty() && !m.free_rotation && resolved(m))
         .map(|m| m.index)
         .collect()
+}
+
+/// Whether a mode's value is resolved: its accuracy bound below its magnitude.
+fn resolved(m: &crate::modal::Mode) -> bool {
+    m.accuracy.is_finite() && m.accuracy < m.lambda.norm()
 }
 
 /// The Campbell diagram of every case of a speed sweep (cases in parallel), from its
@@ -70,7 +80,9 @@ pub fn campbells(
                 })
                 .collect();
             let present: Vec<&ModalSet> = sets.iter().flatten().copied().collect();
-            let mut refine = |a: f64, b: f64| -> Option<ModalSet> {
+            // midpoints are solved in parallel by the tracking (rayon, on the pool's
+            // workers; each solve runs on one worker from start to end)
+            let refine = |a: f64, b: f64| -> Option<ModalSet> {
                 let mid = sweep_value(study, 0.5 * (a + b));
                 let o = PointOutputs {
                     pencil: false,
@@ -91,7 +103,7 @@ pub fn campbells(
                 &present,
                 &candidates,
                 &shown,
-                &mut refine,
+                &refine,
                 &TrackParams::default(),
             );
             // back to all sweep values: the tracked points are the present ones
