@@ -256,10 +256,11 @@ fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> St
         .map(|i| {
             (0..cand.len())
                 .map(|j| {
+                    // inside a group the subspace MAC ties (its spread is the
+                    // projection's round-off): the vector MAC and the name decide
+                    let sub = if ga[i] == gb[j] { 0.0 } else { 1.0 - m[i][j] };
                     let renamed = a.modes[rows[i]].name != b.modes[cand[j]].name;
-                    1.0 - m[i][j]
-                        + TIE_BREAK * (1.0 - raw[i][j])
-                        + if renamed { NAME_BREAK } else { 0.0 }
+                    sub + TIE_BREAK * (1.0 - raw[i][j]) + if renamed { NAME_BREAK } else { 0.0 }
                 })
                 .collect()
         })
@@ -482,6 +483,122 @@ fn refine_steps(
     r
 }
 
+/// Most consecutive points at which a line's mode may be missing (not returned by
+/// the solver there, or its value unresolved) and the line still continue after
+/// them: a line lost at one point is *bridged* to a new mode of one of the next
+/// `MAX_GAP + 1` points when their MAC is at least [`BRIDGE_MAC`]; its points in
+/// between stay empty. Measured on the heavy 4-blade repro (Krylov–Schur lowest
+/// modes, 20 values): one member of a near-quadruplet missing at 1 point in 5.
+pub const MAX_GAP: usize = 2;
+
+/// The MAC a bridge over missing points needs (no midpoint decides it).
+pub const BRIDGE_MAC: f64 = 0.9;
+
+/// The last point of a line: `(point, row)`.
+fn last_point(l: &Line) -> (usize, usize) {
+    l.points
+        .iter()
+        .enumerate()
+        .rev()
+        .find_map(|(k, p)| p.map(|p| (k, p.mode)))
+        .expect("a line has a point")
+}
+
+/// Continues the `active` lines (present at point `k − 1`) with the step's links
+/// (`rows` of point `k − 1`, their `links`), marking the rows of point `k` taken;
+/// returns the lines that end here (their end marked: [`LineEnd::LeftWindow`] when
+/// the mode is above `top`, the largest |λ| tracked at point `k`).
+#[allow(clippy::too_many_arguments)]
+fn continue_lines(
+    lines: &mut [Line],
+    active: &mut Vec<usize>,
+    points: &[&ModalSet],
+    k: usize,
+    top: f64,
+    rows: &[usize],
+    links: &[Link],
+    taken: &mut [bool],
+    params: &TrackParams,
+) -> Vec<usize> {
+    let mut next = vec![];
+    let mut lost = vec![];
+    for &l in active.iter() {
+        let row = lines[l].points[k - 1].expect("active").mode;
+        let link = rows
+            .iter()
+            .position(|&r| r == row)
+            .and_then(|i| links[i])
+            .filter(|&(j, m, _)| m >= params.accept_mac && !taken[j]);
+        match link {
+            Some((j, m, c)) => {
+                taken[j] = true;
+                lines[l].points[k] = Some(LinePoint {
+                    mode: j,
+                    mac: Some(m),
+                    confidence: Some(c),
+                });
+                next.push(l);
+            }
+            None => {
+                let above = points[k - 1].modes[row].lambda.norm() > top;
+                lines[l].end = if above {
+                    LineEnd::LeftWindow
+                } else {
+                    LineEnd::Lost
+                };
+                lost.push(l);
+            }
+        }
+    }
+    *active = next;
+    lost
+}
+
+/// Bridges `dormant` lines (lost at most [`MAX_GAP`] points before `k`) to the
+/// candidates `cand` of point `k` not yet taken (module docs of [`MAX_GAP`]), the
+/// most recently lost first; a bridged line is active again.
+fn bridge(
+    lines: &mut [Line],
+    active: &mut Vec<usize>,
+    dormant: &mut Vec<usize>,
+    points: &[&ModalSet],
+    k: usize,
+    cand: &[usize],
+    taken: &mut [bool],
+) {
+    let mut lasts: Vec<usize> = dormant.iter().map(|&l| last_point(&lines[l]).0).collect();
+    lasts.sort_unstable_by(|a, b| b.cmp(a));
+    lasts.dedup();
+    for kl in lasts {
+        let free: Vec<usize> = cand.iter().copied().filter(|&j| !taken[j]).collect();
+        let these: Vec<usize> = dormant
+            .iter()
+            .copied()
+            .filter(|&l| last_point(&lines[l]).0 == kl)
+            .collect();
+        if free.is_empty() || these.is_empty() {
+            continue;
+        }
+        let rows: Vec<usize> = these.iter().map(|&l| last_point(&lines[l]).1).collect();
+        let step = assign_step(points[kl], &rows, points[k], &free);
+        for (&l, link) in these.iter().zip(&step.links) {
+            if let Some((j, m, c)) = *link {
+                if m >= BRIDGE_MAC && !taken[j] {
+                    taken[j] = true;
+                    lines[l].points[k] = Some(LinePoint {
+                        mode: j,
+                        mac: Some(m),
+                        confidence: Some(c),
+                    });
+                    lines[l].end = LineEnd::SweepEnd;
+                    active.push(l);
+                    dormant.retain(|&d| d != l);
+                }
+            }
+        }
+    }
+}
+
 /// [`track`] refining only uncertain links of *watched* modes: `watched(set, row)`
 /// (e.g. the modes shown; the wider set of candidates is tracked only to catch the
 /// modes that enter the shown window). A mode that leaves the candidates (beyond
@@ -508,6 +625,7 @@ pub fn track_watched(
         .collect();
     let mut lines: Vec<Line> = vec![];
     let mut active: Vec<usize> = vec![]; // lines present at the previous point
+    let mut dormant: Vec<usize> = vec![]; // lines lost at most MAX_GAP points ago
     for (k, set) in points.iter().enumerate() {
         let cand = candidates(set);
         let mut taken = vec![false; set.modes.len()];
@@ -517,35 +635,20 @@ pub fn track_watched(
                 .iter()
                 .map(|&j| set.modes[j].lambda.norm())
                 .fold(0.0, f64::max);
-            let mut next = vec![];
-            for &l in &active {
-                let row = lines[l].points[k - 1].expect("active").mode;
-                let link = rows
-                    .iter()
-                    .position(|&r| r == row)
-                    .and_then(|i| links[i])
-                    .filter(|&(j, m, _)| m >= params.accept_mac && !taken[j]);
-                match link {
-                    Some((j, m, c)) => {
-                        taken[j] = true;
-                        lines[l].points[k] = Some(LinePoint {
-                            mode: j,
-                            mac: Some(m),
-                            confidence: Some(c),
-                        });
-                        next.push(l);
-                    }
-                    None => {
-                        let above = points[k - 1].modes[row].lambda.norm() > top;
-                        lines[l].end = if above {
-                            LineEnd::LeftWindow
-                        } else {
-                            LineEnd::Lost
-                        };
-                    }
-                }
-            }
-            active = next;
+            let lost = continue_lines(
+                &mut lines,
+                &mut active,
+                points,
+                k,
+                top,
+                rows,
+                links,
+                &mut taken,
+                params,
+            );
+            dormant.retain(|&l| k - last_point(&lines[l]).0 <= MAX_GAP + 1);
+            bridge(&mut lines, &mut active, &mut dormant, points, k, &cand, &mut taken);
+            dormant.extend(lost);
         }
         for &row in &cand {
             if !taken[row] {
