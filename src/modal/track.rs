@@ -368,9 +368,15 @@ impl Ctx<'_> {
     /// Every candidate of `chain[0]` linked through the chain to the last set: `(rows
     /// of the first set, their links to the last)`, each link the weakest of its
     /// sub-steps.
+    /// A row whose chain breaks (its mode missing at a midpoint, e.g. a member of a
+    /// near-degenerate group the solver did not return there) keeps its direct link
+    /// when that is acceptable and its target is free.
     fn through(&self, chain: &[&ModalSet]) -> (Vec<usize>, Vec<Link>) {
         let (rows, first) = self.direct(chain[0], chain[1]);
         let mut links = first.links;
+        if chain.len() == 2 {
+            return (rows, links);
+        }
         for w in chain[1..].windows(2) {
             let (mid_rows, step) = self.direct(w[0], w[1]);
             links = links
@@ -382,6 +388,16 @@ impl Ctx<'_> {
                     Some((row, m1.min(m2), c1.min(c2)))
                 })
                 .collect();
+        }
+        let (_, direct) = self.direct(chain[0], chain[chain.len() - 1]);
+        let mut used: Vec<usize> = links.iter().flatten().map(|l| l.0).collect();
+        for (l, d) in links.iter_mut().zip(&direct.links) {
+            if let (None, Some(d)) = (*l, *d) {
+                if d.1 >= self.params.accept_mac && !used.contains(&d.0) {
+                    used.push(d.0);
+                    *l = Some(d);
+                }
+            }
         }
         (rows, links)
     }
