@@ -343,8 +343,7 @@ impl Ctx<'_> {
         let (rows, step) = self.direct(a, b);
         let keep: Vec<usize> = (0..rows.len())
             .filter(|&k| {
-                (self.watched)(a, rows[k])
-                    || step.links[k].is_some_and(|l| (self.watched)(b, l.0))
+                (self.watched)(a, rows[k]) || step.links[k].is_some_and(|l| (self.watched)(b, l.0))
             })
             .collect();
         let mut worst: Option<f64> = None;
@@ -500,12 +499,14 @@ fn refine_steps(
 }
 
 /// Most consecutive points at which a line's mode may be missing (not returned by
-/// the solver there, or its value unresolved) and the line still continue after
-/// them: a line lost at one point is *bridged* to a new mode of one of the next
-/// `MAX_GAP + 1` points when their MAC is at least [`BRIDGE_MAC`]; its points in
-/// between stay empty. Measured on the heavy 4-blade repro (Krylov–Schur lowest
-/// modes, 20 values): one member of a near-quadruplet missing at 1 point in 5.
-pub const MAX_GAP: usize = 2;
+/// the solver there) and the line still continue after them: a line lost at one
+/// point is *bridged* to a new mode of one of the next `MAX_GAP + 1` points when
+/// their MAC is at least [`BRIDGE_MAC`]; its points in between stay empty.
+/// Measured on the heavy 4-blade repro (Krylov–Schur lowest modes, steps of 0.03
+/// rpm at 0 … 0.9 rpm): a member of a near-degenerate blade-mode quadruplet is
+/// missing at 1 point in 3 (spurious real roots or a duplicated pair returned in
+/// its place), up to 3 points in a row.
+pub const MAX_GAP: usize = 4;
 
 /// The MAC a bridge over missing points needs (no midpoint decides it).
 pub const BRIDGE_MAC: f64 = 0.9;
@@ -663,7 +664,15 @@ pub fn track_watched(
                 params,
             );
             dormant.retain(|&l| k - last_point(&lines[l]).0 <= MAX_GAP + 1);
-            bridge(&mut lines, &mut active, &mut dormant, points, k, &cand, &mut taken);
+            bridge(
+                &mut lines,
+                &mut active,
+                &mut dormant,
+                points,
+                k,
+                &cand,
+                &mut taken,
+            );
             dormant.extend(lost);
         }
         for &row in &cand {

@@ -27,16 +27,17 @@ fn sweep_value(study: &StudySpec, omega: f64) -> f64 {
     }
 }
 
-/// The tracked rows of a point: modes with eigenvectors whose value is resolved,
-/// free rotation left out. A value whose accuracy bound is at least its own
-/// magnitude (`accuracy ≥ |λ|`) is not a point of a Campbell line: measured on the
+/// The tracked rows of a point: modes with eigenvectors, free rotation left out, and
+/// no real root whose value is unresolved (accuracy bound ≥ |λ|): measured on the
 /// heavy 4-blade repro (Krylov–Schur lowest modes), spurious real roots at λ ≈ 0
-/// with bounds 1e3 … 1e23 × |λ| (drawn as 0 Hz points) and one 44.9 Hz duplicate
-/// with a bound of 1.1e4 × |λ|, while every genuine mode's bound was below 0.8 × |λ|.
+/// with bounds of 1e3 … 1e25 × |λ|, drawn as 0 Hz points before. An oscillatory mode
+/// with an unresolved bound is kept: on the same repro at low speed one member of a
+/// near-degenerate blade-mode quadruplet often carries a bound of 1e2 … 1e6 × |λ|
+/// although its frequency is that of its family (leaving it out broke the lines).
 fn candidates(set: &ModalSet) -> Vec<usize> {
     set.modes
         .iter()
-        .filter(|m| !m.vector.is_empty() && !m.free_rotation && resolved(m))
+        .filter(|m| !m.vector.is_empty() && !m.free_rotation && !(m.real && !resolved(m)))
         .map(|m| m.index)
         .collect()
 }
