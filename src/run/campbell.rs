@@ -37,7 +37,7 @@ fn sweep_value(study: &StudySpec, omega: f64) -> f64 {
 fn candidates(set: &ModalSet) -> Vec<usize> {
     set.modes
         .iter()
-        .filter(|m| !m.vector.is_empty() && !m.free_rotation && !(m.real && !resolved(m)))
+        .filter(|m| !m.vector.is_empty() && !m.free_rotation && (!m.real || resolved(m)))
         .map(|m| m.index)
         .collect()
 }
