@@ -27,13 +27,24 @@ fn sweep_value(study: &StudySpec, omega: f64) -> f64 {
     }
 }
 
-/// The tracked rows of a point: modes with eigenvectors, free rotation left out.
+/// The tracked rows of a point: modes with eigenvectors, free rotation left out, and
+/// no real root whose value is unresolved (accuracy bound ≥ |λ|): measured on the
+/// heavy 4-blade repro (Krylov–Schur lowest modes), spurious real roots at λ ≈ 0
+/// with bounds of 1e3 … 1e25 × |λ|, drawn as 0 Hz points before. An oscillatory mode
+/// with an unresolved bound is kept: on the same repro at low speed one member of a
+/// near-degenerate blade-mode quadruplet often carries a bound of 1e2 … 1e6 × |λ|
+/// although its frequency is that of its family (leaving it out broke the lines).
 fn candidates(set: &ModalSet) -> Vec<usize> {
     set.modes
         .iter()
-        .filter(|m| !m.vector.is_empty() && !m.free_rotation)
+        .filter(|m| !m.vector.is_empty() && !m.free_rotation && (!m.real || resolved(m)))
         .map(|m| m.index)
         .collect()
+}
+
+/// Whether a mode's value is resolved: its accuracy bound below its magnitude.
+fn resolved(m: &crate::modal::Mode) -> bool {
+    m.accuracy.is_finite() && m.accuracy < m.lambda.norm()
 }
 
 /// The Campbell diagram of every case of a speed sweep (cases in parallel), from its
@@ -70,7 +81,9 @@ pub fn campbells(
                 })
                 .collect();
             let present: Vec<&ModalSet> = sets.iter().flatten().copied().collect();
-            let mut refine = |a: f64, b: f64| -> Option<ModalSet> {
+            // midpoints are solved in parallel by the tracking (rayon, on the pool's
+            // workers; each solve runs on one worker from start to end)
+            let refine = |a: f64, b: f64| -> Option<ModalSet> {
                 let mid = sweep_value(study, 0.5 * (a + b));
                 let o = PointOutputs {
                     pencil: false,
@@ -91,7 +104,7 @@ pub fn campbells(
                 &present,
                 &candidates,
                 &shown,
-                &mut refine,
+                &refine,
                 &TrackParams::default(),
             );
             // back to all sweep values: the tracked points are the present ones
