@@ -9,23 +9,32 @@ use crate::model::Model;
 use crate::transform::mbc::DofMbc;
 use faer::c64;
 
-/// The accuracy bound |δλ| [1/s] of every eigenvalue of `a`: the Krylov–Schur
-/// estimate where it computed one, else [`accuracy_bound`] from the pair's backward
-/// error on the full pencil (the dense path solves the balanced, shift-inverted
-/// reduced pencil and checks and refines every pair's backward error, so the old
-/// state-matrix bound ε‖S‖ no longer applies).
+/// The accuracy |δλ| [1/s] of every eigenvalue of `a`:
+///
+/// * the dense path (and the Krylov–Schur option's dense fallback): the
+///   condition-aware certificate of [`crate::eigen::dense::Spectrum::accuracy`] —
+///   per value `|μ − μ'| + ε·Σ|w|(|A||x| + |λ||E||x|)/|wᵀEx|` from its right and
+///   left eigenvectors after a two-sided refinement on the Ruiz-balanced full
+///   pencil, or the cluster bound where that is smaller (nearly multiple values);
+///   `max(normwise, √(ε‖A‖/‖E‖))` for values at the Jordan floor;
+/// * the Krylov–Schur paths: [`accuracy_bound`] from the pair's backward error,
+///   combined by max with the Krylov–Schur attainable accuracy where it computed
+///   one (`KrylovResult::attainable_accuracy`, condition-based).
 pub fn accuracies(a: &Analysis) -> Vec<f64> {
     let s = &a.spectrum;
     s.eigenvalues
         .iter()
         .enumerate()
         .map(|(i, l)| {
-            let from_residual = accuracy_bound(
-                s.residuals.get(i).copied().unwrap_or(0.0),
-                *l,
-                s.norm_a,
-                s.norm_e,
-            );
+            let from_residual = match s.accuracy.get(i) {
+                Some(&acc) => acc,
+                None => accuracy_bound(
+                    s.residuals.get(i).copied().unwrap_or(0.0),
+                    *l,
+                    s.norm_a,
+                    s.norm_e,
+                ),
+            };
             match &a.krylov {
                 Some(k) => k
                     .attainable_accuracy

@@ -18,6 +18,7 @@
 //!   classified by `β == 0` (faer misreports part of them as huge finite values);
 //!   the caller keeps the finite ones below a magnitude threshold.
 
+mod certify;
 mod qz_values;
 
 use super::shift_invert::reduced_pencil_eigen;
@@ -110,6 +111,12 @@ pub struct Spectrum {
     pub vectors: Vec<Vec<c64>>,
     /// Residual on the full pencil of each pair.
     pub residuals: Vec<f64>,
+    /// Accuracy |δλ| [1/s] of each eigenvalue where the solver computed a
+    /// condition-aware one: the dense path, every pair (two-sided, componentwise
+    /// condition, cluster bound: [`certify`]; infinite where no certificate could be
+    /// made). Empty where the solver leaves the accuracy to its own diagnostics
+    /// (the Krylov–Schur paths: `KrylovResult::attainable_accuracy`).
+    pub accuracy: Vec<f64>,
     /// Number of finite eigenvalues `2(n − r − n₀)` and infinite ones `m + 2r + 2n₀`
     /// of the full pencil (n₀ massless directions, condensed by [`super::massless`]).
     pub finite_count: usize,
@@ -342,6 +349,7 @@ pub fn deflated_refining(
             eigenvalues: vec![],
             vectors: vec![],
             residuals: vec![],
+            accuracy: vec![],
             finite_count: 0,
             infinite_count: m + 2 * ns.rank + 2 * massless,
             constraint_rank: ns.rank,
@@ -393,18 +401,23 @@ pub fn deflated_refining(
         pairs.push((lam, z, res, gamma));
     }
     let selected = selection(&pairs, refine);
-    super::inverse_iteration::refine_dense_pairs(p, &mut pairs, na, ne, &selected)?;
+    let fp = super::inverse_iteration::FullPencil::new(p, na, ne);
+    super::inverse_iteration::refine_dense_pairs(&fp, &mut pairs, &selected)?;
+    let accuracy = certify::certify(&fp, &mut pairs, &selected);
     // the pairs left unrefined that fail the residual check are not reported
-    let mut keep = selected.iter();
-    pairs.retain(|q| {
-        *keep.next().expect("one flag per pair")
-            || q.2 <= super::inverse_iteration::BACKWARD_ERROR_TOL
-    });
-    pairs.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
+    let mut pairs: Vec<_> = pairs
+        .into_iter()
+        .zip(accuracy)
+        .zip(&selected)
+        .filter(|((q, _), &s)| s || q.2 <= super::inverse_iteration::BACKWARD_ERROR_TOL)
+        .map(|(q, _)| q)
+        .collect();
+    pairs.sort_by(|a, b| super::by_magnitude(&a.0 .0, &b.0 .0));
     Ok(Spectrum {
-        eigenvalues: pairs.iter().map(|p| p.0).collect(),
-        residuals: pairs.iter().map(|p| p.2).collect(),
-        vectors: pairs.into_iter().map(|p| p.1).collect(),
+        eigenvalues: pairs.iter().map(|p| p.0 .0).collect(),
+        residuals: pairs.iter().map(|p| p.0 .2).collect(),
+        accuracy: pairs.iter().map(|p| p.1).collect(),
+        vectors: pairs.into_iter().map(|p| p.0 .1).collect(),
         finite_count: 2 * nr,
         infinite_count: m + 2 * ns.rank + 2 * massless,
         constraint_rank: ns.rank,

@@ -52,7 +52,7 @@ pub const REFINE_STEPS: usize = 8;
 /// and only refactored numerically (the same factorization as a fresh `sp_lu`,
 /// bitwise: the analysis uses the structure alone). A different structure is
 /// analysed again.
-fn shifted_lu(
+pub(crate) fn shifted_lu(
     a: SparseColMatRef<'_, usize, f64>,
     e: SparseColMatRef<'_, usize, f64>,
     sigma: c64,
@@ -87,14 +87,14 @@ fn shifted_lu(
 }
 
 /// The symbolic LU of one structure of `A − σE` (see [`shifted_lu`]).
-struct SymbolicShift {
+pub(crate) struct SymbolicShift {
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     lu: SymbolicLu<usize>,
 }
 
 /// `y = A x` for a real sparse `A` and a complex `x`.
-fn spmv(a: SparseColMatRef<'_, usize, f64>, x: &[c64]) -> Vec<c64> {
+pub(crate) fn spmv(a: SparseColMatRef<'_, usize, f64>, x: &[c64]) -> Vec<c64> {
     let mut y = vec![c64::new(0.0, 0.0); a.nrows()];
     for (j, &xj) in x.iter().enumerate() {
         for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
@@ -195,6 +195,69 @@ fn refine_with(
     Ok(best)
 }
 
+/// The full descriptor pencil of one block, original and balanced.
+pub(crate) struct FullPencil {
+    /// Structural DOFs n and constraint rows m of the second-order system.
+    pub n: usize,
+    pub m: usize,
+    pub a: SparseColMat<usize, f64>,
+    pub e: SparseColMat<usize, f64>,
+    pub ab: SparseColMat<usize, f64>,
+    pub eb: SparseColMat<usize, f64>,
+    /// Entrywise |A|, |E| over the stored summands (duplicates not cancelled).
+    pub a_abs: SparseColMat<usize, f64>,
+    pub e_abs: SparseColMat<usize, f64>,
+    pub dr: Vec<f64>,
+    pub dc: Vec<f64>,
+    /// ∞-norms of the original (A, E) and of the balanced pencil.
+    pub norm_a: f64,
+    pub norm_e: f64,
+    pub nab: f64,
+    pub neb: f64,
+}
+
+impl FullPencil {
+    /// The pencil of `p` with the ∞-norms `norm_a`, `norm_e` of its original form.
+    pub fn new(p: &crate::system::SecondOrder, norm_a: f64, norm_e: f64) -> Self {
+        let (a, e) = p.descriptor();
+        let (dr, dc) = a.ruiz(&e, 8);
+        let (ab, eb) = (a.scaled(&dr, &dc), e.scaled(&dr, &dc));
+        let (nab, neb) = (ab.norm_inf(), eb.norm_inf());
+        let abs = |t: &crate::linalg::Triplets| crate::linalg::Triplets {
+            nrows: t.nrows,
+            ncols: t.ncols,
+            entries: t.entries.iter().map(|&(i, j, v)| (i, j, v.abs())).collect(),
+        };
+        FullPencil {
+            n: p.n(),
+            m: p.m(),
+            a_abs: abs(&a).to_sparse(),
+            e_abs: abs(&e).to_sparse(),
+            a: a.to_sparse(),
+            e: e.to_sparse(),
+            ab: ab.to_sparse(),
+            eb: eb.to_sparse(),
+            dr,
+            dc,
+            norm_a,
+            norm_e,
+            nab,
+            neb,
+        }
+    }
+
+    /// The attainable accuracy of a defective value, `√(ε‖A‖/‖E‖)`.
+    pub(crate) fn jordan(&self) -> f64 {
+        (f64::EPSILON * self.norm_a / self.norm_e.max(f64::MIN_POSITIVE)).sqrt()
+    }
+
+    /// The normwise estimate `max(η, ε)(‖A‖ + |λ|‖E‖)/‖E‖` (no condition number).
+    pub(crate) fn normwise(&self, eta: f64, l: c64) -> f64 {
+        let ne = self.norm_e.max(f64::MIN_POSITIVE);
+        eta.max(f64::EPSILON) * (self.norm_a + l.norm() * ne) / ne
+    }
+}
+
 /// A dense eigenpair being checked: λ, the structural part z (unit 2-norm), its
 /// backward error η and the multipliers γ.
 pub type DensePair = (c64, Vec<c64>, f64, Vec<c64>);
@@ -215,26 +278,21 @@ pub type DensePair = (c64, Vec<c64>, f64, Vec<c64>);
 /// and a normwise η ~ 1e-13 there still admits pairs that are far from any
 /// eigenvalue of a model with tiny rotary inertia (measured: refined in the
 /// unbalanced norm, stiff pairs drifted to spurious values such as 9.1 − 7.4i).
-pub fn refine_dense_pairs(
-    p: &crate::system::SecondOrder,
+pub(crate) fn refine_dense_pairs(
+    fp: &FullPencil,
     pairs: &mut [DensePair],
-    norm_a: f64,
-    norm_e: f64,
     selected: &[bool],
 ) -> Result<(), EigenError> {
-    let (n, m) = (p.n(), p.m());
-    let (a, e) = p.descriptor();
-    let (dr, dc) = a.ruiz(&e, 8);
-    let (ab, eb) = (a.scaled(&dr, &dc), e.scaled(&dr, &dc));
-    let (nab, neb) = (ab.norm_inf(), eb.norm_inf());
-    let (a, e, ab, eb) = (a.to_sparse(), e.to_sparse(), ab.to_sparse(), eb.to_sparse());
+    let (n, m) = (fp.n, fp.m);
+    let (norm_a, norm_e, nab, neb, dc) = (fp.norm_a, fp.norm_e, fp.nab, fp.neb, &fp.dc);
+    let (a, e, ab, eb) = (&fp.a, &fp.e, &fp.ab, &fp.eb);
     let state = |lam: c64, z: &[c64], gamma: &[c64]| -> Vec<c64> {
         z.iter()
             .copied()
             .chain(z.iter().map(|v| *v * lam))
             .chain(gamma.iter().copied())
             .take(2 * n + m)
-            .zip(&dc)
+            .zip(dc)
             .map(|(v, d)| v / d)
             .collect()
     };
@@ -255,7 +313,7 @@ pub fn refine_dense_pairs(
             &mut xb,
             &mut symbolic,
         )?;
-        let x: Vec<c64> = xb.iter().zip(&dc).map(|(v, d)| v * d).collect();
+        let x: Vec<c64> = xb.iter().zip(dc).map(|(v, d)| v * d).collect();
         let r = backward_error(a.as_ref(), e.as_ref(), norm_a, norm_e, l, &x);
         // a refinement that lands elsewhere (another eigenvalue of a stiff cluster,
         // or a spurious pair of small backward error) is discarded

@@ -46,7 +46,7 @@ pub fn solve_blocks_refining(
         blocks.retain(|b| b.dofs.iter().any(|d| k.contains(d)));
     }
     let n = p.n();
-    let mut all: Vec<(c64, Vec<c64>, f64)> = vec![];
+    let mut all: Vec<(c64, Vec<c64>, f64, f64)> = vec![];
     let (mut finite, mut infinite, mut rank) = (0, 0, 0);
     let (mut na, mut ne) = (0.0_f64, 0.0_f64);
     for b in &blocks {
@@ -56,8 +56,9 @@ pub fn solve_blocks_refining(
         rank += s.constraint_rank;
         na = na.max(s.norm_a);
         ne = ne.max(s.norm_e);
-        for ((l, v), r) in s.eigenvalues.into_iter().zip(s.vectors).zip(s.residuals) {
-            all.push((l, b.scatter(&v, n), r));
+        let values = s.eigenvalues.into_iter().zip(s.vectors);
+        for (((l, v), r), acc) in values.zip(s.residuals).zip(s.accuracy) {
+            all.push((l, b.scatter(&v, n), r, acc));
         }
     }
     all.sort_by(|a, b| super::by_magnitude(&a.0, &b.0));
@@ -65,6 +66,7 @@ pub fn solve_blocks_refining(
         Spectrum {
             eigenvalues: all.iter().map(|a| a.0).collect(),
             residuals: all.iter().map(|a| a.2).collect(),
+            accuracy: all.iter().map(|a| a.3).collect(),
             vectors: all.into_iter().map(|a| a.1).collect(),
             finite_count: finite,
             infinite_count: infinite,

@@ -162,9 +162,14 @@ pub struct SpectrumInput<'a> {
     pub free_rotation: usize,
 }
 
-/// First-order accuracy estimate of an eigenvalue from its backward error `η`:
-/// `max(η, ε)·(‖A‖ + |λ|‖E‖)/‖E‖` [1/s] (a well-conditioned eigenvalue of the
-/// descriptor pencil; the Krylov–Schur path brings condition-based values).
+/// Normwise accuracy estimate of an eigenvalue from its backward error `η`:
+/// `max(η, ε)·(‖A‖ + |λ|‖E‖)/‖E‖` [1/s]. It assumes a condition number `1/‖E‖`
+/// (a well-conditioned eigenvalue of a well-scaled pencil) and is **not a bound**
+/// on badly scaled models (issue 13: on the NREL 5-MW blade, where ‖A‖ is the
+/// stiff EA, it claimed 2.3e-7·|λ| for a dense value 2.3e-5·|λ| off). Used only
+/// where no condition-aware accuracy exists: the dense path brings its own
+/// ([`crate::eigen::dense::Spectrum::accuracy`]), the Krylov–Schur path its
+/// attainable accuracy, combined by max with this one.
 pub fn accuracy_bound(residual: f64, lambda: c64, norm_a: f64, norm_e: f64) -> f64 {
     let ne = norm_e.max(f64::MIN_POSITIVE);
     residual.max(f64::EPSILON) * (norm_a + lambda.norm() * ne) / ne

@@ -297,6 +297,7 @@ pub fn lowest_modes(
         eigenvalues: vec![],
         vectors: vec![],
         residuals: vec![],
+        accuracy: vec![],
         finite_count: 0,
         infinite_count: 0,
         constraint_rank: 0,

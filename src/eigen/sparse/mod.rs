@@ -104,7 +104,7 @@
 //! both reach the componentwise limit.
 
 pub mod lowest;
-mod ops;
+pub(crate) mod ops;
 mod prepare;
 mod refine;
 #[cfg(test)]
@@ -306,6 +306,7 @@ impl KrylovResult {
             eigenvalues,
             vectors,
             residuals,
+            accuracy: vec![],
             finite_count: 2 * (n - r.min(n)),
             infinite_count: m + 2 * r,
             constraint_rank: r,

@@ -115,7 +115,7 @@ pub(super) fn spmv_abs(m: &SparseColMat<usize, f64>, x: &[f64]) -> Vec<f64> {
 /// the pencil (A, E), `a_abs` / `e_abs` the entrywise absolute values of A and E and
 /// `lambda_norm` = |λ| [1/s]: divided by |wᵀEx| it is the componentwise condition
 /// number of λ (first-order perturbation of every entry by ε times its size).
-pub(super) fn componentwise_numerator(
+pub(crate) fn componentwise_numerator(
     a_abs: &SparseColMat<usize, f64>,
     e_abs: &SparseColMat<usize, f64>,
     x: &[c64],
