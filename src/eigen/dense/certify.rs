@@ -64,7 +64,10 @@
 //!
 //! Conjugate pairs of the real pencil: only the value with Im λ > 0 is refined, its
 //! partner gets the conjugate value, vector and accuracy (bitwise the same
-//! computation). Values with |Im λ| ≤ [`CLUSTER_TOL`]·|λ| are refined on their own.
+//! computation). Values with |Im λ| ≤ [`CLUSTER_TOL`]·|λ| are refined on their own;
+//! a simple value the dense solve returned exactly real stays real (its refined
+//! imaginary part, ~ε|λ|, is the round-off of the complex shift; callers select
+//! real roots by `Im λ ≥ 0`).
 
 use crate::eigen::inverse_iteration::{
     backward_error, shifted_lu, spmv, DensePair, FullPencil, SymbolicShift, BACKWARD_ERROR_TOL,
@@ -454,7 +457,29 @@ fn apply(
             continue;
         };
         taken[j] = true;
-        let (mu, x) = (r.mu[j], &r.right[j]);
+        // a simple real value of the real pencil stays real (the imaginary part of
+        // the refined value, ~ε|λ|, is the round-off of the complex shift)
+        let mu = if k == 1 && old.im == 0.0 {
+            c64::new(r.mu[j].re, 0.0)
+        } else {
+            r.mu[j]
+        };
+        // a cluster keeps the dense vectors (any basis of its invariant subspace is
+        // one; the dense path's choice stays, e.g. which blade a multiple blade mode
+        // shows), a simple value takes the refined one
+        let kept: Vec<c64>;
+        let x = if k > 1 {
+            let (_, z, _, gamma) = &pairs[i];
+            kept = z
+                .iter()
+                .copied()
+                .chain(z.iter().map(|v| v * mu))
+                .chain(gamma.iter().copied())
+                .collect();
+            &kept
+        } else {
+            &r.right[j]
+        };
         let eta = backward_error(fp.a.as_ref(), fp.e.as_ref(), fp.norm_a, fp.norm_e, mu, x);
         let moved = (mu - old).norm();
         let zn = norm2(&x[..n]);
