@@ -181,7 +181,7 @@ fn check_at_rest_symmetric(a: &Analysis) -> Vec<f64> {
         for _ in 0..4 {
             x = lu.solve(&mf * &x);
             let nx = x.norm_l2();
-            x = x * faer::Scale(1.0 / nx);
+            x *= faer::Scale(1.0 / nx);
         }
         let (kx, mx) = (&kf * &x, &mf * &x);
         let num: f64 = (0..nf).map(|p| x[(p, 0)] * kx[(p, 0)]).sum();
