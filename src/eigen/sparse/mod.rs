@@ -119,7 +119,7 @@
 
 mod guards;
 pub mod lowest;
-mod ops;
+pub(crate) mod ops;
 mod prepare;
 mod refine;
 #[cfg(test)]
@@ -335,6 +335,7 @@ impl KrylovResult {
             eigenvalues,
             vectors,
             residuals,
+            accuracy: vec![],
             finite_count: 2 * (n - r.min(n)),
             infinite_count: m + 2 * r,
             constraint_rank: r,
