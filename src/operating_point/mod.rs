@@ -160,9 +160,10 @@ fn solve_sparse(
     cq: &Triplets,
     r: &[f64],
     c: &[f64],
+    hub: usize,
     reuse: &mut NewtonReuse,
 ) -> Result<(Vec<f64>, Vec<f64>), OperatingPointError> {
-    let f = factor(k, cq, reuse)?;
+    let f = factor(k, cq, hub, reuse)?;
     let x = f.solve(r, c);
     reuse.factored = Some(f);
     x
@@ -555,8 +556,8 @@ fn newton(
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
-        let (dq, dg) =
-            solve_sparse(&k, &cq, &r, &c, reuse).map_err(|e| (diagnose(model, &k, &cq, e), it))?;
+        let (dq, dg) = solve_sparse(&k, &cq, &r, &c, 6 * model.hub, reuse)
+            .map_err(|e| (diagnose(model, &k, &cq, e), it))?;
         last_step = norm_inf(&dq);
         step_scale = uscale;
         state = ff.apply_increment(&state, &dq);

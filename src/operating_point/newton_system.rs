@@ -31,24 +31,19 @@ fn singular(detail: String) -> OperatingPointError {
 }
 
 /// Assembles, equilibrates and factorizes `[K Cqᵀ; Cq 0]` (see [`solve_sparse`]).
-/// The triplets are summed into CSC form once (the kept structure of `reuse`); the
-/// Ruiz equilibration (powers of two, exact) is that of the raw summands, applied to
-/// the summed entries in place.
+/// The triplets are summed into CSC form on the kept structure of `reuse` (no
+/// intermediate list: K's entries, then every C_q entry as `(n + i, j)` and `(j, n +
+/// i)`); the Ruiz equilibration (powers of two, exact) is that of the raw summands,
+/// applied to the summed entries in place.
 pub(super) fn factor(
     k: &Triplets,
     cq: &Triplets,
+    hub: usize,
     reuse: &mut NewtonReuse,
 ) -> Result<Factored, OperatingPointError> {
     let n = k.nrows;
     let m = cq.nrows;
-    let mut a = Triplets::new(n + m, n + m);
-    a.entries.reserve(k.entries.len() + 2 * cq.entries.len());
-    a.entries.extend(k.entries.iter().copied());
-    for &(i, j, v) in &cq.entries {
-        a.push(n + i, j, v);
-        a.push(j, n + i, v);
-    }
-    if !a.entries.iter().all(|e| e.2.is_finite()) {
+    if !k.entries.iter().chain(&cq.entries).all(|e| e.2.is_finite()) {
         // as with a dense LU, non-finite data shows up as a non-finite residual
         return Err(singular(format!("residual {:.2e}", f64::NAN)));
     }
@@ -63,7 +58,7 @@ pub(super) fn factor(
     // Only the largest raw summand per (row, column) enters a sweep, and a power of
     // two scales every summand of one position alike: the sweeps run on those maxima
     // (gathered with the sums), bitwise the sweeps over the raw list.
-    let (a, peak) = reuse.pattern.gather(&a);
+    let (a, peak) = reuse.pattern.gather(NewtonEntries { k, cq, n, hub });
     let (dr, dc) = ruiz_csc(&a, &peak, 8);
     let mut rows = vec![0.0; size];
     let mut scaled = Vec::with_capacity(a.val().len());
@@ -89,6 +84,36 @@ pub(super) fn factor(
         dc,
         lu,
     })
+}
+
+/// The summands of the Newton matrix `[K Cqᵀ; Cq 0]` in assembly order: K's
+/// entries, then per C_q entry `(n + i, j)` and `(j, n + i)`.
+#[derive(Clone, Copy)]
+pub(super) struct NewtonEntries<'a> {
+    pub(super) k: &'a Triplets,
+    pub(super) cq: &'a Triplets,
+    /// DOF count (the multiplier rows and columns follow).
+    pub(super) n: usize,
+    /// First DOF of the hub (its rows and columns couple to every body, Eq. 4).
+    pub(super) hub: usize,
+}
+
+impl NewtonEntries<'_> {
+    fn size(&self) -> usize {
+        self.n + self.cq.nrows
+    }
+    fn len(&self) -> usize {
+        self.k.entries.len() + 2 * self.cq.entries.len()
+    }
+    fn iter(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        let n = self.n;
+        self.k.entries.iter().copied().chain(
+            self.cq
+                .entries
+                .iter()
+                .flat_map(move |&(i, j, v)| [(n + i, j, v), (j, n + i, v)]),
+        )
+    }
 }
 
 /// [`crate::linalg::ruiz_sweeps`] on the CSC structure of `a` with the values
@@ -188,13 +213,17 @@ impl Factored {
     }
 }
 
-/// The CSC structure of the Newton matrix kept over the iterations of one solve:
-/// the union of the (row, column) pairs assembled so far. Entries that are exactly
-/// zero at one iteration (geometric terms at the reference state, products that
-/// vanish by symmetry) are not pushed by the assembly, so the triplet lists of
-/// successive iterations differ by a few pairs; inside the kept union they are
-/// gathered into fixed slots (explicit zeros kept), so the sparse LU's symbolic
-/// analysis is reused from the second iteration on, and no iteration sorts.
+/// The CSC structure of the Newton matrix kept over the iterations of one solve
+/// (and of the solves that share a [`super::NewtonWorkspace`]): the union of the
+/// (row, column) pairs assembled so far, closed over 6 × 6 body blocks (a pair of
+/// DOF rows and columns brings its whole block of the two bodies, a multiplier row
+/// the whole block of its body's columns, and the bodies a joint's row touches are
+/// coupled as its tangent K_c couples them once the multipliers are nonzero). Entries that are exactly zero at one
+/// iteration (geometric terms at the reference state, products that vanish by
+/// symmetry) are not pushed by the assembly, so the triplet lists of successive
+/// iterations differ by a few pairs; the block closure holds those pairs from the
+/// first iteration on, so the structure — and the sparse LU's symbolic analysis —
+/// stays that of the first iteration, and no iteration sorts.
 #[derive(Default)]
 pub(super) struct NewtonPattern {
     size: usize,
@@ -202,10 +231,16 @@ pub(super) struct NewtonPattern {
     row_idx: Vec<usize>,
     /// Times the union grew (a new structure: a new symbolic analysis).
     pub(super) grown: usize,
-    /// The (row, column) sequence of the last list gathered and its slots.
+    /// The longest (row, column) sequence gathered so far and its slots: a later
+    /// list, the same sequence with some exact zeros left out, is matched against it
+    /// in one forward pass.
     index: Vec<(usize, usize)>,
     slots: Vec<usize>,
 }
+
+/// Positions a forward match looks ahead in the kept sequence before it falls
+/// back to a search of the column ([`NewtonPattern::gather`]).
+const LOOKAHEAD: usize = 64;
 
 impl NewtonPattern {
     /// Position of `(i, j)` in the kept structure.
@@ -214,17 +249,61 @@ impl NewtonPattern {
         self.row_idx[lo..hi].binary_search(&i).ok().map(|k| lo + k)
     }
 
-    /// The kept structure and every pair of `a`, columns sorted.
-    fn grow(&mut self, a: &Triplets) {
-        let size = a.nrows;
-        let mut cols: Vec<Vec<usize>> = vec![vec![]; size];
-        if self.size == size {
-            for (j, c) in cols.iter_mut().enumerate() {
-                c.extend_from_slice(&self.row_idx[self.col_ptr[j]..self.col_ptr[j + 1]]);
+    /// The kept structure, every pair of `a` and their 6 × 6 body blocks (indices
+    /// below `n`; a multiplier index, `≥ n`, stands for itself), columns sorted.
+    fn grow(&mut self, a: NewtonEntries) {
+        let (size, n) = (a.size(), a.n);
+        let block = |i: usize| {
+            if i < n {
+                let b = 6 * (i / 6);
+                b..(b + 6).min(n)
+            } else {
+                i..i + 1
+            }
+        };
+        // the distinct block pairs (leading row, leading column) first: the list
+        // repeats each many times
+        let mut pairs: Vec<(usize, usize)> = a
+            .iter()
+            .map(|(i, j, _)| (block(i).start, block(j).start))
+            .collect();
+        // a joint's tangent K_c couples the bodies its rows touch: zero at the first
+        // iteration (no multipliers yet), present from the second on
+        let mut touched: Vec<Vec<usize>> = vec![vec![]; a.cq.nrows];
+        for &(r, j, _) in &a.cq.entries {
+            touched[r].push(block(j).start);
+        }
+        for mut t in touched {
+            t.sort_unstable();
+            t.dedup();
+            for &bi in &t {
+                pairs.extend(t.iter().map(|&bj| (bi, bj)));
             }
         }
-        for &(i, j, _) in &a.entries {
-            cols[j].push(i);
+        // the hub's rows and columns: every body's and multiplier's, as soon as the
+        // state turns a blade (Eq. 4: every position depends on the hub rotation)
+        let hub = block(a.hub).start;
+        let mut seen: Vec<usize> = pairs.iter().flat_map(|&(i, j)| [i, j]).collect();
+        seen.sort_unstable();
+        seen.dedup();
+        for b in seen {
+            pairs.push((hub, b));
+            pairs.push((b, hub));
+        }
+        if self.size == size {
+            for j in 0..size {
+                for &i in &self.row_idx[self.col_ptr[j]..self.col_ptr[j + 1]] {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut cols: Vec<Vec<usize>> = vec![vec![]; size];
+        for (bi, bj) in pairs {
+            for j in block(bj) {
+                cols[j].extend(block(bi));
+            }
         }
         self.size = size;
         self.col_ptr = Vec::with_capacity(size + 1);
@@ -237,42 +316,56 @@ impl NewtonPattern {
             self.col_ptr.push(self.row_idx.len());
         }
         self.grown += 1;
+        self.index.clear();
+        self.slots.clear();
+    }
+
+    /// The slot of every summand of `a`, matched in one forward pass against the
+    /// kept sequence (looking ahead at most [`LOOKAHEAD`] positions, else searched in
+    /// its column); `None` if a pair is outside the kept structure.
+    fn match_slots(&self, a: NewtonEntries) -> Option<Vec<usize>> {
+        if self.size != a.size() {
+            return None;
+        }
+        let mut out = Vec::with_capacity(a.len());
+        let mut p = 0;
+        for (i, j, _) in a.iter() {
+            let end = (p + LOOKAHEAD).min(self.index.len());
+            match self.index[p.min(end)..end]
+                .iter()
+                .position(|&x| x == (i, j))
+            {
+                Some(d) => {
+                    out.push(self.slots[p + d]);
+                    p += d + 1;
+                }
+                None => out.push(self.slot(i, j)?),
+            }
+        }
+        Some(out)
     }
 
     /// `a` (duplicates summed in list order) on the kept structure, grown first if
     /// `a` has a pair outside it, and per stored position the largest absolute
-    /// summand (for the equilibration of the raw summands, [`factor`]). The slot of
-    /// every entry is kept with the (row, column) sequence it was found for: the
-    /// next iteration's list, mostly the same sequence, only compares.
-    pub(super) fn gather(&mut self, a: &Triplets) -> (SparseColMat<usize, f64>, Vec<f64>) {
-        let same_sequence = self.size == a.nrows
-            && self.index.len() == a.entries.len()
-            && self
-                .index
-                .iter()
-                .zip(&a.entries)
-                .all(|(&(i, j), e)| (i, j) == (e.0, e.1));
-        if !same_sequence {
-            let slots = |p: &Self| -> Option<Vec<usize>> {
-                if p.size != a.nrows {
-                    return None;
-                }
-                a.entries.iter().map(|&(i, j, _)| p.slot(i, j)).collect()
-            };
-            self.slots = match slots(self) {
-                Some(s) => s,
-                None => {
-                    self.grow(a);
-                    slots(self).expect("every pair is in the grown structure")
-                }
-            };
-            self.index = a.entries.iter().map(|&(i, j, _)| (i, j)).collect();
-        }
+    /// summand (for the equilibration of the raw summands, [`factor`]).
+    pub(super) fn gather(&mut self, a: NewtonEntries) -> (SparseColMat<usize, f64>, Vec<f64>) {
+        let slots = match self.match_slots(a) {
+            Some(s) => s,
+            None => {
+                self.grow(a);
+                self.match_slots(a)
+                    .expect("every pair is in the grown structure")
+            }
+        };
         let mut val = vec![0.0; self.row_idx.len()];
         let mut peak = vec![0.0_f64; self.row_idx.len()];
-        for (&k, e) in self.slots.iter().zip(&a.entries) {
-            val[k] += e.2;
-            peak[k] = peak[k].max(e.2.abs());
+        for (&k, (_, _, v)) in slots.iter().zip(a.iter()) {
+            val[k] += v;
+            peak[k] = peak[k].max(v.abs());
+        }
+        if slots.len() >= self.slots.len() {
+            self.index = a.iter().map(|(i, j, _)| (i, j)).collect();
+            self.slots = slots;
         }
         let symbolic = SymbolicSparseColMat::new_checked(
             self.size,
@@ -289,41 +382,69 @@ impl NewtonPattern {
 mod tests {
     use super::*;
 
-    fn list(entries: &[(usize, usize, f64)]) -> Triplets {
-        let mut t = Triplets::new(4, 4);
+    fn list(n: usize, entries: &[(usize, usize, f64)]) -> Triplets {
+        let mut t = Triplets::new(n, 12);
         t.entries.extend_from_slice(entries);
         t
     }
 
-    /// The kept structure gathers the summed values of `to_sparse`, keeps a pair
-    /// that is absent (zero) at a later iteration as an explicit zero, and grows
-    /// only for a new pair.
+    /// `[K Cqᵀ; Cq 0]` summed by `to_sparse`, dense.
+    fn reference(k: &Triplets, cq: &Triplets) -> faer::Mat<f64> {
+        let mut a = Triplets::new(12 + cq.nrows, 12 + cq.nrows);
+        a.entries.extend_from_slice(&k.entries);
+        for &(i, j, v) in &cq.entries {
+            a.push(12 + i, j, v);
+            a.push(j, 12 + i, v);
+        }
+        a.to_sparse().to_dense()
+    }
+
+    /// The kept structure gathers the summed values of `to_sparse`, holds the 6 × 6
+    /// body blocks of the pairs it has seen (a pair absent, zero, at a later
+    /// iteration stays an explicit zero), matches a list with left-out entries
+    /// against the kept sequence, and grows only for a pair of a new block.
     #[test]
-    fn pattern_gathers_summed_values_and_grows_for_new_pairs() {
-        let first = list(&[
-            (0, 0, 2.0),
-            (1, 0, -1.0),
-            (0, 0, 0.5),
-            (3, 3, 4.0),
-            (2, 1, 1.0),
-        ]);
+    fn pattern_gathers_summed_values_and_grows_for_new_blocks() {
+        let cq = list(1, &[(0, 2, 1.0)]);
+        let first = list(
+            12,
+            &[
+                (0, 0, 2.0),
+                (1, 0, -1.0),
+                (0, 0, 0.5),
+                (3, 3, 4.0),
+                (2, 1, 1.0),
+            ],
+        );
+        let at = |k| NewtonEntries {
+            k,
+            cq: &cq,
+            n: 12,
+            hub: 0,
+        };
         let mut p = NewtonPattern::default();
-        let dense = |m: &SparseColMat<usize, f64>| m.to_dense();
-        let (g, peak) = p.gather(&first);
-        assert_eq!(dense(&g), dense(&first.to_sparse()));
+        let (g, peak) = p.gather(at(&first));
+        assert_eq!(g.to_dense(), reference(&first, &cq));
         // column 0 holds (0, 0) = 2 + 0.5 (largest summand 2) and (1, 0) = −1
         assert_eq!((g.val()[0], peak[0], peak[1]), (2.5, 2.0, 1.0));
-        assert_eq!(p.grown, 1);
-        // a pair missing: same structure, an explicit zero
-        let second = list(&[(0, 0, 1.0), (3, 3, 4.0), (2, 1, 1.0)]);
-        let g = p.gather(&second).0;
-        assert_eq!((p.grown, g.compute_nnz()), (1, 4));
-        assert_eq!(dense(&g), dense(&second.to_sparse()));
-        // a new pair: the union
-        let third = list(&[(1, 2, 3.0), (0, 0, 1.0)]);
-        let g = p.gather(&third).0;
-        assert_eq!((p.grown, g.compute_nnz()), (2, 5));
-        assert_eq!(dense(&g), dense(&third.to_sparse()));
+        // body block (0, 0), the multiplier row and column over body 0
+        assert_eq!((p.grown, g.compute_nnz()), (1, 36 + 12));
+        // pairs missing (zero): same structure, explicit zeros; a pair of the block
+        // not pushed before: no growth either
+        let second = list(12, &[(0, 0, 1.0), (4, 5, 4.0), (2, 1, 1.0)]);
+        let g = p.gather(at(&second)).0;
+        assert_eq!((p.grown, g.compute_nnz()), (1, 48));
+        assert_eq!(g.to_dense(), reference(&second, &cq));
+        // a pair of a new block (rows of body 1, columns of body 0): the union, with
+        // the hub's (body 0) block row and column over body 1
+        let third = list(12, &[(7, 2, 3.0), (0, 0, 1.0)]);
+        let g = p.gather(at(&third)).0;
+        assert_eq!((p.grown, g.compute_nnz()), (2, 48 + 2 * 36));
+        assert_eq!(g.to_dense(), reference(&third, &cq));
+        // the first list again: matched, the same values
+        let g = p.gather(at(&first)).0;
+        assert_eq!(p.grown, 2);
+        assert_eq!(g.to_dense(), reference(&first, &cq));
     }
 
     /// One jump right after a new smallest residual is not divergence, growth over
