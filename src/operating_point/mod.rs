@@ -10,18 +10,20 @@ use crate::dynamics::residual::residual;
 use crate::dynamics::{beam, inertia, load, spring};
 use crate::kinematics::floating_frame::{FloatingFrame, State};
 use crate::kinematics::motion::{Motion, SpinUp};
-use crate::linalg::row_basis::{Added, RowBasis};
 use crate::linalg::sparse_lu::SymbolicReuse;
 use crate::linalg::Triplets;
-use crate::model::joint::DofMask;
 use crate::model::Model;
 
 pub mod cache;
 mod checks;
+mod diagnose;
+mod lock;
 mod newton_system;
 pub use cache::OperatingPointCache;
 use checks::check_strain;
 pub use checks::{check_independent, COMPONENT_LABELS, MAX_STRAIN};
+use diagnose::diagnose;
+use lock::reduced_lock;
 use newton_system::{factor, Factored};
 
 /// Newton parameters.
@@ -40,9 +42,12 @@ pub struct NewtonParams {
     /// Cheaper intermediate load increments of a continuation ([`solve`]): each is
     /// solved only to [`INTERMEDIATE_TOLERANCE`] (it is the next increment's start,
     /// not a result) with modified-Newton steps (the last factorized tangent kept
-    /// while each step contracts the residual by more than 10×). The final
-    /// increment and a direct solve always take exact Newton steps to `tolerance`,
-    /// so the converged point meets the same test either way.
+    /// while each step contracts the residual by more than 10×), and every later
+    /// increment's first step is the tangent predictor, solved with the
+    /// factorization of the increment before. The final increment (after that
+    /// predictor) and a direct solve take exact Newton steps to `tolerance`, so the
+    /// converged point meets the same test either way (off: exact Newton steps
+    /// throughout).
     pub fast_continuation: bool,
 }
 
@@ -111,6 +116,9 @@ pub struct NewtonReport {
     /// The point was reached from the state with every joint fixed
     /// ([`solve`]'s first fallback).
     pub from_fixed_joints: bool,
+    /// Factorized Newton matrices (exact steps) of the passes that led to the
+    /// point; the other iterations were modified-Newton steps.
+    pub factorizations: usize,
 }
 
 /// A reaction of a released root-joint component at the operating point.
@@ -178,86 +186,6 @@ struct NewtonReuse {
     factored: Option<Factored>,
 }
 
-/// A singular Newton system, explained: a mechanism (a DOF with neither stiffness
-/// nor constraint, named by body), a badly scaled model (the ratio of the largest
-/// to the smallest stiffness on the diagonal), or else redundant joints or a
-/// stiffness that cancels at this state.
-fn diagnose(
-    model: &Model,
-    k: &Triplets,
-    cq: &Triplets,
-    e: OperatingPointError,
-) -> OperatingPointError {
-    let OperatingPointError::Singular(what) = e else {
-        return e;
-    };
-    let n = k.nrows;
-    let mut row_abs = vec![0.0_f64; n];
-    let mut diag = vec![0.0_f64; n];
-    for &(i, j, v) in &k.entries {
-        row_abs[i] += v.abs();
-        if i == j {
-            diag[i] += v;
-        }
-    }
-    let mut constrained = vec![false; n];
-    for &(_, j, v) in &cq.entries {
-        if v != 0.0 {
-            constrained[j] = true;
-        }
-    }
-    let label = |i: usize| {
-        let b = i / 6;
-        format!(
-            "`{}` {}",
-            model.bodies.get(b).map_or("?", |x| x.name.as_str()),
-            COMPONENT_LABELS[i % 6]
-        )
-    };
-    let free: Vec<usize> = (0..n)
-        .filter(|&i| row_abs[i] == 0.0 && !constrained[i])
-        .collect();
-    let cause = if !free.is_empty() {
-        format!(
-            "a mechanism: {} has neither stiffness nor a joint (an unconstrained body or DOF){}",
-            free.iter()
-                .take(3)
-                .map(|&i| label(i))
-                .collect::<Vec<_>>()
-                .join(", "),
-            if free.len() > 3 {
-                format!(" and {} more", free.len() - 3)
-            } else {
-                String::new()
-            }
-        )
-    } else {
-        let (mut hi, mut lo) = ((0usize, 0.0_f64), (0usize, f64::INFINITY));
-        for (i, d) in diag.iter().map(|d| d.abs()).enumerate() {
-            if d > hi.1 {
-                hi = (i, d);
-            }
-            if d > 0.0 && d < lo.1 {
-                lo = (i, d);
-            }
-        }
-        let ratio = hi.1 / lo.1;
-        if ratio > 1e12 {
-            format!(
-                "a badly scaled model: the largest stiffness on the diagonal ({} N/m or N·m/rad at {}) is {} times the smallest ({} at {}); give stiffnesses and loads of physical magnitude",
-                crate::math::short(hi.1),
-                label(hi.0),
-                crate::math::short(ratio),
-                crate::math::short(lo.1),
-                label(lo.0)
-            )
-        } else {
-            "redundant or conflicting joints, or stiffnesses that cancel at this state (e.g. compressive loads at buckling)".into()
-        }
-    };
-    OperatingPointError::Singular(format!("{what}: likely {cause}"))
-}
-
 /// ∞-norm; NaN if any entry is NaN (`f64::max` would silently drop it).
 fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a: f64, b| {
@@ -267,50 +195,6 @@ fn norm_inf(v: &[f64]) -> f64 {
             a.max(b.abs())
         }
     })
-}
-
-/// The temporary hub lock of a model without root joint fixes only the hub
-/// components the model's own joints leave free (its rows independent of theirs, in
-/// the order tx … rz): a joint between the hub and ground then constrains the
-/// operating point once, not twice.
-fn reduced_lock(model: &Model, locked: Constraints, state: &State) -> Constraints {
-    let Some(lock) = locked.list.iter().position(|a| a.temporary) else {
-        return locked;
-    };
-    let n = model.dof_count();
-    let ff = FloatingFrame::new(model, state, true);
-    let cq = locked.jacobian(&ff, state, n);
-    let mut rows: Vec<Vec<(usize, f64)>> = vec![vec![]; cq.nrows];
-    for &(r, c, v) in &cq.entries {
-        rows[r].push((c, v));
-    }
-    let hub: Vec<usize> = (6 * model.hub..6 * model.hub + 6).collect();
-    let mut basis = RowBasis::new(n, &hub);
-    for (k, aj) in locked.list.iter().enumerate() {
-        if k != lock {
-            for i in 0..aj.mask.count() {
-                basis.add(&rows[aj.offset + i]);
-            }
-        }
-    }
-    let aj = &locked.list[lock];
-    let mut mask = DofMask {
-        translation: [false; 3],
-        rotation: [false; 3],
-    };
-    for (i, comp) in aj.mask.components().into_iter().enumerate() {
-        if basis.add(&rows[aj.offset + i]) == Added::Independent {
-            if comp < 3 {
-                mask.translation[comp] = true;
-            } else {
-                mask.rotation[comp - 3] = true;
-            }
-        }
-    }
-    if mask == aj.mask {
-        return locked;
-    }
-    locked.with_mask(lock, mask)
 }
 
 /// Force scale of the convergence test: `1 + max(‖inertial‖∞, ‖load‖∞)` at the
@@ -341,7 +225,7 @@ fn stepped(
     scale: f64,
     steps: usize,
 ) -> Result<(State, Vec<f64>, NewtonReport), OperatingPointError> {
-    let (mut state, mut gamma, mut total) = (start.clone(), gamma.to_vec(), 0);
+    let (mut state, mut gamma, mut total, mut lus) = (start.clone(), gamma.to_vec(), 0, 0);
     for k in 1..=steps {
         let f = k as f64 / steps as f64;
         let mk = with_load_factor(model, f);
@@ -363,8 +247,14 @@ fn stepped(
             },
             ..*setup
         };
-        let (s, g, rep) = newton(&mk, &sub, state, gamma, sk, false, last).map_err(|(e, _)| e)?;
+        let pass = Pass {
+            abort_on_growth: false,
+            polish: last,
+            carry: k > 1,
+        };
+        let (s, g, rep) = newton(&mk, &sub, state, gamma, sk, pass).map_err(|(e, _)| e)?;
         total += rep.iterations;
+        lus += rep.factorizations;
         if k == steps {
             return Ok((
                 s,
@@ -372,6 +262,7 @@ fn stepped(
                 NewtonReport {
                     iterations: total,
                     load_steps: steps,
+                    factorizations: lus,
                     ..rep
                 },
             ));
@@ -418,12 +309,18 @@ fn released_from_fixed(
             g[al.offset + i] = g1[af.offset + comp];
         }
     }
-    let (s, g, r) = newton(model, setup, s1, g, scale, true, true).ok()?;
+    let pass = Pass {
+        abort_on_growth: true,
+        polish: true,
+        carry: false,
+    };
+    let (s, g, r) = newton(model, setup, s1, g, scale, pass).ok()?;
     Some((
         s,
         g,
         NewtonReport {
             iterations: r1.iterations + r.iterations,
+            factorizations: r1.factorizations + r.factorizations,
             from_fixed_joints: true,
             ..r
         },
@@ -441,22 +338,47 @@ struct Setup<'a> {
     reuse: &'a std::cell::RefCell<NewtonReuse>,
 }
 
+/// How one [`newton`] pass runs.
+#[derive(Clone, Copy)]
+struct Pass {
+    /// A fallback exists: give up as diverging when, after the second step, the
+    /// residual grows by more than [`DIVERGENCE_GROWTH`] in one step.
+    abort_on_growth: bool,
+    /// The final load step (or a direct solve): do not stop at the pessimistic
+    /// round-off floor while exact steps still converge quadratically
+    /// ([`STALL_RATIO`]); intermediate load steps stop there.
+    polish: bool,
+    /// A later increment of a fast continuation: the first step is the tangent
+    /// predictor, solved with the factorized tangent kept from the increment
+    /// before (at its last exact step: the load level before, a nearby state).
+    carry: bool,
+}
+
 /// Newton iteration from `(state, gamma)` on `model` with the hub locked; on failure
-/// also returns the iteration at which it failed. With `abort_on_growth` (a fallback
-/// exists) the iteration gives up as diverging when, after the second step, the
-/// residual grows by more than [`DIVERGENCE_GROWTH`] in one step. With `polish`
-/// (the final load step) it does not stop at the pessimistic round-off floor while
-/// it still converges quadratically ([`STALL_RATIO`]); intermediate load steps stop
-/// there.
+/// also returns the iteration at which it failed (see [`Pass`]).
+///
+/// With [`NewtonParams::fast_continuation`], modified-Newton steps in intermediate
+/// load steps: while each step contracts the residual by more than
+/// 1/[`MODIFIED_CONTRACTION`], the last factorized tangent is kept (no tangent
+/// assembly, no LU); otherwise the exact tangent again. The final pass takes exact
+/// steps only (after a carried predictor): on the NREL 5-MW blade, where the
+/// residual jumps after a bending correction, modified steps there took 7
+/// iterations with 5 factorizations against 5 exact ones. The round-off-floor stop
+/// of the final pass ([`STALL_RATIO`]) judges the contraction of exact steps only
+/// (a modified step contracts linearly by design).
 fn newton(
     model: &Model,
     setup: &Setup,
     mut state: State,
     mut gamma: Vec<f64>,
     scale: f64,
-    abort_on_growth: bool,
-    polish: bool,
+    pass: Pass,
 ) -> Result<(State, Vec<f64>, NewtonReport), (OperatingPointError, usize)> {
+    let Pass {
+        abort_on_growth,
+        polish,
+        carry,
+    } = pass;
     let Setup {
         locked,
         params,
@@ -474,10 +396,14 @@ fn newton(
     let (mut last_step, mut step_scale) = (f64::INFINITY, 0.0);
     let mut history: Vec<f64> = vec![];
     // the sparse structure and symbolic analysis carry over from the solves before
-    // (load increments of one model); the factorization does not
+    // (load increments of one model); the factorization only into the predictor
     let mut reuse = reuse.borrow_mut();
     let reuse = &mut *reuse;
-    reuse.factored = None;
+    if !(carry && params.fast_continuation) {
+        reuse.factored = None;
+    }
+    // the last step taken was exact (a fresh tangent), and the factorizations
+    let (mut last_exact, mut factorizations) = (true, 0);
     for it in 0..=params.max_iterations {
         let ff = FloatingFrame::new(model, &state, true);
         let mo = Motion::spinning_up(model, &state, spin_up);
@@ -499,8 +425,9 @@ fn newton(
         // A last step below STEP_ROUND_OFF of the length scale moved the state by
         // round-off only: at the floor, the residual is round-off too (an unloaded
         // blade: its reference residual ~ ε·EA is removed in one step).
-        let stalled =
-            !polish || rn > STALL_RATIO * previous || last_step <= STEP_ROUND_OFF * step_scale;
+        let stalled = !polish
+            || (last_exact && rn > STALL_RATIO * previous)
+            || last_step <= STEP_ROUND_OFF * step_scale;
         if (rn <= params.tolerance * scale || (rn <= floor && stalled)) && cn <= 1e-12 * xscale {
             let report = NewtonReport {
                 iterations: it,
@@ -509,15 +436,14 @@ fn newton(
                 constraint_violation: cn,
                 load_steps: 1,
                 from_fixed_joints: false,
+                factorizations,
             };
             return Ok((state, gamma, report));
         }
         let diverging = abort_on_growth && it >= 2 && diverges(&history, rn / scale);
-        // modified Newton (intermediate load steps only): while each step contracts
-        // the residual by more than 1/MODIFIED_CONTRACTION, the last factorized
-        // tangent is kept (no assembly, no LU); otherwise the exact tangent again
-        let keep_tangent =
-            params.fast_continuation && !polish && rn <= MODIFIED_CONTRACTION * previous;
+        // modified Newton (see above); the predictor of a carried increment
+        let keep_tangent = params.fast_continuation
+            && ((!polish && rn <= MODIFIED_CONTRACTION * previous) || (it == 0 && carry));
         previous = rn;
         history.push(rn / scale);
         if it == params.max_iterations || diverging {
@@ -540,6 +466,7 @@ fn newton(
                 for (g, d) in gamma.iter_mut().zip(dg) {
                     *g += d;
                 }
+                last_exact = false;
                 continue;
             }
         }
@@ -560,6 +487,8 @@ fn newton(
             .map_err(|e| (diagnose(model, &k, &cq, e), it))?;
         last_step = norm_inf(&dq);
         step_scale = uscale;
+        last_exact = true;
+        factorizations += 1;
         state = ff.apply_increment(&state, &dq);
         for (g, d) in gamma.iter_mut().zip(dg) {
             *g += d;
@@ -692,6 +621,62 @@ pub fn solve_spinning_up(
     params: &NewtonParams,
     spin_up: &SpinUp,
 ) -> Result<OperatingPoint, OperatingPointError> {
+    solve_spinning_up_with(model, params, spin_up, &mut NewtonWorkspace::default())
+}
+
+/// The sparse work of Newton solves kept by the caller between operating points of
+/// models of one structure (the points of a sweep): the CSC structure of the Newton
+/// matrix and the symbolic analysis of its LU, computed by the first solve and
+/// reused by the next ones (a new one only for a model whose structure differs).
+/// No state is shared otherwise; a solve through a workspace gives the point a
+/// fresh [`solve`] gives when the kept structure is the one the model would build
+/// itself (the same mesh and joints), at round-off otherwise (a structure grown
+/// by another model orders the LU differently). For results independent of the
+/// thread count, one workspace serves one fixed sequence of solves (a sweep curve
+/// in its order), not solves whose order depends on scheduling.
+#[derive(Default)]
+pub struct NewtonWorkspace {
+    reuse: NewtonReuse,
+}
+
+impl NewtonWorkspace {
+    /// Symbolic analyses of the Newton matrix's LU computed and reused so far.
+    pub fn analyses(&self) -> (usize, usize) {
+        (self.reuse.lu.analysed, self.reuse.lu.reused)
+    }
+}
+
+/// [`solve`] through a caller-held [`NewtonWorkspace`].
+pub fn solve_with(
+    model: &Model,
+    params: &NewtonParams,
+    workspace: &mut NewtonWorkspace,
+) -> Result<OperatingPoint, OperatingPointError> {
+    solve_spinning_up_with(model, params, &SpinUp::default(), workspace)
+}
+
+/// [`solve_spinning_up`] through a caller-held [`NewtonWorkspace`].
+pub fn solve_spinning_up_with(
+    model: &Model,
+    params: &NewtonParams,
+    spin_up: &SpinUp,
+    workspace: &mut NewtonWorkspace,
+) -> Result<OperatingPoint, OperatingPointError> {
+    let reuse = std::cell::RefCell::new(std::mem::take(&mut workspace.reuse));
+    let out = solve_kept(model, params, spin_up, &reuse);
+    workspace.reuse = reuse.into_inner();
+    // a factorization is of one model: never carried into another solve
+    workspace.reuse.factored = None;
+    out
+}
+
+/// [`solve_spinning_up`] with the sparse work `reuse`.
+fn solve_kept(
+    model: &Model,
+    params: &NewtonParams,
+    spin_up: &SpinUp,
+    reuse: &std::cell::RefCell<NewtonReuse>,
+) -> Result<OperatingPoint, OperatingPointError> {
     if let Some((field, value)) = load::unsteady_load(model) {
         return Err(OperatingPointError::UnsteadyLoad { field, value });
     }
@@ -706,12 +691,11 @@ pub fn solve_spinning_up(
     // numeric factorization ~6× cheaper on the NREL 5-MW blade) left the stiff-shaft
     // limit of tests/elastodyn_dofs.rs at a ~1e-6 floor (it must converge, 1.3e-5 →
     // 1.3e-9), so it is not used yet
-    let reuse = std::cell::RefCell::new(NewtonReuse::default());
     let setup = Setup {
         locked: &locked,
         params,
         spin_up,
-        reuse: &reuse,
+        reuse,
     };
     // Joints that free rotations (hinges, bearings): from the state with every joint
     // fixed first (see `released_from_fixed`: the direct Newton's first step about a
@@ -729,8 +713,11 @@ pub fn solve_spinning_up(
             start.clone(),
             zero.clone(),
             scale,
-            loaded,
-            true,
+            Pass {
+                abort_on_growth: loaded,
+                polish: true,
+                carry: false,
+            },
         ),
     };
     let (state, gamma, newton) = match direct {
