@@ -121,6 +121,23 @@ pub struct NewtonReport {
     pub factorizations: usize,
 }
 
+impl NewtonReport {
+    /// The record of one pass from its start: `iterations`, `factorizations`, the
+    /// final residual `rn` against the force scale `scale`, the constraint
+    /// violation `cn`.
+    fn direct(iterations: usize, factorizations: usize, rn: f64, scale: f64, cn: f64) -> Self {
+        Self {
+            iterations,
+            residual: rn,
+            relative_residual: rn / scale,
+            constraint_violation: cn,
+            load_steps: 1,
+            from_fixed_joints: false,
+            factorizations,
+        }
+    }
+}
+
 /// A reaction of a released root-joint component at the operating point.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ReleasedReaction {
@@ -429,15 +446,7 @@ fn newton(
             || (last_exact && rn > STALL_RATIO * previous)
             || last_step <= STEP_ROUND_OFF * step_scale;
         if (rn <= params.tolerance * scale || (rn <= floor && stalled)) && cn <= 1e-12 * xscale {
-            let report = NewtonReport {
-                iterations: it,
-                residual: rn,
-                relative_residual: rn / scale,
-                constraint_violation: cn,
-                load_steps: 1,
-                from_fixed_joints: false,
-                factorizations,
-            };
+            let report = NewtonReport::direct(it, factorizations, rn, scale, cn);
             return Ok((state, gamma, report));
         }
         let diverging = abort_on_growth && it >= 2 && diverges(&history, rn / scale);
@@ -471,15 +480,7 @@ fn newton(
             }
         }
         let k = tangent(model, &ff, &state, &mo, locked, &gamma);
-        // elastic forces see positions through chords accumulated from the
-        // displacements (`State::chord`), so they round at ε·max(|u|, |chord|), not
-        // at ε|x|
-        let uscale = state
-            .u
-            .iter()
-            .map(|u| u.norm())
-            .chain(model.beams.iter().map(|e| e.length))
-            .fold(1e-6 * xscale, f64::max);
+        let uscale = length_scale(model, &state, xscale);
         floor =
             64.0 * f64::EPSILON * uscale * k.entries.iter().map(|e| e.2.abs()).fold(0.0, f64::max);
         let cq = locked.jacobian(&ff, &state, n);
@@ -495,6 +496,18 @@ fn newton(
         }
     }
     unreachable!("the loop returns at it == max_iterations")
+}
+
+/// The length scale of the residual's round-off [m]: elastic forces see positions
+/// through chords accumulated from the displacements (`State::chord`), so they
+/// round at ε·max(|u|, |chord|), not at ε|x| (`xscale`: the largest |x|).
+fn length_scale(model: &Model, state: &State, xscale: f64) -> f64 {
+    state
+        .u
+        .iter()
+        .map(|u| u.norm())
+        .chain(model.beams.iter().map(|e| e.length))
+        .fold(1e-6 * xscale, f64::max)
 }
 
 /// The exact tangent of the steady residual (hub locked): beam, inertia (every
