@@ -264,9 +264,10 @@ fn locked_root_gives_the_clamped_blade_spectrum() {
     let m = model_of(&text);
     // the dense path resolves the three copies to its ε‖A‖ accuracy (issue 15:
     // measured 1.1e-7 relative here), Krylov–Schur (its six values nearest the
-    // shift: the three flap pairs) to round-off
+    // shift: the three flap pairs, each cluster refined two-sidedly) to 2.4e-10
+    // relative (measured; their certified accuracy is larger)
     let mut w = vec![];
-    for (solver, tol) in [(Solver::Dense, 1e-6), (Solver::KrylovSchur, 1e-10)] {
+    for (solver, tol) in [(Solver::Dense, 1e-6), (Solver::KrylovSchur, 1e-9)] {
         let a = analysis(&m, Formulation::Consistent, solver);
         assert!(a.free_rotation.is_empty());
         w = frequencies(&a.spectrum.eigenvalues);

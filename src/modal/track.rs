@@ -272,12 +272,14 @@ fn assign_step(a: &ModalSet, rows: &[usize], b: &ModalSet, cand: &[usize]) -> St
         .map(|(i, j)| {
             let j = (*j)?;
             let v = m[i][j];
+            // rivals: every other mode outside the link's group (the partner itself
+            // is not its own rival, also when it is a singleton of another group id)
             let other_row = (0..cand.len())
-                .filter(|&k| gb[k] != ga[i])
+                .filter(|&k| k != j && gb[k] != ga[i])
                 .map(|k| m[i][k])
                 .fold(0.0, f64::max);
             let other_col = (0..rows.len())
-                .filter(|&k| ga[k] != gb[j])
+                .filter(|&k| k != i && ga[k] != gb[j])
                 .map(|k| m[k][j])
                 .fold(0.0, f64::max);
             Some((cand[j], v, (v - other_row.max(other_col)).max(0.0)))

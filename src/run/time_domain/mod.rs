@@ -199,7 +199,7 @@ pub fn options(formulation: Formulation, kg_length: KgLength, balance: bool) -> 
 pub const CHECKED_PAIRS: usize = 48;
 
 /// [`options`] refining and checking only the [`CHECKED_PAIRS`] lowest pairs (the
-/// same values of those pairs, bitwise): the options of the report's checks.
+/// same values of those pairs to round-off): the options of the report's checks.
 pub fn check_options(
     formulation: Formulation,
     kg_length: KgLength,
@@ -362,10 +362,10 @@ mod tests {
     use crate::model::samples::{paper_flexible_rotor, PaperLoads};
 
     /// The checks' analysis (only the lowest pairs refined) has the low pairs of the
-    /// fully refined one, bitwise, and every pair it reports passes the residual
+    /// fully refined one (to round-off), and every pair it reports passes the residual
     /// check.
     #[test]
-    fn check_options_keep_the_low_pairs_bitwise() {
+    fn check_options_keep_the_low_pairs() {
         let model = paper_flexible_rotor(
             RootFreedom::XAxis,
             std::f64::consts::PI,
@@ -377,9 +377,25 @@ mod tests {
         let low = prepare(&model, &Include::ALL_PAPER, &check_options(f, kg, true)).unwrap();
         let (a, l) = (&all.analysis.spectrum, &low.analysis.spectrum);
         assert_eq!(all.analysis.free_rotation, low.analysis.free_rotation);
+        // to round-off, not bitwise: the two-sided certificate projects a cluster
+        // of near-multiple values as a whole, and the fully refined run's cluster at
+        // the edge of the checked pairs holds pairs the checks' run leaves
+        // unrefined (measured: pair 44, 5e-17·|λ| apart)
         for i in 0..CHECKED_PAIRS.min(a.eigenvalues.len()) {
-            assert_eq!(a.eigenvalues[i], l.eigenvalues[i], "pair {i}");
-            assert_eq!(a.vectors[i], l.vectors[i], "pair {i}");
+            let d = (a.eigenvalues[i] - l.eigenvalues[i]).norm();
+            assert!(d <= 1e-14 * a.eigenvalues[i].norm(), "pair {i}: {d:e}");
+            let dv: f64 = a.vectors[i]
+                .iter()
+                .zip(&l.vectors[i])
+                .map(|(x, y)| (x - y).norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            let nv: f64 = a.vectors[i]
+                .iter()
+                .map(|x| x.norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            assert!(dv <= 1e-8 * nv, "pair {i} vector: {dv:e}");
         }
         assert!(l.residuals.iter().all(|&r| r <= BACKWARD_ERROR_TOL));
     }
