@@ -10,13 +10,12 @@
 # Special runs: nonatomic_write_second after nonatomic_write_base into one --out
 # under `ulimit -f 100`; concurrent_A and concurrent_B at once into one --out;
 # export_filename_too_long with --export-matrices.
-# The heavy 1000-value sweep (stackoverflow_memgrowth_heavy_sweep1000, ~8 CPU
-# minutes on the sparse lowest-modes path, 0.49 s per row measured on 2 loaded
-# cores) is recorded, not judged, unless REPROS_HEAVY=1 (timeout 2 h): it does not
-# yet meet the 120 s timeout (tests/reliability_repros.rs runs it as an ignored test).
+# The heavy 1000-value sweep (stackoverflow_memgrowth_heavy_sweep1000, 1014 DOFs,
+# sparse lowest-modes path) is judged like the others: measured 90 s wall, 174 s CPU,
+# 913 MB peak RSS on 2 idle cores (REPROS_HEAVY is no longer needed; kept as a no-op).
 #
 # Not in .ci/run: it takes ~5.5 min of wall time (3.5 min of CPU) on 2 shared cores,
-# 2 of them the heavy sweep's 120 s timeout; the 1000-blade Krylov–Schur repro
+# 1.5 of them the heavy sweep; the 1000-blade Krylov–Schur repro
 # (40 s CPU) and the 300-row studies dominate the rest. Usage: bash .ci/repros.sh [table.md]
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +26,6 @@ tmp=$PWD/target/ci/repros
 rm -rf "$tmp"
 mkdir -p "$tmp"
 table=${1:-$tmp/table.md}
-heavy=stackoverflow_memgrowth_heavy_sweep1000
 fail=0
 
 echo "| file | exit | wall [s] | CPU [s] | peak RSS [MB] | first line of stderr |" >"$table"
@@ -67,9 +65,7 @@ row() {
       verdict="message names no field"
     fi
   fi
-  if [ "$name" = "$heavy" ] && [ "${REPROS_HEAVY:-0}" != 1 ]; then
-    [ "$verdict" != ok ] && verdict="recorded (not judged): $verdict"
-  elif [ "$verdict" != ok ]; then
+  if [ "$verdict" != ok ]; then
     echo "repros: $name: $verdict" >&2
     fail=1
   fi
@@ -101,13 +97,6 @@ for f in "$dir"/*.toml; do
       row concurrent_B "$code_B" "$tmp/concurrent_B.stderr" "$tmp/concurrent_B.time"
       ;;
     export_filename_too_long) run "$name" "$tmp/$name" - "$f" --export-matrices "$tmp/$name-matrices" ;;
-    "$heavy")
-      if [ "${REPROS_HEAVY:-0}" = 1 ]; then
-        TIMEOUT=7200 run "$name" "$tmp/$name" - "$f"
-      else
-        run "$name" "$tmp/$name" - "$f"
-      fi
-      ;;
     *) run "$name" "$tmp/$name" - "$f" ;;
   esac
 done
