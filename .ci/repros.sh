@@ -11,8 +11,8 @@
 # under `ulimit -f 100`; concurrent_A and concurrent_B at once into one --out;
 # export_filename_too_long with --export-matrices.
 # The heavy 1000-value sweep (stackoverflow_memgrowth_heavy_sweep1000, 1014 DOFs,
-# sparse lowest-modes path) is judged like the others: measured 90 s wall, 174 s CPU,
-# 913 MB peak RSS on 2 idle cores (REPROS_HEAVY is no longer needed; kept as a no-op).
+# sparse lowest-modes path) is judged like the others: measured 90-120 s wall, 174-227 s
+# CPU (three runs on 2 idle cores; one exceeded the 120 s timeout), 913 MB peak RSS.
 #
 # Not in .ci/run: it takes ~5.5 min of wall time (3.5 min of CPU) on 2 shared cores,
 # 1.5 of them the heavy sweep; the 1000-blade Krylov–Schur repro

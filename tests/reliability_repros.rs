@@ -458,7 +458,7 @@ fn heavy_repros_complete_within_the_limits() {
 /// then an uncertified error: this test fails until that is fixed); `.ci/repros.sh` records it and judges it with `REPROS_HEAVY=1`.
 /// Timeout 2 h.
 #[test]
-#[ignore = "heavy: ~3 CPU minutes (90 s wall on 2 idle cores); run with -- --ignored --nocapture"]
+#[ignore = "heavy: 3-4 CPU minutes (90-120 s wall on 2 idle cores); run with -- --ignored --nocapture"]
 fn heavy_thousand_value_sweep_completes_with_bounded_memory() {
     let name = "stackoverflow_memgrowth_heavy_sweep1000";
     let dir = scratch(name);
