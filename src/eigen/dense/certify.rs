@@ -321,34 +321,7 @@ fn refine_cluster(
 /// Clusters (index sets, chains of values closer than [`CLUSTER_TOL`]·|λ|) among
 /// the pairs `idx` of `values`.
 fn clusters(values: &[c64], idx: &[usize]) -> Vec<Vec<usize>> {
-    let mut out: Vec<Vec<usize>> = vec![];
-    let mut used = vec![false; values.len()];
-    for &i in idx {
-        if used[i] {
-            continue;
-        }
-        used[i] = true;
-        let mut c = vec![i];
-        let mut grew = true;
-        while grew {
-            grew = false;
-            for &j in idx {
-                if !used[j]
-                    && c.iter().any(|&q| {
-                        (values[q] - values[j]).norm()
-                            <= CLUSTER_TOL * values[q].norm().max(values[j].norm())
-                    })
-                {
-                    used[j] = true;
-                    c.push(j);
-                    grew = true;
-                }
-            }
-        }
-        c.sort_unstable();
-        out.push(c);
-    }
-    out
+    crate::eigen::chain_clusters(values, idx, CLUSTER_TOL)
 }
 
 /// The conjugate partner (index into `pairs`) of each selected value with

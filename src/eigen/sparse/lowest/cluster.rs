@@ -75,36 +75,7 @@ fn clusters(values: &[c64], floor: f64) -> Vec<Vec<usize>> {
     let idx: Vec<usize> = (0..values.len())
         .filter(|&k| values[k].norm() > floor)
         .collect();
-    let mut out: Vec<Vec<usize>> = vec![];
-    let mut used = vec![false; values.len()];
-    for &i in &idx {
-        if used[i] {
-            continue;
-        }
-        used[i] = true;
-        let mut c = vec![i];
-        let mut grew = true;
-        while grew {
-            grew = false;
-            for &j in &idx {
-                if used[j] {
-                    continue;
-                }
-                let near = c.iter().any(|&k| {
-                    (values[k] - values[j]).norm()
-                        <= CLUSTER_TOL * values[k].norm().max(values[j].norm())
-                });
-                if near {
-                    used[j] = true;
-                    c.push(j);
-                    grew = true;
-                }
-            }
-        }
-        c.sort_unstable();
-        out.push(c);
-    }
-    out
+    crate::eigen::chain_clusters(values, &idx, CLUSTER_TOL)
 }
 
 fn dot(a: &[c64], b: &[c64]) -> c64 {
